@@ -1,0 +1,48 @@
+"""Closed-form TTR references used by the solver tests and benchmarks."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def isotropic_ttr(states: np.ndarray, center: np.ndarray, radius: float, speed: float = 1.0) -> np.ndarray:
+    """Time for ``ds/dt = u, |u| <= speed`` to reach the ball ``|s - center| <= radius``."""
+    return np.maximum(np.linalg.norm(states - center, axis=1) - radius, 0.0) / speed
+
+
+def double_integrator_ttr(states: np.ndarray) -> np.ndarray:
+    """Minimum time of ``x'' = u, |u| <= 1`` to the origin (bang-bang with one switch)."""
+    x, v = states[:, 0], states[:, 1]
+    switch = x + 0.5 * v * np.abs(v)
+    above = v + 2.0 * np.sqrt(np.maximum(x + 0.5 * v**2, 0.0))
+    below = -v + 2.0 * np.sqrt(np.maximum(-x + 0.5 * v**2, 0.0))
+    return np.where(switch > 0, above, np.where(switch < 0, below, np.abs(v)))
+
+
+def dubins_disk_ttr(states: np.ndarray, radius: float, speed: float = 1.0, max_turn_rate: float = 1.0) -> np.ndarray:
+    """Exact time for a Dubins car to reach the disk ``x^2 + y^2 <= radius^2`` (free heading).
+
+    Valid where the origin lies outside both turning circles by more than ``radius``
+    (e.g. states more than ``2 rho + radius`` from the origin): the optimal path is
+    then a turn (left or right) until the heading points at the origin, followed by
+    a straight segment that stops on the disk. For a turning circle of centre ``c``
+    and radius ``rho``, the straight segment leaves the circle tangentially, has
+    length ``L = sqrt(|c|^2 - rho^2)``, and points at the origin when the heading is
+    ``psi = beta +- atan2(rho, L)``, where ``beta`` is the direction from ``c`` to
+    the origin (``+`` for a left turn, ``-`` for a right turn). The arc spans
+    ``(psi - theta) mod 2 pi`` (left) or ``(theta - psi) mod 2 pi`` (right).
+    """
+    rho = speed / max_turn_rate
+    x, y, theta = states[:, 0], states[:, 1], states[:, 2]
+    best = np.full(len(x), np.inf)
+    for side in (+1, -1):  # +1: left (counter-clockwise), -1: right
+        cx = x - side * rho * np.sin(theta)
+        cy = y + side * rho * np.cos(theta)
+        dist = np.hypot(cx, cy)
+        tangent = np.sqrt(np.maximum(dist**2 - rho**2, 0.0))
+        beta = np.arctan2(-cy, -cx)
+        psi = beta + side * np.arctan2(rho, tangent)
+        arc = np.mod(side * (psi - theta), 2 * np.pi)
+        arc = np.where(arc > 2 * np.pi - 1e-9, 0.0, arc)  # heading already points at the origin
+        best = np.minimum(best, (rho * arc + tangent - radius) / speed)
+    return best

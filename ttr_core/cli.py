@@ -1,0 +1,132 @@
+"""The ``ttr`` command line: list plugins, solve a config (cached), plot slices.
+
+Run ``ttr --help`` for usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+import math
+from pathlib import Path
+import sys
+import time
+
+import numpy as np
+
+from ttr_core.errors import TTRError
+
+
+def _cmd_plugins(args: argparse.Namespace) -> int:
+    from ttr_core.registry import get_registry
+
+    registry = get_registry()
+    for kind, table in registry.entries.items():
+        print(f"{kind}s:")
+        for name, entry in sorted(table.items()):
+            print(f"  {name:<20} {entry.cls.__module__}.{entry.cls.__qualname__}  [{entry.distribution}]")
+    return 0
+
+
+def _progress_bar(desc: str):  # noqa: ANN202 - returns (callback, closer)
+    from tqdm.auto import tqdm
+
+    bar = tqdm(desc=desc, unit="sweep", leave=False, file=sys.stderr, mininterval=0.5)
+
+    def callback(p) -> None:  # noqa: ANN001
+        bar.set_postfix_str(f"{p.stage} residual={p.residual:.2e}", refresh=False)
+        bar.update(1)
+
+    return callback, bar.close
+
+
+def _solve(config: str, cache_dir: str | None):  # noqa: ANN202
+    from ttr_core.cache import TTRCache
+    from ttr_core.problem import TTRProblem
+
+    problem = TTRProblem.from_config(config)
+    cache = TTRCache(cache_dir)
+    callback, close = _progress_bar("solving TTR")
+    start = time.perf_counter()
+    try:
+        ttr, hit = problem.solve_cached(cache, progress=callback)
+    finally:
+        close()
+    return problem, cache, ttr, hit, time.perf_counter() - start
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    problem, cache, ttr, hit, elapsed = _solve(args.config, args.cache_dir)
+    source = "loaded from cache" if hit else "solved"
+    values = np.concatenate([t.values.ravel() for _, t in getattr(ttr, "components", [((), ttr)])])
+    finite = values[np.isfinite(values)]
+    print(f"{source} in {elapsed:.3f} s: {cache.path(problem.key)}")
+    print(f"  model: {type(problem.model).__name__} {problem.model.params()}")
+    print(f"  grid: {problem.grid.shape} points, solver: {problem.solver} {problem.settings}")
+    stats = ttr.metadata.get("solve_stats")
+    if stats:
+        print(f"  solver stats: {stats}")
+    print(
+        f"  TTR: min {finite.min():.4g}, max {finite.max():.4g}, mean {finite.mean():.4g}; "
+        f"unreachable cells: {values.size - finite.size} of {values.size}"
+    )
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from ttr_core.plotting import plot_slices
+
+    problem, _, ttr, hit, elapsed = _solve(args.config, args.cache_dir)
+    out = Path(args.output or Path(args.config).with_suffix(".png").name)
+    angles = [float(a) for a in args.slices.split(",")] if args.slices else [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4]
+    plot_slices(ttr, problem, out, slice_values=angles, dims=tuple(int(d) for d in args.dims.split(",")))
+    print(f"{'loaded' if hit else 'solved'} in {elapsed:.3f} s; wrote {out}")
+    return 0
+
+
+def _cmd_cache(args: argparse.Namespace) -> int:
+    from ttr_core.cache import TTRCache
+
+    cache = TTRCache(args.cache_dir)
+    if args.action == "clear":
+        print(f"removed {cache.clear()} entries from {cache.directory}")
+    else:
+        print(cache.directory)
+        for path in cache.entries():
+            print(f"  {path.name}  {path.stat().st_size / 1e6:.2f} MB")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``ttr`` command."""
+    parser = argparse.ArgumentParser(prog="ttr", description="Time-to-reach reward shaping.")
+    parser.add_argument("--cache-dir", default=None, help="cache folder (default: $TTR_CACHE_DIR or the user cache)")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("plugins", help="list registered models, solvers and transforms").set_defaults(func=_cmd_plugins)
+    solve = sub.add_parser("solve", help="solve a TTR config, or load it from the cache")
+    solve.add_argument("config")
+    solve.set_defaults(func=_cmd_solve)
+    plot = sub.add_parser("plot", help="write 2-D slices of a TTR function as a PNG")
+    plot.add_argument("config")
+    plot.add_argument("-o", "--output", default=None, help="PNG path (default: <config name>.png)")
+    plot.add_argument("--dims", default="0,1", help="the two plotted state dimensions (default 0,1)")
+    plot.add_argument("--slices", default=None, help="comma-separated values of the sliced dimension")
+    plot.set_defaults(func=_cmd_plot)
+    cache = sub.add_parser("cache", help="list or clear cached TTR functions")
+    cache.add_argument("action", choices=["list", "clear"])
+    cache.set_defaults(func=_cmd_cache)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``ttr`` console script; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except TTRError as exc:
+        print(f"ttr: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,209 @@
+"""YAML configuration of a TTR problem, validated with pydantic.
+
+A config names a model plugin and its parameters, a grid, a goal, optional
+obstacles and a solver with settings. Numbers may be written as arithmetic on
+``pi``, ``e`` and ``tau`` (``"2*pi"``, ``"-pi/4"``); nothing else is evaluated.
+Every validation error is re-raised as one :class:`~ttr_core.errors.ConfigError`
+naming the field path and the rejected value.
+
+Example:
+    >>> cfg = load_config({
+    ...     "model": {"name": "dubins"},
+    ...     "grid": {"lower": [-5, -5, 0], "upper": [5, 5, "2*pi"], "shape": [11, 11, 8], "periodic": [2]},
+    ...     "goal": {"type": "ball", "center": [0, 0], "radius": 0.5, "dims": [0, 1]},
+    ... })
+    >>> round(cfg.grid.upper[2], 4)
+    6.2832
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+import os
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+import yaml
+
+from ttr_core.errors import ConfigError
+from ttr_core.grid import Grid
+
+_CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau}
+_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv, ast.Pow: operator.pow}
+_UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
+
+
+def parse_number(value: Any) -> Any:
+    """Evaluate a numeric literal or an arithmetic string over ``pi``, ``e``, ``tau``.
+
+    Example:
+        >>> parse_number("-pi/2") == -math.pi / 2
+        True
+    """
+    if not isinstance(value, str):
+        return value
+
+    def walk(node: ast.AST) -> float:
+        if isinstance(node, ast.Expression):
+            return walk(node.body)
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+            return float(node.value)
+        if isinstance(node, ast.Name) and node.id in _CONSTANTS:
+            return _CONSTANTS[node.id]
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+            return _BINOPS[type(node.op)](walk(node.left), walk(node.right))
+        if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+            return _UNARY[type(node.op)](walk(node.operand))
+        raise ValueError(
+            f"{value!r} is not a number; write a number or arithmetic on pi, e and tau (e.g. '2*pi')"
+        )
+
+    try:
+        return walk(ast.parse(value.strip(), mode="eval"))
+    except SyntaxError as exc:
+        raise ValueError(f"{value!r} is not a number: {exc.msg}") from None
+
+
+Number = Annotated[float, BeforeValidator(parse_number)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class BoxSpec(_Strict):
+    """``{type: box, lower: [...], upper: [...], dims: [...]}``."""
+
+    type: Literal["box"]
+    lower: list[Number]
+    upper: list[Number]
+    dims: list[int] = []
+
+
+class BallSpec(_Strict):
+    """``{type: ball, center: [...], radius: r, dims: [...]}`` (a cylinder if dims is partial)."""
+
+    type: Literal["ball"]
+    center: list[Number]
+    radius: Annotated[Number, Field(gt=0)]
+    dims: list[int] = []
+
+
+class UnionSpec(_Strict):
+    """``{type: union, sets: [...]}``."""
+
+    type: Literal["union"]
+    sets: list[SetSpec]
+
+
+class IntersectionSpec(_Strict):
+    """``{type: intersection, sets: [...]}``."""
+
+    type: Literal["intersection"]
+    sets: list[SetSpec]
+
+
+class ComplementSpec(_Strict):
+    """``{type: complement, set: {...}}``."""
+
+    type: Literal["complement"]
+    set: SetSpec
+
+
+SetSpec = Annotated[Union[BoxSpec, BallSpec, UnionSpec, IntersectionSpec, ComplementSpec], Field(discriminator="type")]
+for _spec in (UnionSpec, IntersectionSpec, ComplementSpec):
+    _spec.model_rebuild()
+
+
+class ModelSpec(_Strict):
+    """The approximate model: a registered plugin name and its parameters."""
+
+    name: str
+    params: dict[str, Any] = {}
+    decomposition: Literal["default"] | list[list[int]] | None = None
+    """None solves the full model; ``"default"`` uses the model's own split
+    (``default_subsystems``); a list gives the state dimensions of each subsystem."""
+
+
+class GridSpec(_Strict):
+    """Grid bounds, points per dimension and periodic dimensions."""
+
+    lower: list[Number]
+    upper: list[Number]
+    shape: list[int]
+    periodic: list[int] = []
+
+    @model_validator(mode="after")
+    def _valid_grid(self) -> GridSpec:
+        Grid(self.lower, self.upper, self.shape, self.periodic)  # raises InvalidGridError (a ValueError)
+        return self
+
+    def build(self) -> Grid:
+        """The :class:`~ttr_core.grid.Grid`."""
+        return Grid(tuple(self.lower), tuple(self.upper), tuple(self.shape), tuple(self.periodic))
+
+
+class SolverSpec(_Strict):
+    """Solver plugin name and its settings."""
+
+    name: str = "lax_friedrichs"
+    settings: dict[str, Any] = {}
+
+
+class TTRConfig(_Strict):
+    """A complete TTR problem: model, grid, goal, obstacles, solver."""
+
+    model: ModelSpec
+    grid: GridSpec
+    goal: SetSpec
+    obstacles: list[SetSpec] | None = None
+    solver: SolverSpec = SolverSpec()
+
+
+def format_validation_error(exc: ValidationError, source: str) -> ConfigError:
+    """One :class:`ConfigError` listing every failing field path with its value."""
+    lines, first = [], None
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"] if not (isinstance(p, str) and p.endswith("Spec")))
+        loc = loc or "(top level)"
+        first = first or (loc, err.get("input"))
+        lines.append(f"  {loc}: {err['msg']} (got {err.get('input')!r})")
+    message = f"invalid config {source}:\n" + "\n".join(lines)
+    return ConfigError(message, field=first[0] if first else None, value=first[1] if first else None)
+
+
+def read_yaml(source: str | os.PathLike) -> dict:
+    """Read a YAML mapping from a file, with errors that name the file and line."""
+    path = Path(source)
+    if not path.exists():
+        raise ConfigError(f"config file {str(path)!r} does not exist", field="path", value=str(path))
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config file {path} is not valid YAML: {exc}", field="path", value=str(path)) from exc
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path} must hold a mapping; got {type(data).__name__}", value=data)
+    return data
+
+
+def load_config(source: str | os.PathLike | dict | BaseModel, schema: type[BaseModel] = TTRConfig) -> Any:
+    """Validate a config given as a YAML path, a dict or an already-built model.
+
+    Relative ``"./..."`` paths inside are not resolved here; adapters do that.
+
+    Raises:
+        ConfigError: naming the field path and the bad value.
+    """
+    if isinstance(source, schema):
+        return source
+    if isinstance(source, BaseModel):
+        source = source.model_dump()
+    label = "mapping" if isinstance(source, dict) else str(source)
+    data = source if isinstance(source, dict) else read_yaml(source)
+    try:
+        return schema.model_validate(data)
+    except ValidationError as exc:
+        raise format_validation_error(exc, label) from None

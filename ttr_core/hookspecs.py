@@ -1,0 +1,71 @@
+"""Hook specifications of the ``ttr`` plugin system.
+
+A plugin is any module or object with functions named after these hooks and
+decorated with :data:`hookimpl`. Built-in plugins (``ttr_plugins.models``,
+``ttr_plugins.solvers``, ``ttr_plugins.transforms``) and third-party plugins
+from the ``ttr`` entry-point group are registered the same way; see
+:func:`ttr_core.registry.get_plugin_manager`.
+
+Example plugin module::
+
+    from ttr_core import hookimpl
+    from my_pkg.unicycle import Unicycle
+
+    @hookimpl
+    def ttr_register_models():
+        return {"unicycle": Unicycle}
+"""
+
+from __future__ import annotations
+
+import pluggy
+
+PROJECT_NAME = "ttr"
+ENTRY_POINT_GROUP = "ttr"
+
+hookspec = pluggy.HookspecMarker(PROJECT_NAME)
+hookimpl = pluggy.HookimplMarker(PROJECT_NAME)
+
+
+@hookspec
+def ttr_register_models() -> dict[str, type]:
+    """Register approximate dynamics models.
+
+    Called once by :class:`~ttr_core.registry.Registry` when it is built, on every
+    registered plugin. Every result is collected; a name that two plugins return
+    raises :class:`~ttr_core.errors.DuplicatePluginError` naming both.
+
+    :returns: A mapping of model name to a :class:`~ttr_core.dynamics.Dynamics`
+        subclass, e.g. ``{"dubins": DubinsCar}``.
+    """
+
+
+@hookspec
+def ttr_register_solvers() -> dict[str, type]:
+    """Register TTR solvers.
+
+    Called once when the registry is built, on every registered plugin. Every
+    result is collected; duplicate names raise.
+
+    :returns: A mapping of solver name to a :class:`~ttr_core.solver.Solver` subclass.
+    """
+
+
+@hookspec
+def ttr_register_transforms() -> dict[str, type]:
+    """Register reward transforms.
+
+    Called once when the registry is built, on every registered plugin. Every
+    result is collected; duplicate names raise.
+
+    :returns: A mapping of transform name to a
+        :class:`~ttr_core.transform.RewardTransform` subclass.
+    """
+
+
+HOOK_KINDS = {
+    "ttr_register_models": "model",
+    "ttr_register_solvers": "solver",
+    "ttr_register_transforms": "transform",
+}
+"""Each hook's name and the plugin kind it registers."""

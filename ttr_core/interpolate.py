@@ -1,0 +1,142 @@
+"""Vectorized multilinear interpolation on a :class:`~ttr_core.grid.Grid`.
+
+The numpy path is a compiled numba kernel that runs over the batch in parallel;
+the torch path uses only tensor operations, so it runs on the tensor's device.
+Both wrap periodic dimensions and clamp other dimensions to the grid, reporting
+which states were outside.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numba
+import numpy as np
+
+from ttr_core.grid import Grid
+
+
+@numba.njit(parallel=True, cache=True, fastmath=False)
+def _multilinear_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):
+    n_states, ndim = states.shape
+    n_corners = 1 << ndim
+    for k in numba.prange(n_states):
+        base = 0
+        fracs = np.empty(ndim)
+        steps = np.empty(ndim, dtype=np.int64)
+        flag = False
+        for d in range(ndim):
+            t = (states[k, d] - lower[d]) / spacing[d]
+            m = shape[d]
+            if periodic[d]:
+                t = t - np.floor(t / m) * m
+                i0 = int(np.floor(t))
+                if i0 >= m:
+                    i0 = m - 1
+                frac = t - i0
+                step = strides[d] if i0 + 1 < m else -(m - 1) * strides[d]
+            else:
+                if t < 0.0:
+                    t, flag = 0.0, True
+                elif t > m - 1:
+                    t, flag = float(m - 1), True
+                elif t != t:  # NaN state
+                    flag = True
+                i0 = int(np.floor(t))
+                if i0 > m - 2:
+                    i0 = m - 2
+                frac = t - i0
+                step = strides[d]
+            base += i0 * strides[d]
+            fracs[d] = frac
+            steps[d] = step
+        acc = 0.0
+        for c in range(n_corners):
+            w = 1.0
+            idx = base
+            for d in range(ndim):
+                if (c >> d) & 1:
+                    w *= fracs[d]
+                    idx += steps[d]
+                else:
+                    w *= 1.0 - fracs[d]
+            if w != 0.0:
+                acc += w * values[idx]
+        out[k] = acc
+        outside[k] = flag
+
+
+def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Interpolate ``values`` (shape ``grid.shape``) at states ``(N, n)``.
+
+    Returns:
+        ``(result, outside)``: float64 of shape ``(N,)`` and bool of shape ``(N,)``,
+        True where a non-periodic coordinate was clamped to the grid.
+    """
+    flat = np.ascontiguousarray(values, dtype=np.float64).ravel()
+    states = np.ascontiguousarray(states, dtype=np.float64)
+    strides = np.array([s // flat.itemsize for s in np.empty(grid.shape, dtype=np.float64).strides], dtype=np.int64)
+    out = np.empty(states.shape[0])
+    outside = np.empty(states.shape[0], dtype=np.bool_)
+    _multilinear_kernel(
+        flat,
+        np.asarray(grid.lower),
+        np.asarray(grid.spacing),
+        np.asarray(grid.shape, dtype=np.int64),
+        strides,
+        np.asarray(grid.is_periodic, dtype=np.bool_),
+        states,
+        out,
+        outside,
+    )
+    return out, outside
+
+
+def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
+    """Torch version of :func:`interpolate_numpy`.
+
+    Args:
+        values: tensor of shape ``grid.shape`` on the same device as ``states``.
+        states: tensor of shape ``(N, n)``.
+
+    Returns:
+        ``(result, outside)`` tensors of shape ``(N,)`` on ``states.device``.
+    """
+    import torch
+
+    flat = values.reshape(-1)
+    n_states, ndim = states.shape
+    lower = torch.as_tensor(grid.lower, dtype=states.dtype, device=states.device)
+    spacing = torch.as_tensor(grid.spacing, dtype=states.dtype, device=states.device)
+    t = (states - lower) / spacing
+    outside = torch.zeros(n_states, dtype=torch.bool, device=states.device)
+    strides = np.cumprod((1,) + grid.shape[::-1])[:-1][::-1]
+    i0s, i1s, fracs = [], [], []
+    for d in range(ndim):
+        m = grid.shape[d]
+        td = t[:, d]
+        if d in grid.periodic:
+            td = torch.remainder(td, m)
+            i0 = torch.floor(td).long().clamp_(0, m - 1)
+            i1 = torch.remainder(i0 + 1, m)
+        else:
+            outside |= (td < 0) | (td > m - 1) | torch.isnan(td)
+            td = td.clamp(0, m - 1)
+            i0 = torch.floor(td).long().clamp_(0, m - 2)
+            i1 = i0 + 1
+        fracs.append(td - i0.to(td.dtype))
+        i0s.append(i0 * int(strides[d]))
+        i1s.append(i1 * int(strides[d]))
+    result = torch.zeros(n_states, dtype=flat.dtype, device=states.device)
+    for c in range(1 << ndim):
+        idx = torch.zeros(n_states, dtype=torch.long, device=states.device)
+        w = torch.ones(n_states, dtype=states.dtype, device=states.device)
+        for d in range(ndim):
+            if (c >> d) & 1:
+                idx = idx + i1s[d]
+                w = w * fracs[d]
+            else:
+                idx = idx + i0s[d]
+                w = w * (1 - fracs[d])
+        result = result + w.to(flat.dtype) * flat[idx]
+    return result, outside

@@ -1,0 +1,150 @@
+"""A TTR problem built from a config: resolve plugins, solve, and cache.
+
+Example:
+    >>> import tempfile
+    >>> problem = TTRProblem.from_config({
+    ...     "model": {"name": "dubins"},
+    ...     "grid": {"lower": [-2, -2, 0], "upper": [2, 2, "2*pi"], "shape": [9, 9, 8], "periodic": [2]},
+    ...     "goal": {"type": "ball", "center": [0, 0], "radius": 0.6, "dims": [0, 1]},
+    ... })
+    >>> cache = TTRCache(tempfile.mkdtemp())
+    >>> ttr, hit = problem.solve_cached(cache)
+    >>> hit, problem.solve_cached(cache)[1]
+    (False, True)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+import os
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+from pydantic import TypeAdapter
+
+from ttr_core.cache import TTRCache, cache_key
+from ttr_core.config import TTRConfig, format_validation_error, load_config
+from ttr_core.decomposition import Decomposed
+from ttr_core.dynamics import Dynamics
+from ttr_core.errors import ConfigError, SolverError
+from ttr_core.grid import Grid
+from ttr_core.registry import Registry, get_registry
+from ttr_core.sets import Set, Union, set_from_dict
+from ttr_core.solver import ProgressCallback
+
+
+def build_model(name: str, params: dict[str, Any], registry: Registry | None = None, field_path: str = "model") -> Dynamics:
+    """Instantiate the registered model ``name`` with validated ``params``."""
+    registry = registry or get_registry()
+    cls = registry.model(name)
+    if dataclasses.is_dataclass(cls):
+        names = {f.name for f in dataclasses.fields(cls) if f.init}
+        unknown = sorted(set(params) - names)
+        if unknown:
+            raise ConfigError(
+                f"{field_path}.params.{unknown[0]}: model {name!r} has no parameter {unknown[0]!r}; "
+                f"its parameters are {sorted(names)}",
+                field=f"{field_path}.params.{unknown[0]}",
+                value=params[unknown[0]],
+            )
+        try:
+            return TypeAdapter(cls).validate_python(params)
+        except ValidationError as exc:
+            raise format_validation_error(exc, f"({field_path}.params of model {name!r})") from None
+    try:
+        return cls(**params)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{field_path}.params: {exc}", field=f"{field_path}.params", value=params) from exc
+
+
+@dataclass(frozen=True)
+class TTRProblem:
+    """Everything that determines a TTR function.
+
+    Attributes:
+        model: the approximate model (possibly :class:`~ttr_core.decomposition.Decomposed`).
+        grid: the computational grid.
+        goal: the target set.
+        obstacles: set trajectories may not enter, or None.
+        solver: registered solver name.
+        settings: solver settings.
+    """
+
+    model: Dynamics | Decomposed
+    grid: Grid
+    goal: Set
+    obstacles: Set | None = None
+    solver: str = "lax_friedrichs"
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def from_config(cls, source: str | os.PathLike | dict | BaseModel, registry: Registry | None = None) -> TTRProblem:
+        """Build from a YAML path, a dict or a validated :class:`~ttr_core.config.TTRConfig`."""
+        cfg = load_config(source, TTRConfig) if not isinstance(source, TTRConfig) else source
+        registry = registry or get_registry()
+        model: Any = build_model(cfg.model.name, cfg.model.params, registry)
+        if cfg.model.decomposition is not None:
+            subsystems = cfg.model.decomposition
+            if subsystems == "default":
+                if not hasattr(model, "default_subsystems"):
+                    raise ConfigError(
+                        f"model.decomposition: model {cfg.model.name!r} has no default decomposition; "
+                        "list the subsystems' dimensions instead, e.g. [[0, 1], [2, 3]]",
+                        field="model.decomposition",
+                        value=subsystems,
+                    )
+                subsystems = model.default_subsystems
+            model = Decomposed(model, tuple(tuple(s) for s in subsystems))
+        registry.solver(cfg.solver.name)  # fail early on an unknown solver
+        grid = cfg.grid.build()
+        if model.state_dim != grid.ndim:
+            raise ConfigError(
+                f"grid: model {cfg.model.name!r} has {model.state_dim} states {model.state_names} "
+                f"but the grid has {grid.ndim} dimensions",
+                field="grid.shape",
+                value=list(grid.shape),
+            )
+        goal = set_from_dict(cfg.goal.model_dump())
+        obstacles = None
+        if cfg.obstacles:
+            obstacles = Union(tuple(set_from_dict(o.model_dump()) for o in cfg.obstacles))
+        return cls(model, grid, goal, obstacles, cfg.solver.name, dict(cfg.solver.settings))
+
+    def description(self) -> dict:
+        """JSON-ready description: the input of the cache key."""
+        model = self.model
+        return {
+            "model_class": f"{type(model).__module__}.{type(model).__qualname__}",
+            "model_params": model.params(),
+            "grid": self.grid.to_dict(),
+            "goal": self.goal.to_dict(),
+            "obstacles": self.obstacles.to_dict() if self.obstacles is not None else None,
+            "solver": self.solver,
+            "settings": self.settings,
+        }
+
+    @property
+    def key(self) -> str:
+        """Content-addressed cache key."""
+        return cache_key(self.description())
+
+    def solve(self, progress: ProgressCallback | None = None, registry: Registry | None = None) -> Any:
+        """Solve without the cache."""
+        solver = (registry or get_registry()).solver(self.solver)()
+        try:
+            return solver.solve(self.model, self.grid, self.goal, self.obstacles, progress=progress, **self.settings)
+        except SolverError as exc:
+            raise ConfigError(f"solver.settings: {exc}", field="solver.settings", value=self.settings) from exc
+
+    def solve_cached(
+        self, cache: TTRCache | None = None, progress: ProgressCallback | None = None, **policies: Any
+    ) -> tuple[Any, bool]:
+        """Load from ``cache`` or solve and store. Returns ``(ttr, came_from_cache)``."""
+        cache = cache or TTRCache()
+        found = cache.get(self.key, **policies)
+        if found is not None:
+            return found, True
+        ttr = self.solve(progress)
+        cache.put(self.key, ttr)
+        return (ttr.with_policy(**policies) if policies and hasattr(ttr, "with_policy") else ttr), False

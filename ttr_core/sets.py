@@ -1,0 +1,256 @@
+"""Goal and obstacle sets as (approximate) signed-distance functions.
+
+A set is negative inside, zero on its boundary and positive outside. Periodic
+dimensions of the grid wrap: a Box interval ``[5.9, 0.4]`` on an angle of period
+``2 pi`` is the short arc through 0, and a Ball measures angular distance the
+short way round. Sets combine with :class:`Union`, :class:`Intersection` and
+:class:`Complement` (min, max and negation of the distances).
+
+Example:
+    >>> import numpy as np
+    >>> from ttr_core.grid import Grid
+    >>> grid = Grid((-1, -1), (1, 1), (5, 5))
+    >>> disk = Ball(center=(0.0, 0.0), radius=0.5)
+    >>> disk.contains(np.array([[0.0, 0.2], [0.9, 0.0]]), grid).tolist()
+    [True, False]
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ttr_core.errors import ConfigError, StateShapeError
+from ttr_core.grid import Grid
+
+_SET_TYPES: dict[str, type[Set]] = {}
+
+
+def _wrapped_difference(states: np.ndarray, ref: np.ndarray, dims: tuple[int, ...], grid: Grid | None) -> np.ndarray:
+    """``states[:, dims] - ref`` with periodic dimensions wrapped into ``[-P/2, P/2)``."""
+    diff = states[:, list(dims)] - ref
+    if grid is not None:
+        for j, d in enumerate(dims):
+            period = grid.periods[d]
+            if period is not None:
+                diff[:, j] = np.mod(diff[:, j] + period / 2, period) - period / 2
+    return diff
+
+
+class Set(ABC):
+    """A subset of the state space, described by a signed distance."""
+
+    type_name: ClassVar[str]
+
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        super().__init_subclass__(**kwargs)
+        if "type_name" in cls.__dict__:
+            _SET_TYPES[cls.type_name] = cls
+
+    @abstractmethod
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        """Signed distance of states ``(N, n)`` to the set's boundary, shape ``(N,)``.
+
+        ``grid`` supplies the periodic dimensions; without it nothing wraps.
+        """
+
+    def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        """Membership of states ``(N, n)``: boolean array of shape ``(N,)``."""
+        return self.signed_distance(states, grid) <= 0.0
+
+    def on_grid(self, grid: Grid) -> np.ndarray:
+        """Membership of every grid point, boolean array of shape ``grid.shape``."""
+        return self.contains(grid.states(), grid).reshape(grid.shape)
+
+    @abstractmethod
+    def to_dict(self) -> dict:
+        """JSON-ready description, inverse of :func:`set_from_dict`."""
+
+    def project(self, dims: tuple[int, ...]) -> Set:
+        """This set's projection onto state dimensions ``dims`` (for decomposition)."""
+        raise NotImplementedError(f"{type(self).__name__} cannot be projected onto dimensions {dims}")
+
+    @staticmethod
+    def _states(states: np.ndarray, dims: tuple[int, ...]) -> np.ndarray:
+        states = np.asarray(states, dtype=float)
+        if states.ndim != 2 or (dims and states.shape[1] <= max(dims)):
+            raise StateShapeError(
+                f"states must have shape (N, n) with n > {max(dims) if dims else 0}; got {states.shape}"
+            )
+        return states
+
+
+@dataclass(frozen=True)
+class Box(Set):
+    """The axis-aligned box ``lower <= s[dims] <= upper``; other dimensions are free.
+
+    On a periodic dimension ``lower > upper`` means the interval wraps through the
+    period's seam.
+
+    Args:
+        lower: per-dimension lower bounds, length ``len(dims)``.
+        upper: per-dimension upper bounds.
+        dims: the state dimensions the box constrains; defaults to ``0..len(lower)-1``.
+    """
+
+    type_name: ClassVar[str] = "box"
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    dims: tuple[int, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "lower", tuple(float(v) for v in self.lower))
+        object.__setattr__(self, "upper", tuple(float(v) for v in self.upper))
+        dims = tuple(int(d) for d in self.dims) or tuple(range(len(self.lower)))
+        object.__setattr__(self, "dims", dims)
+        if not (len(self.lower) == len(self.upper) == len(dims)):
+            raise ConfigError(
+                f"Box lower, upper and dims must have equal lengths; got {len(self.lower)}, "
+                f"{len(self.upper)} and {len(dims)}",
+                field="dims",
+                value=list(dims),
+            )
+
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        states = self._states(states, self.dims)
+        lower, upper = np.asarray(self.lower), np.asarray(self.upper)
+        half = (upper - lower) / 2
+        centre = (upper + lower) / 2
+        if grid is not None:  # a wrapping interval on a periodic dimension
+            for j, d in enumerate(self.dims):
+                period = grid.periods[d]
+                if period is not None and lower[j] > upper[j]:
+                    half[j] = (upper[j] + period - lower[j]) / 2
+                    centre[j] = lower[j] + half[j]
+        excess = np.abs(_wrapped_difference(states, centre, self.dims, grid)) - half
+        outside = np.linalg.norm(np.maximum(excess, 0.0), axis=1)
+        inside = np.minimum(excess.max(axis=1), 0.0)
+        return outside + inside
+
+    def project(self, dims: tuple[int, ...]) -> Set:
+        keep = [j for j, d in enumerate(self.dims) if d in dims]
+        return Box(
+            lower=tuple(self.lower[j] for j in keep),
+            upper=tuple(self.upper[j] for j in keep),
+            dims=tuple(dims.index(self.dims[j]) for j in keep),
+        )
+
+    def to_dict(self) -> dict:
+        return {"type": "box", "lower": list(self.lower), "upper": list(self.upper), "dims": list(self.dims)}
+
+
+@dataclass(frozen=True)
+class Ball(Set):
+    """The Euclidean ball ``|s[dims] - center| <= radius``; a cylinder when ``dims``
+    leaves some dimensions free.
+
+    Args:
+        center: centre coordinates, length ``len(dims)``.
+        radius: positive radius.
+        dims: the state dimensions measured; defaults to ``0..len(center)-1``.
+    """
+
+    type_name: ClassVar[str] = "ball"
+    center: tuple[float, ...]
+    radius: float
+    dims: tuple[int, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "center", tuple(float(v) for v in self.center))
+        object.__setattr__(self, "radius", float(self.radius))
+        dims = tuple(int(d) for d in self.dims) or tuple(range(len(self.center)))
+        object.__setattr__(self, "dims", dims)
+        if len(dims) != len(self.center):
+            raise ConfigError(
+                f"Ball center and dims must have equal lengths; got {len(self.center)} and {len(dims)}",
+                field="dims",
+                value=list(dims),
+            )
+        if not self.radius > 0:
+            raise ConfigError(f"Ball radius must be positive; got {self.radius}", field="radius", value=self.radius)
+
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        states = self._states(states, self.dims)
+        diff = _wrapped_difference(states, np.asarray(self.center), self.dims, grid)
+        return np.linalg.norm(diff, axis=1) - self.radius
+
+    def project(self, dims: tuple[int, ...]) -> Set:
+        if not set(self.dims) <= set(dims):
+            raise NotImplementedError(
+                f"a Ball over dimensions {self.dims} has no exact projection onto {dims}; "
+                "use a Box goal for decomposed models"
+            )
+        return Ball(self.center, self.radius, tuple(dims.index(d) for d in self.dims))
+
+    def to_dict(self) -> dict:
+        return {"type": "ball", "center": list(self.center), "radius": self.radius, "dims": list(self.dims)}
+
+
+@dataclass(frozen=True)
+class Union(Set):
+    """Points in any of ``sets`` (minimum of the distances)."""
+
+    type_name: ClassVar[str] = "union"
+    sets: tuple[Set, ...]
+
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        return np.min([s.signed_distance(states, grid) for s in self.sets], axis=0)
+
+    def project(self, dims: tuple[int, ...]) -> Set:
+        return Union(tuple(s.project(dims) for s in self.sets))
+
+    def to_dict(self) -> dict:
+        return {"type": "union", "sets": [s.to_dict() for s in self.sets]}
+
+
+@dataclass(frozen=True)
+class Intersection(Set):
+    """Points in all of ``sets`` (maximum of the distances)."""
+
+    type_name: ClassVar[str] = "intersection"
+    sets: tuple[Set, ...]
+
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        return np.max([s.signed_distance(states, grid) for s in self.sets], axis=0)
+
+    def project(self, dims: tuple[int, ...]) -> Set:
+        return Intersection(tuple(s.project(dims) for s in self.sets))
+
+    def to_dict(self) -> dict:
+        return {"type": "intersection", "sets": [s.to_dict() for s in self.sets]}
+
+
+@dataclass(frozen=True)
+class Complement(Set):
+    """Points outside ``set`` (negated distance)."""
+
+    type_name: ClassVar[str] = "complement"
+    set: Set
+
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        return -self.set.signed_distance(states, grid)
+
+    def to_dict(self) -> dict:
+        return {"type": "complement", "set": self.set.to_dict()}
+
+
+def set_from_dict(spec: dict) -> Set:
+    """Build a set from its :meth:`Set.to_dict` form.
+
+    Raises:
+        ConfigError: on an unknown ``type``.
+    """
+    kind = spec.get("type")
+    if kind not in _SET_TYPES:
+        raise ConfigError(
+            f"unknown set type {kind!r}; expected one of {sorted(_SET_TYPES)}", field="type", value=kind
+        )
+    body = {k: v for k, v in spec.items() if k != "type"}
+    if kind in ("union", "intersection"):
+        return _SET_TYPES[kind](tuple(set_from_dict(s) for s in body["sets"]))
+    if kind == "complement":
+        return Complement(set_from_dict(body["set"]))
+    return _SET_TYPES[kind](**body)

@@ -1,0 +1,78 @@
+"""The reward-transform interface: TTR values and event flags in, rewards out.
+
+Everything is batched over ``N`` environments. A transform returns the shaped
+reward and its parts, so wrappers can log every term and keep the original.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+
+@dataclass
+class TransitionBatch:
+    """One step of ``N`` environments, as a reward transform sees it.
+
+    Attributes:
+        states: low-dimensional states s~' after the step, shape ``(N, n)``.
+        ttr: TTR values phi(s~'), shape ``(N,)``.
+        reached_goal: goal flags, bool ``(N,)``.
+        collided: collision flags, bool ``(N,)``.
+        env_reward: the environment's original reward, shape ``(N,)``.
+        prev_states: s~ before the step ``(N, n)``, or None for transforms that do not need it.
+        prev_ttr: phi(s~), shape ``(N,)``, or None.
+        valid_prev: False where ``prev_*`` is meaningless (the first step after a reset), ``(N,)``.
+        outside: True where s~' was outside the TTR grid, ``(N,)``.
+    """
+
+    states: np.ndarray
+    ttr: np.ndarray
+    reached_goal: np.ndarray
+    collided: np.ndarray
+    env_reward: np.ndarray
+    prev_states: np.ndarray | None = None
+    prev_ttr: np.ndarray | None = None
+    valid_prev: np.ndarray | None = None
+    outside: np.ndarray | None = None
+    extras: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class RewardOutput:
+    """What a transform returns.
+
+    Attributes:
+        reward: shaped reward, shape ``(N,)``.
+        parts: named components of the reward, each of shape ``(N,)``, for logging.
+    """
+
+    reward: np.ndarray
+    parts: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+class RewardTransform(ABC):
+    """Base class of reward transforms (frozen dataclasses holding their parameters).
+
+    Attributes:
+        name: registry name, e.g. ``"ttr"``.
+        needs_previous: True for transforms (potential-based shaping) that use
+            the previous state and TTR value.
+        needs_ttr: False for transforms that never read phi (sparse, distance).
+    """
+
+    name: ClassVar[str]
+    needs_previous: ClassVar[bool] = False
+    needs_ttr: ClassVar[bool] = True
+
+    @abstractmethod
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        """Compute the reward for a batch of transitions.
+
+        Args:
+            batch: the transitions.
+            gamma: discount factor (used by potential-based shaping only).
+        """

@@ -1,0 +1,201 @@
+"""Lax-Friedrichs sweeping (Kao, Osher and Qian 2004), the paper's TTR solver.
+
+First order (``order=1``) is monotone and converges from above; ``order=2``
+restarts from the first-order solution with WENO3 derivative reconstructions
+(Zhang, Zhao and Qian 2006) for about one more digit of accuracy. See
+:mod:`ttr_plugins.solvers._lf_kernels` for the update, the outflow boundary and
+the obstacle treatment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import itertools
+from typing import Any, ClassVar
+import warnings
+
+import numpy as np
+
+from ttr_core.dynamics import ControlAffineDynamics, Dynamics
+from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.grid import Grid
+from ttr_core.sets import Set
+from ttr_core.solver import ProgressCallback, SolveProgress, Solver
+from ttr_core.ttr import TTRFunction
+from ttr_plugins.solvers import _lf_kernels as kernels
+
+
+@dataclass(frozen=True)
+class LaxFriedrichsSettings:
+    """Settings of :class:`LaxFriedrichsSolver`.
+
+    Attributes:
+        order: 1 (monotone first order) or 2 (WENO3 refinement of the first-order solution).
+        tol: convergence tolerance on the max change of phi in a sweep; also the
+            change below which a cell stays locked.
+        max_sweeps: cap on sweeps per stage; hitting it warns with
+            :class:`~ttr_core.errors.NotConvergedWarning`.
+        dissipation: ``"local"`` (alpha at each cell) or ``"global"`` (max over the grid).
+        control_samples: points per control dimension for models that are not control-affine.
+        goal_boundary: ``"subcell"`` (default) gives goal cells next to the goal's
+            edge the signed arrival time ``sd / max_a(-grad(sd) . f)`` (<= 0) as
+            stencil values, which removes the staircase error of the goal's edge;
+            ``"staircase"`` holds every goal cell at 0.
+    """
+
+    order: int = 1
+    tol: float = 1e-6
+    max_sweeps: int = 1000
+    dissipation: str = "local"
+    control_samples: int = 11
+    goal_boundary: str = "subcell"
+
+    def __post_init__(self) -> None:
+        if self.order not in (1, 2):
+            raise SolverError(f"order must be 1 or 2; got {self.order!r}")
+        if not self.tol > 0:
+            raise SolverError(f"tol must be positive; got {self.tol!r}")
+        if self.max_sweeps < 1:
+            raise SolverError(f"max_sweeps must be at least 1; got {self.max_sweeps!r}")
+        if self.dissipation not in ("local", "global"):
+            raise SolverError(f"dissipation must be 'local' or 'global'; got {self.dissipation!r}")
+        if self.goal_boundary not in ("subcell", "staircase"):
+            raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
+
+
+def hamiltonian_data(model: Dynamics, states: np.ndarray, control_samples: int) -> dict[str, Any]:
+    """Per-cell arrays from which the kernel evaluates ``min_a p . f(s, a)``."""
+    n = states.shape[1]
+    empty3 = np.zeros((1, 1, n))
+    if isinstance(model, ControlAffineDynamics):
+        lo, hi = (np.asarray(b, dtype=float) for b in model.control_bounds)
+        mode = 1 if model.control_set == "ball" else 0
+        return {
+            "mode": mode,
+            "f0": np.ascontiguousarray(model.drift(states), dtype=float),
+            "G": np.ascontiguousarray(model.control_jacobian(states), dtype=float),
+            "uc": (hi + lo) / 2,
+            "ur": (hi - lo) / 2,
+            "F": empty3,
+        }
+    samples = model.control_samples(control_samples)
+    k = samples.shape[0]
+    derivs = model.f(np.repeat(states, k, axis=0), np.tile(samples, (states.shape[0], 1)))
+    return {
+        "mode": 2,
+        "f0": np.zeros((1, n)),
+        "G": np.zeros((1, n, 1)),
+        "uc": np.zeros(1),
+        "ur": np.zeros(1),
+        "F": np.ascontiguousarray(derivs.reshape(states.shape[0], k, n)),
+    }
+
+
+def cell_status(grid: Grid, goal: Set, obstacles: Set | None) -> np.ndarray:
+    """int8 status per cell (flat): FREE, GOAL or OBSTACLE (obstacles win)."""
+    states = grid.states()
+    status = np.where(goal.contains(states, grid), kernels.GOAL, kernels.FREE).astype(np.int8)
+    if obstacles is not None:
+        status[obstacles.contains(states, grid)] = kernels.OBSTACLE
+    if not (status == kernels.GOAL).any():
+        raise SolverError(
+            f"the goal {goal.to_dict()} contains no grid point; enlarge it or refine the grid"
+        )
+    return status
+
+
+def goal_extension(
+    model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray, alpha: np.ndarray
+) -> np.ndarray:
+    """Signed arrival times (<= 0) for the goal cells, from the goal's signed distance.
+
+    To first order in ``sd``, a state near the goal's edge arrives after
+    ``sd / max_a(-grad(sd) . f(s, a))``; inside the goal that is negative and
+    extends phi smoothly across the edge. Values are clipped to one cell's
+    crossing time so that slow inward speeds cannot drag neighbours down.
+    """
+    inside = status == kernels.GOAL
+    pts = states[inside]
+    sd = goal.signed_distance(pts, grid)
+    grad = np.empty_like(pts)
+    for k, h in enumerate(grid.spacing):
+        step = np.zeros(grid.ndim)
+        step[k] = 1e-3 * h
+        grad[:, k] = (goal.signed_distance(pts + step, grid) - goal.signed_distance(pts - step, grid)) / (2e-3 * h)
+    inward = model.hamiltonian(pts, grad) + 1.0  # max_a (-grad(sd) . f)
+    spacing = np.asarray(grid.spacing)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        crossing = np.min(np.where(alpha[inside] > 0, spacing / alpha[inside], np.inf), axis=1)
+        ext = np.where(inward > 0, sd / inward, 0.0)
+    ext = np.maximum(ext, -np.where(np.isfinite(crossing), crossing, 0.0))
+    return np.minimum(ext, 0.0)
+
+
+class LaxFriedrichsSolver(Solver):
+    """Gauss-Seidel Lax-Friedrichs sweeping for ``max_a {-grad(phi) . f - 1} = 0``.
+
+    Example:
+        >>> from ttr_plugins.models.simple import Isotropic
+        >>> from ttr_core.sets import Ball
+        >>> grid = Grid((-1.0,), (1.0,), (21,))
+        >>> phi = LaxFriedrichsSolver().solve(Isotropic(dim=1), grid, Ball((0.0,), 0.05))
+        >>> round(float(phi(np.array([0.8]))), 6)
+        0.8
+    """
+
+    name: ClassVar[str] = "lax_friedrichs"
+    Settings: ClassVar[type] = LaxFriedrichsSettings
+
+    def _solve(
+        self,
+        model: Dynamics,
+        grid: Grid,
+        goal: Set,
+        obstacles: Set | None,
+        settings: LaxFriedrichsSettings,
+        progress: ProgressCallback | None,
+    ) -> TTRFunction:
+        states = grid.states()
+        status = cell_status(grid, goal, obstacles)
+        data = hamiltonian_data(model, states, settings.control_samples)
+        alpha = np.ascontiguousarray(model.partial_max_magnitudes(states), dtype=float)
+        if settings.dissipation == "global":
+            alpha = np.ascontiguousarray(np.broadcast_to(alpha.max(axis=0), alpha.shape))
+        phi = np.where(status == kernels.GOAL, 0.0, kernels.BIG)
+        if settings.goal_boundary == "subcell":
+            phi[status == kernels.GOAL] = goal_extension(model, grid, goal, states, status, alpha)
+        strides = np.cumprod((1,) + grid.shape[::-1])[:-1][::-1].astype(np.int64)
+        common = dict(
+            shape=np.asarray(grid.shape, dtype=np.int64),
+            strides=strides,
+            periodic=np.asarray(grid.is_periodic, dtype=np.bool_),
+            h=np.asarray(grid.spacing, dtype=float),
+        )
+        orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=grid.ndim)]
+        sweeps = {}
+        for order in range(1, settings.order + 1):
+            active = (status == kernels.FREE) & (phi < kernels.BIG / 2 if order > 1 else True)
+            converged = False
+            for n in range(1, settings.max_sweeps + 1):
+                change = kernels.sweep(
+                    phi, status, active, common["shape"], common["strides"], common["periodic"], common["h"],
+                    alpha, data["mode"], data["f0"], data["G"], data["uc"], data["ur"], data["F"],
+                    orderings[(n - 1) % len(orderings)], order, settings.tol,
+                )
+                if progress is not None:
+                    progress(SolveProgress(n, float(change), settings.max_sweeps, f"order {order}"))
+                if not active.any():
+                    converged = True
+                    break
+            sweeps[f"order_{order}"] = n
+            if not converged:
+                warnings.warn(
+                    f"lax_friedrichs (order {order}) did not converge in max_sweeps={settings.max_sweeps} "
+                    f"sweeps (last max change {change:.3g} > tol {settings.tol:g}); raise max_sweeps "
+                    "or tol, or check that the goal is reachable",
+                    NotConvergedWarning,
+                    stacklevel=3,
+                )
+        phi[status == kernels.GOAL] = 0.0
+        values = np.where((phi >= kernels.BIG / 2) | (status == kernels.OBSTACLE), np.inf, phi)
+        return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": {"sweeps": sweeps}})

@@ -1,0 +1,10 @@
+"""Built-in reward transforms, registered through the ``ttr_register_transforms`` hook."""
+
+from __future__ import annotations
+
+from ttr_core.hookspecs import hookimpl
+
+
+@hookimpl
+def ttr_register_transforms() -> dict[str, type]:
+    return {}
