@@ -1,0 +1,56 @@
+"""Tests of ttr_core.sets."""
+
+import numpy as np
+import pytest
+
+from ttr_core.errors import ConfigError
+from ttr_core.grid import Grid
+from ttr_core.sets import Ball, Box, Complement, Intersection, Union, set_from_dict
+
+GRID = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (11, 11, 8), periodic=(2,))
+
+
+def test_ball_signed_distance_is_exact():
+    """A ball's signed distance is |s - c| - r."""
+    ball = Ball((1.0, 0.0), 0.5)
+    np.testing.assert_allclose(ball.signed_distance(np.array([[3.0, 0.0], [1.0, 0.0]])), [1.5, -0.5])
+
+
+def test_cylinder_ignores_free_dimensions():
+    """A ball over dims (0, 1) ignores the heading."""
+    cyl = Ball((0.0, 0.0), 1.0, dims=(0, 1))
+    assert cyl.contains(np.array([[0.5, 0.0, 3.0]]), GRID).all()
+
+
+def test_box_interval_wraps_on_periodic_dimension():
+    """A heading interval through 0 contains angles near 2 pi and excludes pi."""
+    box = Box((-1, -1, 5.9), (1, 1, 0.4), dims=(0, 1, 2))
+    inside = box.contains(np.array([[0, 0, 6.1], [0, 0, 0.2], [0, 0, np.pi]]), GRID)
+    assert inside.tolist() == [True, True, False]
+
+
+def test_ball_measures_angles_the_short_way():
+    """Angular distance across the seam is the short arc."""
+    ball = Ball((0.1,), 0.3, dims=(2,))
+    assert ball.contains(np.array([[0.0, 0.0, 2 * np.pi - 0.1]]), GRID).all()
+
+
+def test_combinators():
+    """Union, intersection and complement combine memberships."""
+    a, b = Ball((0.0, 0.0), 1.0), Ball((1.5, 0.0), 1.0)
+    pts = np.array([[-0.5, 0.0], [0.75, 0.0], [2.2, 0.0], [5.0, 5.0]])
+    assert Union((a, b)).contains(pts).tolist() == [True, True, True, False]
+    assert Intersection((a, b)).contains(pts).tolist() == [False, True, False, False]
+    assert Complement(a).contains(pts).tolist() == [False, False, True, True]
+
+
+def test_dict_round_trip():
+    """set_from_dict inverts to_dict for nested sets."""
+    s = Union((Box((0.0,), (1.0,)), Complement(Ball((0.0, 0.0), 2.0))))
+    assert set_from_dict(s.to_dict()) == s
+
+
+def test_unknown_set_type_is_named():
+    """An unknown set type names the type and the valid ones."""
+    with pytest.raises(ConfigError, match="'sphere'.*ball"):
+        set_from_dict({"type": "sphere"})
