@@ -1,0 +1,32 @@
+"""Adapters that attach the TTR reward to RL frameworks.
+
+Submodules load lazily, so ``import ttr_adapters`` imports neither gymnasium, torch
+nor pybullet:
+
+* :mod:`ttr_adapters.gymnasium`: ``TTRReward`` (single env), ``TTRRewardVector``
+  (``gymnasium.vector``), ``make``, ``wrap``, ``wrapper_spec``.
+* :mod:`ttr_adapters.config`: the env-wrapping config schema.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_LAZY = {
+    "TTRReward": "ttr_adapters.gymnasium",
+    "TTRRewardVector": "ttr_adapters.gymnasium",
+    "make": "ttr_adapters.gymnasium",
+    "wrap": "ttr_adapters.gymnasium",
+    "wrapper_spec": "ttr_adapters.gymnasium",
+    "EnvTTRConfig": "ttr_adapters.config",
+    "load_env_config": "ttr_adapters.config",
+}
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'ttr_adapters' has no attribute {name!r}")

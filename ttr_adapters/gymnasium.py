@@ -1,0 +1,220 @@
+"""gymnasium wrappers that replace (or shape) the reward with the TTR reward.
+
+* :class:`TTRReward`: one env; it needs s and s', so it is a ``gymnasium.Wrapper``,
+  not a ``RewardWrapper``. It keeps the environment's reward in
+  ``info["reward_original"]`` and adds ``info["ttr"]`` and ``info["reward_shaped"]``.
+* :class:`TTRRewardVector`: the batched version for ``gymnasium.vector`` envs,
+  correct under both autoreset modes.
+* :func:`make`, :func:`wrap`, :func:`wrapper_spec`: build from a config.
+
+``gymnasium.make`` has no ``additional_wrappers`` argument in gymnasium 1.4; attach the
+wrapper through the spec instead::
+
+    spec = dataclasses.replace(gym.spec("MountainCarContinuous-v0"),
+                               additional_wrappers=(wrapper_spec("car.yaml"),))
+    env = gym.make(spec)
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+from gymnasium.envs.registration import WrapperSpec
+from gymnasium.utils import RecordConstructorArgs
+from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
+import numpy as np
+from pydantic import BaseModel
+
+from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
+from ttr_adapters.extract import EventDetector, StateExtractor
+from ttr_core.problem import TTRProblem, build_model  # noqa: F401  (build_model re-exported for plugins)
+from ttr_core.registry import get_registry
+from ttr_core.transform import RewardTransform, TransitionBatch
+
+
+class _TTRLogic:
+    """Config resolution, TTR lookup and reward computation shared by both wrappers."""
+
+    def _setup(self, config: Any, ttr: Any, transform: RewardTransform | None) -> None:
+        self.config: EnvTTRConfig = load_env_config(config)
+        problem = TTRProblem.from_config(self.config)
+        self.problem = problem
+        self.ttr = ttr if ttr is not None else problem.solve_cached()[0]
+        spec = self.config.transform
+        if transform is None:
+            cls = get_registry().transform(spec.name)
+            transform = cls(**spec.params)
+        self.transform = transform
+        self.gamma = self.config.gamma
+        self.extract = StateExtractor(self.config.state, problem.model.state_dim)
+        self.detect_goal = EventDetector(self.config.goal_detection, problem.goal, problem.grid, "goal_detection")
+        self.detect_collision = EventDetector(self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection")
+
+    def _reward(self, env: Any, obs: Any, info: dict, states: np.ndarray, env_reward: np.ndarray, terminated: np.ndarray, prev_states, prev_ttr, valid_prev):
+        phi, outside = self.ttr.evaluate(states)
+        collided = self.detect_collision(env, obs, info, states, terminated)
+        goal = self.detect_goal(env, obs, info, states, terminated, other=collided)
+        batch = TransitionBatch(
+            states, phi, goal, collided, env_reward, prev_states, prev_ttr, valid_prev, outside,
+            extras={"terminated": np.asarray(terminated, dtype=bool)},
+        )
+        return self.transform(batch, self.gamma), phi
+
+
+class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
+    """Replace an env's reward with a TTR-based reward (Eq. (approx_r) by default).
+
+    A vector version of the wrapper exists: :class:`TTRRewardVector`.
+
+    Note:
+        The constructor's ``config`` is a YAML path or a dict, so the wrapper is recorded
+        in ``env.spec`` and ``gym.make(env.spec)`` rebuilds it. ``ttr`` and
+        ``transform`` accept objects for convenience; those are not serialisable.
+
+    Example:
+        >>> import gymnasium as gym, ttr_plugins.envs
+        >>> env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), "examples/point_ttr.yaml")
+        >>> obs, info = env.reset(seed=0)
+        >>> obs, reward, *_, info = env.step(env.action_space.sample())
+        >>> bool(reward == -info["ttr"]), info["reward_original"]
+        (True, 0.0)
+
+    Change log:
+        0.1.0: added.
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        config: str | os.PathLike | dict | BaseModel,
+        *,
+        ttr: Any = None,
+        transform: RewardTransform | None = None,
+    ) -> None:
+        RecordConstructorArgs.__init__(self, config=config_source(config))
+        gym.Wrapper.__init__(self, env)
+        self._setup(config, ttr, transform)
+        self._prev_state: np.ndarray | None = None
+        self._prev_ttr: np.ndarray | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
+        obs, info = self.env.reset(seed=seed, options=options)
+        state = self.extract(self.env, obs, info)[None]
+        self._prev_state, self._prev_ttr = state, self.ttr.evaluate(state)[0]
+        info = dict(info)
+        info["ttr"] = float(self._prev_ttr[0])
+        return obs, info
+
+    def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict]:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        state = self.extract(self.env, obs, info)[None]
+        valid = np.array([self._prev_state is not None])
+        prev_state = self._prev_state if self._prev_state is not None else state
+        out, phi = self._reward(
+            self.env, obs, info, state, np.array([float(reward)]), np.array([terminated]),
+            prev_state, self._prev_ttr if self._prev_ttr is not None else None, valid,
+        )
+        self._prev_state, self._prev_ttr = state, phi
+        info = dict(info)
+        info["ttr"] = float(phi[0])
+        info["reward_original"] = float(reward)
+        info["reward_shaped"] = float(out.reward[0])
+        for name, value in out.parts.items():
+            info.setdefault(f"ttr/{name}", float(np.asarray(value)[0]))
+        return obs, float(out.reward[0]), terminated, truncated, info
+
+
+class TTRRewardVector(VectorWrapper, _TTRLogic):
+    """Batched TTR reward for a ``gymnasium.vector.VectorEnv``.
+
+    It reads ``env.metadata["autoreset_mode"]``:
+
+    * ``NEXT_STEP`` (default): the step after an episode ends only resets that sub-env;
+      its reward is the env's own (0) and no shaping is applied.
+    * ``SAME_STEP``: the step that ends an episode returns the reset observation; the
+      reward uses the real last observation ``info["final_obs"]``.
+
+    Example:
+        >>> import gymnasium as gym, ttr_plugins.envs
+        >>> envs = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2)
+        >>> envs = TTRRewardVector(envs, "examples/point_ttr.yaml")
+        >>> _ = envs.reset(seed=0)
+        >>> _, rewards, *_, infos = envs.step(envs.action_space.sample())
+        >>> bool(np.allclose(rewards, -infos["ttr"]))
+        True
+    """
+
+    def __init__(self, env: VectorEnv, config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, transform: RewardTransform | None = None) -> None:
+        super().__init__(env)
+        self._setup(config, ttr, transform)
+        self.autoreset_mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        self._prev_state = None
+        self._prev_ttr = None
+        self._needs_reset = np.zeros(env.num_envs, dtype=bool)
+
+    def reset(self, *, seed: Any = None, options: dict | None = None) -> tuple[Any, dict]:
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._prev_state = self.extract(self.env, obs, info, batched=True)
+        self._prev_ttr = self.ttr.evaluate(self._prev_state)[0]
+        self._needs_reset[:] = False
+        return obs, info
+
+    def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
+        obs, rewards, terminated, truncated, info = self.env.step(actions)
+        states = self.extract(self.env, obs, info, batched=True)
+        done = np.asarray(terminated) | np.asarray(truncated)
+        last_states = states.copy()
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
+            final = info["final_obs"]
+            for j in np.flatnonzero(done):
+                last_states[j] = self.extract(self.env, final[j], {}, batched=False)
+        valid = ~self._needs_reset
+        out, phi = self._reward(
+            self.env, obs, info, last_states, np.asarray(rewards, dtype=float), np.asarray(terminated),
+            self._prev_state, self._prev_ttr, valid,
+        )
+        shaped = np.where(valid, out.reward, np.asarray(rewards, dtype=float))
+        info = dict(info)
+        info["ttr"], info["reward_original"], info["reward_shaped"] = phi, np.asarray(rewards, dtype=float), shaped
+        # the next step's previous state: the reset state where this step ended an episode (SAME_STEP)
+        self._prev_state = states
+        self._prev_ttr = self.ttr.evaluate(states)[0] if self.autoreset_mode == AutoresetMode.SAME_STEP else phi
+        self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
+        return obs, shaped, terminated, truncated, info
+
+
+def _make_env(spec: Any, **overrides: Any) -> gym.Env:
+    env_id = spec.id
+    kwargs = {**spec.kwargs, **overrides}
+    module, _, name = env_id.partition(":")
+    if name and not ("-v" in name or name in gym.registry):
+        mod = importlib.import_module(module)
+        target = getattr(mod, name, None)
+        if isinstance(target, type):
+            return target(**kwargs)
+    return gym.make(env_id, **kwargs)
+
+
+def wrap(env: gym.Env | VectorEnv, config: str | os.PathLike | dict | BaseModel, **kwargs: Any) -> Any:
+    """Wrap an existing env (single or vector) with the TTR reward of ``config``."""
+    if isinstance(env, VectorEnv):
+        return TTRRewardVector(env, config, **kwargs)
+    return TTRReward(env, config, **kwargs)
+
+
+def make(config: str | os.PathLike | dict | BaseModel, **env_kwargs: Any) -> gym.Env:
+    """Build the env named in ``config["env"]`` and wrap it with the TTR reward."""
+    cfg = load_env_config(config)
+    if cfg.env is None:
+        from ttr_core.errors import ConfigError
+
+        raise ConfigError("config has no 'env' section; add env: {id: ...} or use wrap(env, config)", field="env", value=None)
+    return TTRReward(_make_env(cfg.env, **env_kwargs), config)
+
+
+def wrapper_spec(config: str | os.PathLike | dict | BaseModel) -> WrapperSpec:
+    """A ``WrapperSpec`` for ``EnvSpec.additional_wrappers`` (see the module docstring)."""
+    return WrapperSpec(name="TTRReward", entry_point="ttr_adapters.gymnasium:TTRReward", kwargs={"config": config_source(config)})

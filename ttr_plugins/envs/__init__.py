@@ -1,0 +1,12 @@
+"""Built-in gymnasium tasks, registered with gymnasium when this module is imported.
+
+gymnasium 1.4 no longer reads env entry points, so registration happens here:
+``gym.make("ttr_plugins.envs:TTRPoint-v0")`` imports this module and then makes the env.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+if "TTRPoint-v0" not in gym.registry:
+    gym.register(id="TTRPoint-v0", entry_point="ttr_plugins.envs.point:PointGoalEnv", max_episode_steps=60)

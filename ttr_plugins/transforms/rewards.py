@@ -1,0 +1,162 @@
+"""The paper's reward functions (Table "reward functions") and potential-based shaping.
+
+| name | intermediate | goal | collision |
+| --- | --- | --- | --- |
+| ``sparse`` | 0 | +1000 | -400 |
+| ``distance`` | -sqrt(sum_i w_i (s_i - g_i)^2) | +1000 | -400 |
+| ``ttr`` | -phi(s~), Eq. (approx_r) | +1000 | -400 |
+| ``potential`` | r_env + gamma Phi(s') - Phi(s), Phi = -phi | r_env + ... | r_env + ... |
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ttr_core.errors import ConfigError
+from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
+
+
+@dataclass(frozen=True)
+class _EventRewards(RewardTransform):
+    """Shared goal and collision terms (collision wins if both fire)."""
+
+    goal_reward: float = 1000.0
+    collision_reward: float = -400.0
+
+    def _with_events(self, batch: TransitionBatch, intermediate: np.ndarray, parts: dict) -> RewardOutput:
+        reward = np.where(batch.reached_goal, self.goal_reward, intermediate)
+        reward = np.where(batch.collided, self.collision_reward, reward)
+        parts["reward_original"] = np.asarray(batch.env_reward, dtype=float)
+        return RewardOutput(np.asarray(reward, dtype=float), parts)
+
+
+@dataclass(frozen=True)
+class SparseReward(_EventRewards):
+    """0 for intermediate states, ``goal_reward`` at the goal, ``collision_reward`` on collision.
+
+    Example:
+        >>> b = TransitionBatch(np.zeros((3, 1)), np.zeros(3), np.array([1, 0, 0], bool), np.array([0, 1, 0], bool), np.zeros(3))
+        >>> SparseReward()(b).reward.tolist()
+        [1000.0, -400.0, 0.0]
+    """
+
+    name: ClassVar[str] = "sparse"
+    needs_ttr: ClassVar[bool] = False
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        return self._with_events(batch, np.zeros(len(batch.ttr)), {})
+
+
+@dataclass(frozen=True)
+class TTRShapedReward(_EventRewards):
+    """Eq. (approx_r): ``-scale * min(phi, cap)`` for intermediate states.
+
+    Args:
+        scale: multiplies phi.
+        cap: upper bound applied to phi (unreachable or out-of-grid states); None keeps the
+            TTR function's own cap.
+        outside_value: if set, phi of states outside the TTR grid is replaced by this value.
+
+    Example:
+        >>> b = TransitionBatch(np.zeros((2, 1)), np.array([2.5, 9.0]), np.zeros(2, bool), np.zeros(2, bool), np.zeros(2))
+        >>> TTRShapedReward(cap=5.0)(b).reward.tolist()
+        [-2.5, -5.0]
+    """
+
+    name: ClassVar[str] = "ttr"
+    scale: float = 1.0
+    cap: float | None = None
+    outside_value: float | None = None
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        phi = np.asarray(batch.ttr, dtype=float)
+        if self.outside_value is not None and batch.outside is not None:
+            phi = np.where(batch.outside, self.outside_value, phi)
+        if self.cap is not None:
+            phi = np.minimum(phi, self.cap)
+        return self._with_events(batch, -self.scale * phi, {"ttr": phi})
+
+
+@dataclass(frozen=True)
+class DistanceReward(_EventRewards):
+    """The paper's distance baseline: ``-sqrt((x-x_g)^2 + (y-y_g)^2 + lambda (theta-theta_g)^2)``.
+
+    Args:
+        target: the goal state ``G`` on ``dims``.
+        dims: which low-dimensional state components enter the distance.
+        weights: per-dimension weights (``lambda`` for the angle); default all 1.
+        angle_dims: positions *within dims* whose differences are wrapped into [-pi, pi).
+
+    Example:
+        >>> r = DistanceReward(target=(0.0, 0.0, 0.0), weights=(1.0, 1.0, 4.0), angle_dims=(2,))
+        >>> b = TransitionBatch(np.array([[3.0, 4.0, 2 * np.pi]]), np.zeros(1), np.zeros(1, bool), np.zeros(1, bool), np.zeros(1))
+        >>> round(float(r(b).reward[0]), 6)
+        -5.0
+    """
+
+    name: ClassVar[str] = "distance"
+    needs_ttr: ClassVar[bool] = False
+    target: tuple[float, ...] = ()
+    dims: tuple[int, ...] = ()
+    weights: tuple[float, ...] = ()
+    angle_dims: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.target:
+            raise ConfigError("distance transform needs 'target', the goal state G", field="transform.params.target", value=self.target)
+        dims = tuple(self.dims) or tuple(range(len(self.target)))
+        if len(dims) != len(self.target) or (self.weights and len(self.weights) != len(dims)):
+            raise ConfigError(
+                f"distance transform: target {self.target}, dims {dims} and weights {self.weights} must have equal lengths",
+                field="transform.params",
+                value={"target": self.target, "dims": dims, "weights": self.weights},
+            )
+        object.__setattr__(self, "dims", dims)
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        diff = np.asarray(batch.states, dtype=float)[:, list(self.dims)] - np.asarray(self.target)
+        for j in self.angle_dims:
+            diff[:, j] = np.mod(diff[:, j] + np.pi, 2 * np.pi) - np.pi
+        weights = np.asarray(self.weights) if self.weights else np.ones(len(self.dims))
+        dist = np.sqrt((weights * diff**2).sum(axis=1))
+        return self._with_events(batch, -dist, {"distance": dist})
+
+
+@dataclass(frozen=True)
+class PotentialShaping(RewardTransform):
+    """Potential-based shaping (Ng, Harada and Russell 1999) with ``Phi = -scale * phi``:
+
+    ``r = r_env + gamma * Phi(s') - Phi(s)``, with ``Phi(s') = 0`` when the episode
+    terminated (not truncated) and no shaping on the first step after a reset. Optimal
+    policies of the environment's own reward are unchanged.
+
+    Example:
+        >>> b = TransitionBatch(np.zeros((1, 1)), np.array([3.0]), np.zeros(1, bool), np.zeros(1, bool),
+        ...                     np.array([0.5]), prev_ttr=np.array([4.0]), valid_prev=np.ones(1, bool))
+        >>> PotentialShaping()(b, gamma=1.0).reward.tolist()
+        [1.5]
+    """
+
+    name: ClassVar[str] = "potential"
+    needs_previous: ClassVar[bool] = True
+    scale: float = 1.0
+    cap: float | None = None
+    terminated: np.ndarray | None = field(default=None, compare=False, repr=False)
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        phi = np.asarray(batch.ttr, dtype=float)
+        prev = np.asarray(batch.prev_ttr if batch.prev_ttr is not None else phi, dtype=float)
+        if self.cap is not None:
+            phi, prev = np.minimum(phi, self.cap), np.minimum(prev, self.cap)
+        potential_next = -self.scale * phi
+        terminal = batch.extras.get("terminated")
+        if terminal is not None:
+            potential_next = np.where(terminal, 0.0, potential_next)
+        shaping = gamma * potential_next - (-self.scale * prev)
+        if batch.valid_prev is not None:
+            shaping = np.where(batch.valid_prev, shaping, 0.0)
+        env_reward = np.asarray(batch.env_reward, dtype=float)
+        return RewardOutput(env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward})
