@@ -1,0 +1,68 @@
+"""Tests of the built-in reward transforms against hand-computed values."""
+
+import numpy as np
+import pytest
+
+from ttr_core.errors import ConfigError
+from ttr_core.transform import TransitionBatch
+from ttr_plugins.transforms.rewards import DistanceReward, PotentialShaping, SparseReward, TTRShapedReward
+
+
+def batch(ttr, goal=None, coll=None, env=None, states=None, **kw):
+    n = len(ttr)
+    return TransitionBatch(
+        np.zeros((n, 3)) if states is None else np.asarray(states, float),
+        np.asarray(ttr, float),
+        np.zeros(n, bool) if goal is None else np.asarray(goal, bool),
+        np.zeros(n, bool) if coll is None else np.asarray(coll, bool),
+        np.zeros(n) if env is None else np.asarray(env, float),
+        **kw,
+    )
+
+
+def test_ttr_reward_is_paper_eq_approx_r():
+    """-phi for intermediate states, +1000 at the goal, -400 on collision."""
+    out = TTRShapedReward()(batch([2.0, 3.0, 4.0], goal=[0, 1, 0], coll=[0, 0, 1]))
+    assert out.reward.tolist() == [-2.0, 1000.0, -400.0]
+    assert out.parts["ttr"].tolist() == [2.0, 3.0, 4.0]
+
+
+def test_ttr_reward_terms_are_configurable():
+    """Scale, cap and event rewards are parameters."""
+    t = TTRShapedReward(goal_reward=5.0, collision_reward=-1.0, scale=0.5, cap=3.0)
+    assert t(batch([10.0, 1.0, 1.0], goal=[0, 1, 0], coll=[0, 0, 1])).reward.tolist() == [-1.5, 5.0, -1.0]
+
+
+def test_outside_states_get_outside_value():
+    """States outside the TTR grid use outside_value when it is set."""
+    t = TTRShapedReward(outside_value=50.0)
+    assert t(batch([1.0, 1.0], outside=np.array([False, True]))).reward.tolist() == [-1.0, -50.0]
+
+
+def test_sparse_keeps_original_reward_in_parts():
+    """The sparse reward is 0 between events and records the env reward."""
+    out = SparseReward()(batch([9.0], env=[0.25]))
+    assert out.reward.tolist() == [0.0] and out.parts["reward_original"].tolist() == [0.25]
+
+
+def test_distance_wraps_angles_and_weights_them():
+    """The angle difference is wrapped and weighted by lambda."""
+    t = DistanceReward(target=(4.0, 4.0, 0.75), weights=(1.0, 1.0, 10.0), angle_dims=(2,))
+    s = np.array([[4.0, 4.0, 0.75 + 2 * np.pi + 0.1]])
+    assert t(batch([0.0], states=s)).reward[0] == pytest.approx(-np.sqrt(10 * 0.01))
+
+
+def test_distance_needs_target():
+    """A distance transform without a target names the field."""
+    with pytest.raises(ConfigError, match="target"):
+        DistanceReward()
+
+
+def test_potential_shaping_formula_and_terminal():
+    """r_env + gamma Phi(s') - Phi(s), with Phi(terminal) = 0 and no shaping after a reset."""
+    t = PotentialShaping()
+    b = batch([3.0, 3.0, 3.0], env=[1.0, 1.0, 1.0], prev_ttr=np.array([5.0, 5.0, 5.0]),
+              valid_prev=np.array([True, True, False]))
+    b.extras["terminated"] = np.array([False, True, False])
+    out = t(b, gamma=0.9)
+    assert out.reward.tolist() == pytest.approx([1.0 + 0.9 * -3.0 + 5.0, 1.0 + 0.0 + 5.0, 1.0])
