@@ -88,6 +88,7 @@ class _Projection:
         object.__setattr__(self, "dims", tuple(dims))
         object.__setattr__(self, "state_names", tuple(model.state_names[d] for d in dims))
         object.__setattr__(self, "control_names", model.control_names)
+        object.__setattr__(self, "control_set", getattr(model, "control_set", "box"))
         object.__setattr__(self, "_fill", np.zeros(model.state_dim) if fill is None else np.asarray(fill, float))
         self._check_closed()
 
