@@ -71,7 +71,12 @@ class Set(ABC):
 
     def project(self, dims: tuple[int, ...]) -> Set:
         """This set's projection onto state dimensions ``dims`` (for decomposition)."""
-        raise NotImplementedError(f"{type(self).__name__} cannot be projected onto dimensions {dims}")
+        raise ConfigError(
+            f"{type(self).__name__} has no projection onto dimensions {dims}; use Box or Ball goals "
+            "(or unions of them) with decomposed models",
+            field="goal",
+            value=self.to_dict(),
+        )
 
     @staticmethod
     def _states(states: np.ndarray, dims: tuple[int, ...]) -> np.ndarray:
@@ -179,9 +184,11 @@ class Ball(Set):
 
     def project(self, dims: tuple[int, ...]) -> Set:
         if not set(self.dims) <= set(dims):
-            raise NotImplementedError(
+            raise ConfigError(
                 f"a Ball over dimensions {self.dims} has no exact projection onto {dims}; "
-                "use a Box goal for decomposed models"
+                "use a Box goal for decomposed models",
+                field="goal",
+                value=self.to_dict(),
             )
         return Ball(self.center, self.radius, tuple(dims.index(d) for d in self.dims))
 
