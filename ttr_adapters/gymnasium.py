@@ -30,7 +30,7 @@ from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
 from ttr_adapters.extract import EventDetector, StateExtractor
-from ttr_core.problem import TTRProblem, build_model  # noqa: F401  (build_model re-exported for plugins)
+from ttr_core.problem import TTRProblem
 from ttr_core.registry import get_registry
 from ttr_core.transform import RewardTransform, TransitionBatch
 
@@ -115,7 +115,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         prev_state = self._prev_state if self._prev_state is not None else state
         out, phi = self._reward(
             self.env, obs, info, state, np.array([float(reward)]), np.array([terminated]),
-            prev_state, self._prev_ttr if self._prev_ttr is not None else None, valid,
+            prev_state, self._prev_ttr, valid,
         )
         self._prev_state, self._prev_ttr = state, phi
         info = dict(info)

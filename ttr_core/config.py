@@ -167,8 +167,7 @@ def format_validation_error(exc: ValidationError, source: str) -> ConfigError:
     """One :class:`ConfigError` listing every failing field path with its value."""
     lines, first = [], None
     for err in exc.errors():
-        loc = ".".join(str(p) for p in err["loc"] if not (isinstance(p, str) and p.endswith("Spec")))
-        loc = loc or "(top level)"
+        loc = ".".join(str(p) for p in err["loc"]) or "(top level)"
         first = first or (loc, err.get("input"))
         lines.append(f"  {loc}: {err['msg']} (got {err.get('input')!r})")
     message = f"invalid config {source}:\n" + "\n".join(lines)

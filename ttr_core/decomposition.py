@@ -20,7 +20,7 @@ import numpy as np
 
 from ttr_core.dynamics import ControlAffineDynamics, Dynamics, SampledControlDynamics, check_batch
 from ttr_core.errors import SolverError
-from ttr_core.sets import Set
+from ttr_core.sets import Set, Union
 
 
 def set_dims(s: Set) -> set[int]:
@@ -168,8 +168,6 @@ def solve_decomposed(solver: Any, model: Decomposed, grid: Any, goal: Set, obsta
         if obstacles is not None:
             parts = [o for o in getattr(obstacles, "sets", (obstacles,)) if set_dims(o) <= set(dims)]
             if parts:
-                from ttr_core.sets import Union
-
                 sub_obstacles = Union(tuple(o.project(dims) for o in parts))
 
         def report(p: SolveProgress, k: int = k) -> None:

@@ -34,6 +34,19 @@ def check_batch(array: np.ndarray, width: int, what: str) -> np.ndarray:
     return array
 
 
+def sampled_derivatives(model: Dynamics, states: np.ndarray, samples: np.ndarray) -> np.ndarray:
+    """``f(s, a_k)`` for every state and every control sample: shape ``(N, K, n)``.
+
+    Args:
+        model: any model.
+        states: shape ``(N, n)``.
+        samples: controls, shape ``(K, m)``.
+    """
+    n, k = states.shape[0], samples.shape[0]
+    derivs = model.f(np.repeat(states, k, axis=0), np.tile(samples, (n, 1)))
+    return derivs.reshape(n, k, model.state_dim)
+
+
 class Dynamics(ABC):
     """Base class of approximate system models.
 
@@ -192,10 +205,7 @@ class SampledControlDynamics(Dynamics):
 
     def _all_controls(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         samples = self.control_samples(self.control_points_per_dim)
-        n, k = states.shape[0], samples.shape[0]
-        rep_states = np.repeat(states, k, axis=0)
-        rep_controls = np.tile(samples, (n, 1))
-        return samples, self.f(rep_states, rep_controls).reshape(n, k, self.state_dim)
+        return samples, sampled_derivatives(self, states, samples)
 
     def optimal_control(self, states: np.ndarray, costates: np.ndarray) -> np.ndarray:
         states = check_batch(states, self.state_dim, "states")

@@ -99,6 +99,15 @@ class Grid:
         )
 
     @property
+    def strides(self) -> tuple[int, ...]:
+        """C-order element strides of a value array of shape ``shape`` (last dimension 1)."""
+        strides, step = [], 1
+        for m in reversed(self.shape):
+            strides.append(step)
+            step *= m
+        return tuple(reversed(strides))
+
+    @property
     def axes(self) -> tuple[np.ndarray, ...]:
         """Coordinates along each dimension, arrays of shape ``(shape[i],)``."""
         return tuple(

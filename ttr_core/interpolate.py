@@ -75,7 +75,6 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
     """
     flat = np.ascontiguousarray(values, dtype=np.float64).ravel()
     states = np.ascontiguousarray(states, dtype=np.float64)
-    strides = np.array([s // flat.itemsize for s in np.empty(grid.shape, dtype=np.float64).strides], dtype=np.int64)
     out = np.empty(states.shape[0])
     outside = np.empty(states.shape[0], dtype=np.bool_)
     _multilinear_kernel(
@@ -83,7 +82,7 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
         np.asarray(grid.lower),
         np.asarray(grid.spacing),
         np.asarray(grid.shape, dtype=np.int64),
-        strides,
+        np.asarray(grid.strides, dtype=np.int64),
         np.asarray(grid.is_periodic, dtype=np.bool_),
         states,
         out,
@@ -110,7 +109,7 @@ def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
     spacing = torch.as_tensor(grid.spacing, dtype=states.dtype, device=states.device)
     t = (states - lower) / spacing
     outside = torch.zeros(n_states, dtype=torch.bool, device=states.device)
-    strides = np.cumprod((1,) + grid.shape[::-1])[:-1][::-1]
+    strides = grid.strides
     i0s, i1s, fracs = [], [], []
     for d in range(ndim):
         m = grid.shape[d]
@@ -125,8 +124,8 @@ def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
             i0 = torch.floor(td).long().clamp_(0, m - 2)
             i1 = i0 + 1
         fracs.append(td - i0.to(td.dtype))
-        i0s.append(i0 * int(strides[d]))
-        i1s.append(i1 * int(strides[d]))
+        i0s.append(i0 * strides[d])
+        i1s.append(i1 * strides[d])
     result = torch.zeros(n_states, dtype=flat.dtype, device=states.device)
     for c in range(1 << ndim):
         idx = torch.zeros(n_states, dtype=torch.long, device=states.device)

@@ -197,37 +197,40 @@ class Ball(Set):
 
 
 @dataclass(frozen=True)
-class Union(Set):
-    """Points in any of ``sets`` (minimum of the distances)."""
+class _Combination(Set):
+    """A set built from ``sets`` by reducing their signed distances."""
 
-    type_name: ClassVar[str] = "union"
     sets: tuple[Set, ...]
 
+    @staticmethod
+    @abstractmethod
+    def _reduce(distances: np.ndarray) -> np.ndarray:
+        """Combine distances of shape ``(len(sets), N)`` into ``(N,)``."""
+
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
-        return np.min([s.signed_distance(states, grid) for s in self.sets], axis=0)
+        return self._reduce(np.stack([s.signed_distance(states, grid) for s in self.sets]))
 
     def project(self, dims: tuple[int, ...]) -> Set:
-        return Union(tuple(s.project(dims) for s in self.sets))
+        return type(self)(tuple(s.project(dims) for s in self.sets))
 
     def to_dict(self) -> dict:
-        return {"type": "union", "sets": [s.to_dict() for s in self.sets]}
+        return {"type": self.type_name, "sets": [s.to_dict() for s in self.sets]}
 
 
 @dataclass(frozen=True)
-class Intersection(Set):
+class Union(_Combination):
+    """Points in any of ``sets`` (minimum of the distances)."""
+
+    type_name: ClassVar[str] = "union"
+    _reduce = staticmethod(lambda distances: distances.min(axis=0))
+
+
+@dataclass(frozen=True)
+class Intersection(_Combination):
     """Points in all of ``sets`` (maximum of the distances)."""
 
     type_name: ClassVar[str] = "intersection"
-    sets: tuple[Set, ...]
-
-    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
-        return np.max([s.signed_distance(states, grid) for s in self.sets], axis=0)
-
-    def project(self, dims: tuple[int, ...]) -> Set:
-        return Intersection(tuple(s.project(dims) for s in self.sets))
-
-    def to_dict(self) -> dict:
-        return {"type": "intersection", "sets": [s.to_dict() for s in self.sets]}
+    _reduce = staticmethod(lambda distances: distances.max(axis=0))
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ Policies:
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import os
@@ -156,9 +157,8 @@ class TTRFunction(_Evaluable):
         finite = values[np.isfinite(values)]
         if unreachable_value is None:
             unreachable_value = float(finite.max()) if finite.size else 0.0
-        self.cap = float(unreachable_value)
-        self._capped = np.where(np.isfinite(values), values, self.cap)
-        self._torch_cache: dict[tuple, Any] = {}
+        self._set_cap(float(unreachable_value))
+        self._values_digest = array_hash(values)[:32]  # values are never modified after this
         self.metadata = dict(metadata or {})
         self.metadata.setdefault("library_version", __version__)
         self.metadata["kind"] = "grid"
@@ -172,7 +172,12 @@ class TTRFunction(_Evaluable):
     def content_hash(self) -> str:
         """SHA-256 over the values and the metadata (excluding this hash)."""
         meta = {k: v for k, v in self.metadata.items() if k != "content_hash"}
-        return array_hash(self.values)[:32] + _meta_digest(meta)
+        return self._values_digest + _meta_digest(meta)
+
+    def _set_cap(self, cap: float) -> None:
+        self.cap = cap
+        self._capped = np.where(np.isfinite(self.values), self.values, cap)
+        self._torch_cache: dict[tuple, Any] = {}
 
     def _raw(self, states: Any) -> tuple[Any, Any]:
         if _is_tensor(states):
@@ -185,14 +190,17 @@ class TTRFunction(_Evaluable):
         return interpolate_numpy(self._capped, self.grid, states)
 
     def with_policy(self, outside: OutsidePolicy | None = None, unreachable_value: float | None = None) -> TTRFunction:
-        """A copy sharing the values, with other policies."""
-        return TTRFunction(
-            self.values,
-            self.grid,
-            self.metadata,
-            outside=outside or self.outside,
-            unreachable_value=self.cap if unreachable_value is None else unreachable_value,
-        )
+        """A copy sharing the values (and their hash), with other policies."""
+        clone = copy.copy(self)
+        clone.metadata = dict(self.metadata)
+        if outside is not None:
+            self._check_policy(outside)
+            clone.outside = outside
+        if unreachable_value is not None:
+            clone._set_cap(float(unreachable_value))
+        else:
+            clone._torch_cache = {}
+        return clone
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write atomically to ``path`` (``.npz``); returns the path."""

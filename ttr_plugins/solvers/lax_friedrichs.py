@@ -16,7 +16,7 @@ import warnings
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics
+from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
 from ttr_core.sets import Set
@@ -78,22 +78,19 @@ def hamiltonian_data(model: Dynamics, states: np.ndarray, control_samples: int) 
             "ur": (hi - lo) / 2,
             "F": empty3,
         }
-    samples = model.control_samples(control_samples)
-    k = samples.shape[0]
-    derivs = model.f(np.repeat(states, k, axis=0), np.tile(samples, (states.shape[0], 1)))
+    derivs = sampled_derivatives(model, states, model.control_samples(control_samples))
     return {
         "mode": 2,
         "f0": np.zeros((1, n)),
         "G": np.zeros((1, n, 1)),
         "uc": np.zeros(1),
         "ur": np.zeros(1),
-        "F": np.ascontiguousarray(derivs.reshape(states.shape[0], k, n)),
+        "F": np.ascontiguousarray(derivs),
     }
 
 
-def cell_status(grid: Grid, goal: Set, obstacles: Set | None) -> np.ndarray:
-    """int8 status per cell (flat): FREE, GOAL or OBSTACLE (obstacles win)."""
-    states = grid.states()
+def cell_status(grid: Grid, states: np.ndarray, goal: Set, obstacles: Set | None) -> np.ndarray:
+    """int8 status per cell of ``states = grid.states()``: FREE, GOAL or OBSTACLE (obstacles win)."""
     status = np.where(goal.contains(states, grid), kernels.GOAL, kernels.FREE).astype(np.int8)
     if obstacles is not None:
         status[obstacles.contains(states, grid)] = kernels.OBSTACLE
@@ -156,7 +153,7 @@ class LaxFriedrichsSolver(Solver):
         progress: ProgressCallback | None,
     ) -> TTRFunction:
         states = grid.states()
-        status = cell_status(grid, goal, obstacles)
+        status = cell_status(grid, states, goal, obstacles)
         data = hamiltonian_data(model, states, settings.control_samples)
         alpha = np.ascontiguousarray(model.partial_max_magnitudes(states), dtype=float)
         if settings.dissipation == "global":
@@ -164,13 +161,10 @@ class LaxFriedrichsSolver(Solver):
         phi = np.where(status == kernels.GOAL, 0.0, kernels.BIG)
         if settings.goal_boundary == "subcell":
             phi[status == kernels.GOAL] = goal_extension(model, grid, goal, states, status, alpha)
-        strides = np.cumprod((1,) + grid.shape[::-1])[:-1][::-1].astype(np.int64)
-        common = dict(
-            shape=np.asarray(grid.shape, dtype=np.int64),
-            strides=strides,
-            periodic=np.asarray(grid.is_periodic, dtype=np.bool_),
-            h=np.asarray(grid.spacing, dtype=float),
-        )
+        shape = np.asarray(grid.shape, dtype=np.int64)
+        strides = np.asarray(grid.strides, dtype=np.int64)
+        periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
+        spacing = np.asarray(grid.spacing, dtype=float)
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=grid.ndim)]
         sweeps = {}
         for order in range(1, settings.order + 1):
@@ -178,7 +172,7 @@ class LaxFriedrichsSolver(Solver):
             converged = False
             for n in range(1, settings.max_sweeps + 1):
                 change = kernels.sweep(
-                    phi, status, active, common["shape"], common["strides"], common["periodic"], common["h"],
+                    phi, status, active, shape, strides, periodic, spacing,
                     alpha, data["mode"], data["f0"], data["G"], data["uc"], data["ur"], data["F"],
                     orderings[(n - 1) % len(orderings)], order, settings.tol,
                 )

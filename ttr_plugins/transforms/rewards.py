@@ -10,7 +10,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -144,7 +144,6 @@ class PotentialShaping(RewardTransform):
     needs_previous: ClassVar[bool] = True
     scale: float = 1.0
     cap: float | None = None
-    terminated: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
         phi = np.asarray(batch.ttr, dtype=float)
