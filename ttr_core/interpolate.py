@@ -91,19 +91,10 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
     return out, outside
 
 
-def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
-    """Torch version of :func:`interpolate_numpy`.
-
-    Args:
-        values: tensor of shape ``grid.shape`` on the same device as ``states``.
-        states: tensor of shape ``(N, n)``.
-
-    Returns:
-        ``(result, outside)`` tensors of shape ``(N,)`` on ``states.device``.
-    """
+def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:
+    """Per dimension: flat offsets of the lower and upper neighbours, and the fraction."""
     import torch
 
-    flat = values.reshape(-1)
     n_states, ndim = states.shape
     lower = torch.as_tensor(grid.lower, dtype=states.dtype, device=states.device)
     spacing = torch.as_tensor(grid.spacing, dtype=states.dtype, device=states.device)
@@ -126,6 +117,24 @@ def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
         fracs.append(td - i0.to(td.dtype))
         i0s.append(i0 * strides[d])
         i1s.append(i1 * strides[d])
+    return i0s, i1s, fracs, outside
+
+
+def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
+    """Torch version of :func:`interpolate_numpy`.
+
+    Args:
+        values: tensor of shape ``grid.shape`` on the same device as ``states``.
+        states: tensor of shape ``(N, n)``.
+
+    Returns:
+        ``(result, outside)`` tensors of shape ``(N,)`` on ``states.device``.
+    """
+    import torch
+
+    flat = values.reshape(-1)
+    n_states, ndim = states.shape
+    i0s, i1s, fracs, outside = _torch_axis_terms(grid, states)
     result = torch.zeros(n_states, dtype=flat.dtype, device=states.device)
     for c in range(1 << ndim):
         idx = torch.zeros(n_states, dtype=torch.long, device=states.device)
@@ -139,3 +148,26 @@ def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
                 w = w * (1 - fracs[d])
         result = result + w.to(flat.dtype) * flat[idx]
     return result, outside
+
+
+def stencil_torch(grid: Grid, states: Any) -> tuple[Any, Any, Any]:
+    """Precomputed multilinear stencil: ``values.reshape(-1)[idx].mul(weights).sum(0)`` interpolates.
+
+    Args:
+        grid: the grid.
+        states: tensor of shape ``(N, n)``.
+
+    Returns:
+        ``(idx, weights, outside)``: flat indices and weights of shape ``(2**n, N)``,
+        and the out-of-grid mask of shape ``(N,)``.
+    """
+    import torch
+
+    n_states, ndim = states.shape
+    i0s, i1s, fracs, outside = _torch_axis_terms(grid, states)
+    idx = torch.zeros((1, n_states), dtype=torch.long, device=states.device)
+    weights = torch.ones((1, n_states), dtype=states.dtype, device=states.device)
+    for d in range(ndim):  # corner c has bit d set when it takes the upper neighbour along d
+        idx = torch.cat([idx + i0s[d], idx + i1s[d]])
+        weights = torch.cat([weights * (1 - fracs[d]), weights * fracs[d]])
+    return idx, weights, outside

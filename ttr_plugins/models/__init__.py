@@ -2,12 +2,28 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from ttr_core.hookspecs import hookimpl
 
 
 @hookimpl
-def ttr_register_models() -> dict[str, type]:
+def ttr_register_models() -> dict[str, Any]:
+    from ttr_plugins.models.car5d import Car5D
     from ttr_plugins.models.dubins import DubinsCar
+    from ttr_plugins.models.quadrotor import PlanarQuadrotor
     from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
 
-    return {"dubins": DubinsCar, "isotropic": Isotropic, "double_integrator": DoubleIntegrator}
+    models: dict[str, Any] = {
+        "dubins": DubinsCar,
+        "car5d": Car5D,
+        "planar_quadrotor": PlanarQuadrotor,
+        "isotropic": Isotropic,
+        "double_integrator": DoubleIntegrator,
+    }
+    try:  # the casadi extra is optional
+        from ttr_plugins.models.casadi_model import CasadiDynamics
+    except ImportError:
+        return models
+    models["casadi"] = CasadiDynamics.from_expressions
+    return models

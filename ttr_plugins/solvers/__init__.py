@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib.util
+
 from ttr_core.hookspecs import hookimpl
 
 
@@ -10,4 +12,9 @@ def ttr_register_solvers() -> dict[str, type]:
     from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver
 
     solvers: dict[str, type] = {"lax_friedrichs": LaxFriedrichsSolver}
+    if importlib.util.find_spec("torch") is None:  # the torch extra is optional
+        return solvers
+    from ttr_plugins.solvers.value_iteration import ValueIterationSolver
+
+    solvers["value_iteration"] = ValueIterationSolver
     return solvers

@@ -1,0 +1,173 @@
+"""Accuracy and behaviour of the torch semi-Lagrangian value-iteration solver."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from tests.references import double_integrator_ttr, dubins_disk_ttr, isotropic_ttr
+from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.grid import Grid
+from ttr_core.sets import Ball, Box
+from ttr_plugins.models.dubins import DubinsCar
+from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
+from ttr_plugins.solvers.value_iteration import ValueIterationSolver, control_set_samples
+
+torch = pytest.importorskip("torch")
+SOLVER = ValueIterationSolver()
+
+
+def solve_quiet(*args, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NotConvergedWarning)
+        return SOLVER.solve(*args, **kwargs)
+
+
+def isotropic_error(n, dim=2, **settings):
+    grid = Grid((-1.0,) * dim, (1.0,) * dim, (n,) * dim)
+    samples = 9 if dim == 2 else 5
+    phi = solve_quiet(Isotropic(dim=dim, max_speed=2.0), grid, Ball((0.0,) * dim, 0.3), control_samples=samples, **settings)
+    exact = isotropic_ttr(grid.states(), np.zeros(dim), 0.3, speed=2.0)
+    return np.abs(phi.values.ravel() - exact)
+
+
+@pytest.mark.parametrize(("dim", "n", "tol"), [(2, 41, 0.005), (3, 21, 0.03)])
+def test_isotropic_matches_distance(dim, n, tol):
+    """For ds/dt = u, |u| <= c, phi equals distance to the goal over c."""
+    err = isotropic_error(n, dim)
+    assert err.mean() < tol
+    assert err.max() < 4 * tol
+
+
+def test_error_shrinks_under_refinement():
+    """Halving h cuts the mean error (first order in h at fixed CFL)."""
+    assert isotropic_error(21).mean() / isotropic_error(41).mean() > 1.6
+
+
+def test_precomputed_and_streamed_stencils_agree():
+    """The precomputed-stencil path and the low-memory path reach the same fixed point."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (31, 31))
+    args = (Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2))
+    fast = solve_quiet(*args, control_samples=5, tol=1e-10)
+    slow = solve_quiet(*args, control_samples=5, tol=1e-10, stencil_memory_mb=0, max_iterations=20000)
+    np.testing.assert_allclose(fast.values, slow.values, atol=1e-6)
+
+
+def test_box_obstacle_goes_around():
+    """Behind a wall, phi is (slightly above) the shortest path around its corners; inf inside it."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
+    wall = Box((0.4, -0.5), (0.6, 0.5))
+    phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, control_samples=9)
+    s = grid.states()
+    behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
+    pts = s[behind]
+    around = np.minimum.reduce([np.linalg.norm(pts - [0.6, sign * 0.5], axis=1) + 0.2 + np.hypot(0.4, 0.5) - 0.2
+                                for sign in (1, -1)])
+    got = phi.values.ravel()[behind]
+    # paths keep one cell (h = 0.025) off the wall, so phi is a little above the exact path length
+    assert (got >= around - 0.01).all()
+    assert (got - around).mean() < 0.08
+    assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
+
+
+def test_double_integrator_matches_bang_bang():
+    """The double integrator's phi lies within a first-order band of the one-switch time."""
+    radius = 0.05
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
+    phi = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), radius))
+    s = grid.states()
+    exact = double_integrator_ttr(s)
+    angles = np.linspace(0, 2 * np.pi, 721)
+    slack = double_integrator_ttr(radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)).max()
+    mask = (np.linalg.norm(s, axis=1) > 0.3) & (np.abs(s[:, 1]) < 0.6) & (np.abs(s[:, 0]) < 0.6)
+    got = phi.values.ravel()[mask]
+    within = (got >= exact[mask] - slack - 0.2) & (got <= exact[mask] + 0.2)
+    assert within.mean() > 0.95
+
+
+def test_dubins_matches_cs_paths():
+    """The Dubins car's phi matches the exact CS-path time far from the goal."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (41, 41, 24), periodic=(2,))
+    phi = solve_quiet(DubinsCar(), grid, Ball((0.0, 0.0), 0.5, dims=(0, 1)), tol=1e-4)
+    s = grid.states()
+    mask = (np.abs(s[:, 0]) <= 3.5) & (np.abs(s[:, 1]) <= 3.5) & (np.hypot(s[:, 0], s[:, 1]) > 2.5)
+    rel = np.abs(phi.values.ravel()[mask] - dubins_disk_ttr(s[mask], 0.5)) / dubins_disk_ttr(s[mask], 0.5)
+    assert rel.mean() < 0.08
+
+
+def test_non_affine_model_uses_sampled_controls():
+    """A model with the control inside a nonlinearity (heading as control) solves like isotropic motion."""
+    from ttr_plugins.models.casadi_model import CasadiDynamics
+
+    model = CasadiDynamics.from_expressions(
+        states=["x", "y"], controls=["heading"], f=["cos(heading)", "sin(heading)"],
+        control_lower=[-np.pi], control_upper=[np.pi], control_points_per_dim=33,
+    )
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (41, 41))
+    phi = solve_quiet(model, grid, Ball((0.0, 0.0), 0.3), control_samples=33)
+    err = np.abs(phi.values.ravel() - isotropic_ttr(grid.states(), np.zeros(2), 0.3))
+    assert err.mean() < 0.01
+
+
+def test_constraint_boundary_forbids_leaving_the_grid():
+    """With boundary='constraint', states that must leave the grid are unreachable (inf)."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (41, 41))
+    # the double integrator at x = 1 moving right at full speed cannot stop before leaving
+    phi = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), 0.1), boundary="constraint")
+    clamped = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), 0.1))
+    assert np.isinf(phi.values[-1, -1])
+    assert np.isfinite(clamped.values[-1, -1])
+    finite = np.isfinite(phi.values)
+    assert (phi.values[finite] >= clamped.values[finite] - 1e-9).all()
+
+
+def test_solve_is_deterministic():
+    """The same input gives bit-identical output."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (25, 25))
+    a = SOLVER.solve(Isotropic(dim=2), grid, Ball((0.2, 0.0), 0.2))
+    b = SOLVER.solve(Isotropic(dim=2), grid, Ball((0.2, 0.0), 0.2))
+    assert a.content_hash == b.content_hash
+
+
+def test_float32_close_to_float64():
+    """dtype='float32' gives the float64 answer to single precision."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (25, 25))
+    a = SOLVER.solve(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), tol=1e-4)
+    b = SOLVER.solve(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), tol=1e-4, dtype="float32")
+    np.testing.assert_allclose(a.values, b.values, atol=1e-4)
+
+
+def test_cap_warns_and_progress_reports():
+    """Hitting max_iterations warns; progress is called once per iteration with its residual."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (25, 25))
+    seen = []
+    with pytest.warns(NotConvergedWarning, match="max_iterations=3"):
+        SOLVER.solve(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), max_iterations=3, progress=seen.append)
+    assert [p.iteration for p in seen] == [1, 2, 3]
+    assert all(p.residual > 0 for p in seen)
+
+
+def test_ball_controls_sample_the_sphere():
+    """Ball control sets are sampled on the sphere (plus the centre), never outside it."""
+    samples = control_set_samples(Isotropic(dim=2, max_speed=2.0), 9)
+    norms = np.linalg.norm(samples, axis=1)
+    assert np.isclose(norms.max(), 2.0) and (norms <= 2.0 + 1e-12).all() and len(samples) > 16
+
+
+@pytest.mark.parametrize(
+    ("setting", "value"),
+    [("cfl", 0.0), ("tol", -1.0), ("max_iterations", 0), ("boundary", "wrap"), ("dtype", "int8"),
+     ("control_samples", 1), ("evaluation_steps", -1), ("goal_boundary", "soft")],
+)
+def test_bad_settings_raise(setting, value):
+    """Each invalid setting raises SolverError naming it."""
+    with pytest.raises(SolverError, match=setting):
+        SOLVER.solve(Isotropic(dim=1), Grid((-1.0,), (1.0,), (11,)), Ball((0.0,), 0.2), **{setting: value})
+
+
+def test_unavailable_device_raises():
+    """A device torch cannot use raises SolverError naming it."""
+    if torch.cuda.is_available():
+        pytest.skip("a CUDA device exists here")
+    with pytest.raises(SolverError, match="cuda"):
+        SOLVER.solve(Isotropic(dim=1), Grid((-1.0,), (1.0,), (11,)), Ball((0.0,), 0.2), device="cuda")

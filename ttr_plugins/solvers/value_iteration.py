@@ -1,0 +1,263 @@
+"""Semi-Lagrangian value iteration in torch: ``phi(s) = min_a [dt + phi(s + f(s, a) dt)]``.
+
+The dynamic-programming form of Eq. (HJPDE): from ``s``, follow ``f(s, a)``
+for ``dt``, pay ``dt``, and continue from the interpolated value at the landing
+point. Iterating from phi = BIG off the goal decreases phi monotonically to the
+fixed point; cells never reached stay at infinity.
+
+* Any model: the minimum runs over a finite control sample, so models that are
+  not control-affine work unchanged (box corners and centre suffice for affine
+  models with box controls, whose optimum is bang-bang).
+* Any device: every array is a torch tensor on ``device``; the same code runs on
+  CPU or GPU.
+* Obstacles hold BIG, so any landing point whose interpolation stencil touches
+  an obstacle cell costs BIG: with ``cfl <= 1`` a step moves at most one cell,
+  so paths cannot jump across an obstacle.
+* Grid edges: ``"clamp"`` (default) evaluates landing points outside the grid at
+  the nearest edge point, an outflow condition like the Lax-Friedrichs solver's
+  extrapolation; ``"constraint"`` forbids leaving the grid (phi = inf where
+  every control leaves it).
+
+Example:
+    >>> from ttr_core.sets import Ball
+    >>> from ttr_plugins.models.simple import Isotropic
+    >>> grid = Grid((-1.0,), (1.0,), (41,))
+    >>> phi = ValueIterationSolver().solve(Isotropic(dim=1), grid, Ball((0.0,), 0.05))
+    >>> round(float(phi(np.array([0.8]))), 2)
+    0.8
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+import warnings
+
+import numpy as np
+
+from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
+from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.grid import Grid
+from ttr_core.interpolate import interpolate_torch, stencil_torch
+from ttr_core.sets import Set
+from ttr_core.solver import ProgressCallback, SolveProgress, Solver
+from ttr_core.ttr import TTRFunction
+from ttr_plugins.solvers.lax_friedrichs import cell_status, goal_extension
+from ttr_plugins.solvers import _lf_kernels as kernels
+
+
+@dataclass(frozen=True)
+class ValueIterationSettings:
+    """Settings of :class:`ValueIterationSolver`.
+
+    Attributes:
+        cfl: time step as a fraction of the fastest cell crossing,
+            ``dt = cfl * min_i h_i / max_s alpha_i(s)``; at most 1 keeps obstacles watertight.
+        dt: explicit time step; overrides ``cfl`` when set.
+        tol: stop when the max change of phi in an iteration falls below this.
+        max_iterations: cap; hitting it warns with :class:`~ttr_core.errors.NotConvergedWarning`.
+        control_samples: points per control dimension; default 3 (corners and
+            centre) for box-constrained control-affine models, else 11.
+        boundary: ``"clamp"`` (outflow) or ``"constraint"`` (paths may not leave the grid).
+        device: torch device, e.g. ``"cpu"`` or ``"cuda"``.
+        dtype: ``"float64"`` or ``"float32"`` (half the memory, fine on GPUs).
+        goal_boundary: ``"subcell"`` seeds goal cells next to the goal's edge with
+            their signed arrival time (<= 0), as the Lax-Friedrichs solver does;
+            ``"staircase"`` holds every goal cell at 0.
+        stencil_memory_mb: precompute every landing point's interpolation stencil
+            when that (plus one iteration's gather) fits in this many MiB; else
+            recompute the stencil each iteration (slower, little memory).
+        evaluation_steps: cheap updates with each cell's best control held fixed
+            after every full update (modified policy iteration; precomputed stencils only).
+    """
+
+    cfl: float = 1.0
+    dt: float | None = None
+    tol: float = 1e-6
+    max_iterations: int = 5000
+    control_samples: int | None = None
+    boundary: str = "clamp"
+    device: str = "cpu"
+    dtype: str = "float64"
+    goal_boundary: str = "subcell"
+    stencil_memory_mb: float = 1024.0
+    evaluation_steps: int = 4
+
+    def __post_init__(self) -> None:
+        if not 0 < self.cfl:
+            raise SolverError(f"cfl must be positive; got {self.cfl!r}")
+        if self.dt is not None and not self.dt > 0:
+            raise SolverError(f"dt must be positive; got {self.dt!r}")
+        if not self.tol > 0:
+            raise SolverError(f"tol must be positive; got {self.tol!r}")
+        if self.max_iterations < 1:
+            raise SolverError(f"max_iterations must be at least 1; got {self.max_iterations!r}")
+        if self.control_samples is not None and self.control_samples < 2:
+            raise SolverError(f"control_samples must be at least 2; got {self.control_samples!r}")
+        if self.evaluation_steps < 0:
+            raise SolverError(f"evaluation_steps must be >= 0; got {self.evaluation_steps!r}")
+        if self.boundary not in ("clamp", "constraint"):
+            raise SolverError(f"boundary must be 'clamp' or 'constraint'; got {self.boundary!r}")
+        if self.goal_boundary not in ("subcell", "staircase"):
+            raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
+        if self.dtype not in ("float64", "float32"):
+            raise SolverError(f"dtype must be 'float64' or 'float32'; got {self.dtype!r}")
+
+
+def control_set_samples(model: Dynamics, points: int | None) -> np.ndarray:
+    """The finite control set of the minimum, shape ``(K, m)``; ball controls are mapped onto the sphere."""
+    affine_box = isinstance(model, ControlAffineDynamics) and model.control_set == "box"
+    samples = model.control_samples(points or (3 if affine_box else 11))
+    if isinstance(model, ControlAffineDynamics) and model.control_set == "ball":
+        lo, hi = (np.asarray(b, dtype=float) for b in model.control_bounds)
+        centre, radius = (hi + lo) / 2, (hi - lo)[0] / 2
+        offsets = samples - centre
+        norms = np.linalg.norm(offsets, axis=1, keepdims=True)
+        keep = norms[:, 0] > 0
+        samples = np.vstack([centre[None, :], centre + radius * offsets[keep] / norms[keep]])
+        samples = np.unique(np.round(samples, 12), axis=0)
+    return samples
+
+
+def self_excluded_stencils(grid: Grid, landing: list) -> tuple[Any, Any, Any, Any]:
+    """Stencils of every control's landing points with each cell's own weight split off.
+
+    Args:
+        grid: the grid.
+        landing: per control, landing points of shape ``(N, n)``.
+
+    Returns:
+        ``(idx, weights, stay, outside)``: ``idx`` and ``weights`` of shape
+        ``(K, 2**n, N)`` with the weight on the cell itself zeroed, ``stay = 1 -
+        own weight`` of shape ``(K, N)`` (inf-safe: tiny values become 0 -> BIG), and
+        ``outside`` of shape ``(K, N)``.
+    """
+    import torch
+
+    parts = [stencil_torch(grid, points) for points in landing]
+    idx = torch.stack([p[0] for p in parts])
+    weights = torch.stack([p[1] for p in parts])
+    outside = torch.stack([p[2] for p in parts])
+    own = idx == torch.arange(idx.shape[-1], device=idx.device)
+    stay = 1.0 - (weights * own).sum(dim=1)
+    weights = torch.where(own, torch.zeros_like(weights), weights)
+    # a control that cannot leave the cell never arrives: value (dt + ...) / 0 -> inf, clipped to BIG
+    stay = torch.where(stay > 1e-12, stay, torch.zeros_like(stay))
+    return idx, weights, stay, outside
+
+
+class ValueIterationSolver(Solver):
+    """Semi-Lagrangian value iteration on the grid, vectorized with torch (CPU or GPU)."""
+
+    name: ClassVar[str] = "value_iteration"
+    Settings: ClassVar[type] = ValueIterationSettings
+
+    @staticmethod
+    def _evaluate_policy(phi, free, improved, stencils, policy, dt, big, constrained, steps):  # noqa: ANN001, ANN205
+        """``steps`` Bellman updates restricted to each cell's current best control.
+
+        Each update is a valid Bellman step for one control, so with the
+        ``min`` against phi the iterate stays an upper bound of the fixed point
+        and decreases monotonically; it costs ``1/K`` of a full step.
+        """
+        import torch
+
+        idx, weights, stay, outside = stencils
+        cells = torch.arange(phi.shape[0], device=phi.device)
+        idx_p, w_p = idx[policy, :, cells].T, weights[policy, :, cells].T  # (2^n, N)
+        stay_p, out_p = stay[policy, cells], outside[policy, cells]
+        current = torch.where(free, improved, phi)
+        for _ in range(steps):
+            value = ((current[idx_p] * w_p).sum(dim=0) + dt) / stay_p
+            if constrained:
+                value = torch.where(out_p, big, value)
+            current = torch.where(free, torch.minimum(current, value), current)
+        return current
+
+    def _solve(
+        self,
+        model: Dynamics,
+        grid: Grid,
+        goal: Set,
+        obstacles: Set | None,
+        settings: ValueIterationSettings,
+        progress: ProgressCallback | None,
+    ) -> TTRFunction:
+        import torch
+
+        try:
+            device = torch.device(settings.device)
+            torch.zeros(1, device=device)
+        except (RuntimeError, AssertionError) as exc:
+            raise SolverError(f"device {settings.device!r} is not available: {exc}") from None
+        dtype = getattr(torch, settings.dtype)
+        states = grid.states()
+        status = cell_status(grid, states, goal, obstacles)
+        controls = control_set_samples(model, settings.control_samples)
+        derivs = sampled_derivatives(model, states, controls)  # (N, K, n)
+        alpha = np.abs(derivs).max(axis=(0, 1))
+        spacing = np.asarray(grid.spacing)
+        crossing = np.where(alpha > 0, spacing / np.where(alpha > 0, alpha, 1.0), np.inf).min()
+        dt = settings.dt if settings.dt is not None else settings.cfl * float(crossing)
+        if not np.isfinite(dt):
+            raise SolverError("the model does not move on this grid (f = 0 everywhere); set dt explicitly")
+
+        to = dict(device=device, dtype=dtype)
+        landing = [torch.as_tensor(states + dt * derivs[:, k, :], **to) for k in range(len(controls))]
+        del derivs
+        stencil_bytes = len(controls) * (2**grid.ndim) * states.shape[0] * (8 + torch.finfo(dtype).bits // 8) * 2
+        stencils = None
+        if stencil_bytes <= settings.stencil_memory_mb * 2**20:  # gather once per iteration instead of 2^n times
+            stencils = self_excluded_stencils(grid, landing)
+            landing = []
+        free = torch.as_tensor(status == kernels.FREE, device=device)
+        big = torch.tensor(kernels.BIG, **to)
+        goal_cells = status == kernels.GOAL
+        start = np.where(goal_cells, 0.0, kernels.BIG)
+        if settings.goal_boundary == "subcell":
+            alpha_cells = np.ascontiguousarray(model.partial_max_magnitudes(states), dtype=float)
+            start[goal_cells] = goal_extension(model, grid, goal, states, status, alpha_cells)
+        phi = torch.as_tensor(start, **to)
+        constrained = settings.boundary == "constraint"
+
+        converged, change = False, float("inf")
+        for it in range(1, settings.max_iterations + 1):
+            previous = phi
+            if stencils is not None:
+                idx, weights, stay, outside = stencils
+                # phi_i = (dt + sum_{j != i} w_j phi_j) / (1 - w_i): the cell's own weight solved exactly
+                value = ((phi[idx] * weights).sum(dim=1) + dt) / stay  # (K, N)
+                if constrained:
+                    value = torch.where(outside, big, value)
+                arrival, policy = value.min(dim=0)
+                if settings.evaluation_steps > 0:  # modified policy iteration: cheap steps with the policy fixed
+                    phi = self._evaluate_policy(phi, free, torch.minimum(phi, arrival), stencils, policy, dt,
+                                                big, constrained, settings.evaluation_steps)
+            else:
+                best = torch.full_like(phi, kernels.BIG)
+                for points in landing:
+                    value, outside = interpolate_torch(phi, grid, points)
+                    if constrained:
+                        value = torch.where(outside, big, value)
+                    best = torch.minimum(best, value)
+                arrival = dt + best
+            new = torch.where(free, torch.minimum(phi, arrival), phi)
+            change = float((previous - new).max())  # monotone: new <= previous
+            phi = new
+            if progress is not None:
+                progress(SolveProgress(it, change, settings.max_iterations, "value iteration"))
+            if change < settings.tol:
+                converged = True
+                break
+        if not converged:
+            warnings.warn(
+                f"value_iteration did not converge in max_iterations={settings.max_iterations} "
+                f"(last max change {change:.3g} > tol {settings.tol:g}); raise max_iterations or cfl",
+                NotConvergedWarning,
+                stacklevel=3,
+            )
+        values = phi.to(torch.float64).cpu().numpy()
+        stats = {"iterations": it, "dt": dt, "controls": len(controls), "device": str(device)}
+        values[goal_cells] = 0.0
+        values = np.where((values >= kernels.BIG / 2) | (status == kernels.OBSTACLE), np.inf, values)
+        return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})
