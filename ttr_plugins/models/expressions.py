@@ -9,7 +9,7 @@ Example:
     >>> import casadi as ca
     >>> theta = ca.SX.sym("theta")
     >>> str(parse_expression("2*cos(theta)", {"theta": theta}))
-    '(2*cos(theta))'
+    '(2.*cos(theta))'
 """
 
 from __future__ import annotations
