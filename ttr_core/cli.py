@@ -70,6 +70,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         f"  TTR: min {finite.min():.4g}, max {finite.max():.4g}, mean {finite.mean():.4g}; "
         f"unreachable cells: {values.size - finite.size} of {values.size}"
     )
+    if args.output:
+        print(f"  saved to {ttr.save(args.output)}")
     return 0
 
 
@@ -79,7 +81,8 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     problem, _, ttr, hit, elapsed = _solve(args.config, args.cache_dir)
     out = Path(args.output or Path(args.config).with_suffix(".png").name)
     angles = [float(a) for a in args.slices.split(",")] if args.slices else [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4]
-    plot_slices(ttr, problem, out, slice_values=angles, dims=tuple(int(d) for d in args.dims.split(",")))
+    plot_slices(ttr, problem, out, slice_values=angles, dims=tuple(int(d) for d in args.dims.split(",")),
+                slice_dim=args.slice_dim)
     print(f"{'loaded' if hit else 'solved'} in {elapsed:.3f} s; wrote {out}")
     return 0
 
@@ -105,12 +108,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("plugins", help="list registered models, solvers and transforms").set_defaults(func=_cmd_plugins)
     solve = sub.add_parser("solve", help="solve a TTR config, or load it from the cache")
     solve.add_argument("config")
+    solve.add_argument("-o", "--output", default=None, help="also save the TTR artifact to this .npz path")
     solve.set_defaults(func=_cmd_solve)
     plot = sub.add_parser("plot", help="write 2-D slices of a TTR function as a PNG")
     plot.add_argument("config")
     plot.add_argument("-o", "--output", default=None, help="PNG path (default: <config name>.png)")
     plot.add_argument("--dims", default="0,1", help="the two plotted state dimensions (default 0,1)")
     plot.add_argument("--slices", default=None, help="comma-separated values of the sliced dimension")
+    plot.add_argument("--slice-dim", type=int, default=None, help="the sliced dimension (default: first not plotted)")
     plot.set_defaults(func=_cmd_plot)
     cache = sub.add_parser("cache", help="list or clear cached TTR functions")
     cache.add_argument("action", choices=["list", "clear"])

@@ -15,6 +15,7 @@ def plot_slices(
     slice_values: list[float],
     dims: tuple[int, int] = (0, 1),
     resolution: int = 200,
+    slice_dim: int | None = None,
 ) -> Path:
     """Write a PNG with one panel per value of the remaining dimension.
 
@@ -28,6 +29,7 @@ def plot_slices(
         slice_values: values of the sliced dimension, one panel each.
         dims: the two plotted state dimensions.
         resolution: points per axis of each panel.
+        slice_dim: the sliced dimension (default: the first one not in ``dims``).
     """
     import matplotlib
 
@@ -37,7 +39,7 @@ def plot_slices(
     grid = problem.grid
     n = grid.ndim
     names = problem.model.state_names
-    sliced = next((d for d in range(n) if d not in dims), None)
+    sliced = slice_dim if slice_dim is not None else next((d for d in range(n) if d not in dims), None)
     base = (np.asarray(grid.lower) + np.asarray(grid.upper)) / 2
     xs = np.linspace(grid.lower[dims[0]], grid.upper[dims[0]], resolution)
     ys = np.linspace(grid.lower[dims[1]], grid.upper[dims[1]], resolution)
