@@ -10,8 +10,9 @@ from ttr_core.hookspecs import hookimpl
 @hookimpl
 def ttr_register_solvers() -> dict[str, type]:
     from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver
+    from ttr_plugins.solvers.semi_lagrangian import SemiLagrangianSolver
 
-    solvers: dict[str, type] = {"lax_friedrichs": LaxFriedrichsSolver}
+    solvers: dict[str, type] = {"lax_friedrichs": LaxFriedrichsSolver, "semi_lagrangian": SemiLagrangianSolver}
     if importlib.util.find_spec("torch") is None:  # the torch extra is optional
         return solvers
     from ttr_plugins.solvers.value_iteration import ValueIterationSolver

@@ -102,7 +102,7 @@ def cell_status(grid: Grid, states: np.ndarray, goal: Set, obstacles: Set | None
 
 
 def goal_extension(
-    model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray, alpha: np.ndarray
+    model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray, alpha: np.ndarray | None = None
 ) -> np.ndarray:
     """Signed arrival times (<= 0) for the goal cells, from the goal's signed distance.
 
@@ -113,6 +113,7 @@ def goal_extension(
     """
     inside = status == kernels.GOAL
     pts = states[inside]
+    alpha_in = model.partial_max_magnitudes(pts) if alpha is None else alpha[inside]
     sd = goal.signed_distance(pts, grid)
     grad = np.empty_like(pts)
     for k, h in enumerate(grid.spacing):
@@ -122,7 +123,7 @@ def goal_extension(
     inward = model.hamiltonian(pts, grad) + 1.0  # max_a (-grad(sd) . f)
     spacing = np.asarray(grid.spacing)
     with np.errstate(divide="ignore", invalid="ignore"):
-        crossing = np.min(np.where(alpha[inside] > 0, spacing / alpha[inside], np.inf), axis=1)
+        crossing = np.min(np.where(alpha_in > 0, spacing / alpha_in, np.inf), axis=1)
         ext = np.where(inward > 0, sd / inward, 0.0)
     ext = np.maximum(ext, -np.where(np.isfinite(crossing), crossing, 0.0))
     return np.minimum(ext, 0.0)

@@ -215,8 +215,7 @@ class ValueIterationSolver(Solver):
         goal_cells = status == kernels.GOAL
         start = np.where(goal_cells, 0.0, kernels.BIG)
         if settings.goal_boundary == "subcell":
-            alpha_cells = np.ascontiguousarray(model.partial_max_magnitudes(states), dtype=float)
-            start[goal_cells] = goal_extension(model, grid, goal, states, status, alpha_cells)
+            start[goal_cells] = goal_extension(model, grid, goal, states, status)
         phi = torch.as_tensor(start, **to)
         constrained = settings.boundary == "constraint"
 

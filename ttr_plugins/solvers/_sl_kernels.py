@@ -1,0 +1,328 @@
+"""Compiled Gauss-Seidel semi-Lagrangian sweeps for the stationary TTR equation.
+
+One call of :func:`sweep` visits every free cell once in one of the ``2^d``
+orderings and applies the dynamic-programming form of Eq. (HJPDE),
+
+    phi(s) = min_k [ tau_k + I[phi](y_k(s)) ],
+
+where ``I`` is multilinear interpolation, ``y_k(s)`` is the landing point of
+control ``a_k`` after ``tau_k`` (computed by the caller, see
+:func:`~ttr_plugins.solvers.semi_lagrangian.landing_points`), and ``tau_k`` is
+the time to cross ``cfl`` cells along the fastest dimension, so with ``cfl <= 1``
+every landing point lies within the 3^d block of cells around ``s``. The cell's own interpolation weight ``w`` is
+solved exactly: ``phi = (tau + sum_{j != s} w_j phi_j) / (1 - w)``; this keeps
+slow dimensions (and stiff models such as the planar quadrotor) from stalling
+the iteration. Gauss-Seidel sweeps use each update at once, so values travel
+across the grid in a few sweeps rather than one cell per iteration.
+
+Edges: landing points beyond a non-periodic edge are clamped onto it (outflow).
+Obstacles: a control whose landing stencil touches an obstacle cell is not
+allowed, so paths never cut through or past obstacle cells. Locking: a cell is
+recomputed only after a cell of its (2 ceil(cfl) + 1)^d block changed by more
+than ``lock_tol``.
+
+Stencils are either precomputed for every cell (:func:`build_stencils`, fast,
+memory ``N K 2^d`` entries) or rebuilt at each visit (``precomputed=False``).
+A control whose stencil still touches an unreached cell (phi >= BIG/2) is
+used only when no control has a fully reached stencil (see :func:`_best_value`).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from ttr_plugins.solvers._lf_kernels import BIG, FREE, OBSTACLE
+
+
+@numba.njit(cache=True)
+def _cell_stencils(flat, landing, step, shape, strides, periodic, status, idx_out, w_out, tau_out, stay_out):
+    """Stencils of cell ``flat`` for every control from its landing points.
+
+    Args:
+        landing: landing points in index units, shape ``(K, d)``.
+        step: each control's time step, shape ``(K,)`` (inf: the control does not move).
+
+    Writes ``idx_out``/``w_out`` of shape ``(K, 2^d)`` (own corner weight 0),
+    ``tau_out`` (inf where the control does not move or touches an obstacle) and
+    ``stay_out = 1 - own weight``, each ``(K,)``.
+    """
+    d = shape.shape[0]
+    lo_idx = np.empty(d, dtype=np.int64)
+    hi_idx = np.empty(d, dtype=np.int64)
+    frac = np.empty(d)
+    for c in range(tau_out.shape[0]):
+        tau_out[c] = np.inf
+        stay_out[c] = 1.0
+        if step[c] == np.inf:
+            continue
+        for i in range(d):  # wrapped (periodic) or clamped onto the edge (outflow)
+            m = shape[i]
+            t = landing[c, i]
+            if periodic[i]:
+                t = t % m
+                i0 = min(int(np.floor(t)), m - 1)
+                hi_idx[i] = (i0 + 1) % m
+            else:
+                t = min(max(t, 0.0), m - 1.0)
+                i0 = min(int(np.floor(t)), m - 2)
+                hi_idx[i] = i0 + 1
+            lo_idx[i] = i0
+            frac[i] = t - i0
+        own = 0.0
+        blocked = False
+        for corner in range(1 << d):
+            idx = 0
+            w = 1.0
+            for i in range(d):
+                if (corner >> i) & 1:
+                    idx += hi_idx[i] * strides[i]
+                    w *= frac[i]
+                else:
+                    idx += lo_idx[i] * strides[i]
+                    w *= 1.0 - frac[i]
+            if w != 0.0 and status[idx] == OBSTACLE:
+                blocked = True
+            if idx == flat:
+                own += w
+                w = 0.0
+            idx_out[c, corner] = idx
+            w_out[c, corner] = w
+        if not blocked and own < 1.0 - 1e-12:
+            tau_out[c] = step[c]
+            stay_out[c] = 1.0 - own
+
+
+@numba.njit(cache=True, parallel=True)
+def build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay):
+    """Precompute every free cell's stencils: ``corner_idx``/``corner_w`` ``(N, K, 2^d)``, ``tau``/``stay`` ``(N, K)``."""
+    n_cells = status.shape[0]
+    chunk = 4096
+    for block in numba.prange((n_cells + chunk - 1) // chunk):
+        for flat in range(block * chunk, min((block + 1) * chunk, n_cells)):
+            if status[flat] == FREE:
+                _cell_stencils(flat, landing[flat], step[flat], shape, strides, periodic, status,
+                               corner_idx[flat], corner_w[flat], tau[flat], stay[flat])
+
+
+@numba.njit(cache=True, inline="always")
+def _best_value(phi, idx, w, tau, stay, best):
+    """``min(best, min_k (tau_k + sum_j w_kj phi_j) / stay_k)``.
+
+    Controls whose stencil touches an unreached cell (phi >= BIG/2) count only
+    when no control has a fully reached stencil: every candidate is a Bellman
+    update of an upper bound, so phi stays an upper bound either way, but clean
+    candidates keep BIG-polluted values out of the front.
+    """
+    half_big = BIG / 2
+    clean = np.inf
+    polluted = np.inf
+    for c in range(tau.shape[0]):
+        if tau[c] == np.inf:
+            continue
+        acc = tau[c]
+        reached = True
+        for corner in range(idx.shape[1]):
+            wc = w[c, corner]
+            if wc != 0.0:
+                value = phi[idx[c, corner]]
+                reached = reached and value < half_big
+                acc += wc * value
+        value = acc / stay[c]
+        if reached:
+            clean = min(clean, value)
+        else:
+            polluted = min(polluted, value)
+    candidate = clean if clean < np.inf else polluted
+    return min(best, candidate)
+
+
+@numba.njit(cache=True)
+def sweep(phi, status, active, shape, strides, periodic, landing, step, precomputed, corner_idx, corner_w, tau, stay,
+          ascending, lock_tol, radius):
+    """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
+    (BIG when a cell was reached for the first time)."""
+    d = shape.shape[0]
+    n_cells = phi.shape[0]
+    n_controls = step.shape[1]
+    counter = np.zeros(d, dtype=np.int64)
+    cur = np.zeros(d, dtype=np.int64)
+    idx_buf = np.zeros((n_controls, 1 << d), dtype=corner_idx.dtype)
+    w_buf = np.zeros((n_controls, 1 << d))
+    tau_buf = np.empty(n_controls)
+    stay_buf = np.empty(n_controls)
+    block_offsets = _block_offsets(shape, strides, radius)
+    max_change = 0.0
+    for _ in range(n_cells):
+        flat = 0
+        for k in range(d):
+            i = counter[k] if ascending[k] else shape[k] - 1 - counter[k]
+            cur[k] = i
+            flat += i * strides[k]
+        k = d - 1
+        while k >= 0:  # odometer, last dimension fastest
+            counter[k] += 1
+            if counter[k] < shape[k]:
+                break
+            counter[k] = 0
+            k -= 1
+        if status[flat] != FREE or not active[flat]:
+            continue
+        active[flat] = False
+        phi0 = phi[flat]
+        if precomputed:
+            best = _best_value(phi, corner_idx[flat], corner_w[flat], tau[flat], stay[flat], phi0)
+        else:
+            _cell_stencils(flat, landing[flat], step[flat], shape, strides, periodic, status,
+                           idx_buf, w_buf, tau_buf, stay_buf)
+            best = _best_value(phi, idx_buf, w_buf, tau_buf, stay_buf, phi0)
+        if best < phi0:
+            change = phi0 - best
+            phi[flat] = best
+            if phi0 >= BIG / 2:
+                max_change = BIG
+            elif change > max_change:
+                max_change = change
+            if change > lock_tol:
+                interior = True
+                for i in range(d):
+                    if cur[i] < radius or cur[i] >= shape[i] - radius:
+                        interior = False
+                if interior:
+                    for o in block_offsets:
+                        j = flat + o
+                        if status[j] == FREE:
+                            active[j] = True
+                else:
+                    _activate_block(cur, shape, strides, periodic, status, active, radius)
+    return max_change
+
+
+@numba.njit(cache=True)
+def _block_offsets(shape, strides, radius):
+    """Flat offsets of the (2 radius + 1)^d block around an interior cell."""
+    d = shape.shape[0]
+    width = 2 * radius + 1
+    total = width**d
+    offsets = np.empty(total, dtype=np.int64)
+    for code in range(total):
+        rest = code
+        o = 0
+        for i in range(d):
+            o += (rest % width - radius) * strides[i]
+            rest //= width
+        offsets[code] = o
+    return offsets
+
+
+@numba.njit(cache=True, inline="always")
+def _activate_block(cur, shape, strides, periodic, status, active, radius):
+    """Unlock every free cell of the (2 radius + 1)^d block around ``cur``."""
+    d = shape.shape[0]
+    width = 2 * radius + 1
+    total = 1
+    for i in range(d):
+        total *= width
+    for code in range(total):
+        rest = code
+        idx = 0
+        ok = True
+        for i in range(d):
+            o = rest % width - radius
+            rest //= width
+            j = cur[i] + o
+            if periodic[i]:
+                j = j % shape[i]
+            elif j < 0 or j >= shape[i]:
+                ok = False
+                break
+            idx += j * strides[i]
+        if ok and status[idx] == FREE:
+            active[idx] = True
+
+
+@numba.njit(cache=True, inline="always")
+def _velocity_at(point, shape, strides, periodic, mode, f0, G, control, F, c, out):
+    """Multilinear interpolation of ``f(., a_c)`` at ``point`` (index units) into ``out``, shape ``(d,)``."""
+    d = shape.shape[0]
+    for i in range(d):
+        out[i] = 0.0
+    for corner in range(1 << d):
+        idx = 0
+        w = 1.0
+        for i in range(d):
+            m = shape[i]
+            t = point[i]
+            if periodic[i]:
+                t = t % m
+                i0 = min(int(np.floor(t)), m - 1)
+                i1 = (i0 + 1) % m
+            else:
+                t = min(max(t, 0.0), m - 1.0)
+                i0 = min(int(np.floor(t)), m - 2)
+                i1 = i0 + 1
+            fr = t - i0
+            if (corner >> i) & 1:
+                idx += i1 * strides[i]
+                w *= fr
+            else:
+                idx += i0 * strides[i]
+                w *= 1.0 - fr
+        if w == 0.0:
+            continue
+        for i in range(d):
+            if mode == 0:
+                v = f0[idx, i]
+                for j in range(control.shape[0]):
+                    v += G[idx, i, j] * control[j]
+            else:
+                v = F[idx, c, i]
+            out[i] += w * v
+
+
+@numba.njit(cache=True, parallel=True)
+def build_landing(shape, strides, periodic, h, mode, f0, G, controls, F, cfl, midpoint, landing, step):
+    """Landing points ``(N, K, d)`` (index units) and steps ``(N, K)`` of every cell and control.
+
+    ``f(s, a)`` comes from grid samples: ``f0 + G a`` (mode 0) or ``F[:, k]``
+    (mode 2). With ``midpoint``, the second stage evaluates ``f`` at the
+    half-step point by multilinear interpolation of those samples (explicit
+    midpoint rule, second order in the step).
+    """
+    d = shape.shape[0]
+    n_cells = landing.shape[0]
+    n_controls = landing.shape[1]
+    chunk = 4096
+    for block in numba.prange((n_cells + chunk - 1) // chunk):
+        cur = np.empty(d)
+        v = np.empty(d)
+        mid = np.empty(d)
+        for flat in range(block * chunk, min((block + 1) * chunk, n_cells)):
+            rest = flat
+            for i in range(d - 1, -1, -1):
+                cur[i] = rest % shape[i]
+                rest //= shape[i]
+            for c in range(n_controls):
+                rate = 0.0
+                for i in range(d):
+                    if mode == 0:
+                        x = f0[flat, i]
+                        for j in range(controls.shape[1]):
+                            x += G[flat, i, j] * controls[c, j]
+                    else:
+                        x = F[flat, c, i]
+                    v[i] = x
+                    rate = max(rate, abs(x) / h[i])
+                if rate == 0.0:
+                    step[flat, c] = np.inf
+                    for i in range(d):
+                        landing[flat, c, i] = cur[i]
+                    continue
+                tau = cfl / rate
+                step[flat, c] = tau
+                if midpoint:
+                    for i in range(d):
+                        mid[i] = cur[i] + 0.5 * tau * v[i] / h[i]
+                    _velocity_at(mid, shape, strides, periodic, mode, f0, G, controls[c], F, c, v)
+                for i in range(d):
+                    landing[flat, c, i] = cur[i] + tau * v[i] / h[i]

@@ -1,0 +1,188 @@
+"""Gauss-Seidel semi-Lagrangian sweeping, compiled with numba: the fast solver.
+
+The same fixed point as :mod:`~ttr_plugins.solvers.value_iteration`
+(``phi(s) = min_a [tau + phi(s + tau f(s, a))]``), but swept in place over the
+``2^d`` orderings like the Lax-Friedrichs solver, with per-control steps that
+cross one cell, the cell's own weight solved exactly, and locking. See
+:mod:`ttr_plugins.solvers._sl_kernels` for the update, edges and obstacles.
+
+Unlike Lax-Friedrichs sweeping it has no artificial dissipation, so it neither
+slows down on stiff models (the planar quadrotor's ``l / I_yy = 16.7``) nor
+needs a second pass for accuracy on the Dubins benchmark.
+
+Example:
+    >>> from ttr_core.sets import Ball
+    >>> from ttr_plugins.models.simple import Isotropic
+    >>> grid = Grid((-1.0,), (1.0,), (41,))
+    >>> phi = SemiLagrangianSolver().solve(Isotropic(dim=1), grid, Ball((0.0,), 0.05))
+    >>> round(float(phi(np.array([0.8]))), 6)
+    0.8
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import itertools
+from typing import ClassVar
+import warnings
+
+import numpy as np
+
+from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
+from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.grid import Grid
+from ttr_core.sets import Set
+from ttr_core.solver import ProgressCallback, SolveProgress, Solver
+from ttr_core.ttr import TTRFunction
+from ttr_plugins.solvers import _lf_kernels as lf
+from ttr_plugins.solvers import _sl_kernels as kernels
+from ttr_plugins.solvers.lax_friedrichs import cell_status, goal_extension
+from ttr_plugins.solvers.value_iteration import control_set_samples
+
+
+@dataclass(frozen=True)
+class SemiLagrangianSettings:
+    """Settings of :class:`SemiLagrangianSolver`.
+
+    Attributes:
+        cfl: each control's step crosses this fraction of a cell along its
+            fastest dimension; at most 1 keeps landing stencils inside the
+            3^d block (required by locking and the obstacle rule).
+        tol: convergence tolerance on the max change in a sweep; also the lock threshold.
+        max_sweeps: cap; hitting it warns with :class:`~ttr_core.errors.NotConvergedWarning`.
+        control_samples: points per control dimension; default 3 (corners and
+            centre) for box-constrained control-affine models, else 11.
+        goal_boundary: ``"subcell"`` (signed arrival times in goal cells at the
+            goal's edge) or ``"staircase"``.
+        stencil_memory_mb: precompute every cell's landing stencils when they fit
+            in this many MiB (several times faster per sweep); else recompute them.
+        integrator: landing points by ``"rk2"`` (explicit midpoint, default) or ``"euler"``.
+    """
+
+    cfl: float = 1.0
+    tol: float = 1e-6
+    max_sweeps: int = 500
+    control_samples: int | None = None
+    goal_boundary: str = "subcell"
+    stencil_memory_mb: float = 2048.0
+    integrator: str = "rk2"
+
+    def __post_init__(self) -> None:
+        if self.integrator not in ("rk2", "euler"):
+            raise SolverError(f"integrator must be 'rk2' or 'euler'; got {self.integrator!r}")
+        if not 0 < self.cfl <= 4:
+            raise SolverError(f"cfl must be in (0, 4]; got {self.cfl!r}")
+        if not self.tol > 0:
+            raise SolverError(f"tol must be positive; got {self.tol!r}")
+        if self.max_sweeps < 1:
+            raise SolverError(f"max_sweeps must be at least 1; got {self.max_sweeps!r}")
+        if self.control_samples is not None and self.control_samples < 2:
+            raise SolverError(f"control_samples must be at least 2; got {self.control_samples!r}")
+        if self.goal_boundary not in ("subcell", "staircase"):
+            raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
+
+
+def landing_points(
+    model: Dynamics, grid: Grid, states: np.ndarray, controls: np.ndarray, cfl: float, integrator: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """Where each control carries each grid state in one step, in index units.
+
+    The step ``tau = cfl / max_i (|f_i(s, a)| / h_i)`` crosses ``cfl`` cells along
+    the fastest dimension. ``"rk2"`` is the explicit midpoint rule,
+    ``y = s + tau f(s + tau/2 f(s, a), a)``, with ``f`` at the half-step point
+    interpolated from its grid samples: second order in ``tau``, which on the
+    Dubins benchmark cuts the mean error from 1.8 % (``"euler"``) to 0.5 %.
+
+    Args:
+        model: the dynamics, sampled once on the grid (drift and Jacobian for
+            control-affine models, ``f`` per control otherwise).
+        grid: the grid.
+        states: ``grid.states()``, shape ``(N, n)``.
+        controls: the control sample, shape ``(K, m)``.
+        cfl: cells crossed per step.
+        integrator: ``"euler"`` or ``"rk2"``.
+
+    Returns:
+        ``(landing, step)``: shapes ``(N, K, n)`` (index units) and ``(N, K)``
+        (inf where the control does not move the state).
+    """
+    n = grid.ndim
+    if isinstance(model, ControlAffineDynamics):
+        mode, F = 0, np.zeros((1, 1, n))
+        f0 = np.ascontiguousarray(model.drift(states), dtype=float)
+        G = np.ascontiguousarray(model.control_jacobian(states), dtype=float)
+    else:
+        mode, f0, G = 2, np.zeros((1, n)), np.zeros((1, n, 1))
+        F = np.ascontiguousarray(sampled_derivatives(model, states, controls), dtype=float)
+    landing = np.empty((grid.size, len(controls), n))
+    step = np.empty((grid.size, len(controls)))
+    kernels.build_landing(
+        np.asarray(grid.shape, dtype=np.int64), np.asarray(grid.strides, dtype=np.int64),
+        np.asarray(grid.is_periodic, dtype=np.bool_), np.asarray(grid.spacing, dtype=float), mode, f0, G,
+        np.ascontiguousarray(controls, dtype=float), F, float(cfl), integrator == "rk2", landing, step,
+    )  # fmt: skip
+    return landing, step
+
+
+class SemiLagrangianSolver(Solver):
+    """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba)."""
+
+    name: ClassVar[str] = "semi_lagrangian"
+    Settings: ClassVar[type] = SemiLagrangianSettings
+
+    def _solve(
+        self,
+        model: Dynamics,
+        grid: Grid,
+        goal: Set,
+        obstacles: Set | None,
+        settings: SemiLagrangianSettings,
+        progress: ProgressCallback | None,
+    ) -> TTRFunction:
+        states = grid.states()
+        status = cell_status(grid, states, goal, obstacles)
+        controls = control_set_samples(model, settings.control_samples)
+        n, n_controls = grid.ndim, len(controls)
+        landing, step = landing_points(model, grid, states, controls, settings.cfl, settings.integrator)
+        phi = np.where(status == lf.GOAL, 0.0, lf.BIG)
+        if settings.goal_boundary == "subcell":
+            phi[status == lf.GOAL] = goal_extension(model, grid, goal, states, status)
+        del states
+        active = status == lf.FREE
+        shape = np.asarray(grid.shape, dtype=np.int64)
+        strides = np.asarray(grid.strides, dtype=np.int64)
+        periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
+        orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
+        index_dtype = np.int32 if grid.size < 2**31 else np.int64
+        stencil_bytes = grid.size * n_controls * (2**n * (np.dtype(index_dtype).itemsize + 8) + 16)
+        precomputed = stencil_bytes <= settings.stencil_memory_mb * 2**20
+        cells = grid.size if precomputed else 1
+        corner_idx = np.zeros((cells, n_controls, 2**n), dtype=index_dtype)
+        corner_w = np.zeros((cells, n_controls, 2**n))
+        tau = np.full((cells, n_controls), np.inf)
+        stay = np.ones((cells, n_controls))
+        if precomputed:
+            kernels.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
+        radius = int(np.ceil(settings.cfl))
+        converged, change = False, float("inf")
+        for sweep in range(1, settings.max_sweeps + 1):
+            change = kernels.sweep(
+                phi, status, active, shape, strides, periodic, landing, step, precomputed,
+                corner_idx, corner_w, tau, stay, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
+            )  # fmt: skip
+            if progress is not None:
+                progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
+            if not active.any():
+                converged = True
+                break
+        if not converged:
+            warnings.warn(
+                f"semi_lagrangian did not converge in max_sweeps={settings.max_sweeps} sweeps "
+                f"(last max change {change:.3g} > tol {settings.tol:g}); raise max_sweeps or tol",
+                NotConvergedWarning,
+                stacklevel=3,
+            )
+        phi[status == lf.GOAL] = 0.0
+        values = np.where((phi >= lf.BIG / 2) | (status == lf.OBSTACLE), np.inf, phi)
+        stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": precomputed}
+        return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})
