@@ -1,11 +1,15 @@
-"""Speed and accuracy of the TTR solvers on the Dubins benchmark problem.
+"""Speed and accuracy of the TTR solvers on the Dubins benchmark problem, plus the quadrotor.
 
 Problem: Dubins car, v = 1, |omega| <= 1, goal the disk of radius 0.5 at the origin
-(free heading), grid over [-5, 5]^2 x [0, 2 pi). Error is measured against the exact
-CS-path reference (tests/references.py) on interior cells: |x|, |y| <= 3.5 and more
-than 2.5 m from the goal.
+(free heading), grid 101 x 101 x 64 over [-5, 5]^2 x [0, 2 pi). Error is measured
+against the exact CS-path reference (tests/references.py) on interior cells:
+|x|, |y| <= 3.5 and more than 2.5 m from the goal.
 
-Run: python benchmarks/solvers.py [--scaling] [--big]
+With the ``bench`` extra installed (hj-reachability, jax), hj_reachability solves
+the same problem in the same run (a backward reachable tube, then the first time
+the value is <= 0); otherwise the figures measured for the issue are printed.
+
+Run: python benchmarks/solvers.py [--scaling] [--big] [--quad] [--quad-points 41] [--hj]
 """
 
 from __future__ import annotations
@@ -21,61 +25,156 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from tests.references import dubins_disk_ttr  # noqa: E402
-from ttr_core import Ball, Grid  # noqa: E402
+from ttr_core import Ball, Box, Grid  # noqa: E402
+from ttr_core.decomposition import Decomposed  # noqa: E402
 from ttr_core.errors import NotConvergedWarning  # noqa: E402
+from ttr_core.registry import get_registry  # noqa: E402
 from ttr_plugins.models.dubins import DubinsCar  # noqa: E402
-from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver  # noqa: E402
+from ttr_plugins.models.quadrotor import PlanarQuadrotor  # noqa: E402
 
-HJ_REACHABILITY = {"low accuracy": (29.0, 8.2), "high accuracy": (102.0, 1.35)}
+HJ_ISSUE_FIGURES = {"hj_reachability low accuracy": (29.0, 8.2), "hj_reachability very high accuracy": (102.0, 1.35)}
 """Peer figures from the issue (2-core machine, same problem): seconds, mean % error."""
 
+GOAL = Ball((0.0, 0.0), 0.5, dims=(0, 1))
 
-def run(shape: tuple[int, int, int], order: int, **settings) -> dict:
-    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), shape, periodic=(2,))
-    goal = Ball((0.0, 0.0), 0.5, dims=(0, 1))
-    solver = LaxFriedrichsSolver()
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", NotConvergedWarning)
-        start = time.perf_counter()
-        phi = solver.solve(DubinsCar(), grid, goal, order=order, **settings)
-        elapsed = time.perf_counter() - start
+
+def dubins_grid(shape: tuple[int, int, int]) -> Grid:
+    return Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), shape, periodic=(2,))
+
+
+def errors(grid: Grid, values: np.ndarray) -> tuple[float, float]:
     s = grid.states()
     mask = (np.abs(s[:, 0]) <= 3.5) & (np.abs(s[:, 1]) <= 3.5) & (np.hypot(s[:, 0], s[:, 1]) > 2.5)
     exact = dubins_disk_ttr(s[mask], 0.5)
-    rel = np.abs(phi.values.ravel()[mask] - exact) / exact
-    sweeps = sum(phi.metadata["solve_stats"]["sweeps"].values())
+    rel = np.abs(values.ravel()[mask] - exact) / exact
+    return 100 * float(rel.mean()), 100 * float(rel.max())
+
+
+def run(label: str, solver: str, shape: tuple[int, int, int], **settings) -> dict:
+    grid = dubins_grid(shape)
+    instance = get_registry().solver(solver)()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", NotConvergedWarning)
+        start = time.perf_counter()
+        phi = instance.solve(DubinsCar(), grid, GOAL, **settings)
+        elapsed = time.perf_counter() - start
+    stats = phi.metadata["solve_stats"]
+    passes = stats.get("iterations") or stats.get("sweeps")
+    passes = sum(passes.values()) if isinstance(passes, dict) else passes
+    mean, worst = errors(grid, phi.values)
     return {
-        "shape": shape, "order": order, "seconds": elapsed, "sweeps": sweeps,
-        "ns_per_cell_sweep": 1e9 * elapsed / (sweeps * grid.size),
-        "mean_err_pct": 100 * rel.mean(), "max_err_pct": 100 * rel.max(),
+        "label": label, "shape": shape, "seconds": elapsed, "passes": passes,
+        "ns_per_cell_pass": 1e9 * elapsed / (passes * grid.size), "mean": mean, "max": worst,
         "converged": not any(issubclass(w.category, NotConvergedWarning) for w in caught),
     }
 
 
+def run_hj_reachability(shape: tuple[int, int, int], accuracy: str, horizon: float = 12.0, steps: int = 241) -> dict:
+    """hj_reachability's backward reachable tube; TTR = first time the value is <= 0."""
+    import hj_reachability as hj
+    import jax.numpy as jnp
+
+    class Dubins(hj.ControlAndDisturbanceAffineDynamics):
+        def __init__(self) -> None:
+            super().__init__(
+                control_mode="min", disturbance_mode="max",
+                control_space=hj.sets.Box(jnp.array([-1.0]), jnp.array([1.0])),
+                disturbance_space=hj.sets.Box(jnp.array([0.0]), jnp.array([0.0])),
+            )  # fmt: skip
+
+        def open_loop_dynamics(self, state, time):  # noqa: ANN001, ANN202
+            return jnp.array([jnp.cos(state[2]), jnp.sin(state[2]), 0.0])
+
+        def control_jacobian(self, state, time):  # noqa: ANN001, ANN202
+            return jnp.array([[0.0], [0.0], [1.0]])
+
+        def disturbance_jacobian(self, state, time):  # noqa: ANN001, ANN202
+            return jnp.zeros((3, 1))
+
+    ours = dubins_grid(shape)
+    box = hj.sets.Box(jnp.array(ours.lower), jnp.array(ours.upper))
+    grid = hj.Grid.from_lattice_parameters_and_boundary_conditions(box, shape, periodic_dims=2)
+    settings = hj.SolverSettings.with_accuracy(accuracy, hamiltonian_postprocessor=hj.solver.backwards_reachable_tube)
+    times = np.linspace(0.0, -horizon, steps)
+    start = time.perf_counter()
+    initial = jnp.linalg.norm(grid.states[..., :2], axis=-1) - 0.5
+    tube = np.asarray(hj.solve(settings, Dubins(), grid, times, initial, progress_bar=False))
+    elapsed = time.perf_counter() - start
+    # first crossing of 0, linearly interpolated between the two time steps around it (fair to the peer)
+    reached = tube <= 0
+    first = np.where(reached.any(axis=0), reached.argmax(axis=0), steps - 1)
+    before = np.maximum(first - 1, 0)
+    v0 = np.take_along_axis(tube, before[None], 0)[0]
+    v1 = np.take_along_axis(tube, first[None], 0)[0]
+    weight = np.where((first > 0) & (v0 > v1), v0 / np.where(v0 > v1, v0 - v1, 1.0), 1.0)
+    ttr = -(times[before] + weight * (times[first] - times[before]))
+    mean, worst = errors(ours, ttr)
+    return {"label": f"hj_reachability {accuracy}", "shape": shape, "seconds": elapsed, "passes": steps,
+            "ns_per_cell_pass": 1e9 * elapsed / (steps * ours.size), "mean": mean, "max": worst, "converged": True}
+
+
+def quadrotor(points: int) -> None:
+    """The paper's decomposed planar quadrotor: two 4-D subsystems at ``points`` per axis."""
+    quad = PlanarQuadrotor()
+    grid = Grid((0.0, -3.0, 0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, 10.0, 3.0, np.pi / 2, 6.0), (points,) * 6)
+    goal = Box((3.5, 8.5, 0.45), (4.5, 9.5, 1.05), dims=(0, 2, 4))
+    solver = get_registry().solver("semi_lagrangian")()
+    start = time.perf_counter()
+    phi = solver.solve(Decomposed(quad, quad.default_subsystems), grid, goal, tol=1e-3, control_samples=2)
+    elapsed = time.perf_counter() - start
+    sweeps = [c.metadata["solve_stats"]["sweeps"] for _, c in phi.components]
+    print(f"\ndecomposed planar quadrotor, 2 subsystems of {points}^4 = {points**4:,} cells, semi_lagrangian "
+          f"(bang-bang thrust corners): {elapsed:.1f} s, sweeps {sweeps}; goal <= 10 s, the paper: 90 s "
+          f"(ratio to the paper {elapsed / 90:.2f}x)")
+    print(f"  phi at the start-area centre (x=3, z=3, at rest): {float(phi(np.array([3.0, 0, 3.0, 0, 0, 0]))):.3f} s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--scaling", action="store_true", help="also run 51^3, 101^3 (and 201^3 with --big)")
+    parser.add_argument("--scaling", action="store_true", help="semi_lagrangian on 51^3 and 101^3 (201^3 with --big)")
     parser.add_argument("--big", action="store_true")
+    parser.add_argument("--quad", action="store_true", help="the decomposed quadrotor")
+    parser.add_argument("--quad-points", type=int, default=41)
+    parser.add_argument("--hj", action="store_true", help="also run hj_reachability (needs the bench extra)")
     args = parser.parse_args()
-    run((21, 21, 16), 1)  # compile the kernels outside the timings
-    rows = [run((101, 101, 64), 1, tol=1e-4), run((101, 101, 64), 2, tol=1e-4, max_sweeps=300)]
+    for solver in ("lax_friedrichs", "semi_lagrangian"):
+        run("warm-up", solver, (21, 21, 16))  # compile the numba kernels outside the timings
+    shape = (101, 101, 64)
+    rows = [
+        run("lax_friedrichs order 1", "lax_friedrichs", shape, order=1, tol=1e-4),
+        run("lax_friedrichs order 2", "lax_friedrichs", shape, order=2, tol=1e-4, max_sweeps=300),
+        run("semi_lagrangian euler", "semi_lagrangian", shape, tol=1e-3, integrator="euler"),
+        run("semi_lagrangian rk2", "semi_lagrangian", shape, tol=1e-3),
+    ]
+    if "value_iteration" in get_registry().entries["solver"]:
+        rows.append(run("value_iteration (torch cpu)", "value_iteration", shape, tol=1e-4))
+    hj_rows = []
+    if args.hj:
+        try:
+            hj_rows = [run_hj_reachability(shape, "low"), run_hj_reachability(shape, "very_high")]
+            print("hj_reachability:", [(r["label"], round(r["seconds"], 2), round(r["mean"], 2)) for r in hj_rows])
+        except ImportError as exc:
+            print(f"hj_reachability not installed ({exc}); pip install -e '.[bench]'")
     if args.scaling:
-        sizes = [51, 101] + ([201] if args.big else [])
-        rows += [run((n, n, n), 1, tol=1e-4) for n in sizes]
-    print(f"{'grid':>16} {'order':>5} {'time s':>8} {'sweeps':>6} {'ns/cell/sweep':>13} {'mean %':>7} {'max %':>7} conv")
-    for r in rows:
-        print(
-            f"{'x'.join(map(str, r['shape'])):>16} {r['order']:>5} {r['seconds']:>8.2f} {r['sweeps']:>6} "
-            f"{r['ns_per_cell_sweep']:>13.1f} {r['mean_err_pct']:>7.2f} {r['max_err_pct']:>7.2f} {r['converged']}"
-        )
-    print("\nhj_reachability on the same problem (figures from the issue, 2 cores):")
-    for label, (sec, err) in HJ_REACHABILITY.items():
-        print(f"  {label:>14}: {sec:6.1f} s, mean error {err:.2f} %")
-    first, second = rows[0], rows[1]
-    print(
-        f"ratios vs hj_reachability high accuracy: order 1 time {first['seconds'] / 102.0:.3f}x, "
-        f"order 2 time {second['seconds'] / 102.0:.3f}x, order 2 error {second['mean_err_pct'] / 1.35:.2f}x"
-    )
+        rows += [run(f"semi_lagrangian rk2 {n}^3", "semi_lagrangian", (n, n, n), tol=1e-3)
+                 for n in [51, 101] + ([201] if args.big else [])]
+    print(f"\nDubins benchmark, grid {'x'.join(map(str, shape))} (error vs exact CS paths, interior cells)")
+    print(f"{'solver':>32} {'grid':>12} {'time s':>8} {'passes':>6} {'ns/cell/pass':>12} {'mean %':>7} {'max %':>7} conv")
+    for r in rows + hj_rows:
+        print(f"{r['label']:>32} {'x'.join(map(str, r['shape'])):>12} {r['seconds']:>8.2f} {r['passes']:>6} "
+              f"{r['ns_per_cell_pass']:>12.1f} {r['mean']:>7.2f} {r['max']:>7.2f} {r['converged']}")
+    peers = {r["label"]: (r["seconds"], r["mean"]) for r in hj_rows} or HJ_ISSUE_FIGURES
+    source = "measured in this run" if hj_rows else "figures from the issue, same problem, 2 cores"
+    print(f"\nbaseline ({source}):")
+    for label, (sec, err) in peers.items():
+        print(f"  {label:>36}: {sec:7.2f} s, mean error {err:.2f} %")
+    best_sec, best_err = list(peers.values())[-1]
+    print("ratios against the most accurate baseline (time ratio < 1 is faster, error ratio < 1 is more accurate):")
+    for r in rows[:5]:
+        print(f"  {r['label']:>32}: time {r['seconds'] / best_sec:6.3f}x, error {r['mean'] / best_err:5.2f}x")
+    print("goals: first order <= 0.5 s; accurate variant <= 2 s with mean error < 1.35 % (stretch 1 %)")
+    if args.quad:
+        quadrotor(args.quad_points)
 
 
 if __name__ == "__main__":

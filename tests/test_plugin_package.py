@@ -1,9 +1,9 @@
 """The example third-party plugin package installs and solves through the CLI."""
 
 import os
-from pathlib import Path
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 

@@ -22,10 +22,10 @@ import os
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
+import numpy as np
 from gymnasium.envs.registration import WrapperSpec
 from gymnasium.utils import RecordConstructorArgs
 from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
-import numpy as np
 from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config

@@ -11,9 +11,9 @@ removed and recomputed, never returned.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 from typing import Any
-import warnings
 
 import platformdirs
 

@@ -6,11 +6,11 @@ Run ``ttr --help`` for usage.
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
 import math
-from pathlib import Path
 import sys
 import time
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 

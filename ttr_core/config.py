@@ -23,10 +23,10 @@ import math
 import operator
 import os
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 import yaml
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
 from ttr_core.errors import ConfigError
 from ttr_core.grid import Grid
@@ -113,7 +113,7 @@ class ComplementSpec(_Strict):
     set: SetSpec
 
 
-SetSpec = Annotated[Union[BoxSpec, BallSpec, UnionSpec, IntersectionSpec, ComplementSpec], Field(discriminator="type")]
+SetSpec = Annotated[BoxSpec | BallSpec | UnionSpec | IntersectionSpec | ComplementSpec, Field(discriminator="type")]
 for _spec in (UnionSpec, IntersectionSpec, ComplementSpec):
     _spec.model_rebuild()
 

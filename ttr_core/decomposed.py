@@ -17,7 +17,14 @@ import numpy as np
 from ttr_core._version import __version__
 from ttr_core.errors import CacheError
 from ttr_core.grid import Grid
-from ttr_core.ttr import OutsidePolicy, TTRFunction, _atomic_savez, _Evaluable, _is_tensor, _meta_digest
+from ttr_core.ttr import (
+    OutsidePolicy,
+    TTRFunction,
+    _atomic_savez,
+    _Evaluable,
+    _is_tensor,
+    _meta_digest,
+)
 
 
 class DecomposedTTRFunction(_Evaluable):

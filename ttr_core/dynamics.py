@@ -17,9 +17,9 @@ is the one that *minimizes* ``p . f(s, a)``.
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
 import dataclasses
 import itertools
+from abc import ABC, abstractmethod
 
 import numpy as np
 

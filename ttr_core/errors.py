@@ -6,8 +6,8 @@ All inherit from :class:`TTRError`, and from the builtin that fits (``ValueError
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 import difflib
+from collections.abc import Iterable
 
 
 class TTRError(Exception):

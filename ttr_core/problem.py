@@ -16,12 +16,11 @@ Example:
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
 import os
+from dataclasses import dataclass, field
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
-from pydantic import TypeAdapter
+from pydantic import BaseModel, TypeAdapter, ValidationError
 
 from ttr_core.cache import TTRCache, cache_key
 from ttr_core.config import TTRConfig, format_validation_error, load_config

@@ -14,11 +14,11 @@ Nothing happens at import time: call :func:`get_plugin_manager` or
 
 from __future__ import annotations
 
+import importlib
+import os
 from dataclasses import dataclass
 from functools import lru_cache
-import importlib
 from importlib import metadata as importlib_metadata
-import os
 
 import pluggy
 

@@ -7,9 +7,9 @@ settings, so an unknown or mistyped setting fails before any work starts.
 
 from __future__ import annotations
 
+import dataclasses
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-import dataclasses
 from dataclasses import dataclass
 from typing import Any, ClassVar
 

@@ -23,9 +23,9 @@ import copy
 import hashlib
 import json
 import os
+import zipfile
 from pathlib import Path
 from typing import Any, Literal
-import zipfile
 
 import numpy as np
 

@@ -4,14 +4,14 @@ import dataclasses
 from pathlib import Path
 
 import gymnasium as gym
-from gymnasium.utils.env_checker import check_env
-from gymnasium.vector import AutoresetMode
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode
 
 import ttr_adapters
-from ttr_adapters.gymnasium import TTRReward, TTRRewardVector, wrapper_spec
 import ttr_plugins.envs  # noqa: F401  (registers TTRPoint-v0)
+from ttr_adapters.gymnasium import TTRReward, TTRRewardVector, wrapper_spec
 from ttr_core.errors import ConfigError, StateShapeError
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -1,6 +1,5 @@
 """Tests of plugin discovery through the ``ttr`` entry-point group."""
 
-import textwrap
 
 import pytest
 

@@ -9,10 +9,10 @@ the obstacle treatment.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import itertools
-from typing import Any, ClassVar
 import warnings
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -23,6 +23,7 @@ from ttr_core.sets import Set
 from ttr_core.solver import ProgressCallback, SolveProgress, Solver
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as kernels
+from ttr_plugins.solvers._common import cell_status, goal_extension
 
 
 @dataclass(frozen=True)
@@ -87,46 +88,6 @@ def hamiltonian_data(model: Dynamics, states: np.ndarray, control_samples: int) 
         "ur": np.zeros(1),
         "F": np.ascontiguousarray(derivs),
     }
-
-
-def cell_status(grid: Grid, states: np.ndarray, goal: Set, obstacles: Set | None) -> np.ndarray:
-    """int8 status per cell of ``states = grid.states()``: FREE, GOAL or OBSTACLE (obstacles win)."""
-    status = np.where(goal.contains(states, grid), kernels.GOAL, kernels.FREE).astype(np.int8)
-    if obstacles is not None:
-        status[obstacles.contains(states, grid)] = kernels.OBSTACLE
-    if not (status == kernels.GOAL).any():
-        raise SolverError(
-            f"the goal {goal.to_dict()} contains no grid point; enlarge it or refine the grid"
-        )
-    return status
-
-
-def goal_extension(
-    model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray, alpha: np.ndarray | None = None
-) -> np.ndarray:
-    """Signed arrival times (<= 0) for the goal cells, from the goal's signed distance.
-
-    To first order in ``sd``, a state near the goal's edge arrives after
-    ``sd / max_a(-grad(sd) . f(s, a))``; inside the goal that is negative and
-    extends phi smoothly across the edge. Values are clipped to one cell's
-    crossing time so that slow inward speeds cannot drag neighbours down.
-    """
-    inside = status == kernels.GOAL
-    pts = states[inside]
-    alpha_in = model.partial_max_magnitudes(pts) if alpha is None else alpha[inside]
-    sd = goal.signed_distance(pts, grid)
-    grad = np.empty_like(pts)
-    for k, h in enumerate(grid.spacing):
-        step = np.zeros(grid.ndim)
-        step[k] = 1e-3 * h
-        grad[:, k] = (goal.signed_distance(pts + step, grid) - goal.signed_distance(pts - step, grid)) / (2e-3 * h)
-    inward = model.hamiltonian(pts, grad) + 1.0  # max_a (-grad(sd) . f)
-    spacing = np.asarray(grid.spacing)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        crossing = np.min(np.where(alpha_in > 0, spacing / alpha_in, np.inf), axis=1)
-        ext = np.where(inward > 0, sd / inward, 0.0)
-    ext = np.maximum(ext, -np.where(np.isfinite(crossing), crossing, 0.0))
-    return np.minimum(ext, 0.0)
 
 
 class LaxFriedrichsSolver(Solver):

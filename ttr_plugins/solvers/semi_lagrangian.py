@@ -21,10 +21,10 @@ Example:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import itertools
-from typing import ClassVar
 import warnings
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -36,8 +36,7 @@ from ttr_core.solver import ProgressCallback, SolveProgress, Solver
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
-from ttr_plugins.solvers.lax_friedrichs import cell_status, goal_extension
-from ttr_plugins.solvers.value_iteration import control_set_samples
+from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
 
 
 @dataclass(frozen=True)

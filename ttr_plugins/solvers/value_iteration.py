@@ -29,21 +29,21 @@ Example:
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any, ClassVar
-import warnings
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
+from ttr_core.dynamics import Dynamics, sampled_derivatives
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
 from ttr_core.interpolate import interpolate_torch, stencil_torch
 from ttr_core.sets import Set
 from ttr_core.solver import ProgressCallback, SolveProgress, Solver
 from ttr_core.ttr import TTRFunction
-from ttr_plugins.solvers.lax_friedrichs import cell_status, goal_extension
 from ttr_plugins.solvers import _lf_kernels as kernels
+from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
 
 
 @dataclass(frozen=True)
@@ -102,21 +102,6 @@ class ValueIterationSettings:
             raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
         if self.dtype not in ("float64", "float32"):
             raise SolverError(f"dtype must be 'float64' or 'float32'; got {self.dtype!r}")
-
-
-def control_set_samples(model: Dynamics, points: int | None) -> np.ndarray:
-    """The finite control set of the minimum, shape ``(K, m)``; ball controls are mapped onto the sphere."""
-    affine_box = isinstance(model, ControlAffineDynamics) and model.control_set == "box"
-    samples = model.control_samples(points or (3 if affine_box else 11))
-    if isinstance(model, ControlAffineDynamics) and model.control_set == "ball":
-        lo, hi = (np.asarray(b, dtype=float) for b in model.control_bounds)
-        centre, radius = (hi + lo) / 2, (hi - lo)[0] / 2
-        offsets = samples - centre
-        norms = np.linalg.norm(offsets, axis=1, keepdims=True)
-        keep = norms[:, 0] > 0
-        samples = np.vstack([centre[None, :], centre + radius * offsets[keep] / norms[keep]])
-        samples = np.unique(np.round(samples, 12), axis=0)
-    return samples
 
 
 def self_excluded_stencils(grid: Grid, landing: list) -> tuple[Any, Any, Any, Any]:

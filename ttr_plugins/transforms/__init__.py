@@ -7,6 +7,11 @@ from ttr_core.hookspecs import hookimpl
 
 @hookimpl
 def ttr_register_transforms() -> dict[str, type]:
-    from ttr_plugins.transforms.rewards import DistanceReward, PotentialShaping, SparseReward, TTRShapedReward
+    from ttr_plugins.transforms.rewards import (
+        DistanceReward,
+        PotentialShaping,
+        SparseReward,
+        TTRShapedReward,
+    )
 
     return {"ttr": TTRShapedReward, "distance": DistanceReward, "sparse": SparseReward, "potential": PotentialShaping}

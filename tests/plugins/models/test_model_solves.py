@@ -15,6 +15,7 @@ from ttr_plugins.models.casadi_model import CasadiDynamics
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.quadrotor import PlanarQuadrotor
 from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver
+from ttr_plugins.solvers.semi_lagrangian import SemiLagrangianSolver
 
 
 def solve(solver, *args, **settings):
@@ -59,11 +60,8 @@ def test_car5d_solves_and_slows_with_weaker_acceleration():
     """Car5D's TTR is finite off the goal, 0 on it, and grows when the acceleration bounds shrink."""
     grid = Grid((-2.0, -2.0, 0.0, 0.0, -1.0), (2.0, 2.0, 2 * np.pi, 1.0, 1.0), (11, 11, 8, 5, 5), periodic=(2,))
     goal = Ball((0.0, 0.0), 0.6, dims=(0, 1))
-    pytest.importorskip("torch")
-    from ttr_plugins.solvers.value_iteration import ValueIterationSolver
-
-    fast = solve(ValueIterationSolver(), Car5D(2.0, 2.0), grid, goal, tol=1e-3)
-    slow = solve(ValueIterationSolver(), Car5D(0.5, 0.5), grid, goal, tol=1e-3)
+    fast = solve(SemiLagrangianSolver(), Car5D(2.0, 2.0), grid, goal, tol=1e-3)
+    slow = solve(SemiLagrangianSolver(), Car5D(0.5, 0.5), grid, goal, tol=1e-3)
     s = grid.states()
     on_goal = goal.contains(s, grid)
     assert (fast.values.ravel()[on_goal] == 0).all()
@@ -71,7 +69,7 @@ def test_car5d_solves_and_slows_with_weaker_acceleration():
     assert np.isfinite(fast.values.ravel()[far]).all()
     assert np.median(slow.values.ravel()[far]) > np.median(fast.values.ravel()[far])
     # a 3-D Dubins car with the top speed and turn rate can only be faster
-    dubins = solve(ValueIterationSolver(), DubinsCar(speed=1.0, max_turn_rate=1.0),
+    dubins = solve(SemiLagrangianSolver(), DubinsCar(speed=1.0, max_turn_rate=1.0),
                    Grid((-2.0, -2.0, 0.0), (2.0, 2.0, 2 * np.pi), (11, 11, 8), periodic=(2,)), goal, tol=1e-3)
     assert np.median(fast.values.ravel()[far]) > np.median(dubins(s[far][:, :3]))
 
@@ -79,13 +77,13 @@ def test_car5d_solves_and_slows_with_weaker_acceleration():
 def test_quadrotor_split_is_a_lower_bound_of_the_full_6d_ttr():
     """The default (x, v_x, psi, omega) + (z, v_z, psi, omega) split, combined by max, is a lower bound
     of the full 6-D TTR on a coarse grid, 0 on the goal and within a factor ~2 near it."""
+    pytest.importorskip("torch")
     from ttr_plugins.solvers.value_iteration import ValueIterationSolver
 
-    pytest.importorskip("torch")
     quad = PlanarQuadrotor()
     grid = Grid((-2.0, -2.0, -2.0, -2.0, -1.0, -2.0), (2.0, 2.0, 2.0, 2.0, 1.0, 2.0), (5,) * 6)
     goal = Box((-0.6, -0.6, -0.35), (0.6, 0.6, 0.35), dims=(0, 2, 4))
-    solver = ValueIterationSolver()
+    solver = ValueIterationSolver()  # the vectorized solver is the quicker one on a full 6-D grid
     full = solve(solver, quad, grid, goal, tol=1e-3, evaluation_steps=16)
     split = solve(solver, Decomposed(quad, quad.default_subsystems), grid, goal, tol=1e-3, evaluation_steps=16)
     s = grid.states()
@@ -98,4 +96,4 @@ def test_quadrotor_split_is_a_lower_bound_of_the_full_6d_ttr():
     assert near.sum() > 100
     assert (lower[near] / exact[near]).mean() > 0.5
     # the subsystems really are 4-D grids over their own dimensions
-    assert [c[1].grid.shape for c in split.components] == [(5, 5, 5, 5), (5, 5, 5, 5)]
+    assert [c[1].grid.shape for c in split.components] == [(5,) * 4, (5,) * 4]

@@ -5,7 +5,12 @@ import pytest
 
 from ttr_core.errors import ConfigError
 from ttr_core.transform import TransitionBatch
-from ttr_plugins.transforms.rewards import DistanceReward, PotentialShaping, SparseReward, TTRShapedReward
+from ttr_plugins.transforms.rewards import (
+    DistanceReward,
+    PotentialShaping,
+    SparseReward,
+    TTRShapedReward,
+)
 
 
 def batch(ttr, goal=None, coll=None, env=None, states=None, **kw):

@@ -1,0 +1,143 @@
+"""Accuracy and behaviour of the numba Gauss-Seidel semi-Lagrangian solver."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from tests.references import double_integrator_ttr, dubins_disk_ttr, isotropic_ttr
+from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.grid import Grid
+from ttr_core.sets import Ball, Box
+from ttr_plugins.models.dubins import DubinsCar
+from ttr_plugins.models.quadrotor import PlanarQuadrotor
+from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
+from ttr_plugins.solvers.semi_lagrangian import SemiLagrangianSolver
+
+SOLVER = SemiLagrangianSolver()
+
+
+def solve_quiet(*args, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NotConvergedWarning)
+        return SOLVER.solve(*args, **kwargs)
+
+
+def isotropic_error(n, dim=2, **settings):
+    grid = Grid((-1.0,) * dim, (1.0,) * dim, (n,) * dim)
+    samples = 9 if dim == 2 else 5
+    phi = solve_quiet(Isotropic(dim=dim, max_speed=2.0), grid, Ball((0.0,) * dim, 0.3), control_samples=samples, **settings)
+    return np.abs(phi.values.ravel() - isotropic_ttr(grid.states(), np.zeros(dim), 0.3, speed=2.0))
+
+
+@pytest.mark.parametrize(("dim", "n", "tol"), [(2, 41, 0.004), (3, 21, 0.02)])
+def test_isotropic_matches_distance(dim, n, tol):
+    """For ds/dt = u, |u| <= c, phi equals distance to the goal over c."""
+    err = isotropic_error(n, dim)
+    assert err.mean() < tol
+    assert err.max() < 4 * tol
+
+
+def test_error_shrinks_under_refinement():
+    """Halving h cuts the mean error."""
+    assert isotropic_error(21).mean() / isotropic_error(41).mean() > 1.6
+
+
+def test_rk2_beats_euler_on_dubins():
+    """Midpoint landing points are several times more accurate than Euler on the curved Dubins paths."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (51, 51, 32), periodic=(2,))
+    goal = Ball((0.0, 0.0), 0.5, dims=(0, 1))
+    s = grid.states()
+    mask = (np.abs(s[:, 0]) <= 3.5) & (np.abs(s[:, 1]) <= 3.5) & (np.hypot(s[:, 0], s[:, 1]) > 2.5)
+    exact = dubins_disk_ttr(s[mask], 0.5)
+    errors = {}
+    for integrator in ("rk2", "euler"):
+        phi = solve_quiet(DubinsCar(), grid, goal, tol=1e-3, integrator=integrator)
+        errors[integrator] = (np.abs(phi.values.ravel()[mask] - exact) / exact).mean()
+    assert errors["rk2"] < 0.015
+    assert errors["euler"] > 2 * errors["rk2"]
+
+
+def test_precomputed_and_streamed_stencils_agree():
+    """Precomputed stencils and stencils rebuilt at each visit give bit-identical results."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
+    goal, wall = Ball((0.0, 0.0), 0.6, dims=(0, 1)), Box((1.0, -2.0), (1.6, 2.0), dims=(0, 1))
+    fast = SOLVER.solve(DubinsCar(), grid, goal, wall)
+    slow = SOLVER.solve(DubinsCar(), grid, goal, wall, stencil_memory_mb=0)
+    assert fast.metadata["solve_stats"]["precomputed_stencils"] and not slow.metadata["solve_stats"]["precomputed_stencils"]
+    np.testing.assert_array_equal(fast.values, slow.values)
+
+
+def test_box_obstacle_goes_around():
+    """Behind a wall, phi is (slightly above) the shortest path around its corners; inf inside it."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
+    wall = Box((0.4, -0.5), (0.6, 0.5))
+    phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, control_samples=9)
+    s = grid.states()
+    behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
+    pts = s[behind]
+    around = np.minimum.reduce([np.linalg.norm(pts - [0.6, sign * 0.5], axis=1) + 0.2 + np.hypot(0.4, 0.5) - 0.2
+                                for sign in (1, -1)])
+    got = phi.values.ravel()[behind]
+    assert (got >= around - 0.01).all()
+    assert (got - around).mean() < 0.05
+    assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
+
+
+def test_double_integrator_matches_bang_bang():
+    """The double integrator's phi lies within a first-order band of the one-switch time."""
+    radius = 0.05
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
+    phi = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), radius))
+    s = grid.states()
+    exact = double_integrator_ttr(s)
+    angles = np.linspace(0, 2 * np.pi, 721)
+    slack = double_integrator_ttr(radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)).max()
+    mask = (np.linalg.norm(s, axis=1) > 0.3) & (np.abs(s[:, 1]) < 0.6) & (np.abs(s[:, 0]) < 0.6)
+    got = phi.values.ravel()[mask]
+    assert ((got >= exact[mask] - slack - 0.2) & (got <= exact[mask] + 0.2)).mean() > 0.95
+
+
+def test_stiff_quadrotor_subsystem_converges():
+    """On the stiff (x, v_x, psi, omega) quadrotor subsystem the solve converges with finite values."""
+    from ttr_core.decomposition import Decomposed
+
+    quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems).subsystem_model(0)
+    grid = Grid((0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, np.pi / 2, 6.0), (11, 9, 11, 9))
+    goal = Box((3.5, 0.45), (4.5, 1.05), dims=(0, 2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", NotConvergedWarning)
+        phi = SOLVER.solve(quad, grid, goal, tol=1e-3, control_samples=2)
+    assert phi.metadata["solve_stats"]["sweeps"] < 100
+    values = phi.values.ravel()
+    assert np.isfinite(values).mean() > 0.99
+    # hovering next to the goal at the goal's pitch is quicker than starting 3 m away
+    assert phi(np.array([3.0, 0.0, 0.75, 0.0])) < phi(np.array([0.5, 0.0, 0.75, 0.0]))
+
+
+def test_solve_is_deterministic():
+    """The same input gives bit-identical output."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
+    a = SOLVER.solve(DubinsCar(), grid, Ball((0.0, 0.0), 0.6, dims=(0, 1)))
+    b = SOLVER.solve(DubinsCar(), grid, Ball((0.0, 0.0), 0.6, dims=(0, 1)))
+    assert a.content_hash == b.content_hash
+
+
+def test_cap_warns_and_progress_reports():
+    """Hitting max_sweeps warns; progress is called once per sweep."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
+    seen = []
+    with pytest.warns(NotConvergedWarning, match="max_sweeps=2"):
+        SOLVER.solve(DubinsCar(), grid, Ball((0.0, 0.0), 0.6, dims=(0, 1)), max_sweeps=2, progress=seen.append)
+    assert [p.iteration for p in seen] == [1, 2]
+
+
+@pytest.mark.parametrize(
+    ("setting", "value"),
+    [("cfl", 0.0), ("cfl", 5.0), ("tol", -1.0), ("max_sweeps", 0), ("control_samples", 1),
+     ("goal_boundary", "soft"), ("integrator", "rk4")],
+)
+def test_bad_settings_raise(setting, value):
+    """Each invalid setting raises SolverError naming it."""
+    with pytest.raises(SolverError, match=setting):
+        SOLVER.solve(Isotropic(dim=1), Grid((-1.0,), (1.0,), (11,)), Ball((0.0,), 0.2), **{setting: value})
