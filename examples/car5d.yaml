@@ -14,5 +14,5 @@ goal:
   upper: [4.3, 4.3, 1.05]
   dims: [0, 1, 2]
 solver:
-  name: value_iteration        # Lax-Friedrichs sweeping converges too slowly in 5-D (see docs/solvers.md)
-  settings: {tol: 1.0e-3, stencil_memory_mb: 4096}
+  name: semi_lagrangian        # Lax-Friedrichs sweeping converges too slowly in 5-D (see docs/solvers.md)
+  settings: {tol: 1.0e-3, control_samples: 2}

@@ -13,5 +13,5 @@ goal:
   lower: [3.7, 3.7, 0.45]
   upper: [4.3, 4.3, 1.05]
 solver:
-  name: lax_friedrichs
-  settings: {order: 1, tol: 1.0e-4}
+  name: semi_lagrangian       # the paper used lax_friedrichs; this is faster and more accurate (docs/solvers.md)
+  settings: {tol: 1.0e-4}

@@ -14,5 +14,5 @@ goal:
   upper: [4.5, 9.5, 1.05]
   dims: [0, 2, 4]
 solver:
-  name: value_iteration        # the rotational dynamics are stiff (l / I_yy = 16.7): see docs/solvers.md
-  settings: {tol: 1.0e-3, evaluation_steps: 16, stencil_memory_mb: 4096}
+  name: semi_lagrangian        # stiff rotational dynamics (l / I_yy = 16.7): see docs/solvers.md
+  settings: {tol: 1.0e-3, control_samples: 2}   # bang-bang thrust corners

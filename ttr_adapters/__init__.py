@@ -5,6 +5,8 @@ nor pybullet:
 
 * :mod:`ttr_adapters.gymnasium`: ``TTRReward`` (single env), ``TTRRewardVector``
   (``gymnasium.vector``), ``make``, ``wrap``, ``wrapper_spec``.
+* :mod:`ttr_adapters.batch`: ``TTRRewardFunction``, the reward as a batched function of
+  numpy arrays or torch tensors (for tensor-stepped simulators).
 * :mod:`ttr_adapters.config`: the env-wrapping config schema.
 """
 
@@ -19,6 +21,7 @@ _LAZY = {
     "make": "ttr_adapters.gymnasium",
     "wrap": "ttr_adapters.gymnasium",
     "wrapper_spec": "ttr_adapters.gymnasium",
+    "TTRRewardFunction": "ttr_adapters.batch",
     "EnvTTRConfig": "ttr_adapters.config",
     "load_env_config": "ttr_adapters.config",
 }

@@ -28,40 +28,37 @@ from gymnasium.utils import RecordConstructorArgs
 from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
 from pydantic import BaseModel
 
+from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
 from ttr_adapters.extract import EventDetector, StateExtractor
-from ttr_core.problem import TTRProblem
-from ttr_core.registry import get_registry
-from ttr_core.transform import RewardTransform, TransitionBatch
+from ttr_core.transform import RewardTransform
 
 
 class _TTRLogic:
-    """Config resolution, TTR lookup and reward computation shared by both wrappers."""
+    """Config resolution and event detection shared by both wrappers; rewards come from
+    :class:`~ttr_adapters.batch.TTRRewardFunction`."""
 
     def _setup(self, config: Any, ttr: Any, transform: RewardTransform | None) -> None:
-        self.config: EnvTTRConfig = load_env_config(config)
-        problem = TTRProblem.from_config(self.config)
-        self.problem = problem
-        self.ttr = ttr if ttr is not None else problem.solve_cached()[0]
-        spec = self.config.transform
-        if transform is None:
-            cls = get_registry().transform(spec.name)
-            transform = cls(**spec.params)
-        self.transform = transform
-        self.gamma = self.config.gamma
+        self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
+        self.config: EnvTTRConfig = self.reward_fn.config
+        self.problem, self.ttr, self.transform = self.reward_fn.problem, self.reward_fn.ttr, self.reward_fn.transform
+        self.gamma = self.reward_fn.gamma
+        problem = self.problem
         self.extract = StateExtractor(self.config.state, problem.model.state_dim)
         self.detect_goal = EventDetector(self.config.goal_detection, problem.goal, problem.grid, "goal_detection")
-        self.detect_collision = EventDetector(self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection")
+        self.detect_collision = EventDetector(
+            self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection"
+        )
 
-    def _reward(self, env: Any, obs: Any, info: dict, states: np.ndarray, env_reward: np.ndarray, terminated: np.ndarray, prev_states, prev_ttr, valid_prev):
-        phi, outside = self.ttr.evaluate(states)
+    def _reward(self, env: Any, obs: Any, info: dict, states: np.ndarray, env_reward: np.ndarray,
+                terminated: np.ndarray, prev_states: Any, prev_ttr: Any, valid_prev: Any) -> tuple[Any, Any]:
         collided = self.detect_collision(env, obs, info, states, terminated)
         goal = self.detect_goal(env, obs, info, states, terminated, other=collided)
-        batch = TransitionBatch(
-            states, phi, goal, collided, env_reward, prev_states, prev_ttr, valid_prev, outside,
-            extras={"terminated": np.asarray(terminated, dtype=bool)},
-        )
-        return self.transform(batch, self.gamma), phi
+        out = self.reward_fn(
+            states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
+            prev_states=prev_states, prev_ttr=prev_ttr, valid_prev=valid_prev,
+        )  # fmt: skip
+        return out, out.parts["ttr"]
 
 
 class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):

@@ -6,15 +6,19 @@
 | ``distance`` | -sqrt(sum_i w_i (s_i - g_i)^2) | +1000 | -400 |
 | ``ttr`` | -phi(s~), Eq. (approx_r) | +1000 | -400 |
 | ``potential`` | r_env + gamma Phi(s') - Phi(s), Phi = -phi | r_env + ... | r_env + ... |
+
+Every transform works on numpy arrays and, unchanged, on torch tensors on their
+device (:mod:`ttr_core.arrays`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
+from ttr_core.arrays import namespace
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
 
@@ -26,11 +30,12 @@ class _EventRewards(RewardTransform):
     goal_reward: float = 1000.0
     collision_reward: float = -400.0
 
-    def _with_events(self, batch: TransitionBatch, intermediate: np.ndarray, parts: dict) -> RewardOutput:
-        reward = np.where(batch.reached_goal, self.goal_reward, intermediate)
-        reward = np.where(batch.collided, self.collision_reward, reward)
-        parts["reward_original"] = np.asarray(batch.env_reward, dtype=float)
-        return RewardOutput(np.asarray(reward, dtype=float), parts)
+    def _with_events(self, batch: TransitionBatch, intermediate: Any, parts: dict) -> RewardOutput:
+        xp = namespace(intermediate)
+        reward = xp.where(batch.reached_goal, self.goal_reward, intermediate)
+        reward = xp.where(batch.collided, self.collision_reward, reward)
+        parts["reward_original"] = xp.asarray(batch.env_reward, xp.float)
+        return RewardOutput(reward, parts)
 
 
 @dataclass(frozen=True)
@@ -47,7 +52,7 @@ class SparseReward(_EventRewards):
     needs_ttr: ClassVar[bool] = False
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        return self._with_events(batch, np.zeros(len(batch.ttr)), {})
+        return self._with_events(batch, namespace(batch.ttr).zeros(len(batch.ttr)), {})
 
 
 @dataclass(frozen=True)
@@ -72,11 +77,12 @@ class TTRShapedReward(_EventRewards):
     outside_value: float | None = None
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        phi = np.asarray(batch.ttr, dtype=float)
+        xp = namespace(batch.ttr)
+        phi = xp.asarray(batch.ttr, xp.float)
         if self.outside_value is not None and batch.outside is not None:
-            phi = np.where(batch.outside, self.outside_value, phi)
+            phi = xp.where(batch.outside, self.outside_value, phi)
         if self.cap is not None:
-            phi = np.minimum(phi, self.cap)
+            phi = xp.minimum(phi, self.cap)
         return self._with_events(batch, -self.scale * phi, {"ttr": phi})
 
 
@@ -117,11 +123,13 @@ class DistanceReward(_EventRewards):
         object.__setattr__(self, "dims", dims)
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        diff = np.asarray(batch.states, dtype=float)[:, list(self.dims)] - np.asarray(self.target)
+        xp = namespace(batch.states)
+        states = xp.asarray(batch.states, xp.float)
+        diff = states[:, list(self.dims)] - xp.asarray(self.target, states.dtype)
         for j in self.angle_dims:
-            diff[:, j] = np.mod(diff[:, j] + np.pi, 2 * np.pi) - np.pi
-        weights = np.asarray(self.weights) if self.weights else np.ones(len(self.dims))
-        dist = np.sqrt((weights * diff**2).sum(axis=1))
+            diff[:, j] = xp.remainder(diff[:, j] + np.pi, 2 * np.pi) - np.pi
+        weights = xp.asarray(self.weights if self.weights else [1.0] * len(self.dims), states.dtype)
+        dist = xp.sqrt((weights * diff**2).sum(1))
         return self._with_events(batch, -dist, {"distance": dist})
 
 
@@ -146,16 +154,17 @@ class PotentialShaping(RewardTransform):
     cap: float | None = None
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        phi = np.asarray(batch.ttr, dtype=float)
-        prev = np.asarray(batch.prev_ttr if batch.prev_ttr is not None else phi, dtype=float)
+        xp = namespace(batch.ttr)
+        phi = xp.asarray(batch.ttr, xp.float)
+        prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
         if self.cap is not None:
-            phi, prev = np.minimum(phi, self.cap), np.minimum(prev, self.cap)
+            phi, prev = xp.minimum(phi, self.cap), xp.minimum(prev, self.cap)
         potential_next = -self.scale * phi
         terminal = batch.extras.get("terminated")
         if terminal is not None:
-            potential_next = np.where(terminal, 0.0, potential_next)
+            potential_next = xp.where(terminal, 0.0, potential_next)
         shaping = gamma * potential_next - (-self.scale * prev)
         if batch.valid_prev is not None:
-            shaping = np.where(batch.valid_prev, shaping, 0.0)
-        env_reward = np.asarray(batch.env_reward, dtype=float)
+            shaping = xp.where(batch.valid_prev, shaping, 0.0)
+        env_reward = xp.asarray(batch.env_reward, phi.dtype)
         return RewardOutput(env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward})

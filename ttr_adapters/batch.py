@@ -1,0 +1,113 @@
+"""The TTR reward as a plain batched function: numpy arrays in, or torch tensors on any device.
+
+For simulators that step thousands of environments as tensors (GPU physics,
+rsl-rl style ``VecEnv`` code) there is no gymnasium wrapper to hang the reward on;
+call :class:`TTRRewardFunction` inside the env's own reward computation instead.
+The gymnasium wrappers use the same object.
+
+Example:
+    >>> import numpy as np
+    >>> reward_fn = TTRRewardFunction("examples/point_ttr.yaml")
+    >>> out = reward_fn(np.array([[0.0, 0.0], [0.6, 0.6]]), env_reward=np.zeros(2), terminated=np.zeros(2, bool))
+    >>> out.reward[1], bool(out.reward[0] == -out.parts["ttr"][0])
+    (np.float64(1000.0), True)
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel
+
+from ttr_adapters.config import EnvTTRConfig, load_env_config
+from ttr_core.arrays import is_tensor, namespace
+from ttr_core.problem import TTRProblem
+from ttr_core.registry import get_registry
+from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
+
+
+class TTRRewardFunction:
+    """Batched reward of a TTR config: states ``(N, n)`` in, rewards ``(N,)`` out.
+
+    Args:
+        config: YAML path, dict or validated config (``env`` and ``state`` sections optional).
+        ttr: a solved TTR function to use instead of solving/loading from the cache.
+        transform: a transform instance instead of the config's ``transform`` section.
+
+    Attributes:
+        problem: the :class:`~ttr_core.problem.TTRProblem` of the config.
+        ttr: the TTR function (solved on first use, then loaded from the cache).
+        transform: the reward transform.
+        gamma: discount factor passed to the transform.
+    """
+
+    def __init__(
+        self,
+        config: str | os.PathLike | dict | BaseModel,
+        *,
+        ttr: Any = None,
+        transform: RewardTransform | None = None,
+    ) -> None:
+        self.config: EnvTTRConfig = load_env_config(config)
+        self.problem = TTRProblem.from_config(self.config)
+        self.ttr = ttr if ttr is not None else self.problem.solve_cached()[0]
+        if transform is None:
+            spec = self.config.transform
+            transform = get_registry().transform(spec.name)(**spec.params)
+        self.transform = transform
+        self.gamma = self.config.gamma
+
+    def in_set(self, which: str, states: Any) -> Any:
+        """Membership of ``states`` ``(N, n)`` in the config's ``"goal"`` or ``"obstacles"`` set, bool ``(N,)``.
+
+        Tensors are tested on the CPU and the flags returned on their device.
+        """
+        target = self.problem.goal if which == "goal" else self.problem.obstacles
+        xp = namespace(states)
+        if target is None:
+            return xp.asarray(np.zeros(len(states), dtype=bool), xp.bool)
+        host = states.detach().cpu().numpy() if is_tensor(states) else np.asarray(states, dtype=float)
+        grid = self.problem.grid
+        return xp.asarray(target.contains(grid.wrap(host), grid), xp.bool)
+
+    def __call__(
+        self,
+        states: Any,
+        *,
+        env_reward: Any,
+        terminated: Any,
+        reached_goal: Any = None,
+        collided: Any = None,
+        prev_states: Any = None,
+        prev_ttr: Any = None,
+        valid_prev: Any = None,
+    ) -> RewardOutput:
+        """Rewards of ``N`` transitions ending in ``states``.
+
+        Args:
+            states: low-dimensional states after the step, ``(N, n)`` (numpy or torch).
+            env_reward: the environment's reward, ``(N,)``.
+            terminated: episode-termination flags, ``(N,)``.
+            reached_goal: goal flags ``(N,)``; None tests the config's goal set.
+            collided: collision flags ``(N,)``; None tests the config's obstacles (none: all False).
+            prev_states, prev_ttr, valid_prev: the previous states, their phi and validity,
+                for transforms with ``needs_previous`` (potential-based shaping).
+
+        Returns:
+            The reward ``(N,)`` and its parts; ``parts["ttr"]`` is phi of ``states``.
+        """
+        xp = namespace(states)
+        phi, outside = self.ttr.evaluate(states)
+        collided = self.in_set("obstacles", states) if collided is None else xp.asarray(collided, xp.bool)
+        if reached_goal is None:
+            reached_goal = self.in_set("goal", states)
+        reached_goal = xp.where(collided, False, xp.asarray(reached_goal, xp.bool))
+        batch = TransitionBatch(
+            states, phi, reached_goal, collided, xp.asarray(env_reward, phi.dtype), prev_states, prev_ttr, valid_prev,
+            outside, extras={"terminated": xp.asarray(terminated, xp.bool)},
+        )  # fmt: skip
+        out = self.transform(batch, self.gamma)
+        out.parts.setdefault("ttr", phi)
+        return out
