@@ -148,7 +148,7 @@ def sweep(phi, status, active, shape, strides, periodic, landing, step, precompu
     counter = np.zeros(d, dtype=np.int64)
     cur = np.zeros(d, dtype=np.int64)
     idx_buf = np.zeros((n_controls, 1 << d), dtype=corner_idx.dtype)
-    w_buf = np.zeros((n_controls, 1 << d))
+    w_buf = np.zeros((n_controls, 1 << d), dtype=corner_w.dtype)
     tau_buf = np.empty(n_controls)
     stay_buf = np.empty(n_controls)
     block_offsets = _block_offsets(shape, strides, radius)

@@ -153,11 +153,11 @@ class SemiLagrangianSolver(Solver):
         periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
         index_dtype = np.int32 if grid.size < 2**31 else np.int64
-        stencil_bytes = grid.size * n_controls * (2**n * (np.dtype(index_dtype).itemsize + 8) + 16)
+        stencil_bytes = grid.size * n_controls * (2**n * (np.dtype(index_dtype).itemsize + 4) + 16)
         precomputed = stencil_bytes <= settings.stencil_memory_mb * 2**20
         cells = grid.size if precomputed else 1
         corner_idx = np.zeros((cells, n_controls, 2**n), dtype=index_dtype)
-        corner_w = np.zeros((cells, n_controls, 2**n))
+        corner_w = np.zeros((cells, n_controls, 2**n), dtype=np.float32)  # weights in [0, 1]: float32 suffices
         tau = np.full((cells, n_controls), np.inf)
         stay = np.ones((cells, n_controls))
         if precomputed:
