@@ -77,6 +77,17 @@ class EventDetector:
                 value=spec.source,
             )
 
+    def one(self, env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool, other: bool = False) -> bool:
+        """The flag of one env's step, state ``(n,)``: the single-env fast path of :meth:`__call__`."""
+        src = self.spec.source
+        if src == "info":
+            return bool(info.get(self.spec.key, False))
+        if src == "terminated":
+            return bool(terminated) and not other
+        if src == "none":
+            return False
+        return bool(self(env, obs, info, state[None], np.array([terminated]), np.array([other]))[0])
+
     def __call__(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
         """Flags of shape ``(N,)`` for states ``(N, n)``."""
         n = states.shape[0]

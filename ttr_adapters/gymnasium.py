@@ -31,7 +31,7 @@ from pydantic import BaseModel
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
 from ttr_adapters.extract import EventDetector, StateExtractor
-from ttr_core.transform import RewardTransform
+from ttr_core.transform import RewardTransform, Transition
 
 
 class _TTRLogic:
@@ -94,34 +94,31 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         RecordConstructorArgs.__init__(self, config=config_source(config))
         gym.Wrapper.__init__(self, env)
         self._setup(config, ttr, transform)
-        self._prev_state: np.ndarray | None = None
-        self._prev_ttr: np.ndarray | None = None
+        self._prev_ttr: float | None = None
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         obs, info = self.env.reset(seed=seed, options=options)
-        state = self.extract(self.env, obs, info)[None]
-        self._prev_state, self._prev_ttr = state, self.ttr.evaluate(state)[0]
+        self._prev_ttr = self.ttr.evaluate_one(self.extract(self.env, obs, info))[0]
         info = dict(info)
-        info["ttr"] = float(self._prev_ttr[0])
+        info["ttr"] = self._prev_ttr
         return obs, info
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict]:
         obs, reward, terminated, truncated, info = self.env.step(action)
-        state = self.extract(self.env, obs, info)[None]
-        valid = np.array([self._prev_state is not None])
-        prev_state = self._prev_state if self._prev_state is not None else state
-        out, phi = self._reward(
-            self.env, obs, info, state, np.array([float(reward)]), np.array([terminated]),
-            prev_state, self._prev_ttr, valid,
-        )
-        self._prev_state, self._prev_ttr = state, phi
+        state = self.extract(self.env, obs, info)
+        phi, outside = self.ttr.evaluate_one(state)
+        collided = self.detect_collision.one(self.env, obs, info, state, terminated)
+        goal = not collided and self.detect_goal.one(self.env, obs, info, state, terminated, other=collided)
+        step = Transition(state, phi, goal, collided, float(reward), self._prev_ttr, outside, bool(terminated))
+        shaped, parts = self.transform.single(step, self.gamma)
+        self._prev_ttr = phi
         info = dict(info)
-        info["ttr"] = float(phi[0])
+        info["ttr"] = phi
         info["reward_original"] = float(reward)
-        info["reward_shaped"] = float(out.reward[0])
-        for name, value in out.parts.items():
-            info.setdefault(f"ttr/{name}", float(np.asarray(value)[0]))
-        return obs, float(out.reward[0]), terminated, truncated, info
+        info["reward_shaped"] = shaped
+        for name, value in parts.items():
+            info.setdefault(f"ttr/{name}", value)
+        return obs, shaped, terminated, truncated, info
 
 
 class TTRRewardVector(VectorWrapper, _TTRLogic):

@@ -8,9 +8,10 @@ which states were outside.
 
 from __future__ import annotations
 
-from typing import Any
+from functools import lru_cache
 
 import numba
+
 import numpy as np
 
 from ttr_core.grid import Grid
@@ -73,22 +74,24 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
         ``(result, outside)``: float64 of shape ``(N,)`` and bool of shape ``(N,)``,
         True where a non-periodic coordinate was clamped to the grid.
     """
-    flat = np.ascontiguousarray(values, dtype=np.float64).ravel()
+    flat = np.ascontiguousarray(values, dtype=np.float64).reshape(-1)
     states = np.ascontiguousarray(states, dtype=np.float64)
     out = np.empty(states.shape[0])
     outside = np.empty(states.shape[0], dtype=np.bool_)
-    _multilinear_kernel(
-        flat,
-        np.asarray(grid.lower),
-        np.asarray(grid.spacing),
+    _multilinear_kernel(flat, *_grid_arrays(grid), states, out, outside)
+    return out, outside
+
+
+@lru_cache(maxsize=64)
+def _grid_arrays(grid: Grid) -> tuple[np.ndarray, ...]:
+    """The kernel's per-grid arrays, built once per grid (grids are frozen and hashable)."""
+    return (
+        np.asarray(grid.lower, dtype=np.float64),
+        np.asarray(grid.spacing, dtype=np.float64),
         np.asarray(grid.shape, dtype=np.int64),
         np.asarray(grid.strides, dtype=np.int64),
         np.asarray(grid.is_periodic, dtype=np.bool_),
-        states,
-        out,
-        outside,
     )
-    return out, outside
 
 
 def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:

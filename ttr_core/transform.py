@@ -42,6 +42,41 @@ class TransitionBatch:
 
 
 @dataclass
+class Transition:
+    """One step of one environment, as plain scalars (the single-env fast path).
+
+    Attributes:
+        state: low-dimensional state s~' after the step, shape ``(n,)``.
+        ttr: phi(s~').
+        reached_goal: goal flag.
+        collided: collision flag.
+        env_reward: the environment's original reward.
+        prev_ttr: phi(s~) before the step, or None on the first step after a reset.
+        outside: True where s~' was outside the TTR grid.
+        terminated: the env's termination flag.
+    """
+
+    state: np.ndarray
+    ttr: float
+    reached_goal: bool
+    collided: bool
+    env_reward: float
+    prev_ttr: float | None = None
+    outside: bool = False
+    terminated: bool = False
+
+    def as_batch(self) -> TransitionBatch:
+        """The same step as a batch of one."""
+        valid = self.prev_ttr is not None
+        return TransitionBatch(
+            np.asarray(self.state, dtype=float)[None], np.array([self.ttr]), np.array([self.reached_goal]),
+            np.array([self.collided]), np.array([self.env_reward]), None,
+            np.array([self.prev_ttr if valid else self.ttr]), np.array([valid]), np.array([self.outside]),
+            extras={"terminated": np.array([self.terminated])},
+        )  # fmt: skip
+
+
+@dataclass
 class RewardOutput:
     """What a transform returns.
 
@@ -76,3 +111,13 @@ class RewardTransform(ABC):
             batch: the transitions.
             gamma: discount factor (used by potential-based shaping only).
         """
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        """The reward of one transition and its parts, as floats.
+
+        The default runs a batch of one through :meth:`__call__`; built-in
+        transforms override it with scalar arithmetic (the single-env wrapper's
+        fast path) and are tested to agree with the batched form.
+        """
+        out = self(step.as_batch(), gamma)
+        return float(out.reward[0]), {name: float(np.asarray(v)[0]) for name, v in out.parts.items()}

@@ -83,6 +83,11 @@ class _Evaluable:
         """Like ``__call__`` but also returns the boolean ``outside`` flags, shape ``(N,)``."""
         return self._evaluate(states, with_flags=True)
 
+    def evaluate_one(self, state: np.ndarray) -> tuple[float, bool]:
+        """``(phi, outside)`` of one numpy state ``(n,)`` as Python scalars (the single-env fast path)."""
+        value, outside = self._evaluate(state, with_flags=True)
+        return float(value), bool(outside)
+
     def _evaluate(self, states: Any, with_flags: bool) -> Any:
         states, single = self._prepare(states)
         values, outside = self._raw(states)
@@ -188,6 +193,17 @@ class TTRFunction(_Evaluable):
                 self._torch_cache[key] = torch.as_tensor(self._capped, dtype=states.dtype, device=states.device)
             return interpolate_torch(self._torch_cache[key], self.grid, states)
         return interpolate_numpy(self._capped, self.grid, states)
+
+    def evaluate_one(self, state: np.ndarray) -> tuple[float, bool]:
+        """``(phi, outside)`` of one numpy state ``(n,)`` as Python scalars, without batch overhead."""
+        point = np.asarray(state, dtype=np.float64)
+        if point.shape != (self.state_dim,):
+            return super().evaluate_one(state)  # the general path raises the shape error
+        value, outside = interpolate_numpy(self._capped, self.grid, point.reshape(1, -1))
+        value, outside = float(value[0]), bool(outside[0])
+        if outside and self.outside != "clamp":
+            return super().evaluate_one(state)  # raise / cap / nan through the general path
+        return value, outside
 
     def with_policy(self, outside: OutsidePolicy | None = None, unreachable_value: float | None = None) -> TTRFunction:
         """A copy sharing the values (and their hash), with other policies."""

@@ -20,7 +20,7 @@ import numpy as np
 
 from ttr_core.arrays import namespace
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
+from ttr_core.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,12 @@ class _EventRewards(RewardTransform):
         reward = xp.where(batch.collided, self.collision_reward, reward)
         parts["reward_original"] = xp.asarray(batch.env_reward, xp.float)
         return RewardOutput(reward, parts)
+
+    def _single_with_events(self, step: Transition, intermediate: float, parts: dict) -> tuple[float, dict]:
+        parts["reward_original"] = float(step.env_reward)
+        if step.collided:
+            return float(self.collision_reward), parts
+        return (float(self.goal_reward) if step.reached_goal else intermediate), parts
 
 
 @dataclass(frozen=True)
@@ -53,6 +59,9 @@ class SparseReward(_EventRewards):
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
         return self._with_events(batch, namespace(batch.ttr).zeros(len(batch.ttr)), {})
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        return self._single_with_events(step, 0.0, {})
 
 
 @dataclass(frozen=True)
@@ -84,6 +93,14 @@ class TTRShapedReward(_EventRewards):
         if self.cap is not None:
             phi = xp.minimum(phi, self.cap)
         return self._with_events(batch, -self.scale * phi, {"ttr": phi})
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        phi = float(step.ttr)
+        if self.outside_value is not None and step.outside:
+            phi = float(self.outside_value)
+        if self.cap is not None:
+            phi = min(phi, self.cap)
+        return self._single_with_events(step, -self.scale * phi, {"ttr": phi})
 
 
 @dataclass(frozen=True)
@@ -168,3 +185,17 @@ class PotentialShaping(RewardTransform):
             shaping = xp.where(batch.valid_prev, shaping, 0.0)
         env_reward = xp.asarray(batch.env_reward, phi.dtype)
         return RewardOutput(env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward})
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        phi = float(step.ttr)
+        shaping = 0.0
+        if step.prev_ttr is not None:
+            prev = float(step.prev_ttr)
+            if self.cap is not None:
+                phi, prev = min(phi, self.cap), min(prev, self.cap)
+            potential_next = 0.0 if step.terminated else -self.scale * phi
+            shaping = gamma * potential_next + self.scale * prev
+        elif self.cap is not None:
+            phi = min(phi, self.cap)
+        env_reward = float(step.env_reward)
+        return env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward}

@@ -71,3 +71,33 @@ def test_potential_shaping_formula_and_terminal():
     b.extras["terminated"] = np.array([False, True, False])
     out = t(b, gamma=0.9)
     assert out.reward.tolist() == pytest.approx([1.0 + 0.9 * -3.0 + 5.0, 1.0 + 0.0 + 5.0, 1.0])
+
+
+@pytest.mark.parametrize(
+    "transform",
+    [
+        SparseReward(),
+        TTRShapedReward(scale=0.5, cap=3.0, outside_value=7.0),
+        PotentialShaping(scale=2.0, cap=4.0),
+        DistanceReward(target=(0.5, -0.5), weights=(1.0, 2.0), angle_dims=(1,)),
+    ],
+    ids=lambda t: type(t).__name__,
+)
+def test_single_step_fast_path_matches_batched(transform):
+    """Each built-in transform's scalar single() gives its batched __call__'s reward and parts."""
+    from ttr_core.transform import Transition
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        step = Transition(
+            state=rng.uniform(-4, 4, size=2), ttr=float(rng.uniform(0, 6)), reached_goal=bool(rng.random() < 0.2),
+            collided=bool(rng.random() < 0.2), env_reward=float(rng.normal()),
+            prev_ttr=None if rng.random() < 0.2 else float(rng.uniform(0, 6)), outside=bool(rng.random() < 0.3),
+            terminated=bool(rng.random() < 0.3),
+        )
+        reward, parts = transform.single(step, gamma=0.9)
+        batched = transform(step.as_batch(), gamma=0.9)
+        assert reward == pytest.approx(float(batched.reward[0]), abs=1e-12)
+        assert parts.keys() == batched.parts.keys()
+        for name, value in parts.items():
+            assert value == pytest.approx(float(np.asarray(batched.parts[name])[0]), abs=1e-12)
