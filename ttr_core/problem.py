@@ -22,6 +22,7 @@ from typing import Any
 
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
+from ttr_core._version import __version__
 from ttr_core.cache import TTRCache, cache_key
 from ttr_core.config import TTRConfig, format_validation_error, load_config
 from ttr_core.decomposition import Decomposed
@@ -121,6 +122,8 @@ class TTRProblem:
             "obstacles": self.obstacles.to_dict() if self.obstacles is not None else None,
             "solver": self.solver,
             "settings": self.settings,
+            # a new release may change a solver's output: never serve an older release's result
+            "library_version": __version__,
         }
 
     @property

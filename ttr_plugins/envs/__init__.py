@@ -10,3 +10,7 @@ import gymnasium as gym
 
 if "TTRPoint-v0" not in gym.registry:
     gym.register(id="TTRPoint-v0", entry_point="ttr_plugins.envs.point:PointGoalEnv", max_episode_steps=60)
+if "TTRCar-v0" not in gym.registry:
+    gym.register(id="TTRCar-v0", entry_point="ttr_plugins.envs.car:TTRCarEnv", max_episode_steps=400)
+if "TTRPlanarQuad-v0" not in gym.registry:
+    gym.register(id="TTRPlanarQuad-v0", entry_point="ttr_plugins.envs.quadrotor:TTRPlanarQuadEnv", max_episode_steps=300)

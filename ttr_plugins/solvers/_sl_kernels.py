@@ -106,40 +106,53 @@ def build_stencils(status, shape, strides, periodic, landing, step, corner_idx, 
 
 
 @numba.njit(cache=True, inline="always")
-def _best_value(phi, idx, w, tau, stay, best):
-    """``min(best, min_k (tau_k + sum_j w_kj phi_j) / stay_k)``.
+def _best_value(phi, taint, idx, w, tau, stay, best, best_taint):
+    """``min(best, min_k (tau_k + sum_j w_kj phi_j) / stay_k)`` and the taint of the winner.
 
-    Controls whose stencil touches an unreached cell (phi >= BIG/2) count only
-    when no control has a fully reached stencil: every candidate is a Bellman
-    update of an upper bound, so phi stays an upper bound either way, but clean
-    candidates keep BIG-polluted values out of the front.
+    Controls whose stencil touches an unreached cell (phi >= BIG/2) count only when
+    no control has a fully reached stencil: every candidate is a Bellman update of
+    an upper bound, so phi stays an upper bound either way. The taint
+    ``sum_j w_kj taint_j / stay_k`` (unreached cells: 1) is the share of the value
+    that comes from never-reached cells; the solver reports cells whose final taint
+    exceeds a tolerance as unreachable and removes the (tiny) taint from the rest.
     """
     half_big = BIG / 2
     clean = np.inf
+    clean_taint = 0.0
     polluted = np.inf
+    polluted_taint = 0.0
     for c in range(tau.shape[0]):
         if tau[c] == np.inf:
             continue
         acc = tau[c]
+        tacc = 0.0
         reached = True
         for corner in range(idx.shape[1]):
             wc = w[c, corner]
             if wc != 0.0:
-                value = phi[idx[c, corner]]
+                j = idx[c, corner]
+                value = phi[j]
                 reached = reached and value < half_big
                 acc += wc * value
+                tacc += wc * taint[j]
         value = acc / stay[c]
         if reached:
-            clean = min(clean, value)
-        else:
-            polluted = min(polluted, value)
-    candidate = clean if clean < np.inf else polluted
-    return min(best, candidate)
+            if value < clean:
+                clean, clean_taint = value, tacc / stay[c]
+        elif value < polluted:
+            polluted, polluted_taint = value, tacc / stay[c]
+    if clean < np.inf:
+        candidate, candidate_taint = clean, clean_taint
+    else:
+        candidate, candidate_taint = polluted, polluted_taint
+    if candidate < best:
+        return candidate, candidate_taint
+    return best, best_taint
 
 
 @numba.njit(cache=True)
-def sweep(phi, status, active, shape, strides, periodic, landing, step, precomputed, corner_idx, corner_w, tau, stay,
-          ascending, lock_tol, radius):
+def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, precomputed, corner_idx, corner_w, tau,
+          stay, ascending, lock_tol, radius):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
     (BIG when a cell was reached for the first time)."""
     d = shape.shape[0]
@@ -171,14 +184,16 @@ def sweep(phi, status, active, shape, strides, periodic, landing, step, precompu
         active[flat] = False
         phi0 = phi[flat]
         if precomputed:
-            best = _best_value(phi, corner_idx[flat], corner_w[flat], tau[flat], stay[flat], phi0)
+            best, best_taint = _best_value(phi, taint, corner_idx[flat], corner_w[flat], tau[flat], stay[flat],
+                                           phi0, taint[flat])
         else:
             _cell_stencils(flat, landing[flat], step[flat], shape, strides, periodic, status,
                            idx_buf, w_buf, tau_buf, stay_buf)
-            best = _best_value(phi, idx_buf, w_buf, tau_buf, stay_buf, phi0)
+            best, best_taint = _best_value(phi, taint, idx_buf, w_buf, tau_buf, stay_buf, phi0, taint[flat])
         if best < phi0:
             change = phi0 - best
             phi[flat] = best
+            taint[flat] = best_taint
             if phi0 >= BIG / 2:
                 max_change = BIG
             elif change > max_change:

@@ -56,6 +56,8 @@ class SemiLagrangianSettings:
         stencil_memory_mb: precompute every cell's landing stencils when they fit
             in this many MiB (several times faster per sweep); else recompute them.
         integrator: landing points by ``"rk2"`` (explicit midpoint, default) or ``"euler"``.
+        taint_tol: a cell whose interpolated paths end in never-reached cells with more
+            than this probability is reported unreachable (inf).
     """
 
     cfl: float = 1.0
@@ -65,6 +67,7 @@ class SemiLagrangianSettings:
     goal_boundary: str = "subcell"
     stencil_memory_mb: float = 2048.0
     integrator: str = "rk2"
+    taint_tol: float = 0.5
 
     def __post_init__(self) -> None:
         if self.integrator not in ("rk2", "euler"):
@@ -148,6 +151,7 @@ class SemiLagrangianSolver(Solver):
             phi[status == lf.GOAL] = goal_extension(model, grid, goal, states, status)
         del states
         active = status == lf.FREE
+        taint = np.where(status == lf.FREE, 1.0, 0.0)
         shape = np.asarray(grid.shape, dtype=np.int64)
         strides = np.asarray(grid.strides, dtype=np.int64)
         periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
@@ -166,7 +170,7 @@ class SemiLagrangianSolver(Solver):
         converged, change = False, float("inf")
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
-                phi, status, active, shape, strides, periodic, landing, step, precomputed,
+                phi, taint, status, active, shape, strides, periodic, landing, step, precomputed,
                 corner_idx, corner_w, tau, stay, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
             )  # fmt: skip
             if progress is not None:
@@ -181,7 +185,12 @@ class SemiLagrangianSolver(Solver):
                 NotConvergedWarning,
                 stacklevel=3,
             )
+        # phi = legit part + taint * BIG (the update is linear). Read the scheme as a Markov chain:
+        # taint is the chance of ending in a never-reached cell, so a cell is unreachable when that
+        # chance exceeds taint_tol, and otherwise its time is the legit part given it does not.
+        tainted = taint > settings.taint_tol
+        phi = (phi - taint * lf.BIG) / np.maximum(1.0 - taint, 1e-12)
         phi[status == lf.GOAL] = 0.0
-        values = np.where((phi >= lf.BIG / 2) | (status == lf.OBSTACLE), np.inf, phi)
+        values = np.where(tainted | (status == lf.OBSTACLE), np.inf, phi)
         stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": precomputed}
         return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})

@@ -141,3 +141,16 @@ def test_bad_settings_raise(setting, value):
     """Each invalid setting raises SolverError naming it."""
     with pytest.raises(SolverError, match=setting):
         SOLVER.solve(Isotropic(dim=1), Grid((-1.0,), (1.0,), (11,)), Ball((0.0,), 0.2), **{setting: value})
+
+
+def test_states_that_must_hit_a_wall_are_unreachable_and_the_rest_bounded():
+    """A Dubins car heading into a wall closer than its turning radius is inf; every finite value is sane."""
+    grid = Grid((-3.0, -3.0, -np.pi), (3.0, 3.0, np.pi), (41, 41, 32), periodic=(2,))
+    wall = Box((2.0, -3.5), (3.5, 3.5), dims=(0, 1))  # x >= 2 is blocked
+    phi = SOLVER.solve(DubinsCar(), grid, Ball((-1.0, 0.0), 0.5, dims=(0, 1)), wall, tol=1e-4)
+    ix, iy = 33, 20  # the last free column x = 1.95, at y = 0
+    assert np.isinf(phi.values[ix, iy, 16])  # facing the wall (theta = 0)
+    assert np.isfinite(phi.values[ix, iy, 0])  # same place, facing away (theta = -pi)
+    assert phi(np.array([1.95, 0.0, 0.0])) == phi.cap  # lookups of unreachable states return the cap
+    finite = phi.values[np.isfinite(phi.values)]
+    assert finite.max() < 20.0  # no value built from the never-reached cells' BIG

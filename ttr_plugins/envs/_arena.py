@@ -1,0 +1,106 @@
+"""A headless pybullet arena shared by the paper's two tasks: static boxes, a goal marker, a camera."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class BoxObstacle:
+    """An axis-aligned static box.
+
+    Attributes:
+        center: ``(x, y, z)`` of its centre, shape ``(3,)``.
+        half_extents: half sizes along x, y, z, shape ``(3,)``.
+    """
+
+    center: tuple[float, float, float]
+    half_extents: tuple[float, float, float]
+
+    def bounds(self, dims: Sequence[int], inflate: float = 0.0) -> tuple[list[float], list[float]]:
+        """Lower and upper corners on ``dims`` (0 = x, 1 = y, 2 = z), grown by ``inflate``."""
+        lower = [self.center[d] - self.half_extents[d] - inflate for d in dims]
+        upper = [self.center[d] + self.half_extents[d] + inflate for d in dims]
+        return lower, upper
+
+
+class Arena:
+    """A pybullet DIRECT-mode world with a ground plane, static boxes and a visual-only goal.
+
+    Args:
+        timestep: physics step in seconds.
+        gravity: gravitational acceleration (m/s^2, positive).
+        boxes: static obstacles (walls included).
+        goal_box: ``(center, half_extents)`` of the translucent goal marker, or None.
+        ground: add a collision plane at z = 0.
+    """
+
+    def __init__(
+        self,
+        timestep: float,
+        gravity: float,
+        boxes: Sequence[BoxObstacle],
+        goal_box: tuple[Sequence[float], Sequence[float]] | None,
+        ground: bool = True,
+    ) -> None:
+        import pybullet
+        from pybullet_utils.bullet_client import BulletClient
+
+        self.p = pybullet
+        self.client = BulletClient(connection_mode=pybullet.DIRECT)
+        self.client.setGravity(0, 0, -gravity)
+        self.client.setTimeStep(timestep)
+        self.ground = -1
+        if ground:
+            self.ground = self.client.createMultiBody(0, self.client.createCollisionShape(pybullet.GEOM_PLANE))
+        self.obstacle_ids = [self._static_box(b.center, b.half_extents, (0.45, 0.45, 0.5, 1.0)) for b in boxes]
+        if goal_box is not None:
+            center, half = goal_box
+            visual = self.client.createVisualShape(pybullet.GEOM_BOX, halfExtents=list(half), rgbaColor=[0.1, 0.8, 0.2, 0.6])
+            self.client.createMultiBody(0, -1, visual, basePosition=list(center))
+
+    def _static_box(self, center: Sequence[float], half: Sequence[float], rgba: Sequence[float]) -> int:
+        collision = self.client.createCollisionShape(self.p.GEOM_BOX, halfExtents=list(half))
+        visual = self.client.createVisualShape(self.p.GEOM_BOX, halfExtents=list(half), rgbaColor=list(rgba))
+        return self.client.createMultiBody(0, collision, visual, basePosition=list(center))
+
+    def render(self, eye: Sequence[float], target: Sequence[float], up: Sequence[float], extent: float,
+               size: int = 320) -> np.ndarray:
+        """An orthographic-looking RGB image ``(size, size, 3)`` uint8 from a distant camera."""
+        distance = float(np.linalg.norm(np.subtract(eye, target)))
+        view = self.client.computeViewMatrix(list(eye), list(target), list(up))
+        fov = float(np.degrees(2 * np.arctan(extent / 2 / distance)))
+        projection = self.client.computeProjectionMatrixFOV(fov, 1.0, 0.1, distance + 50.0)
+        _, _, rgba, _, _ = self.client.getCameraImage(
+            size, size, view, projection, renderer=self.p.ER_TINY_RENDERER
+        )
+        return np.asarray(rgba, dtype=np.uint8).reshape(size, size, 4)[:, :, :3].copy()
+
+    def close(self) -> None:
+        """Disconnect the physics client."""
+        try:
+            self.client.disconnect()
+        except Exception:  # noqa: BLE001  (already disconnected)
+            pass
+
+
+def walls(lower: Sequence[float], upper: Sequence[float], thickness: float, height: float,
+          plane: str = "xy") -> list[BoxObstacle]:
+    """Four walls around the rectangle ``lower``-``upper`` in the ``"xy"`` (or ``"xz"``) plane."""
+    (x0, a0), (x1, a1) = lower, upper
+    t, h = thickness / 2, height / 2
+    cx, ca = (x0 + x1) / 2, (a0 + a1) / 2
+    hx, ha = (x1 - x0) / 2 + thickness, (a1 - a0) / 2 + thickness
+    if plane == "xy":
+        return [
+            BoxObstacle((cx, a0 - t, h), (hx, t, h)), BoxObstacle((cx, a1 + t, h), (hx, t, h)),
+            BoxObstacle((x0 - t, ca, h), (t, ha, h)), BoxObstacle((x1 + t, ca, h), (t, ha, h)),
+        ]  # fmt: skip
+    depth = height / 2  # planar world: walls span y in [-depth, depth]
+    return [
+        BoxObstacle((cx, 0.0, a0 - t), (hx, depth, t)), BoxObstacle((cx, 0.0, a1 + t), (hx, depth, t)),
+        BoxObstacle((x0 - t, 0.0, ca), (t, depth, ha)), BoxObstacle((x1 + t, 0.0, ca), (t, depth, ha)),
+    ]  # fmt: skip
