@@ -23,7 +23,9 @@ test: $(STAMP)
 	$(PY) -m pytest -m "not slow"
 
 bench: $(STAMP)
-	$(PY) benchmarks/solvers.py
+	$(PY) benchmarks/solvers.py --scaling --quad
+	$(PY) benchmarks/wrapper_overhead.py
+	$(PY) benchmarks/envs.py
 
 clean:
 	rm -rf $(VENV) out

@@ -5,6 +5,8 @@ Run ``ttr --help`` for usage.
 
 from __future__ import annotations
 
+from typing import Any
+
 import argparse
 import math
 import sys
@@ -40,11 +42,22 @@ def _progress_bar(desc: str):  # noqa: ANN202 - returns (callback, closer)
     return callback, bar.close
 
 
+def _load(path: str) -> Any:
+    """A TTR config, or an env-wrapping config (whose env sections the CLI ignores)."""
+    from ttr_core.config import TTRConfig, load_config
+
+    try:  # env-wrapping configs (examples/car_ttr.yaml) are TTR configs plus env sections
+        from ttr_adapters.config import EnvTTRConfig
+    except ImportError:
+        return load_config(path, TTRConfig)
+    return load_config(path, EnvTTRConfig)
+
+
 def _solve(config: str, cache_dir: str | None):  # noqa: ANN202
     from ttr_core.cache import TTRCache
     from ttr_core.problem import TTRProblem
 
-    problem = TTRProblem.from_config(config)
+    problem = TTRProblem.from_config(_load(config))
     cache = TTRCache(cache_dir)
     callback, close = _progress_bar("solving TTR")
     start = time.perf_counter()
