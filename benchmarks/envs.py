@@ -13,7 +13,6 @@ from __future__ import annotations
 import time
 
 import gymnasium as gym
-import numpy as np
 
 import ttr_plugins.envs  # noqa: F401
 

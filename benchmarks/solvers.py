@@ -15,10 +15,10 @@ Run: python benchmarks/solvers.py [--scaling] [--big] [--quad] [--quad-points 41
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 import sys
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 

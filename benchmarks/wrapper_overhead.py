@@ -8,8 +8,8 @@ Run: python benchmarks/wrapper_overhead.py
 
 from __future__ import annotations
 
-from pathlib import Path
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np

@@ -5,14 +5,13 @@ Run ``ttr --help`` for usage.
 
 from __future__ import annotations
 
-from typing import Any
-
 import argparse
 import math
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 

@@ -9,9 +9,9 @@ which states were outside.
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import Any
 
 import numba
-
 import numpy as np
 
 from ttr_core.grid import Grid

@@ -30,6 +30,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ttr_core._version import __version__
+from ttr_core.arrays import is_tensor as _is_tensor
 from ttr_core.errors import CacheError, ConfigError, StateShapeError
 from ttr_core.grid import Grid
 from ttr_core.hashing import array_hash, canonical_json
@@ -38,10 +39,6 @@ from ttr_core.interpolate import interpolate_numpy, interpolate_torch
 OutsidePolicy = Literal["clamp", "cap", "nan", "raise"]
 _OUTSIDE_POLICIES = ("clamp", "cap", "nan", "raise")
 FORMAT_VERSION = 1
-
-
-def _is_tensor(x: Any) -> bool:
-    return type(x).__module__.startswith("torch")
 
 
 class _Evaluable:

@@ -35,8 +35,9 @@ def test_torch_matches_numpy(transform):
     """Every transform gives the numpy result on torch tensors, and returns tensors on the input's device."""
     torch = pytest.importorskip("torch")
     params = {"distance": {"target": [0.6, 0.6]}}.get(transform, {})
-    from ttr_core.config import load_config  # noqa: F401  (config loading is shared with the wrappers)
     import yaml
+
+    from ttr_core.config import load_config  # noqa: F401  (config loading is shared with the wrappers)
 
     config = yaml.safe_load(open(CONFIG))
     config["transform"] = {"name": transform, "params": params}

@@ -6,7 +6,13 @@ import pytest
 pybullet = pytest.importorskip("pybullet")
 from pybullet_utils.bullet_client import BulletClient  # noqa: E402
 
-from ttr_adapters.pybullet import body_state, in_collision, lidar, pitch_from_quaternion, planar_ray_directions  # noqa: E402
+from ttr_adapters.pybullet import (  # noqa: E402
+    body_state,
+    in_collision,
+    lidar,
+    pitch_from_quaternion,
+    planar_ray_directions,
+)
 
 
 @pytest.fixture()
