@@ -118,36 +118,35 @@ def _best_value(phi, taint, idx, w, tau, stay, best, best_taint):
     """
     half_big = BIG / 2
     clean = np.inf
-    clean_taint = 0.0
+    clean_control = -1
     polluted = np.inf
-    polluted_taint = 0.0
+    polluted_control = -1
     for c in range(tau.shape[0]):
         if tau[c] == np.inf:
             continue
         acc = tau[c]
-        tacc = 0.0
         reached = True
         for corner in range(idx.shape[1]):
             wc = w[c, corner]
             if wc != 0.0:
-                j = idx[c, corner]
-                value = phi[j]
+                value = phi[idx[c, corner]]
                 reached = reached and value < half_big
                 acc += wc * value
-                tacc += wc * taint[j]
         value = acc / stay[c]
         if reached:
             if value < clean:
-                clean, clean_taint = value, tacc / stay[c]
+                clean, clean_control = value, c
         elif value < polluted:
-            polluted, polluted_taint = value, tacc / stay[c]
-    if clean < np.inf:
-        candidate, candidate_taint = clean, clean_taint
-    else:
-        candidate, candidate_taint = polluted, polluted_taint
-    if candidate < best:
-        return candidate, candidate_taint
-    return best, best_taint
+            polluted, polluted_control = value, c
+    candidate, control = (clean, clean_control) if clean_control >= 0 else (polluted, polluted_control)
+    if control < 0 or candidate >= best:
+        return best, best_taint
+    tacc = 0.0  # the taint of the winning control only
+    for corner in range(idx.shape[1]):
+        wc = w[control, corner]
+        if wc != 0.0:
+            tacc += wc * taint[idx[control, corner]]
+    return candidate, tacc / stay[control]
 
 
 @numba.njit(cache=True)
