@@ -16,6 +16,7 @@ Example:
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,9 +24,33 @@ from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, load_env_config
 from ttr_core.arrays import is_tensor, namespace
+from ttr_core.cache import TTRCache
+from ttr_core.errors import ConfigError
 from ttr_core.problem import TTRProblem
 from ttr_core.registry import get_registry
 from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
+from ttr_core.ttr import load_ttr
+
+
+def load_reference(reference: str | os.PathLike) -> Any:
+    """Load a TTR artifact from an ``.npz`` path or a cache key.
+
+    Raises:
+        ConfigError: naming the reference when it is neither an existing file nor a cached key.
+    """
+    path = Path(reference)
+    if path.suffix == ".npz" or path.exists():
+        if not path.exists():
+            raise ConfigError(f"ttr: no TTR file at {str(path)!r}; save one with `ttr solve CONFIG -o FILE.npz`",
+                              field="ttr", value=str(reference))
+        return load_ttr(path)
+    found = TTRCache().get(str(reference))
+    if found is None:
+        raise ConfigError(
+            f"ttr: {str(reference)!r} is neither a .npz file nor a key in the TTR cache ({TTRCache().directory}); "
+            "`ttr cache list` shows the keys", field="ttr", value=str(reference),
+        )  # fmt: skip
+    return found
 
 
 class TTRRewardFunction:
@@ -33,7 +58,9 @@ class TTRRewardFunction:
 
     Args:
         config: YAML path, dict or validated config (``env`` and ``state`` sections optional).
-        ttr: a solved TTR function to use instead of solving/loading from the cache.
+        ttr: the TTR function to use instead of solving or loading the config's: an
+            artifact object, a path to a saved ``.npz`` artifact (``ttr solve -o``), or a
+            cache key (the file name in ``ttr cache list``). Paths and keys are serialisable.
         transform: a transform instance instead of the config's ``transform`` section.
 
     Attributes:
@@ -52,7 +79,11 @@ class TTRRewardFunction:
     ) -> None:
         self.config: EnvTTRConfig = load_env_config(config)
         self.problem = TTRProblem.from_config(self.config)
-        self.ttr = ttr if ttr is not None else self.problem.solve_cached()[0]
+        if ttr is None:
+            ttr = self.problem.solve_cached()[0]
+        elif isinstance(ttr, (str, os.PathLike)):
+            ttr = load_reference(ttr)
+        self.ttr = ttr
         if transform is None:
             spec = self.config.transform
             transform = get_registry().transform(spec.name)(**spec.params)

@@ -67,9 +67,10 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
     A vector version of the wrapper exists: :class:`TTRRewardVector`.
 
     Note:
-        The constructor's ``config`` is a YAML path or a dict, so the wrapper is recorded
-        in ``env.spec`` and ``gym.make(env.spec)`` rebuilds it. ``ttr`` and
-        ``transform`` accept objects for convenience; those are not serialisable.
+        The constructor's ``config`` is a YAML path or a dict, and ``ttr`` may be a cache
+        key or an ``.npz`` path, so the wrapper is recorded in ``env.spec`` and
+        ``gym.make(env.spec)`` rebuilds it. ``ttr`` and ``transform`` also accept objects
+        for convenience; those are not serialisable.
 
     Example:
         >>> import gymnasium as gym, ttr_plugins.envs
@@ -91,7 +92,10 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         ttr: Any = None,
         transform: RewardTransform | None = None,
     ) -> None:
-        RecordConstructorArgs.__init__(self, config=config_source(config))
+        recorded = {"config": config_source(config)}
+        if isinstance(ttr, (str, os.PathLike)):  # a cache key or .npz path is serialisable; an object is not
+            recorded["ttr"] = str(ttr)
+        RecordConstructorArgs.__init__(self, **recorded)
         gym.Wrapper.__init__(self, env)
         self._setup(config, ttr, transform)
         self._prev_ttr: float | None = None

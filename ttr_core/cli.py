@@ -11,7 +11,6 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -41,22 +40,11 @@ def _progress_bar(desc: str):  # noqa: ANN202 - returns (callback, closer)
     return callback, bar.close
 
 
-def _load(path: str) -> Any:
-    """A TTR config, or an env-wrapping config (whose env sections the CLI ignores)."""
-    from ttr_core.config import TTRConfig, load_config
-
-    try:  # env-wrapping configs (examples/car_ttr.yaml) are TTR configs plus env sections
-        from ttr_adapters.config import EnvTTRConfig
-    except ImportError:
-        return load_config(path, TTRConfig)
-    return load_config(path, EnvTTRConfig)
-
-
 def _solve(config: str, cache_dir: str | None):  # noqa: ANN202
     from ttr_core.cache import TTRCache
     from ttr_core.problem import TTRProblem
 
-    problem = TTRProblem.from_config(_load(config))
+    problem = TTRProblem.from_config(config)
     cache = TTRCache(cache_dir)
     callback, close = _progress_bar("solving TTR")
     start = time.perf_counter()

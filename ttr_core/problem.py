@@ -22,7 +22,6 @@ from typing import Any
 
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
-from ttr_core._version import __version__
 from ttr_core.cache import TTRCache, cache_key
 from ttr_core.config import TTRConfig, format_validation_error, load_config
 from ttr_core.decomposition import Decomposed
@@ -58,6 +57,16 @@ def build_model(name: str, params: dict[str, Any], registry: Registry | None = N
         raise ConfigError(f"{field_path}.params: {exc}", field=f"{field_path}.params", value=params) from exc
 
 
+def load_problem_config(source: str | os.PathLike | dict | BaseModel) -> TTRConfig:
+    """Validate a TTR config, or an env-wrapping config (a TTR config plus the env sections of
+    :mod:`ttr_adapters.config`, which a TTR problem ignores)."""
+    try:
+        from ttr_adapters.config import EnvTTRConfig
+    except ImportError:  # ttr_adapters is part of the distribution, but stay usable without it
+        return load_config(source, TTRConfig)
+    return load_config(source, EnvTTRConfig)
+
+
 @dataclass(frozen=True)
 class TTRProblem:
     """Everything that determines a TTR function.
@@ -80,8 +89,9 @@ class TTRProblem:
 
     @classmethod
     def from_config(cls, source: str | os.PathLike | dict | BaseModel, registry: Registry | None = None) -> TTRProblem:
-        """Build from a YAML path, a dict or a validated :class:`~ttr_core.config.TTRConfig`."""
-        cfg = load_config(source, TTRConfig) if not isinstance(source, TTRConfig) else source
+        """Build from a YAML path, a dict or a validated :class:`~ttr_core.config.TTRConfig`
+        (env-wrapping configs such as ``examples/car_ttr.yaml`` work too)."""
+        cfg = source if isinstance(source, TTRConfig) else load_problem_config(source)
         registry = registry or get_registry()
         model: Any = build_model(cfg.model.name, cfg.model.params, registry)
         if cfg.model.decomposition is not None:
@@ -122,8 +132,6 @@ class TTRProblem:
             "obstacles": self.obstacles.to_dict() if self.obstacles is not None else None,
             "solver": self.solver,
             "settings": self.settings,
-            # a new release may change a solver's output: never serve an older release's result
-            "library_version": __version__,
         }
 
     @property

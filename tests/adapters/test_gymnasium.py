@@ -65,6 +65,30 @@ def test_spec_records_wrapper_and_rebuilds():
     assert isinstance(rebuilt, TTRReward)
 
 
+def test_ttr_by_cache_key_or_file_is_recorded_and_rebuilds(tmp_path):
+    """ttr= a cache key or an .npz path is used, recorded in env.spec, and rebuilt by gym.make."""
+    from ttr_core.problem import TTRProblem
+
+    problem = TTRProblem.from_config(CONFIG)
+    phi, _ = problem.solve_cached()
+    saved = phi.save(tmp_path / "point.npz")
+    for reference in (problem.key, str(saved)):
+        env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG, ttr=reference)
+        assert env.ttr.content_hash == phi.content_hash
+        recorded = next(w for w in env.spec.additional_wrappers if w.name == "TTRReward")
+        assert recorded.kwargs["ttr"] == reference
+        rebuilt = gym.make(env.spec)
+        assert rebuilt.get_wrapper_attr("ttr").content_hash == phi.content_hash
+
+
+def test_unknown_ttr_reference_names_it():
+    """A ttr= reference that is neither a file nor a cache key raises ConfigError naming it."""
+    with pytest.raises(ConfigError, match="no-such-key"):
+        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG, ttr="no-such-key")
+    with pytest.raises(ConfigError, match="missing.npz"):
+        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG, ttr="missing.npz")
+
+
 def test_wrapper_spec_through_env_spec():
     """A WrapperSpec in EnvSpec.additional_wrappers attaches the reward via gym.make."""
     spec = dataclasses.replace(gym.spec("TTRPoint-v0"), additional_wrappers=(wrapper_spec(CONFIG),))

@@ -8,7 +8,6 @@ import gymnasium as gym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import ttr_plugins.envs  # noqa: E402,F401
-from ttr_core.config import load_config  # noqa: E402
 from ttr_core.problem import TTRProblem  # noqa: E402
 
 IDS = ["ttr_plugins.envs:TTRCar-v0", "ttr_plugins.envs:TTRPlanarQuad-v0"]
@@ -122,7 +121,7 @@ def test_example_config_matches_the_env_geometry(env_id, path):
     """The shipped example config solves the same TTR problem the env derives from its own geometry."""
     env = gym.make(env_id)
     derived = TTRProblem.from_config(env.unwrapped.ttr_config())
-    shipped = TTRProblem.from_config(load_config(path, __import__("ttr_adapters.config").config.EnvTTRConfig))
+    shipped = TTRProblem.from_config(path)
     env.close()
     assert derived.grid.shape == shipped.grid.shape
     np.testing.assert_allclose(derived.grid.lower, shipped.grid.lower, atol=1e-5)
