@@ -151,7 +151,7 @@ def _best_value(phi, taint, idx, w, tau, stay, best, best_taint):
 
 @numba.njit(cache=True)
 def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, precomputed, corner_idx, corner_w, tau,
-          stay, ascending, lock_tol, radius):
+          stay, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
     (BIG when a cell was reached for the first time)."""
     d = shape.shape[0]
@@ -163,7 +163,7 @@ def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, p
     w_buf = np.zeros((n_controls, 1 << d), dtype=corner_w.dtype)
     tau_buf = np.empty(n_controls)
     stay_buf = np.empty(n_controls)
-    block_offsets = _block_offsets(shape, strides, radius)
+    block_offsets = _axis_offsets(shape, strides, radius) if axis_only else _block_offsets(shape, strides, radius)
     max_change = 0.0
     for _ in range(n_cells):
         flat = 0
@@ -207,9 +207,45 @@ def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, p
                         j = flat + o
                         if status[j] == FREE:
                             active[j] = True
+                elif axis_only:
+                    _activate_axes(cur, shape, strides, periodic, status, active, radius)
                 else:
                     _activate_block(cur, shape, strides, periodic, status, active, radius)
     return max_change
+
+
+@numba.njit(cache=True)
+def _axis_offsets(shape, strides, radius):
+    """Flat offsets of the cells up to ``radius`` steps along each axis of an interior cell."""
+    d = shape.shape[0]
+    offsets = np.empty(2 * radius * d, dtype=np.int64)
+    k = 0
+    for i in range(d):
+        for step in range(1, radius + 1):
+            offsets[k] = step * strides[i]
+            offsets[k + 1] = -step * strides[i]
+            k += 2
+    return offsets
+
+
+@numba.njit(cache=True, inline="always")
+def _activate_axes(cur, shape, strides, periodic, status, active, radius):
+    """Unlock the free cells up to ``radius`` steps along each axis from ``cur`` (edges and seams)."""
+    d = shape.shape[0]
+    base = 0
+    for i in range(d):
+        base += cur[i] * strides[i]
+    for i in range(d):
+        for step in range(1, radius + 1):
+            for sign in (-1, 1):
+                j = cur[i] + sign * step
+                if periodic[i]:
+                    j = j % shape[i]
+                elif j < 0 or j >= shape[i]:
+                    continue
+                idx = base + (j - cur[i]) * strides[i]
+                if status[idx] == FREE:
+                    active[idx] = True
 
 
 @numba.njit(cache=True)

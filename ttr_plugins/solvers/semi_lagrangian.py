@@ -53,6 +53,10 @@ class SemiLagrangianSettings:
             centre) for box-constrained control-affine models, else 11.
         goal_boundary: ``"subcell"`` (signed arrival times in goal cells at the
             goal's edge) or ``"staircase"``.
+        locking: after a cell changes, unlock its whole 3^d ``"block"``, or only its ``2 d``
+            neighbours along the ``"axes"`` (a sweep over every cell then verifies
+            convergence); ``"auto"`` (default) picks block up to 3-D and axes above, where
+            the 3^d block (81 cells in 4-D, 729 in 6-D) costs more than it saves.
         stencil_memory_mb: precompute every cell's landing stencils when they fit
             in this many MiB (several times faster per sweep); else recompute them.
         integrator: landing points by ``"rk2"`` (explicit midpoint, default) or ``"euler"``.
@@ -68,8 +72,11 @@ class SemiLagrangianSettings:
     stencil_memory_mb: float = 2048.0
     integrator: str = "rk2"
     taint_tol: float = 0.5
+    locking: str = "auto"
 
     def __post_init__(self) -> None:
+        if self.locking not in ("auto", "block", "axes"):
+            raise SolverError(f"locking must be 'auto', 'block' or 'axes'; got {self.locking!r}")
         if self.integrator not in ("rk2", "euler"):
             raise SolverError(f"integrator must be 'rk2' or 'euler'; got {self.integrator!r}")
         if not 0 < self.cfl <= 4:
@@ -167,17 +174,26 @@ class SemiLagrangianSolver(Solver):
         if precomputed:
             kernels.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
         radius = int(np.ceil(settings.cfl))
-        converged, change = False, float("inf")
+        locking = settings.locking if settings.locking != "auto" else ("block" if n <= 3 else "axes")
+        converged, change, verifying = False, float("inf"), False
+        free = status == lf.FREE
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
                 phi, taint, status, active, shape, strides, periodic, landing, step, precomputed,
                 corner_idx, corner_w, tau, stay, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
+                locking == "axes",
             )  # fmt: skip
             if progress is not None:
                 progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
             if not active.any():
-                converged = True
-                break
+                if locking == "block" or (verifying and change <= settings.tol):
+                    converged = True
+                    break
+                # axis locking can miss a diagonal dependant: verify with one sweep over every cell
+                active[:] = free
+                verifying = True
+            else:
+                verifying = False
         if not converged:
             warnings.warn(
                 f"semi_lagrangian did not converge in max_sweeps={settings.max_sweeps} sweeps "

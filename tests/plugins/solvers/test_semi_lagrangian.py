@@ -135,7 +135,7 @@ def test_cap_warns_and_progress_reports():
 @pytest.mark.parametrize(
     ("setting", "value"),
     [("cfl", 0.0), ("cfl", 5.0), ("tol", -1.0), ("max_sweeps", 0), ("control_samples", 1),
-     ("goal_boundary", "soft"), ("integrator", "rk4")],
+     ("goal_boundary", "soft"), ("integrator", "rk4"), ("locking", "none")],
 )
 def test_bad_settings_raise(setting, value):
     """Each invalid setting raises SolverError naming it."""
@@ -154,3 +154,12 @@ def test_states_that_must_hit_a_wall_are_unreachable_and_the_rest_bounded():
     assert phi(np.array([1.95, 0.0, 0.0])) == phi.cap  # lookups of unreachable states return the cap
     finite = phi.values[np.isfinite(phi.values)]
     assert finite.max() < 20.0  # no value built from the never-reached cells' BIG
+
+
+def test_axis_locking_converges_to_the_block_locking_answer():
+    """Unlocking only axis neighbours (then verifying with a full sweep) reaches the same fixed point."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (31, 31, 16), periodic=(2,))
+    goal = Ball((0.0, 0.0), 0.6, dims=(0, 1))
+    block = SOLVER.solve(DubinsCar(), grid, goal, tol=1e-6, locking="block")
+    axes = SOLVER.solve(DubinsCar(), grid, goal, tol=1e-6, locking="axes")
+    np.testing.assert_allclose(axes.values, block.values, atol=1e-4)
