@@ -31,13 +31,19 @@ def _cmd_plugins(args: argparse.Namespace) -> int:
 def _progress_bar(desc: str):  # noqa: ANN202 - returns (callback, closer)
     from tqdm.auto import tqdm
 
-    bar = tqdm(desc=desc, unit="sweep", leave=False, file=sys.stderr, mininterval=0.5)
+    bars: list = []  # created on the first report, so a cache hit shows no bar
 
     def callback(p) -> None:  # noqa: ANN001
-        bar.set_postfix_str(f"{p.stage} residual={p.residual:.2e}", refresh=False)
-        bar.update(1)
+        if not bars:
+            bars.append(tqdm(desc=desc, unit="sweep", leave=False, file=sys.stderr, mininterval=0.5))
+        bars[0].set_postfix_str(f"{p.stage} residual={p.residual:.2e}", refresh=False)
+        bars[0].update(1)
 
-    return callback, bar.close
+    def close() -> None:
+        for bar in bars:
+            bar.close()
+
+    return callback, close
 
 
 def _solve(config: str, cache_dir: str | None):  # noqa: ANN202
