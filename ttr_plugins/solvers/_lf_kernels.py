@@ -13,10 +13,16 @@ except at cells with a one-sided stencil (grid edge, obstacle), which keep the
 monotone ``min`` update: the extrapolated difference can otherwise amplify.
 
 Boundary and obstacle cells: a neighbour that lies outside a non-periodic grid
-edge or inside an obstacle is replaced by linear extrapolation from the other
-side (``p+ = p-`` or ``p- = p+``), so characteristics leave through the grid
-edge (outflow) and never pass through obstacles. Cells are locked (skipped) until a
-neighbour in their stencil changes, which makes later sweeps cheap.
+edge is replaced by linear extrapolation from the other side (``p+ = p-`` or
+``p- = p+``), so characteristics leave through the grid edge (outflow). A
+neighbour inside an obstacle is replaced the same way, with a state constraint
+on top: the one-sided slope is clipped so that the optimal motion never points
+into the obstacle (with the obstacle on the minus side, ``p = min(p+, 0)``).
+Without the clip the extrapolated slope lets the obstacle's face act as an
+inflow boundary, and values behind a wall came out about 25 % low. A one-sided
+slope towards a still unreached cell (phi >= BIG/2) counts as 0. Cells are
+locked (skipped) until a neighbour in their stencil changes, which makes later
+sweeps cheap.
 
 Hamiltonian modes: 0 = control-affine with box controls, 1 = control-affine
 with a Euclidean-ball control set, 2 = a sampled control set.
@@ -110,9 +116,11 @@ def sweep(phi, status, active, shape, strides, periodic, h, alpha, mode, f0, G, 
             i, m, s = cur[k], shape[k], strides[k]
             jm = _neighbour(flat, i, m, s, periodic[k], -1)
             jp = _neighbour(flat, i, m, s, periodic[k], 1)
-            if jm >= 0 and status[jm] == OBSTACLE:
+            wall_m = jm >= 0 and status[jm] == OBSTACLE
+            wall_p = jp >= 0 and status[jp] == OBSTACLE
+            if wall_m:
                 jm = -1
-            if jp >= 0 and status[jp] == OBSTACLE:
+            if wall_p:
                 jp = -1
             pm = (phi0 - phi[jm]) / h[k] if jm >= 0 else 0.0
             pp = (phi[jp] - phi0) / h[k] if jp >= 0 else 0.0
@@ -135,10 +143,14 @@ def sweep(phi, status, active, shape, strides, periodic, h, alpha, mode, f0, G, 
                 one_sided = True
             if jm < 0 and jp < 0:
                 pm = pp = 0.0
-            elif jm < 0:
-                pm = pp
+            elif jm < 0:  # extrapolate, unless the one neighbour left is unreached (a BIG-sized slope)
+                pm = pp = pp if phi[jp] < half_big else 0.0
+                if wall_m:  # state constraint: no optimal motion into the obstacle (-k) side
+                    pm = pp = min(pp, 0.0)
             elif jp < 0:
-                pp = pm
+                pp = pm = pm if phi[jm] < half_big else 0.0
+                if wall_p:
+                    pp = pm = max(pm, 0.0)
             p[k] = 0.5 * (pp + pm)
             a = alpha[flat, k]
             diss += 0.5 * a * (pp - pm)

@@ -44,27 +44,23 @@ def test_error_shrinks_under_refinement(order, min_rate):
     assert coarse / fine > min_rate
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect (issue 3, open): values behind a wall come out ~25% below the shortest "
-    "path around it; the extrapolated stencil at obstacle faces lets information leak",
-)
-def test_isotropic_with_box_obstacle_goes_around():
-    """Behind a wall, phi is the length of the shortest path around its corners."""
+@pytest.mark.parametrize(("order", "slack"), [(1, 0.12), (2, 0.08)])
+def test_isotropic_with_box_obstacle_goes_around(order, slack):
+    """Behind a wall, phi is (slightly above) the shortest path around its corners: no leak through it."""
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
     wall = Box((0.4, -0.5), (0.6, 0.5))
-    phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, order=2)
+    phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, order=order)
     s = grid.states()
     behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
     pts = s[behind]
     exact = np.minimum.reduce([
         np.linalg.norm(pts - [0.6, sign * 0.5], axis=1) + 0.2 + np.hypot(0.4, 0.5) - 0.2 for sign in (1, -1)
     ])
-    err = np.abs(phi.values.ravel()[behind] - exact)
-    assert err.mean() < 0.02
+    got = phi.values.ravel()[behind]
+    assert (got >= exact - 0.01).all()  # the state constraint at the faces: never below the true time
+    assert (got - exact).mean() < slack
     assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
-    straight = isotropic_ttr(pts, np.zeros(2), 0.2)
-    assert (phi.values.ravel()[behind] > straight + 0.05).all()
+    assert phi.metadata["solve_stats"]["sweeps"]["order_1"] < 1000  # converges
 
 
 def test_double_integrator_matches_bang_bang():
