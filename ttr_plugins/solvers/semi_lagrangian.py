@@ -36,6 +36,7 @@ from ttr_core.solver import ProgressCallback, SolveProgress, Solver
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
+from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
 
 
@@ -125,7 +126,7 @@ def landing_points(
         F = np.ascontiguousarray(sampled_derivatives(model, states, controls), dtype=float)
     landing = np.empty((grid.size, len(controls), n))
     step = np.empty((grid.size, len(controls)))
-    kernels.build_landing(
+    stencils.build_landing(
         np.asarray(grid.shape, dtype=np.int64), np.asarray(grid.strides, dtype=np.int64),
         np.asarray(grid.is_periodic, dtype=np.bool_), np.asarray(grid.spacing, dtype=float), mode, f0, G,
         np.ascontiguousarray(controls, dtype=float), F, float(cfl), integrator == "rk2", landing, step,
@@ -157,8 +158,9 @@ class SemiLagrangianSolver(Solver):
         if settings.goal_boundary == "subcell":
             phi[status == lf.GOAL] = goal_extension(model, grid, goal, states, status)
         del states
-        active = status == lf.FREE
-        taint = np.where(status == lf.FREE, 1.0, 0.0)
+        free = status == lf.FREE
+        active = free.copy()
+        taint = np.where(free, 1.0, 0.0)
         shape = np.asarray(grid.shape, dtype=np.int64)
         strides = np.asarray(grid.strides, dtype=np.int64)
         periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
@@ -172,11 +174,10 @@ class SemiLagrangianSolver(Solver):
         tau = np.full((cells, n_controls), np.inf)
         stay = np.ones((cells, n_controls))
         if precomputed:
-            kernels.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
+            stencils.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
         radius = int(np.ceil(settings.cfl))
         locking = settings.locking if settings.locking != "auto" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
-        free = status == lf.FREE
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
                 phi, taint, status, active, shape, strides, periodic, landing, step, precomputed,
