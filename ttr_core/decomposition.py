@@ -13,6 +13,7 @@ of the subsystem's.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -157,23 +158,38 @@ class ProjectedDynamics(_Projection, SampledControlDynamics):
 
 
 def solve_decomposed(solver: Any, model: Decomposed, grid: Any, goal: Set, obstacles: Set | None, progress: Any, **settings: Any) -> Any:
-    """Solve every subsystem with ``solver`` and combine them by max."""
+    """Solve every subsystem with ``solver`` and combine them by max.
+
+    Solvers that set ``parallel_subsystems = True`` (their hot loop releases the GIL)
+    solve the subsystems in parallel threads, one per core at most; each subsystem's
+    result is the same as in a sequential solve.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
     from ttr_core.decomposed import DecomposedTTRFunction
     from ttr_core.solver import SolveProgress
 
-    components = []
     total = len(model.subsystems)
-    for k, dims in enumerate(model.subsystems):
+
+    def solve_one(k: int) -> Any:
+        dims = model.subsystems[k]
         sub_obstacles = None
         if obstacles is not None:
             parts = [o for o in getattr(obstacles, "sets", (obstacles,)) if set_dims(o) <= set(dims)]
             if parts:
                 sub_obstacles = Union(tuple(o.project(dims) for o in parts))
 
-        def report(p: SolveProgress, k: int = k) -> None:
+        def report(p: SolveProgress) -> None:
             if progress is not None:
                 progress(SolveProgress(p.iteration, p.residual, p.max_iterations, f"subsystem {k + 1}/{total} {p.stage}".strip()))
 
-        ttr = solver.solve(model.subsystem_model(k), grid.subgrid(dims), goal.project(dims), sub_obstacles, progress=report, **settings)
-        components.append((dims, ttr))
-    return DecomposedTTRFunction(components, state_dim=model.state_dim)
+        return solver.solve(model.subsystem_model(k), grid.subgrid(dims), goal.project(dims), sub_obstacles,
+                            progress=report, **settings)
+
+    workers = min(total, os.cpu_count() or 1) if getattr(solver, "parallel_subsystems", False) else 1
+    if workers > 1:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(solve_one, range(total)))
+    else:
+        results = [solve_one(k) for k in range(total)]
+    return DecomposedTTRFunction(list(zip(model.subsystems, results)), state_dim=model.state_dim)

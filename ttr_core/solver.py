@@ -47,10 +47,13 @@ class Solver(ABC):
     Attributes:
         name: registry name, e.g. ``"lax_friedrichs"``.
         Settings: frozen dataclass of the solver's settings with defaults.
+        parallel_subsystems: True if subsystems of a decomposed model may be solved in
+            parallel threads (the solver's hot loop releases the GIL and is thread-safe).
     """
 
     name: ClassVar[str]
     Settings: ClassVar[type]
+    parallel_subsystems: ClassVar[bool] = False
 
     def settings(self, **settings: Any) -> Any:
         """Validate keyword settings into a ``Settings`` instance.

@@ -81,7 +81,7 @@ def _best_value(phi, taint, idx, w, tau, stay, best, best_taint):
     return candidate, tacc / stay[control]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, precomputed, corner_idx, corner_w, tau,
           stay, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi

@@ -22,6 +22,7 @@ Example:
 from __future__ import annotations
 
 import itertools
+import threading
 import warnings
 from dataclasses import dataclass
 from typing import ClassVar
@@ -38,6 +39,9 @@ from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
 from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
+
+_PARALLEL_KERNELS = threading.Lock()
+"""Serializes the numba ``parallel=True`` kernels across threads (see SemiLagrangianSolver)."""
 
 
 @dataclass(frozen=True)
@@ -126,19 +130,26 @@ def landing_points(
         F = np.ascontiguousarray(sampled_derivatives(model, states, controls), dtype=float)
     landing = np.empty((grid.size, len(controls), n))
     step = np.empty((grid.size, len(controls)))
-    stencils.build_landing(
-        np.asarray(grid.shape, dtype=np.int64), np.asarray(grid.strides, dtype=np.int64),
-        np.asarray(grid.is_periodic, dtype=np.bool_), np.asarray(grid.spacing, dtype=float), mode, f0, G,
-        np.ascontiguousarray(controls, dtype=float), F, float(cfl), integrator == "rk2", landing, step,
-    )  # fmt: skip
+    with _PARALLEL_KERNELS:
+        stencils.build_landing(
+            np.asarray(grid.shape, dtype=np.int64), np.asarray(grid.strides, dtype=np.int64),
+            np.asarray(grid.is_periodic, dtype=np.bool_), np.asarray(grid.spacing, dtype=float), mode, f0, G,
+            np.ascontiguousarray(controls, dtype=float), F, float(cfl), integrator == "rk2", landing, step,
+        )  # fmt: skip
     return landing, step
 
 
 class SemiLagrangianSolver(Solver):
-    """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba)."""
+    """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba).
+
+    The sweeps release the GIL, so the subsystems of a decomposed model are solved in
+    parallel threads (``parallel_subsystems``); the multi-threaded setup kernels run one
+    at a time, since numba's threading layers are not all safe for concurrent launches.
+    """
 
     name: ClassVar[str] = "semi_lagrangian"
     Settings: ClassVar[type] = SemiLagrangianSettings
+    parallel_subsystems: ClassVar[bool] = True
 
     def _solve(
         self,
@@ -174,7 +185,8 @@ class SemiLagrangianSolver(Solver):
         tau = np.full((cells, n_controls), np.inf)
         stay = np.ones((cells, n_controls))
         if precomputed:
-            stencils.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
+            with _PARALLEL_KERNELS:
+                stencils.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
         radius = int(np.ceil(settings.cfl))
         locking = settings.locking if settings.locking != "auto" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False

@@ -163,3 +163,21 @@ def test_axis_locking_converges_to_the_block_locking_answer():
     block = SOLVER.solve(DubinsCar(), grid, goal, tol=1e-6, locking="block")
     axes = SOLVER.solve(DubinsCar(), grid, goal, tol=1e-6, locking="axes")
     np.testing.assert_allclose(axes.values, block.values, atol=1e-4)
+
+
+def test_parallel_subsystems_match_a_sequential_solve():
+    """Subsystems solved in parallel threads give bit-identical components to a sequential solve."""
+    from ttr_core.decomposition import Decomposed
+
+    quad = PlanarQuadrotor()
+    grid = Grid((0.0, -3.0, 0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, 10.0, 3.0, np.pi / 2, 6.0), (9,) * 6)
+    goal = Box((3.5, 8.5, 0.45), (4.5, 9.5, 1.05), dims=(0, 2, 4))
+    split = Decomposed(quad, quad.default_subsystems)
+
+    class Sequential(SemiLagrangianSolver):
+        parallel_subsystems = False
+
+    parallel = SOLVER.solve(split, grid, goal, tol=1e-3, control_samples=2)
+    sequential = Sequential().solve(split, grid, goal, tol=1e-3, control_samples=2)
+    for (_, a), (_, b) in zip(parallel.components, sequential.components):
+        np.testing.assert_array_equal(a.values, b.values)
