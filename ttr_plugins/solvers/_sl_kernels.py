@@ -95,6 +95,9 @@ def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, p
     w_buf = np.zeros((n_controls, 1 << d), dtype=corner_w.dtype)
     tau_buf = np.empty(n_controls)
     stay_buf = np.empty(n_controls)
+    lo_buf = np.empty(d, dtype=np.int64)
+    hi_buf = np.empty(d, dtype=np.int64)
+    frac_buf = np.empty(d)
     block_offsets = _axis_offsets(shape, strides, radius) if axis_only else _block_offsets(shape, strides, radius)
     max_change = 0.0
     for _ in range(n_cells):
@@ -119,7 +122,7 @@ def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, p
                                            phi0, taint[flat])
         else:
             _cell_stencils(flat, landing[flat], step[flat], shape, strides, periodic, status,
-                           idx_buf, w_buf, tau_buf, stay_buf)
+                           idx_buf, w_buf, tau_buf, stay_buf, lo_buf, hi_buf, frac_buf)
             best, best_taint = _best_value(phi, taint, idx_buf, w_buf, tau_buf, stay_buf, phi0, taint[flat])
         if best < phi0:
             change = phi0 - best

@@ -15,7 +15,8 @@ from ttr_plugins.solvers._lf_kernels import FREE, OBSTACLE
 
 
 @numba.njit(cache=True)
-def _cell_stencils(flat, landing, step, shape, strides, periodic, status, idx_out, w_out, tau_out, stay_out):
+def _cell_stencils(flat, landing, step, shape, strides, periodic, status, idx_out, w_out, tau_out, stay_out,
+                   lo_idx, hi_idx, frac):
     """Stencils of cell ``flat`` for every control from its landing points.
 
     Args:
@@ -24,12 +25,10 @@ def _cell_stencils(flat, landing, step, shape, strides, periodic, status, idx_ou
 
     Writes ``idx_out``/``w_out`` of shape ``(K, 2^d)`` (own corner weight 0),
     ``tau_out`` (inf where the control does not move or touches an obstacle) and
-    ``stay_out = 1 - own weight``, each ``(K,)``.
+    ``stay_out = 1 - own weight``, each ``(K,)``. ``lo_idx``, ``hi_idx`` (int64) and
+    ``frac`` (float64), each ``(d,)``, are scratch buffers (no allocation per cell).
     """
     d = shape.shape[0]
-    lo_idx = np.empty(d, dtype=np.int64)
-    hi_idx = np.empty(d, dtype=np.int64)
-    frac = np.empty(d)
     for c in range(tau_out.shape[0]):
         tau_out[c] = np.inf
         stay_out[c] = 1.0
@@ -77,11 +76,15 @@ def build_stencils(status, shape, strides, periodic, landing, step, corner_idx, 
     """Precompute every free cell's stencils: ``corner_idx``/``corner_w`` ``(N, K, 2^d)``, ``tau``/``stay`` ``(N, K)``."""
     n_cells = status.shape[0]
     chunk = 4096
+    d = shape.shape[0]
     for block in numba.prange((n_cells + chunk - 1) // chunk):
+        lo_idx = np.empty(d, dtype=np.int64)
+        hi_idx = np.empty(d, dtype=np.int64)
+        frac = np.empty(d)
         for flat in range(block * chunk, min((block + 1) * chunk, n_cells)):
             if status[flat] == FREE:
                 _cell_stencils(flat, landing[flat], step[flat], shape, strides, periodic, status,
-                               corner_idx[flat], corner_w[flat], tau[flat], stay[flat])
+                               corner_idx[flat], corner_w[flat], tau[flat], stay[flat], lo_idx, hi_idx, frac)
 
 
 @numba.njit(cache=True, inline="always")
