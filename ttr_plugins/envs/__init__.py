@@ -1,7 +1,12 @@
 """Built-in gymnasium tasks, registered with gymnasium when this module is imported.
 
+* ``TTRPoint-v0``: a point robot to a disk (numpy only), the smallest goal-reaching task.
+* ``TTRCar-v0``: the paper's car task in pybullet (docs/tasks/car.md).
+* ``TTRPlanarQuad-v0``: the paper's planar quadrotor task in pybullet (docs/tasks/planar-quadrotor.md).
+
 gymnasium 1.4 no longer reads env entry points, so registration happens here:
-``gym.make("ttr_plugins.envs:TTRPoint-v0")`` imports this module and then makes the env.
+``gym.make("ttr_plugins.envs:TTRCar-v0")`` imports this module and then makes the env.
+pybullet is imported only when a pybullet env is made.
 """
 
 from __future__ import annotations
