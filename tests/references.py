@@ -46,3 +46,34 @@ def dubins_disk_ttr(states: np.ndarray, radius: float, speed: float = 1.0, max_t
         arc = np.where(arc > 2 * np.pi - 1e-9, 0.0, arc)  # heading already points at the origin
         best = np.minimum(best, (rho * arc + tangent - radius) / speed)
     return best
+
+
+WALL_LOWER, WALL_UPPER, WALL_GOAL_RADIUS = (0.4, -0.5), (0.6, 0.5), 0.2
+"""The solver tests' wall: a box between the goal disk at the origin and the cells behind it."""
+
+
+def wall_detour_ttr(points: np.ndarray) -> np.ndarray:
+    """Isotropic time (speed 1) from points behind the test wall (x >= 0.8, |y| <= 0.3) to the goal
+    disk: around the wall's nearer corner, along its face, then straight to the disk."""
+    (x0, _), (x1, y1) = WALL_LOWER, WALL_UPPER
+    face = x1 - x0
+    to_goal = np.hypot(x0, y1) - WALL_GOAL_RADIUS
+    return np.minimum.reduce(
+        [np.linalg.norm(points - [x1, sign * y1], axis=1) + face + to_goal for sign in (1, -1)]
+    )
+
+
+def double_integrator_band_fraction(values: np.ndarray, states: np.ndarray, radius: float, band: float = 0.2) -> float:
+    """Share of test cells (0.3 < |s|, |x|, |v| < 0.6) whose TTR to the ball of ``radius`` lies in
+    ``[T - max_ball T - band, T + band]``, T the one-switch time to the origin.
+
+    Reaching the ball takes no longer than reaching the origin, and at least T(s) - max over the
+    ball of T (go to the ball, then on to the origin); ``band`` allows first-order smearing of
+    the switching curve.
+    """
+    exact = double_integrator_ttr(states)
+    angles = np.linspace(0, 2 * np.pi, 721)
+    slack = double_integrator_ttr(radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)).max()
+    mask = (np.linalg.norm(states, axis=1) > 0.3) & (np.abs(states[:, 1]) < 0.6) & (np.abs(states[:, 0]) < 0.6)
+    got = values[mask]
+    return float(((got >= exact[mask] - slack - band) & (got <= exact[mask] + band)).mean())

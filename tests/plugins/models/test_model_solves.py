@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.references import double_integrator_ttr
+from tests.references import double_integrator_band_fraction
 from ttr_core.decomposition import Decomposed
 from ttr_core.errors import NotConvergedWarning
 from ttr_core.grid import Grid
@@ -47,13 +47,7 @@ def test_casadi_double_integrator_matches_closed_form():
     radius = 0.05
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (61, 61))
     phi = solve(LaxFriedrichsSolver(), model, grid, Ball((0.0, 0.0), radius), order=2)
-    s = grid.states()
-    exact = double_integrator_ttr(s)
-    angles = np.linspace(0, 2 * np.pi, 721)
-    slack = double_integrator_ttr(radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)).max()
-    mask = (np.linalg.norm(s, axis=1) > 0.3) & (np.abs(s[:, 1]) < 0.6) & (np.abs(s[:, 0]) < 0.6)
-    got = phi.values.ravel()[mask]
-    assert ((got >= exact[mask] - slack - 0.2) & (got <= exact[mask] + 0.2)).mean() > 0.95
+    assert double_integrator_band_fraction(phi.values.ravel(), grid.states(), radius) > 0.95
 
 
 def test_car5d_solves_and_slows_with_weaker_acceleration():

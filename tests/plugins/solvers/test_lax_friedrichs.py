@@ -5,7 +5,14 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.references import double_integrator_ttr, dubins_disk_ttr, isotropic_ttr
+from tests.references import (
+    WALL_LOWER,
+    WALL_UPPER,
+    double_integrator_band_fraction,
+    dubins_disk_ttr,
+    isotropic_ttr,
+    wall_detour_ttr,
+)
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
 from ttr_core.sets import Ball, Box
@@ -48,14 +55,12 @@ def test_error_shrinks_under_refinement(order, min_rate):
 def test_isotropic_with_box_obstacle_goes_around(order, slack):
     """Behind a wall, phi is (slightly above) the shortest path around its corners: no leak through it."""
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
-    wall = Box((0.4, -0.5), (0.6, 0.5))
+    wall = Box(WALL_LOWER, WALL_UPPER)
     phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, order=order)
     s = grid.states()
     behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
     pts = s[behind]
-    exact = np.minimum.reduce([
-        np.linalg.norm(pts - [0.6, sign * 0.5], axis=1) + 0.2 + np.hypot(0.4, 0.5) - 0.2 for sign in (1, -1)
-    ])
+    exact = wall_detour_ttr(pts)
     got = phi.values.ravel()[behind]
     assert (got >= exact - 0.01).all()  # the state constraint at the faces: never below the true time
     assert (got - exact).mean() < slack
@@ -72,15 +77,7 @@ def test_double_integrator_matches_bang_bang():
     radius = 0.05
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
     phi = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), radius), order=2)
-    s = grid.states()
-    exact = double_integrator_ttr(s)
-    angles = np.linspace(0, 2 * np.pi, 721)
-    slack = double_integrator_ttr(radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)).max()
-    mask = (np.linalg.norm(s, axis=1) > 0.3) & (np.abs(s[:, 1]) < 0.6) & (np.abs(s[:, 0]) < 0.6)
-    got = phi.values.ravel()[mask]
-    # LF's dissipation smears the switching curve: allow a first-order band of 0.2 s
-    within = (got >= exact[mask] - slack - 0.2) & (got <= exact[mask] + 0.2)
-    assert within.mean() > 0.95
+    assert double_integrator_band_fraction(phi.values.ravel(), grid.states(), radius) > 0.95
 
 
 def test_dubins_matches_cs_paths():
