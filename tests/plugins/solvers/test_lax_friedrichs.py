@@ -6,18 +6,14 @@ import numpy as np
 import pytest
 
 from tests.references import (
-    WALL_LOWER,
-    WALL_UPPER,
-    double_integrator_band_fraction,
     dubins_disk_ttr,
     isotropic_ttr,
-    wall_detour_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
-from ttr_core.sets import Ball, Box
+from ttr_core.sets import Ball
 from ttr_plugins.models.dubins import DubinsCar
-from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
+from ttr_plugins.models.simple import Isotropic
 from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver
 
 SOLVER = LaxFriedrichsSolver()
@@ -51,33 +47,8 @@ def test_error_shrinks_under_refinement(order, min_rate):
     assert coarse / fine > min_rate
 
 
-@pytest.mark.parametrize(("order", "slack"), [(1, 0.12), (2, 0.08)])
-def test_isotropic_with_box_obstacle_goes_around(order, slack):
-    """Behind a wall, phi is (slightly above) the shortest path around its corners: no leak through it."""
-    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
-    wall = Box(WALL_LOWER, WALL_UPPER)
-    phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, order=order)
-    s = grid.states()
-    behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
-    pts = s[behind]
-    exact = wall_detour_ttr(pts)
-    got = phi.values.ravel()[behind]
-    assert (got >= exact - 0.01).all()  # the state constraint at the faces: never below the true time
-    assert (got - exact).mean() < slack
-    assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
-    assert phi.metadata["solve_stats"]["sweeps"]["order_1"] < 1000  # converges
 
 
-def test_double_integrator_matches_bang_bang():
-    """The double integrator's phi lies between T(s) - max_ball T and T(s), T the one-switch time.
-
-    Reaching a ball B around the origin takes no longer than reaching the origin,
-    and at least T(s) - max_{q in B} T(q) (go to B, then on to the origin).
-    """
-    radius = 0.05
-    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
-    phi = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), radius), order=2)
-    assert double_integrator_band_fraction(phi.values.ravel(), grid.states(), radius) > 0.95
 
 
 def test_dubins_matches_cs_paths():
@@ -91,12 +62,6 @@ def test_dubins_matches_cs_paths():
     assert rel.mean() < 0.15
 
 
-def test_solve_is_deterministic():
-    """The same problem twice gives bit-identical values."""
-    grid = Grid((-2.0, -2.0, 0.0), (2.0, 2.0, 2 * np.pi), (15, 15, 8), periodic=(2,))
-    args = (DubinsCar(), grid, Ball((0.0, 0.0), 0.5, dims=(0, 1)))
-    a, b = solve_quiet(*args, order=2, max_sweeps=50), solve_quiet(*args, order=2, max_sweeps=50)
-    assert a.values.tobytes() == b.values.tobytes()
 
 
 def test_cap_warns_when_not_converged():

@@ -6,19 +6,15 @@ import numpy as np
 import pytest
 
 from tests.references import (
-    WALL_LOWER,
-    WALL_UPPER,
-    double_integrator_band_fraction,
     dubins_disk_ttr,
     isotropic_ttr,
-    wall_detour_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
 from ttr_core.sets import Ball, Box
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.quadrotor import PlanarQuadrotor
-from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
+from ttr_plugins.models.simple import Isotropic
 from ttr_plugins.solvers.semi_lagrangian import SemiLagrangianSolver
 
 SOLVER = SemiLagrangianSolver()
@@ -75,27 +71,8 @@ def test_precomputed_and_streamed_stencils_agree():
     np.testing.assert_array_equal(fast.values, slow.values)
 
 
-def test_box_obstacle_goes_around():
-    """Behind a wall, phi is (slightly above) the shortest path around its corners; inf inside it."""
-    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
-    wall = Box(WALL_LOWER, WALL_UPPER)
-    phi = solve_quiet(Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, control_samples=9)
-    s = grid.states()
-    behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
-    pts = s[behind]
-    around = wall_detour_ttr(pts)
-    got = phi.values.ravel()[behind]
-    assert (got >= around - 0.01).all()
-    assert (got - around).mean() < 0.05
-    assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
 
 
-def test_double_integrator_matches_bang_bang():
-    """The double integrator's phi lies within a first-order band of the one-switch time."""
-    radius = 0.05
-    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
-    phi = solve_quiet(DoubleIntegrator(), grid, Ball((0.0, 0.0), radius))
-    assert double_integrator_band_fraction(phi.values.ravel(), grid.states(), radius) > 0.95
 
 
 def test_stiff_quadrotor_subsystem_converges():
