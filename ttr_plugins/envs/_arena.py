@@ -80,11 +80,10 @@ class Arena:
         return np.asarray(rgba, dtype=np.uint8).reshape(size, size, 4)[:, :, :3].copy()
 
     def close(self) -> None:
-        """Disconnect the physics client."""
-        try:
+        """Disconnect the physics client (a second call is a no-op)."""
+        if self.client is not None:
             self.client.disconnect()
-        except Exception:  # noqa: BLE001  (already disconnected)
-            pass
+            self.client = None
 
 
 def walls(lower: Sequence[float], upper: Sequence[float], thickness: float, height: float,
