@@ -21,6 +21,28 @@ from ttr_core.sets import Set
 from ttr_core.ttr import TTRFunction
 
 
+def check_setting(name: str, value: Any, valid: bool | tuple, requirement: str = "") -> None:
+    """Raise :class:`SolverError` naming the setting unless ``valid``.
+
+    Args:
+        name: the setting, e.g. ``"tol"``.
+        value: its value.
+        valid: a flag, or a tuple of the allowed values.
+        requirement: what a valid value is, e.g. ``"positive"`` (for flags).
+
+    Example:
+        >>> check_setting("order", 3, (1, 2))
+        Traceback (most recent call last):
+        ...
+        ttr_core.errors.SolverError: order must be one of (1, 2); got 3
+    """
+    if isinstance(valid, tuple):
+        if value not in valid:
+            raise SolverError(f"{name} must be one of {valid}; got {value!r}")
+    elif not valid:
+        raise SolverError(f"{name} must be {requirement}; got {value!r}")
+
+
 @dataclass(frozen=True)
 class SolveProgress:
     """One progress report from a running solve.

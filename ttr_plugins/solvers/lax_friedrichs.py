@@ -17,10 +17,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
-from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.errors import NotConvergedWarning
 from ttr_core.grid import Grid
 from ttr_core.sets import Set
-from ttr_core.solver import ProgressCallback, SolveProgress, Solver
+from ttr_core.solver import ProgressCallback, SolveProgress, Solver, check_setting
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as kernels
 from ttr_plugins.solvers._common import cell_status, goal_extension
@@ -52,16 +52,11 @@ class LaxFriedrichsSettings:
     goal_boundary: str = "subcell"
 
     def __post_init__(self) -> None:
-        if self.order not in (1, 2):
-            raise SolverError(f"order must be 1 or 2; got {self.order!r}")
-        if not self.tol > 0:
-            raise SolverError(f"tol must be positive; got {self.tol!r}")
-        if self.max_sweeps < 1:
-            raise SolverError(f"max_sweeps must be at least 1; got {self.max_sweeps!r}")
-        if self.dissipation not in ("local", "global"):
-            raise SolverError(f"dissipation must be 'local' or 'global'; got {self.dissipation!r}")
-        if self.goal_boundary not in ("subcell", "staircase"):
-            raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
+        check_setting("order", self.order, (1, 2))
+        check_setting("tol", self.tol, self.tol > 0, "positive")
+        check_setting("max_sweeps", self.max_sweeps, self.max_sweeps >= 1, "at least 1")
+        check_setting("dissipation", self.dissipation, ("local", "global"))
+        check_setting("goal_boundary", self.goal_boundary, ("subcell", "staircase"))
 
 
 def hamiltonian_data(model: Dynamics, states: np.ndarray, control_samples: int) -> dict[str, Any]:

@@ -30,10 +30,10 @@ from typing import ClassVar
 import numpy as np
 
 from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
-from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.errors import NotConvergedWarning
 from ttr_core.grid import Grid
 from ttr_core.sets import Set
-from ttr_core.solver import ProgressCallback, SolveProgress, Solver
+from ttr_core.solver import ProgressCallback, SolveProgress, Solver, check_setting
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
@@ -80,20 +80,14 @@ class SemiLagrangianSettings:
     locking: str = "auto"
 
     def __post_init__(self) -> None:
-        if self.locking not in ("auto", "block", "axes"):
-            raise SolverError(f"locking must be 'auto', 'block' or 'axes'; got {self.locking!r}")
-        if self.integrator not in ("rk2", "euler"):
-            raise SolverError(f"integrator must be 'rk2' or 'euler'; got {self.integrator!r}")
-        if not 0 < self.cfl <= 4:
-            raise SolverError(f"cfl must be in (0, 4]; got {self.cfl!r}")
-        if not self.tol > 0:
-            raise SolverError(f"tol must be positive; got {self.tol!r}")
-        if self.max_sweeps < 1:
-            raise SolverError(f"max_sweeps must be at least 1; got {self.max_sweeps!r}")
-        if self.control_samples is not None and self.control_samples < 2:
-            raise SolverError(f"control_samples must be at least 2; got {self.control_samples!r}")
-        if self.goal_boundary not in ("subcell", "staircase"):
-            raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
+        check_setting("locking", self.locking, ("auto", "block", "axes"))
+        check_setting("integrator", self.integrator, ("rk2", "euler"))
+        check_setting("cfl", self.cfl, 0 < self.cfl <= 4, "in (0, 4]")
+        check_setting("tol", self.tol, self.tol > 0, "positive")
+        check_setting("max_sweeps", self.max_sweeps, self.max_sweeps >= 1, "at least 1")
+        samples = self.control_samples
+        check_setting("control_samples", samples, samples is None or samples >= 2, "at least 2 (or None)")
+        check_setting("goal_boundary", self.goal_boundary, ("subcell", "staircase"))
 
 
 def landing_points(

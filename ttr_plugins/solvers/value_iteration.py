@@ -40,7 +40,7 @@ from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
 from ttr_core.interpolate import interpolate_torch, stencil_torch
 from ttr_core.sets import Set
-from ttr_core.solver import ProgressCallback, SolveProgress, Solver
+from ttr_core.solver import ProgressCallback, SolveProgress, Solver, check_setting
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as kernels
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
@@ -84,24 +84,16 @@ class ValueIterationSettings:
     evaluation_steps: int = 4
 
     def __post_init__(self) -> None:
-        if not 0 < self.cfl:
-            raise SolverError(f"cfl must be positive; got {self.cfl!r}")
-        if self.dt is not None and not self.dt > 0:
-            raise SolverError(f"dt must be positive; got {self.dt!r}")
-        if not self.tol > 0:
-            raise SolverError(f"tol must be positive; got {self.tol!r}")
-        if self.max_iterations < 1:
-            raise SolverError(f"max_iterations must be at least 1; got {self.max_iterations!r}")
-        if self.control_samples is not None and self.control_samples < 2:
-            raise SolverError(f"control_samples must be at least 2; got {self.control_samples!r}")
-        if self.evaluation_steps < 0:
-            raise SolverError(f"evaluation_steps must be >= 0; got {self.evaluation_steps!r}")
-        if self.boundary not in ("clamp", "constraint"):
-            raise SolverError(f"boundary must be 'clamp' or 'constraint'; got {self.boundary!r}")
-        if self.goal_boundary not in ("subcell", "staircase"):
-            raise SolverError(f"goal_boundary must be 'subcell' or 'staircase'; got {self.goal_boundary!r}")
-        if self.dtype not in ("float64", "float32"):
-            raise SolverError(f"dtype must be 'float64' or 'float32'; got {self.dtype!r}")
+        check_setting("cfl", self.cfl, self.cfl > 0, "positive")
+        check_setting("dt", self.dt, self.dt is None or self.dt > 0, "positive (or None)")
+        check_setting("tol", self.tol, self.tol > 0, "positive")
+        check_setting("max_iterations", self.max_iterations, self.max_iterations >= 1, "at least 1")
+        samples = self.control_samples
+        check_setting("control_samples", samples, samples is None or samples >= 2, "at least 2 (or None)")
+        check_setting("evaluation_steps", self.evaluation_steps, self.evaluation_steps >= 0, ">= 0")
+        check_setting("boundary", self.boundary, ("clamp", "constraint"))
+        check_setting("goal_boundary", self.goal_boundary, ("subcell", "staircase"))
+        check_setting("dtype", self.dtype, ("float64", "float32"))
 
 
 def self_excluded_stencils(grid: Grid, landing: list) -> tuple[Any, Any, Any, Any]:
