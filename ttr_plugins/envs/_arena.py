@@ -1,10 +1,12 @@
-"""A headless pybullet arena shared by the paper's two tasks: static boxes, a goal marker, a camera."""
+"""What the paper's two pybullet tasks share: a headless arena (static boxes, a goal marker,
+a camera) and :class:`ArenaTask`, the env base with the sparse outcome, rendering and closing."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, ClassVar, Sequence
 
+import gymnasium as gym
 import numpy as np
 
 
@@ -84,6 +86,40 @@ class Arena:
         if self.client is not None:
             self.client.disconnect()
             self.client = None
+
+
+class ArenaTask(gym.Env):
+    """What the pybullet tasks share: the paper's sparse outcome, the camera, closing the world.
+
+    Subclasses build ``self._world`` (an :class:`Arena`) on their first reset, set
+    ``goal_lower`` / ``goal_upper`` and the class attribute ``camera``.
+
+    Attributes:
+        camera: keyword arguments of :meth:`Arena.render` (``eye``, ``target``, ``up``, ``extent``).
+    """
+
+    camera: ClassVar[dict[str, Any]]
+    render_mode: str | None = None
+    _world: Arena | None = None
+
+    def _outcome(self, goal_state: np.ndarray, collision: bool) -> tuple[float, bool, dict]:
+        """Sparse reward (+1000 goal, -400 collision, else 0), termination and info for one step."""
+        success = not collision and bool(np.all(goal_state >= self.goal_lower) and np.all(goal_state <= self.goal_upper))
+        reward = -400.0 if collision else (1000.0 if success else 0.0)
+        return reward, success or collision, {"is_success": success, "collision": collision}
+
+    def render(self) -> np.ndarray | None:
+        """An RGB image ``(320, 320, 3)`` with the goal and obstacles, for ``render_mode="rgb_array"``."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._world is None:
+            self.reset()
+        return self._world.render(**self.camera)
+
+    def close(self) -> None:
+        if self._world is not None:
+            self._world.close()
+            self._world = None
 
 
 def walls(lower: Sequence[float], upper: Sequence[float], thickness: float, height: float,

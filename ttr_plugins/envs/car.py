@@ -16,12 +16,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from ttr_adapters.pybullet import body_state, in_collision, lidar, planar_ray_directions
-from ttr_plugins.envs._arena import Arena, BoxObstacle, walls
+from ttr_plugins.envs._arena import Arena, ArenaTask, BoxObstacle, walls
 
 ARENA = ((-5.0, -5.0), (5.0, 5.0))
 OBSTACLES = (
@@ -34,7 +33,7 @@ START_LOWER, START_UPPER = (-1.0, -4.0), (1.0, -3.0)
 BODY_RADIUS, WHEEL_RADIUS, TRACK = 0.17, 0.035, 0.23
 
 
-class TTRCarEnv(gym.Env):
+class TTRCarEnv(ArenaTask):
     """Differential-drive robot to the paper's goal region, sparse reward, 8-beam lidar.
 
     Args:
@@ -51,6 +50,7 @@ class TTRCarEnv(gym.Env):
         arena: ``((x0, y0), (x1, y1))``, the walled area.
     """
 
+    camera = dict(eye=(0, 0, 30), target=(0, 0, 0), up=(0, 1, 0), extent=11.0)
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(
@@ -159,21 +159,8 @@ class TTRCarEnv(gym.Env):
         obs = self._observation()
         s = self.low_dim_state()
         s[2] = (s[2] + np.pi) % (2 * np.pi) - np.pi
-        success = not collision and bool(np.all(s >= self.goal_lower) and np.all(s <= self.goal_upper))
-        reward = -400.0 if collision else (1000.0 if success else 0.0)
-        return obs, reward, success or collision, False, {"is_success": success, "collision": collision}
-
-    def render(self) -> np.ndarray | None:
-        if self.render_mode != "rgb_array":
-            return None
-        if self._world is None:
-            self.reset()
-        return self._world.render(eye=(0, 0, 30), target=(0, 0, 0), up=(0, 1, 0), extent=11.0)
-
-    def close(self) -> None:
-        if self._world is not None:
-            self._world.close()
-            self._world = None
+        reward, terminated, info = self._outcome(s, collision)
+        return obs, reward, terminated, False, info
 
     # -- geometry for the TTR config ---------------------------------------------------------
     def ttr_config(self, shape: tuple[int, int, int] = (81, 81, 48), inflate: float | None = None) -> dict:

@@ -18,12 +18,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from ttr_adapters.pybullet import in_collision, lidar, pitch_from_quaternion, planar_ray_directions
-from ttr_plugins.envs._arena import Arena, BoxObstacle, walls
+from ttr_plugins.envs._arena import Arena, ArenaTask, BoxObstacle, walls
 from ttr_plugins.models.quadrotor import PlanarQuadrotor
 
 ARENA = ((0.0, 0.0), (6.0, 11.0))  # (x0, z0), (x1, z1)
@@ -35,7 +34,7 @@ GOAL_LOWER, GOAL_UPPER = (3.5, 8.5, 0.45), (4.5, 9.5, 1.05)  # on (x, z, psi)
 START_LOWER, START_UPPER = (2.5, 2.5), (3.5, 3.5)
 
 
-class TTRPlanarQuadEnv(gym.Env):
+class TTRPlanarQuadEnv(ArenaTask):
     """Planar quadrotor to the paper's goal region, sparse reward, 8-beam lidar.
 
     Args:
@@ -50,6 +49,7 @@ class TTRPlanarQuadEnv(gym.Env):
         obstacles: the fixed obstacles (walls and ground not included).
     """
 
+    camera = dict(eye=(3.0, -30.0, 5.5), target=(3.0, 0.0, 5.5), up=(0, 0, 1), extent=12.0)
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
 
     def __init__(
@@ -145,21 +145,8 @@ class TTRPlanarQuadEnv(gym.Env):
         obs = self._observation()
         x, _, z, _, psi, _ = self._state
         s = np.array([x, z, psi])
-        success = not collision and bool(np.all(s >= self.goal_lower) and np.all(s <= self.goal_upper))
-        reward = -400.0 if collision else (1000.0 if success else 0.0)
-        return obs, reward, success or collision, False, {"is_success": success, "collision": collision}
-
-    def render(self) -> np.ndarray | None:
-        if self.render_mode != "rgb_array":
-            return None
-        if self._world is None:
-            self.reset()
-        return self._world.render(eye=(3.0, -30.0, 5.5), target=(3.0, 0.0, 5.5), up=(0, 0, 1), extent=12.0)
-
-    def close(self) -> None:
-        if self._world is not None:
-            self._world.close()
-            self._world = None
+        reward, terminated, info = self._outcome(s, collision)
+        return obs, reward, terminated, False, info
 
     def ttr_config(self, points: tuple[int, ...] = (21, 13, 21, 13, 21, 13)) -> dict:
         """A TTR config dict for this env: the decomposed planar quadrotor on the arena's grid.
