@@ -1,4 +1,5 @@
-"""Closed-form checks every grid solver must pass: obstacles, the double integrator, determinism."""
+"""Closed-form checks every grid solver must pass: isotropic motion and refinement, obstacles,
+the double integrator, determinism."""
 
 import warnings
 
@@ -9,6 +10,7 @@ from tests.references import (
     WALL_LOWER,
     WALL_UPPER,
     double_integrator_band_fraction,
+    isotropic_ttr,
     wall_detour_ttr,
 )
 from ttr_core.errors import NotConvergedWarning
@@ -24,7 +26,20 @@ SOLVERS = {
     "semi_lagrangian": ("semi_lagrangian", {}, 0.05),
     "value_iteration": ("value_iteration", {}, 0.08),
 }
-BALL_SAMPLES = {"semi_lagrangian": 9, "value_iteration": 9}  # isotropic motion's ball of controls
+# name -> mean-error bound of isotropic motion at (2-D, 41^2) and (3-D, 21^3); max error < 4x it
+ISOTROPIC_TOL = {
+    "lax_friedrichs-1": {2: 0.03, 3: 0.1},
+    "lax_friedrichs-2": {2: 0.003, 3: 0.02},
+    "semi_lagrangian": {2: 0.004, 3: 0.02},
+    "value_iteration": {2: 0.005, 3: 0.03},
+}
+# name -> least ratio of mean errors at h and h/2 (isotropic 2-D, 21^2 vs 41^2)
+REFINEMENT_RATE = {"lax_friedrichs-1": 1.5, "lax_friedrichs-2": 3.0, "semi_lagrangian": 1.6, "value_iteration": 1.6}
+
+
+def ball_samples(name, dim):
+    """Control samples of isotropic motion's ball for the sampling solvers (LF uses the exact ball)."""
+    return {"control_samples": 9 if dim == 2 else 5} if not name.startswith("lax_friedrichs") else {}
 
 
 def solve(name, *args, **extra):
@@ -38,13 +53,35 @@ def solve(name, *args, **extra):
     return phi, not any(issubclass(w.category, NotConvergedWarning) for w in caught)
 
 
+def isotropic_error(name, n, dim=2):
+    grid = Grid((-1.0,) * dim, (1.0,) * dim, (n,) * dim)
+    phi, _ = solve(name, Isotropic(dim=dim, max_speed=2.0), grid, Ball((0.0,) * dim, 0.3), **ball_samples(name, dim))
+    return np.abs(phi.values.ravel() - isotropic_ttr(grid.states(), np.zeros(dim), 0.3, speed=2.0))
+
+
+@pytest.mark.parametrize(("dim", "n"), [(2, 41), (3, 21)])
+@pytest.mark.parametrize("name", SOLVERS)
+def test_isotropic_matches_distance(name, dim, n):
+    """For ds/dt = u, |u| <= c, phi equals distance to the goal over c."""
+    err = isotropic_error(name, n, dim)
+    tol = ISOTROPIC_TOL[name][dim]
+    assert err.mean() < tol
+    assert err.max() < 4 * tol
+
+
+@pytest.mark.parametrize("name", SOLVERS)
+def test_error_shrinks_under_refinement(name):
+    """Halving h cuts the mean error by at least the solver's expected rate."""
+    assert isotropic_error(name, 21).mean() / isotropic_error(name, 41).mean() > REFINEMENT_RATE[name]
+
+
 @pytest.mark.parametrize("name", SOLVERS)
 def test_box_obstacle_goes_around(name):
     """Behind a wall, phi is the shortest path around its corners (never below it, a little above),
     inf inside it, and the solve converges."""
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
     wall = Box(WALL_LOWER, WALL_UPPER)
-    extra = {"control_samples": BALL_SAMPLES[name]} if name in BALL_SAMPLES else {}
+    extra = ball_samples(name, 2)
     phi, converged = solve(name, Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, **extra)
     assert converged
     s = grid.states()

@@ -7,7 +7,6 @@ import pytest
 
 from tests.references import (
     dubins_disk_ttr,
-    isotropic_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
@@ -25,26 +24,6 @@ def solve_quiet(*args, **kwargs):
         return SOLVER.solve(*args, **kwargs)
 
 
-def isotropic_error(n, order, dim=2):
-    grid = Grid((-1.0,) * dim, (1.0,) * dim, (n,) * dim)
-    phi = solve_quiet(Isotropic(dim=dim, max_speed=2.0), grid, Ball((0.0,) * dim, 0.3), order=order)
-    exact = isotropic_ttr(grid.states(), np.zeros(dim), 0.3, speed=2.0)
-    return np.abs(phi.values.ravel() - exact)
-
-
-@pytest.mark.parametrize(("dim", "n", "order", "tol"), [(2, 41, 1, 0.03), (2, 41, 2, 0.003), (3, 21, 1, 0.1), (3, 21, 2, 0.02)])
-def test_isotropic_matches_distance(dim, n, order, tol):
-    """For ds/dt = u, |u| <= c, phi equals distance to the goal over c."""
-    err = isotropic_error(n, order, dim)
-    assert err.mean() < tol
-    assert err.max() < 4 * tol
-
-
-@pytest.mark.parametrize(("order", "min_rate"), [(1, 1.5), (2, 3.0)])
-def test_error_shrinks_under_refinement(order, min_rate):
-    """Halving h cuts the mean error by at least 2^(expected order - slack)."""
-    coarse, fine = isotropic_error(21, order).mean(), isotropic_error(41, order).mean()
-    assert coarse / fine > min_rate
 
 
 

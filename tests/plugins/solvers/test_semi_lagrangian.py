@@ -7,7 +7,6 @@ import pytest
 
 from tests.references import (
     dubins_disk_ttr,
-    isotropic_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
@@ -26,24 +25,10 @@ def solve_quiet(*args, **kwargs):
         return SOLVER.solve(*args, **kwargs)
 
 
-def isotropic_error(n, dim=2, **settings):
-    grid = Grid((-1.0,) * dim, (1.0,) * dim, (n,) * dim)
-    samples = 9 if dim == 2 else 5
-    phi = solve_quiet(Isotropic(dim=dim, max_speed=2.0), grid, Ball((0.0,) * dim, 0.3), control_samples=samples, **settings)
-    return np.abs(phi.values.ravel() - isotropic_ttr(grid.states(), np.zeros(dim), 0.3, speed=2.0))
 
 
-@pytest.mark.parametrize(("dim", "n", "tol"), [(2, 41, 0.004), (3, 21, 0.02)])
-def test_isotropic_matches_distance(dim, n, tol):
-    """For ds/dt = u, |u| <= c, phi equals distance to the goal over c."""
-    err = isotropic_error(n, dim)
-    assert err.mean() < tol
-    assert err.max() < 4 * tol
 
 
-def test_error_shrinks_under_refinement():
-    """Halving h cuts the mean error."""
-    assert isotropic_error(21).mean() / isotropic_error(41).mean() > 1.6
 
 
 def test_rk2_beats_euler_on_dubins():

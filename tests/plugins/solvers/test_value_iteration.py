@@ -27,25 +27,10 @@ def solve_quiet(*args, **kwargs):
         return SOLVER.solve(*args, **kwargs)
 
 
-def isotropic_error(n, dim=2, **settings):
-    grid = Grid((-1.0,) * dim, (1.0,) * dim, (n,) * dim)
-    samples = 9 if dim == 2 else 5
-    phi = solve_quiet(Isotropic(dim=dim, max_speed=2.0), grid, Ball((0.0,) * dim, 0.3), control_samples=samples, **settings)
-    exact = isotropic_ttr(grid.states(), np.zeros(dim), 0.3, speed=2.0)
-    return np.abs(phi.values.ravel() - exact)
 
 
-@pytest.mark.parametrize(("dim", "n", "tol"), [(2, 41, 0.005), (3, 21, 0.03)])
-def test_isotropic_matches_distance(dim, n, tol):
-    """For ds/dt = u, |u| <= c, phi equals distance to the goal over c."""
-    err = isotropic_error(n, dim)
-    assert err.mean() < tol
-    assert err.max() < 4 * tol
 
 
-def test_error_shrinks_under_refinement():
-    """Halving h cuts the mean error (first order in h at fixed CFL)."""
-    assert isotropic_error(21).mean() / isotropic_error(41).mean() > 1.6
 
 
 def test_precomputed_and_streamed_stencils_agree():
