@@ -21,9 +21,10 @@ allowed, so paths never cut through or past obstacle cells. Locking: a cell is
 recomputed only after a cell of its (2 ceil(cfl) + 1)^d block changed by more
 than ``lock_tol``.
 
-Stencils are either precomputed for every cell
-(:func:`~ttr_plugins.solvers._sl_stencils.build_stencils`, fast, memory ``N K 2^d``
-entries) or rebuilt at each visit (``precomputed=False``).
+Stencils are stored once per class of translated cells
+(:mod:`~ttr_plugins.solvers._sl_classes`; memory ``C K 2^d`` entries) and
+rebuilt at each visit for cells near an edge of an invariant axis or an obstacle
+(or for every cell when the classes do not fit in memory).
 A control whose stencil still touches an unreached cell (phi >= BIG/2) is
 used only when no control has a fully reached stencil (see :func:`_best_value`).
 """
@@ -38,15 +39,18 @@ from ttr_plugins.solvers._sl_stencils import _cell_stencils
 
 
 @numba.njit(cache=True, inline="always")
-def _best_value(phi, taint, idx, w, tau, stay, best, best_taint):
-    """``min(best, min_k (tau_k + sum_j w_kj phi_j) / stay_k)`` and the taint of the winner.
+def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
+    """``min(best, min_k (tau_k + sum_j w_kj phi_j))`` and the taint of the winner.
 
+    Control ``k`` has ``nnz[k]`` corners; corner ``j`` is cell ``base + idx[k, j]``
+    (``base`` 0 for flat indices, the cell itself for class offsets), with the
+    normalised weights of :func:`~ttr_plugins.solvers._sl_stencils._cell_stencils`.
     Controls whose stencil touches an unreached cell (phi >= BIG/2) count only when
     no control has a fully reached stencil: every candidate is a Bellman update of
     an upper bound, so phi stays an upper bound either way. The taint
-    ``sum_j w_kj taint_j / stay_k`` (unreached cells: 1) is the share of the value
-    that comes from never-reached cells; the solver reports cells whose final taint
-    exceeds a tolerance as unreachable and removes the (tiny) taint from the rest.
+    ``sum_j w_kj taint_j`` (unreached cells: 1) is the share of the value that comes
+    from never-reached cells; the solver reports cells whose final taint exceeds a
+    tolerance as unreachable and removes the (tiny) taint from the rest.
     """
     half_big = BIG / 2
     clean = np.inf
@@ -57,44 +61,43 @@ def _best_value(phi, taint, idx, w, tau, stay, best, best_taint):
         if tau[c] == np.inf:
             continue
         acc = tau[c]
-        reached = True
-        for corner in range(idx.shape[1]):
-            wc = w[c, corner]
-            if wc != 0.0:
-                value = phi[idx[c, corner]]
-                reached = reached and value < half_big
-                acc += wc * value
-        value = acc / stay[c]
-        if reached:
-            if value < clean:
-                clean, clean_control = value, c
-        elif value < polluted:
-            polluted, polluted_control = value, c
+        top = 0.0
+        for j in range(nnz[c]):
+            value = phi[base + idx[c, j]]
+            top = max(top, value)
+            acc += w[c, j] * value
+        if top < half_big:
+            if acc < clean:
+                clean, clean_control = acc, c
+        elif acc < polluted:
+            polluted, polluted_control = acc, c
     candidate, control = (clean, clean_control) if clean_control >= 0 else (polluted, polluted_control)
     if control < 0 or candidate >= best:
         return best, best_taint
     tacc = 0.0  # the taint of the winning control only
-    for corner in range(idx.shape[1]):
-        wc = w[control, corner]
-        if wc != 0.0:
-            tacc += wc * taint[idx[control, corner]]
-    return candidate, tacc / stay[control]
+    for j in range(nnz[control]):
+        tacc += w[control, j] * taint[base + idx[control, j]]
+    return candidate, tacc
 
 
 @numba.njit(cache=True, nogil=True)
-def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, precomputed, corner_idx, corner_w, tau,
-          stay, ascending, lock_tol, radius, axis_only):
+def sweep(phi, taint, status, active, regular, shape, strides, periodic, class_strides, delta, step, corner_off,
+          corner_w, nnz, tau, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
-    (BIG when a cell was reached for the first time)."""
+    (BIG when a cell was reached for the first time).
+
+    Regular cells read their class's stencil (``corner_off`` offsets, ``corner_w``,
+    ``nnz``, ``tau``); the others rebuild it from the class's ``delta`` and ``step``.
+    """
     d = shape.shape[0]
     n_cells = phi.shape[0]
     n_controls = step.shape[1]
     counter = np.zeros(d, dtype=np.int64)
     cur = np.zeros(d, dtype=np.int64)
-    idx_buf = np.zeros((n_controls, 1 << d), dtype=corner_idx.dtype)
+    idx_buf = np.zeros((n_controls, 1 << d), dtype=np.int64)
     w_buf = np.zeros((n_controls, 1 << d), dtype=corner_w.dtype)
+    nnz_buf = np.zeros(n_controls, dtype=nnz.dtype)
     tau_buf = np.empty(n_controls)
-    stay_buf = np.empty(n_controls)
     lo_buf = np.empty(d, dtype=np.int64)
     hi_buf = np.empty(d, dtype=np.int64)
     frac_buf = np.empty(d)
@@ -102,10 +105,12 @@ def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, p
     max_change = 0.0
     for _ in range(n_cells):
         flat = 0
+        cls = 0
         for k in range(d):
             i = counter[k] if ascending[k] else shape[k] - 1 - counter[k]
             cur[k] = i
             flat += i * strides[k]
+            cls += i * class_strides[k]
         k = d - 1
         while k >= 0:  # odometer, last dimension fastest
             counter[k] += 1
@@ -117,13 +122,13 @@ def sweep(phi, taint, status, active, shape, strides, periodic, landing, step, p
             continue
         active[flat] = False
         phi0 = phi[flat]
-        if precomputed:
-            best, best_taint = _best_value(phi, taint, corner_idx[flat], corner_w[flat], tau[flat], stay[flat],
+        if regular[flat]:
+            best, best_taint = _best_value(phi, taint, flat, corner_off[cls], corner_w[cls], nnz[cls], tau[cls],
                                            phi0, taint[flat])
         else:
-            _cell_stencils(flat, landing[flat], step[flat], shape, strides, periodic, status,
-                           idx_buf, w_buf, tau_buf, stay_buf, lo_buf, hi_buf, frac_buf)
-            best, best_taint = _best_value(phi, taint, idx_buf, w_buf, tau_buf, stay_buf, phi0, taint[flat])
+            _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,
+                           idx_buf, w_buf, nnz_buf, tau_buf, lo_buf, hi_buf, frac_buf)
+            best, best_taint = _best_value(phi, taint, 0, idx_buf, w_buf, nnz_buf, tau_buf, phi0, taint[flat])
         if best < phi0:
             change = phi0 - best
             phi[flat] = best

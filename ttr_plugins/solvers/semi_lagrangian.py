@@ -39,6 +39,7 @@ from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
 from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
+from ttr_plugins.solvers._sl_classes import StencilClasses, invariant_axes, regular_cells
 
 _PARALLEL_KERNELS = threading.Lock()
 """Serializes the numba ``parallel=True`` kernels across threads (see SemiLagrangianSolver)."""
@@ -90,10 +91,43 @@ class SemiLagrangianSettings:
         check_setting("goal_boundary", self.goal_boundary, ("subcell", "staircase"))
 
 
-def landing_points(
-    model: Dynamics, grid: Grid, states: np.ndarray, controls: np.ndarray, cfl: float, integrator: str
+@dataclass(frozen=True)
+class DynamicsSamples:
+    """``f`` sampled on every grid cell, in the form the compiled kernels read.
+
+    Attributes:
+        mode: 0 for control-affine ``f0 + G a``, 2 for ``f`` per sampled control.
+        f0: drift, shape ``(N, n)`` (mode 0; else a dummy).
+        G: control Jacobian, shape ``(N, n, m)`` (mode 0; else a dummy).
+        F: ``f(s, a_k)``, shape ``(N, K, n)`` (mode 2; else a dummy).
+    """
+
+    mode: int
+    f0: np.ndarray
+    G: np.ndarray
+    F: np.ndarray
+
+    @classmethod
+    def of(cls, model: Dynamics, states: np.ndarray, controls: np.ndarray) -> DynamicsSamples:
+        """Samples of ``model`` at ``states`` ``(N, n)`` for ``controls`` ``(K, m)``."""
+        n = states.shape[1]
+        if isinstance(model, ControlAffineDynamics):
+            f0 = np.ascontiguousarray(model.drift(states), dtype=float)
+            G = np.ascontiguousarray(model.control_jacobian(states), dtype=float)
+            return cls(0, f0, G, np.zeros((1, 1, n)))
+        F = np.ascontiguousarray(sampled_derivatives(model, states, controls), dtype=float)
+        return cls(2, np.zeros((1, n)), np.zeros((1, n, 1)), F)
+
+    @property
+    def fields(self) -> list[np.ndarray]:
+        """The per-cell arrays, each with one row per cell."""
+        return [self.f0, self.G] if self.mode == 0 else [self.F]
+
+
+def landing_offsets(
+    samples: DynamicsSamples, grid: Grid, cells: np.ndarray, controls: np.ndarray, cfl: float, integrator: str
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Where each control carries each grid state in one step, in index units.
+    """Where each control carries each of ``cells`` in one step, as offsets in index units.
 
     The step ``tau = cfl / max_i (|f_i(s, a)| / h_i)`` crosses ``cfl`` cells along
     the fastest dimension. ``"rk2"`` is the explicit midpoint rule,
@@ -102,35 +136,27 @@ def landing_points(
     Dubins benchmark cuts the mean error from 1.8 % (``"euler"``) to 0.5 %.
 
     Args:
-        model: the dynamics, sampled once on the grid (drift and Jacobian for
-            control-affine models, ``f`` per control otherwise).
+        samples: the dynamics sampled on the grid.
         grid: the grid.
-        states: ``grid.states()``, shape ``(N, n)``.
+        cells: flat indices of the cells, shape ``(M,)``.
         controls: the control sample, shape ``(K, m)``.
         cfl: cells crossed per step.
         integrator: ``"euler"`` or ``"rk2"``.
 
     Returns:
-        ``(landing, step)``: shapes ``(N, K, n)`` (index units) and ``(N, K)``
-        (inf where the control does not move the state).
+        ``(delta, step)``: shapes ``(M, K, n)`` (index units, at most ``cfl`` in
+        magnitude) and ``(M, K)`` (inf where the control does not move the state).
     """
-    n = grid.ndim
-    if isinstance(model, ControlAffineDynamics):
-        mode, F = 0, np.zeros((1, 1, n))
-        f0 = np.ascontiguousarray(model.drift(states), dtype=float)
-        G = np.ascontiguousarray(model.control_jacobian(states), dtype=float)
-    else:
-        mode, f0, G = 2, np.zeros((1, n)), np.zeros((1, n, 1))
-        F = np.ascontiguousarray(sampled_derivatives(model, states, controls), dtype=float)
-    landing = np.empty((grid.size, len(controls), n))
-    step = np.empty((grid.size, len(controls)))
+    delta = np.empty((len(cells), len(controls), grid.ndim))
+    step = np.empty((len(cells), len(controls)))
     with _PARALLEL_KERNELS:
         stencils.build_landing(
-            np.asarray(grid.shape, dtype=np.int64), np.asarray(grid.strides, dtype=np.int64),
-            np.asarray(grid.is_periodic, dtype=np.bool_), np.asarray(grid.spacing, dtype=float), mode, f0, G,
-            np.ascontiguousarray(controls, dtype=float), F, float(cfl), integrator == "rk2", landing, step,
+            np.ascontiguousarray(cells, dtype=np.int64), np.asarray(grid.shape, dtype=np.int64),
+            np.asarray(grid.strides, dtype=np.int64), np.asarray(grid.is_periodic, dtype=np.bool_),
+            np.asarray(grid.spacing, dtype=float), samples.mode, samples.f0, samples.G,
+            np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl), integrator == "rk2", delta, step,
         )  # fmt: skip
-    return landing, step
+    return delta, step
 
 
 class SemiLagrangianSolver(Solver):
@@ -158,7 +184,12 @@ class SemiLagrangianSolver(Solver):
         status = cell_status(grid, states, goal, obstacles)
         controls = control_set_samples(model, settings.control_samples)
         n, n_controls = grid.ndim, len(controls)
-        landing, step = landing_points(model, grid, states, controls, settings.cfl, settings.integrator)
+        radius = int(np.ceil(settings.cfl))
+        samples = DynamicsSamples.of(model, states, controls)
+        invariant = invariant_axes(grid, samples.fields, margin=radius)
+        classes = StencilClasses.of(grid, invariant)
+        delta, step = landing_offsets(samples, grid, classes.rep_cells, controls, settings.cfl, settings.integrator)
+        del samples
         phi = np.where(status == lf.GOAL, 0.0, lf.BIG)
         if settings.goal_boundary == "subcell":
             phi[status == lf.GOAL] = goal_extension(model, grid, goal, states, status)
@@ -170,24 +201,27 @@ class SemiLagrangianSolver(Solver):
         strides = np.asarray(grid.strides, dtype=np.int64)
         periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
-        index_dtype = np.int32 if grid.size < 2**31 else np.int64
-        stencil_bytes = grid.size * n_controls * (2**n * (np.dtype(index_dtype).itemsize + 4) + 16)
+        offset_dtype = np.int32 if grid.size < 2**31 else np.int64
+        stencil_bytes = classes.count * n_controls * (2**n * (np.dtype(offset_dtype).itemsize + 8) + 16)
         precomputed = stencil_bytes <= settings.stencil_memory_mb * 2**20
-        cells = grid.size if precomputed else 1
-        corner_idx = np.zeros((cells, n_controls, 2**n), dtype=index_dtype)
-        corner_w = np.zeros((cells, n_controls, 2**n), dtype=np.float32)  # weights in [0, 1]: float32 suffices
-        tau = np.full((cells, n_controls), np.inf)
-        stay = np.ones((cells, n_controls))
+        rows = classes.count if precomputed else 1
+        corner_off = np.zeros((rows, n_controls, 2**n), dtype=offset_dtype)
+        corner_w = np.zeros((rows, n_controls, 2**n))
+        nnz = np.zeros((rows, n_controls), dtype=np.int32)
+        tau = np.full((rows, n_controls), np.inf)
         if precomputed:
             with _PARALLEL_KERNELS:
-                stencils.build_stencils(status, shape, strides, periodic, landing, step, corner_idx, corner_w, tau, stay)
-        radius = int(np.ceil(settings.cfl))
+                stencils.build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step,
+                                              corner_off, corner_w, nnz, tau)  # fmt: skip
+            regular = regular_cells(grid, status == lf.OBSTACLE, invariant, margin=radius, radius=radius)
+        else:
+            regular = np.zeros(grid.size, dtype=np.bool_)
         locking = settings.locking if settings.locking != "auto" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
-                phi, taint, status, active, shape, strides, periodic, landing, step, precomputed,
-                corner_idx, corner_w, tau, stay, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
+                phi, taint, status, active, regular, shape, strides, periodic, classes.class_strides, delta, step,
+                corner_off, corner_w, nnz, tau, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
                 locking == "axes",
             )  # fmt: skip
             if progress is not None:
@@ -215,5 +249,6 @@ class SemiLagrangianSolver(Solver):
         phi = (phi - taint * lf.BIG) / np.maximum(1.0 - taint, 1e-12)
         phi[status == lf.GOAL] = 0.0
         values = np.where(tainted | (status == lf.OBSTACLE), np.inf, phi)
-        stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": precomputed}
+        stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": precomputed,
+                 "stencil_classes": classes.count, "invariant_axes": [k for k, inv in enumerate(invariant) if inv]}
         return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})

@@ -25,12 +25,6 @@ def solve_quiet(*args, **kwargs):
         return SOLVER.solve(*args, **kwargs)
 
 
-
-
-
-
-
-
 def test_rk2_beats_euler_on_dubins():
     """Midpoint landing points are several times more accurate than Euler on the curved Dubins paths."""
     grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (51, 51, 32), periodic=(2,))
@@ -46,18 +40,32 @@ def test_rk2_beats_euler_on_dubins():
     assert errors["euler"] > 2 * errors["rk2"]
 
 
-def test_precomputed_and_streamed_stencils_agree():
-    """Precomputed stencils and stencils rebuilt at each visit give bit-identical results."""
+@pytest.mark.parametrize("integrator", ["rk2", "euler"])
+@pytest.mark.parametrize("cfl", [1.0, 2.0])
+def test_class_stencils_and_streamed_stencils_agree(integrator, cfl):
+    """Stencils shared by a translation class and stencils rebuilt at each visit give bit-identical results."""
     grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
     goal, wall = Ball((0.0, 0.0), 0.6, dims=(0, 1)), Box((1.0, -2.0), (1.6, 2.0), dims=(0, 1))
-    fast = SOLVER.solve(DubinsCar(), grid, goal, wall)
-    slow = SOLVER.solve(DubinsCar(), grid, goal, wall, stencil_memory_mb=0)
-    assert fast.metadata["solve_stats"]["precomputed_stencils"] and not slow.metadata["solve_stats"]["precomputed_stencils"]
+    settings = {"integrator": integrator, "cfl": cfl}
+    fast = SOLVER.solve(DubinsCar(), grid, goal, wall, **settings)
+    slow = SOLVER.solve(DubinsCar(), grid, goal, wall, stencil_memory_mb=0, **settings)
+    fast_stats, slow_stats = fast.metadata["solve_stats"], slow.metadata["solve_stats"]
+    assert fast_stats["precomputed_stencils"] and not slow_stats["precomputed_stencils"]
+    assert fast_stats["invariant_axes"] == [0, 1] and fast_stats["stencil_classes"] == 12
     np.testing.assert_array_equal(fast.values, slow.values)
 
 
+def test_class_stencils_agree_on_the_quadrotor_subsystem():
+    """On the 4-D quadrotor subsystem (invariant in x only) shared and rebuilt stencils agree bit for bit."""
+    from ttr_core.decomposition import Decomposed
 
-
+    quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems).subsystem_model(0)
+    grid = Grid((0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, np.pi / 2, 6.0), (11, 9, 11, 9))
+    goal = Box((3.5, 0.45), (4.5, 1.05), dims=(0, 2))
+    fast = solve_quiet(quad, grid, goal, tol=1e-3, control_samples=2)
+    slow = solve_quiet(quad, grid, goal, tol=1e-3, control_samples=2, stencil_memory_mb=0)
+    assert fast.metadata["solve_stats"]["invariant_axes"] == [0]
+    np.testing.assert_array_equal(fast.values, slow.values)
 
 
 def test_stiff_quadrotor_subsystem_converges():

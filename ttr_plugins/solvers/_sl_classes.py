@@ -1,0 +1,109 @@
+"""Stencil classes: cells whose semi-Lagrangian stencils are translates of each other.
+
+Where the sampled dynamics do not depend on a grid axis (the Dubins car's ``x``
+and ``y``, the quadrotor subsystem's position), every cell along that axis
+lands at the same offset, so one stencil serves them all. A class is a point
+of the sub-grid of the other (*dependent*) axes; its representative sits in the
+middle of each invariant axis. The Dubins benchmark has 64 classes for 652,864
+cells, so the stencils stay in cache and take no time to build.
+
+A cell uses its class stencil when it is *regular*: at least ``margin`` cells
+from the edges (and periodic seams) of the invariant axes, and no obstacle
+within ``radius`` cells. Other cells rebuild their stencil at each visit from
+the same offsets, with edge clamping and the obstacle rule.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ttr_core.grid import Grid
+
+
+def invariant_axes(grid: Grid, samples: list[np.ndarray], margin: int) -> tuple[bool, ...]:
+    """Axes along which every array of ``samples`` (each ``(N, ...)``, one row per cell) is constant.
+
+    An axis counts only when it has at least ``2 margin + 1`` points, so that its
+    representative has room on both sides. Equality is exact: a translation
+    invariance is claimed only where the sampled dynamics are identical.
+    """
+    flags = []
+    for axis, m in enumerate(grid.shape):
+        same = m >= 2 * margin + 1
+        for sample in samples:
+            if not same:
+                break
+            field = sample.reshape(grid.shape + sample.shape[1:])
+            same = bool(np.all(field == np.take(field, [0], axis=axis)))
+        flags.append(same)
+    return tuple(flags)
+
+
+@dataclass(frozen=True)
+class StencilClasses:
+    """The class layout of a grid.
+
+    Attributes:
+        invariant: per axis, whether stencils are translation invariant along it, shape ``(d,)``.
+        class_strides: flat class index of a cell is ``sum_k cur_k class_strides_k``
+            (0 on invariant axes), shape ``(d,)``, int64.
+        rep_cells: flat grid index of each class's representative, shape ``(C,)``, int64.
+    """
+
+    invariant: np.ndarray
+    class_strides: np.ndarray
+    rep_cells: np.ndarray
+
+    @classmethod
+    def of(cls, grid: Grid, invariant: tuple[bool, ...]) -> StencilClasses:
+        """Classes over the dependent axes; representatives at the middle of the invariant ones."""
+        dependent = [k for k, inv in enumerate(invariant) if not inv]
+        sub_shape = tuple(grid.shape[k] for k in dependent)
+        class_strides = np.zeros(grid.ndim, dtype=np.int64)
+        sub_strides = np.cumprod((1,) + sub_shape[::-1])[:-1][::-1]
+        class_strides[dependent] = sub_strides
+        coords = np.indices(sub_shape).reshape(len(dependent), -1) if dependent else np.zeros((0, 1), dtype=int)
+        index = np.empty((grid.ndim, coords.shape[1]), dtype=np.int64)
+        for k, m in enumerate(grid.shape):
+            index[k] = m // 2 if invariant[k] else coords[dependent.index(k)]
+        rep_cells = np.ravel_multi_index(tuple(index), grid.shape).astype(np.int64)
+        return cls(np.asarray(invariant, dtype=np.bool_), class_strides, rep_cells)
+
+    @property
+    def count(self) -> int:
+        """Number of classes ``C``."""
+        return int(self.rep_cells.shape[0])
+
+
+def regular_cells(grid: Grid, obstacle: np.ndarray, invariant: tuple[bool, ...], margin: int, radius: int) -> np.ndarray:
+    """Cells that may use their class stencil, shape ``(N,)`` bool.
+
+    Args:
+        grid: the grid.
+        obstacle: obstacle cells, shape ``(N,)`` bool.
+        invariant: the invariant axes.
+        margin: cells kept clear of the edges and seams of invariant axes.
+        radius: cells kept clear of obstacles (the stencil reach).
+    """
+    near = obstacle.reshape(grid.shape).copy()
+    for axis, periodic in enumerate(grid.is_periodic):  # separable dilation by the (2 radius + 1)^d block
+        grown = near.copy()
+        for shift in range(1, radius + 1):
+            if periodic:
+                grown |= np.roll(near, shift, axis) | np.roll(near, -shift, axis)
+            else:
+                lead = [slice(None)] * grid.ndim
+                trail = [slice(None)] * grid.ndim
+                lead[axis], trail[axis] = slice(shift, None), slice(None, -shift)
+                grown[tuple(lead)] |= near[tuple(trail)]
+                grown[tuple(trail)] |= near[tuple(lead)]
+        near = grown
+    regular = ~near
+    for axis, inv in enumerate(invariant):
+        if inv:
+            edge = [slice(None)] * grid.ndim
+            edge[axis] = np.r_[0:margin, grid.shape[axis] - margin : grid.shape[axis]]
+            regular[tuple(edge)] = False
+    return regular.ravel()
