@@ -121,6 +121,11 @@ class _Projection:
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return self.model.control_bounds
 
+    def state_dependence(self) -> tuple[int, ...] | None:
+        """The subsystem's dimensions that the full model depends on (a safe superset)."""
+        full = self.model.state_dependence()
+        return None if full is None else tuple(i for i, d in enumerate(self.dims) if d in full)
+
     def params(self) -> dict:
         return {"model": self.model.params(), "dims": self.dims}
 

@@ -111,6 +111,21 @@ class Dynamics(ABC):
             shape ``(N, n)``, non-negative.
         """
 
+    def state_dependence(self) -> tuple[int, ...] | None:
+        """The state dimensions that ``f`` depends on, or None when unknown (the default).
+
+        Solvers may share work along the other dimensions (the semi-Lagrangian
+        solver computes one stencil per point of the dependent dimensions, see
+        :doc:`solvers`). Declare it only when it is exact; listing a dimension
+        that ``f`` ignores is safe, leaving out one it uses is not.
+
+        Example:
+            >>> from ttr_plugins.models.dubins import DubinsCar
+            >>> DubinsCar().state_dependence()  # only theta: the car moves the same way everywhere
+            (2,)
+        """
+        return None
+
     def hamiltonian(self, states: np.ndarray, costates: np.ndarray) -> np.ndarray:
         """``H(s, p) = max_a {-p . f(s, a)} - 1`` of Eq. (HJPDE); shape ``(N,)``."""
         states = check_batch(states, self.state_dim, "states")

@@ -42,6 +42,9 @@ class Car5D(ControlAffineDynamics):
         bound = np.array([self.max_linear_accel, self.max_angular_accel])
         return -bound, bound
 
+    def state_dependence(self) -> tuple[int, ...]:
+        return (2, 3, 4)  # theta, v, omega
+
     def drift(self, states: np.ndarray) -> np.ndarray:
         theta, v, omega = states[:, 2], states[:, 3], states[:, 4]
         zero = np.zeros_like(v)

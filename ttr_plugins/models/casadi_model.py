@@ -84,6 +84,7 @@ class CasadiDynamics(Dynamics):
         self.state_bounds = state_bounds
         self.control_points_per_dim = int(control_points_per_dim)
         self._f = ca.Function("f", [states, controls], [expression])
+        self._dependence = tuple(i for i in range(states.shape[0]) if ca.depends_on(expression, states[i]))
         if isinstance(self, ControlAffineDynamics):
             drift = ca.substitute(expression, controls, ca.SX.zeros(controls.shape))
             self._drift = ca.Function("f0", [states], [drift])
@@ -176,6 +177,10 @@ class CasadiDynamics(Dynamics):
         if states.shape[0] != controls.shape[0]:
             raise ConfigError(f"states ({states.shape[0]}) and controls ({controls.shape[0]}) must have as many rows")
         return np.asarray(self._f(states.T, controls.T)).T.reshape(states.shape[0], self.state_dim)
+
+    def state_dependence(self) -> tuple[int, ...]:
+        """The states that appear in the expression (exact, from the symbolic graph)."""
+        return self._dependence
 
     def params(self) -> dict:
         """Names, printed expressions and bounds: everything that keys the cache."""

@@ -37,6 +37,9 @@ class DubinsCar(ControlAffineDynamics):
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.array([-self.max_turn_rate]), np.array([self.max_turn_rate])
 
+    def state_dependence(self) -> tuple[int, ...]:
+        return (2,)  # theta
+
     def drift(self, states: np.ndarray) -> np.ndarray:
         theta = states[:, 2]
         return np.stack([self.speed * np.cos(theta), self.speed * np.sin(theta), np.zeros_like(theta)], axis=1)

@@ -55,6 +55,9 @@ class PlanarQuadrotor(ControlAffineDynamics):
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.full(2, float(self.min_thrust)), np.full(2, float(self.max_thrust))
 
+    def state_dependence(self) -> tuple[int, ...]:
+        return (1, 3, 4, 5)  # v_x, v_z, psi, omega: not the position
+
     def drift(self, states: np.ndarray) -> np.ndarray:
         v_x, v_z, omega = states[:, 1], states[:, 3], states[:, 5]
         m = self.mass

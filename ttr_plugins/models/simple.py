@@ -40,6 +40,9 @@ class Isotropic(ControlAffineDynamics):
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return -self.max_speed * np.ones(self.dim), self.max_speed * np.ones(self.dim)
 
+    def state_dependence(self) -> tuple[int, ...]:
+        return ()
+
     def drift(self, states: np.ndarray) -> np.ndarray:
         return np.zeros_like(states)
 
@@ -63,6 +66,9 @@ class DoubleIntegrator(ControlAffineDynamics):
     @property
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.array([-self.max_accel]), np.array([self.max_accel])
+
+    def state_dependence(self) -> tuple[int, ...]:
+        return (1,)  # v
 
     def drift(self, states: np.ndarray) -> np.ndarray:
         return np.stack([states[:, 1], np.zeros(states.shape[0])], axis=1)

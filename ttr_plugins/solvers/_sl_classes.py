@@ -10,7 +10,10 @@ cells, so the stencils stay in cache and take no time to build.
 A cell uses its class stencil when it is *regular*: at least ``margin`` cells
 from the edges (and periodic seams) of the invariant axes, and no obstacle
 within ``radius`` cells. Other cells rebuild their stencil at each visit from
-the same offsets, with edge clamping and the obstacle rule.
+the same offsets, with edge clamping and the obstacle rule. Reversing the class
+stencils gives each class its *dependents*, the cells that read it
+(:func:`~ttr_plugins.solvers._sl_stencils.build_dependents`): a change unlocks
+exactly those, unless an irregular cell lies within ``radius`` of it.
 """
 
 from __future__ import annotations
@@ -77,18 +80,70 @@ class StencilClasses:
         return int(self.rep_cells.shape[0])
 
 
-def regular_cells(grid: Grid, obstacle: np.ndarray, invariant: tuple[bool, ...], margin: int, radius: int) -> np.ndarray:
-    """Cells that may use their class stencil, shape ``(N,)`` bool.
+@dataclass(frozen=True)
+class Slab:
+    """Where the dynamics are sampled: all of each dependent axis, ``2 window + 1`` points of each invariant one.
+
+    The landing offsets of every class are computed at the slab's copy of its
+    representative, so ``f`` is evaluated on ``C (2 window + 1)^I`` states rather
+    than the whole grid (the quadrotor subsystem: 41^3 x 5 instead of 41^4).
+
+    Attributes:
+        index: per axis, the grid indices the slab keeps, each ``(shape[k],)``.
+        shape: the slab's shape, ``(d,)`` int64.
+        strides: its C-order strides, ``(d,)`` int64.
+        periodic: per axis, periodic in the slab (invariant axes are cut, so not), ``(d,)`` bool.
+        rep_cells: flat slab index of each class's representative, ``(C,)`` int64.
+    """
+
+    index: tuple[np.ndarray, ...]
+    shape: np.ndarray
+    strides: np.ndarray
+    periodic: np.ndarray
+    rep_cells: np.ndarray
+
+    @classmethod
+    def of(cls, grid: Grid, classes: StencilClasses, window: int) -> Slab:
+        """The slab of ``classes``; invariant axes need at least ``2 window + 1`` points."""
+        index, rep_index = [], []
+        full = np.stack(np.unravel_index(classes.rep_cells, grid.shape))
+        for k, m in enumerate(grid.shape):
+            if classes.invariant[k]:
+                index.append(np.arange(m // 2 - window, m // 2 + window + 1))
+                rep_index.append(np.full(classes.count, window))
+            else:
+                index.append(np.arange(m))
+                rep_index.append(full[k])
+        shape = tuple(len(i) for i in index)
+        strides = np.cumprod((1,) + shape[::-1])[:-1][::-1].astype(np.int64)
+        periodic = np.array([p and not inv for p, inv in zip(grid.is_periodic, classes.invariant)], dtype=np.bool_)
+        rep_cells = np.ravel_multi_index(tuple(rep_index), shape).astype(np.int64)
+        return cls(tuple(index), np.asarray(shape, dtype=np.int64), strides, periodic, rep_cells)
+
+    def states(self, grid: Grid) -> np.ndarray:
+        """The slab's states in C order, shape ``(M, d)``."""
+        axes = [axis[i] for axis, i in zip(grid.axes, self.index)]
+        return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, grid.ndim)
+
+    def restrict(self, grid: Grid, sample: np.ndarray) -> np.ndarray:
+        """A per-cell array ``(N, ...)`` of the whole grid cut down to the slab, ``(M, ...)``."""
+        field = sample.reshape(grid.shape + sample.shape[1:])[np.ix_(*self.index)]
+        return np.ascontiguousarray(field.reshape((-1,) + sample.shape[1:]))
+
+
+def dilate(grid: Grid, mask: np.ndarray, radius: int) -> np.ndarray:
+    """Cells within ``radius`` steps (in every axis at once: the ``(2 radius + 1)^d`` block) of ``mask``.
 
     Args:
-        grid: the grid.
-        obstacle: obstacle cells, shape ``(N,)`` bool.
-        invariant: the invariant axes.
-        margin: cells kept clear of the edges and seams of invariant axes.
-        radius: cells kept clear of obstacles (the stencil reach).
+        grid: the grid (periodic axes wrap).
+        mask: shape ``(N,)`` bool.
+        radius: the block's half-width in cells.
+
+    Returns:
+        Shape ``(N,)`` bool.
     """
-    near = obstacle.reshape(grid.shape).copy()
-    for axis, periodic in enumerate(grid.is_periodic):  # separable dilation by the (2 radius + 1)^d block
+    near = mask.reshape(grid.shape)
+    for axis, periodic in enumerate(grid.is_periodic):  # separable: one axis at a time
         grown = near.copy()
         for shift in range(1, radius + 1):
             if periodic:
@@ -100,7 +155,20 @@ def regular_cells(grid: Grid, obstacle: np.ndarray, invariant: tuple[bool, ...],
                 grown[tuple(lead)] |= near[tuple(trail)]
                 grown[tuple(trail)] |= near[tuple(lead)]
         near = grown
-    regular = ~near
+    return near.ravel()
+
+
+def regular_cells(grid: Grid, obstacle: np.ndarray, invariant: tuple[bool, ...], margin: int, radius: int) -> np.ndarray:
+    """Cells that may use their class stencil, shape ``(N,)`` bool.
+
+    Args:
+        grid: the grid.
+        obstacle: obstacle cells, shape ``(N,)`` bool.
+        invariant: the invariant axes.
+        margin: cells kept clear of the edges and seams of invariant axes.
+        radius: cells kept clear of obstacles (the stencil reach).
+    """
+    regular = ~dilate(grid, obstacle, radius).reshape(grid.shape)
     for axis, inv in enumerate(invariant):
         if inv:
             edge = [slice(None)] * grid.ndim

@@ -81,13 +81,15 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 
 
 @numba.njit(cache=True, nogil=True)
-def sweep(phi, taint, status, active, regular, shape, strides, periodic, class_strides, delta, step, corner_off,
-          corner_w, nnz, tau, ascending, lock_tol, radius, axis_only):
+def sweep(phi, taint, status, active, regular, near_irregular, shape, strides, periodic, class_strides, delta, step,
+          corner_off, corner_w, nnz, tau, dep_start, dep_off, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
     (BIG when a cell was reached for the first time).
 
     Regular cells read their class's stencil (``corner_off`` offsets, ``corner_w``,
     ``nnz``, ``tau``); the others rebuild it from the class's ``delta`` and ``step``.
+    A change unlocks the cells that read the changed cell (its class's dependents,
+    ``dep_start``/``dep_off``), or, where ``near_irregular``, its whole block (or axes).
     """
     d = shape.shape[0]
     n_cells = phi.shape[0]
@@ -103,33 +105,41 @@ def sweep(phi, taint, status, active, regular, shape, strides, periodic, class_s
     frac_buf = np.empty(d)
     block_offsets = _axis_offsets(shape, strides, radius) if axis_only else _block_offsets(shape, strides, radius)
     max_change = 0.0
-    for _ in range(n_cells):
-        flat = 0
-        cls = 0
-        for k in range(d):
+    last = d - 1
+    row_length = shape[last]
+    for _ in range(n_cells // row_length):  # rows along the last (fastest) dimension
+        row_flat = 0
+        row_cls = 0
+        for k in range(last):
             i = counter[k] if ascending[k] else shape[k] - 1 - counter[k]
             cur[k] = i
-            flat += i * strides[k]
-            cls += i * class_strides[k]
-        k = d - 1
-        while k >= 0:  # odometer, last dimension fastest
+            row_flat += i * strides[k]
+            row_cls += i * class_strides[k]
+        k = last - 1
+        while k >= 0:  # odometer over the other dimensions
             counter[k] += 1
             if counter[k] < shape[k]:
                 break
             counter[k] = 0
             k -= 1
-        if status[flat] != FREE or not active[flat]:
-            continue
-        active[flat] = False
-        phi0 = phi[flat]
-        if regular[flat]:
-            best, best_taint = _best_value(phi, taint, flat, corner_off[cls], corner_w[cls], nnz[cls], tau[cls],
-                                           phi0, taint[flat])
-        else:
-            _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,
-                           idx_buf, w_buf, nnz_buf, tau_buf, lo_buf, hi_buf, frac_buf)
-            best, best_taint = _best_value(phi, taint, 0, idx_buf, w_buf, nnz_buf, tau_buf, phi0, taint[flat])
-        if best < phi0:
+        for t in range(row_length):
+            i = t if ascending[last] else row_length - 1 - t
+            flat = row_flat + i * strides[last]
+            if status[flat] != FREE or not active[flat]:
+                continue
+            cur[last] = i
+            cls = row_cls + i * class_strides[last]
+            active[flat] = False
+            phi0 = phi[flat]
+            if regular[flat]:
+                best, best_taint = _best_value(phi, taint, flat, corner_off[cls], corner_w[cls], nnz[cls], tau[cls],
+                                               phi0, taint[flat])
+            else:
+                _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,
+                               idx_buf, w_buf, nnz_buf, tau_buf, lo_buf, hi_buf, frac_buf)
+                best, best_taint = _best_value(phi, taint, 0, idx_buf, w_buf, nnz_buf, tau_buf, phi0, taint[flat])
+            if best >= phi0:
+                continue
             change = phi0 - best
             phi[flat] = best
             taint[flat] = best_taint
@@ -137,20 +147,27 @@ def sweep(phi, taint, status, active, regular, shape, strides, periodic, class_s
                 max_change = BIG
             elif change > max_change:
                 max_change = change
-            if change > lock_tol:
-                interior = True
-                for i in range(d):
-                    if cur[i] < radius or cur[i] >= shape[i] - radius:
-                        interior = False
-                if interior:
-                    for o in block_offsets:
-                        j = flat + o
-                        if status[j] == FREE:
-                            active[j] = True
-                elif axis_only:
-                    _activate_axes(cur, shape, strides, periodic, status, active, radius)
-                else:
-                    _activate_block(cur, shape, strides, periodic, status, active, radius)
+            if change <= lock_tol:
+                continue
+            if not near_irregular[flat]:
+                for e in range(dep_start[cls], dep_start[cls + 1]):
+                    j = flat + dep_off[e]
+                    if status[j] == FREE:
+                        active[j] = True
+                continue
+            interior = True
+            for k in range(d):
+                if cur[k] < radius or cur[k] >= shape[k] - radius:
+                    interior = False
+            if interior:
+                for o in block_offsets:
+                    j = flat + o
+                    if status[j] == FREE:
+                        active[j] = True
+            elif axis_only:
+                _activate_axes(cur, shape, strides, periodic, status, active, radius)
+            else:
+                _activate_block(cur, shape, strides, periodic, status, active, radius)
     return max_change
 
 

@@ -216,3 +216,44 @@ def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, 
                 step[row, c] = tau
                 for i in range(d):  # the clip only removes rounding beyond cfl (tau |v_i| / h_i <= cfl)
                     delta[row, c, i] = min(max(tau * v[i] / h[i], -cfl), cfl)
+
+
+@numba.njit(cache=True)
+def build_dependents(rep_cells, shape, class_strides, corner_off, nnz):
+    """For each class, the flat offsets of the cells whose class stencils read a cell of it.
+
+    The reverse of the class stencils: cell ``j`` of class ``t`` is read by the
+    regular cells ``j + dep_off[dep_start[t]:dep_start[t + 1]]`` (sorted, unique),
+    so a change at ``j`` unlocks exactly those. Returns ``(dep_start, dep_off)``,
+    shapes ``(C + 1,)`` and ``(E,)``, int64.
+    """
+    d = shape.shape[0]
+    n_classes = rep_cells.shape[0]
+    cur = np.empty(d, dtype=np.int64)
+    counts = np.zeros(n_classes + 1, dtype=np.int64)
+    for c in range(n_classes):  # pass 1: count entries per target class
+        for k in range(nnz.shape[1]):
+            for j in range(nnz[c, k]):
+                unravel(rep_cells[c] + corner_off[c, k, j], shape, cur)
+                counts[np.sum(cur * class_strides) + 1] += 1
+    start = np.cumsum(counts)
+    offsets = np.empty(start[-1], dtype=np.int64)
+    fill = start[:-1].copy()
+    for c in range(n_classes):  # pass 2: the reader's offset from the target cell
+        for k in range(nnz.shape[1]):
+            for j in range(nnz[c, k]):
+                unravel(rep_cells[c] + corner_off[c, k, j], shape, cur)
+                t = np.sum(cur * class_strides)
+                offsets[fill[t]] = -corner_off[c, k, j]
+                fill[t] += 1
+    dep_start = np.zeros(n_classes + 1, dtype=np.int64)
+    dep_off = np.empty(start[-1], dtype=np.int64)
+    n = 0
+    for t in range(n_classes):  # sort and drop duplicates (several controls read the same cell)
+        segment = np.sort(offsets[start[t] : start[t + 1]])
+        for e in range(segment.shape[0]):
+            if e == 0 or segment[e] != segment[e - 1]:
+                dep_off[n] = segment[e]
+                n += 1
+        dep_start[t + 1] = n
+    return dep_start, dep_off[:n].copy()

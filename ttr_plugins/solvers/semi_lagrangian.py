@@ -39,7 +39,7 @@ from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
 from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
-from ttr_plugins.solvers._sl_classes import StencilClasses, invariant_axes, regular_cells
+from ttr_plugins.solvers._sl_classes import Slab, StencilClasses, dilate, invariant_axes, regular_cells
 
 _PARALLEL_KERNELS = threading.Lock()
 """Serializes the numba ``parallel=True`` kernels across threads (see SemiLagrangianSolver)."""
@@ -59,10 +59,11 @@ class SemiLagrangianSettings:
             centre) for box-constrained control-affine models, else 11.
         goal_boundary: ``"subcell"`` (signed arrival times in goal cells at the
             goal's edge) or ``"staircase"``.
-        locking: after a cell changes, unlock its whole 3^d ``"block"``, or only its ``2 d``
-            neighbours along the ``"axes"`` (a sweep over every cell then verifies
-            convergence); ``"auto"`` (default) picks block up to 3-D and axes above, where
-            the 3^d block (81 cells in 4-D, 729 in 6-D) costs more than it saves.
+        locking: after a cell changes, unlock exactly the cells whose stencils read it
+            (``"readers"``, from the reversed class stencils; the default ``"auto"``), its
+            whole ``3^d`` ``"block"``, or only its ``2 d`` neighbours along the ``"axes"``
+            (then a sweep over every cell verifies convergence). Without precomputed
+            stencils ``"readers"`` falls back to block up to 3-D and axes above.
         stencil_memory_mb: precompute every cell's landing stencils when they fit
             in this many MiB (several times faster per sweep); else recompute them.
         integrator: landing points by ``"rk2"`` (explicit midpoint, default) or ``"euler"``.
@@ -81,7 +82,7 @@ class SemiLagrangianSettings:
     locking: str = "auto"
 
     def __post_init__(self) -> None:
-        check_setting("locking", self.locking, ("auto", "block", "axes"))
+        check_setting("locking", self.locking, ("auto", "readers", "block", "axes"))
         check_setting("integrator", self.integrator, ("rk2", "euler"))
         check_setting("cfl", self.cfl, 0 < self.cfl <= 4, "in (0, 4]")
         check_setting("tol", self.tol, self.tol > 0, "positive")
@@ -123,11 +124,17 @@ class DynamicsSamples:
         """The per-cell arrays, each with one row per cell."""
         return [self.f0, self.G] if self.mode == 0 else [self.F]
 
+    def restrict(self, grid: Grid, slab: Slab) -> DynamicsSamples:
+        """The samples of the slab's cells only."""
+        if self.mode == 0:
+            return DynamicsSamples(0, slab.restrict(grid, self.f0), slab.restrict(grid, self.G), self.F)
+        return DynamicsSamples(2, self.f0, self.G, slab.restrict(grid, self.F))
+
 
 def landing_offsets(
-    samples: DynamicsSamples, grid: Grid, cells: np.ndarray, controls: np.ndarray, cfl: float, integrator: str
+    samples: DynamicsSamples, slab: Slab, spacing: tuple[float, ...], controls: np.ndarray, cfl: float, integrator: str
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Where each control carries each of ``cells`` in one step, as offsets in index units.
+    """Where each control carries each class representative in one step, as offsets in index units.
 
     The step ``tau = cfl / max_i (|f_i(s, a)| / h_i)`` crosses ``cfl`` cells along
     the fastest dimension. ``"rk2"`` is the explicit midpoint rule,
@@ -136,27 +143,47 @@ def landing_offsets(
     Dubins benchmark cuts the mean error from 1.8 % (``"euler"``) to 0.5 %.
 
     Args:
-        samples: the dynamics sampled on the grid.
-        grid: the grid.
-        cells: flat indices of the cells, shape ``(M,)``.
+        samples: the dynamics sampled on the slab.
+        slab: the sampled part of the grid, with the representatives.
+        spacing: the grid spacing, ``(n,)``.
         controls: the control sample, shape ``(K, m)``.
         cfl: cells crossed per step.
         integrator: ``"euler"`` or ``"rk2"``.
 
     Returns:
-        ``(delta, step)``: shapes ``(M, K, n)`` (index units, at most ``cfl`` in
-        magnitude) and ``(M, K)`` (inf where the control does not move the state).
+        ``(delta, step)``: shapes ``(C, K, n)`` (index units, at most ``cfl`` in
+        magnitude) and ``(C, K)`` (inf where the control does not move the state).
     """
-    delta = np.empty((len(cells), len(controls), grid.ndim))
-    step = np.empty((len(cells), len(controls)))
+    delta = np.empty((len(slab.rep_cells), len(controls), len(spacing)))
+    step = np.empty((len(slab.rep_cells), len(controls)))
     with _PARALLEL_KERNELS:
         stencils.build_landing(
-            np.ascontiguousarray(cells, dtype=np.int64), np.asarray(grid.shape, dtype=np.int64),
-            np.asarray(grid.strides, dtype=np.int64), np.asarray(grid.is_periodic, dtype=np.bool_),
-            np.asarray(grid.spacing, dtype=float), samples.mode, samples.f0, samples.G,
-            np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl), integrator == "rk2", delta, step,
+            slab.rep_cells, slab.shape, slab.strides, slab.periodic, np.asarray(spacing, dtype=float), samples.mode,
+            samples.f0, samples.G, np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl),
+            integrator == "rk2", delta, step,
         )  # fmt: skip
     return delta, step
+
+
+def sample_on_slab(
+    model: Dynamics, grid: Grid, states: np.ndarray, controls: np.ndarray, window: int
+) -> tuple[tuple[bool, ...], StencilClasses, Slab, DynamicsSamples]:
+    """The invariant axes, the stencil classes, and ``f`` sampled on their slab.
+
+    A model that declares :meth:`~ttr_core.dynamics.Dynamics.state_dependence` is
+    evaluated on the slab only; otherwise on every cell, and the invariant axes
+    are those along which the samples are exactly constant.
+    """
+    declared = model.state_dependence()
+    if declared is None:
+        full = DynamicsSamples.of(model, states, controls)
+        invariant = invariant_axes(grid, full.fields, margin=window)
+    else:
+        invariant = tuple(k not in declared and m >= 2 * window + 1 for k, m in enumerate(grid.shape))
+    classes = StencilClasses.of(grid, invariant)
+    slab = Slab.of(grid, classes, window)
+    samples = full.restrict(grid, slab) if declared is None else DynamicsSamples.of(model, slab.states(grid), controls)
+    return invariant, classes, slab, samples
 
 
 class SemiLagrangianSolver(Solver):
@@ -185,10 +212,8 @@ class SemiLagrangianSolver(Solver):
         controls = control_set_samples(model, settings.control_samples)
         n, n_controls = grid.ndim, len(controls)
         radius = int(np.ceil(settings.cfl))
-        samples = DynamicsSamples.of(model, states, controls)
-        invariant = invariant_axes(grid, samples.fields, margin=radius)
-        classes = StencilClasses.of(grid, invariant)
-        delta, step = landing_offsets(samples, grid, classes.rep_cells, controls, settings.cfl, settings.integrator)
+        invariant, classes, slab, samples = sample_on_slab(model, grid, states, controls, window=radius + 1)
+        delta, step = landing_offsets(samples, slab, grid.spacing, controls, settings.cfl, settings.integrator)
         del samples
         phi = np.where(status == lf.GOAL, 0.0, lf.BIG)
         if settings.goal_boundary == "subcell":
@@ -214,20 +239,28 @@ class SemiLagrangianSolver(Solver):
                 stencils.build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step,
                                               corner_off, corner_w, nnz, tau)  # fmt: skip
             regular = regular_cells(grid, status == lf.OBSTACLE, invariant, margin=radius, radius=radius)
+            dep_start, dep_off = stencils.build_dependents(classes.rep_cells, shape, classes.class_strides,
+                                                           corner_off, nnz)  # fmt: skip
         else:
             regular = np.zeros(grid.size, dtype=np.bool_)
-        locking = settings.locking if settings.locking != "auto" else ("block" if n <= 3 else "axes")
+            dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        locking = settings.locking if settings.locking != "auto" else "readers"
+        if locking == "readers" and precomputed:
+            near_irregular = dilate(grid, ~regular, radius)
+        else:  # every cell unlocks its block (or axes)
+            near_irregular = np.ones(grid.size, dtype=np.bool_)
+            locking = locking if locking != "readers" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
-                phi, taint, status, active, regular, shape, strides, periodic, classes.class_strides, delta, step,
-                corner_off, corner_w, nnz, tau, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
+                phi, taint, status, active, regular, near_irregular, shape, strides, periodic, classes.class_strides,
+                delta, step, corner_off, corner_w, nnz, tau, dep_start, dep_off, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
                 locking == "axes",
             )  # fmt: skip
             if progress is not None:
                 progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
             if not active.any():
-                if locking == "block" or (verifying and change <= settings.tol):
+                if locking != "axes" or (verifying and change <= settings.tol):
                     converged = True
                     break
                 # axis locking can miss a diagonal dependant: verify with one sweep over every cell
