@@ -37,6 +37,9 @@ import numpy as np
 from ttr_plugins.solvers._lf_kernels import BIG, FREE
 from ttr_plugins.solvers._sl_stencils import _cell_stencils
 
+CLASS, REBUILD = -1, -2
+"""``cell_row`` codes: the cell shares its class stencil, or rebuilds its stencil at each visit."""
+
 
 @numba.njit(cache=True, inline="always")
 def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
@@ -81,13 +84,16 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 
 
 @numba.njit(cache=True, nogil=True)
-def sweep(phi, taint, status, active, regular, near_irregular, shape, strides, periodic, class_strides, delta, step,
-          corner_off, corner_w, nnz, tau, dep_start, dep_off, ascending, lock_tol, radius, axis_only):
+def sweep(phi, taint, status, active, cell_row, near_irregular, shape, strides, periodic, class_strides, delta, step,
+          corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off, ascending,
+          lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
     (BIG when a cell was reached for the first time).
 
-    Regular cells read their class's stencil (``corner_off`` offsets, ``corner_w``,
-    ``nnz``, ``tau``); the others rebuild it from the class's ``delta`` and ``step``.
+    A cell with ``cell_row`` CLASS reads its class's stencil (``corner_off`` offsets,
+    ``corner_w``, ``nnz``, ``tau``); one with a row ``>= 0`` its own precomputed
+    stencil (``cell_idx``, ``cell_w``, ``cell_nnz``, ``cell_tau``); one with REBUILD
+    rebuilds it from the class's ``delta`` and ``step``.
     A change unlocks the cells that read the changed cell (its class's dependents,
     ``dep_start``/``dep_off``), or, where ``near_irregular``, its whole block (or axes).
     """
@@ -131,8 +137,12 @@ def sweep(phi, taint, status, active, regular, near_irregular, shape, strides, p
             cls = row_cls + i * class_strides[last]
             active[flat] = False
             phi0 = phi[flat]
-            if regular[flat]:
+            row = cell_row[flat]
+            if row == CLASS:
                 best, best_taint = _best_value(phi, taint, flat, corner_off[cls], corner_w[cls], nnz[cls], tau[cls],
+                                               phi0, taint[flat])
+            elif row >= 0:
+                best, best_taint = _best_value(phi, taint, 0, cell_idx[row], cell_w[row], cell_nnz[row], cell_tau[row],
                                                phi0, taint[flat])
             else:
                 _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,

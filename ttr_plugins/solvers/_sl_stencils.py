@@ -211,7 +211,7 @@ def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, 
                     reach = 0.0
                     for i in range(d):
                         reach = max(reach, abs(tau * v[i] / h[i]))
-                    if reach > cfl:  # O(tau^2) shorter: still second order
+                    if reach > 0.0:  # O(tau^2) change: still second order; lands on a grid line
                         tau *= cfl / reach
                 step[row, c] = tau
                 for i in range(d):  # the clip only removes rounding beyond cfl (tau |v_i| / h_i <= cfl)
@@ -257,3 +257,33 @@ def build_dependents(rep_cells, shape, class_strides, corner_off, nnz):
                 n += 1
         dep_start[t + 1] = n
     return dep_start, dep_off[:n].copy()
+
+
+@numba.njit(cache=True, parallel=True)
+def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, delta, step, corner_idx, corner_w,
+                        nnz, tau):
+    """Stencils of individual ``cells`` (flat indices, ``(M,)``), from their classes' offsets.
+
+    For the cells that cannot share their class stencil (near an edge of an
+    invariant axis or an obstacle): flat corner indices ``corner_idx`` and
+    ``corner_w`` ``(M, K, 2^d)``, ``nnz``/``tau`` ``(M, K)``, with edge clamping
+    and the obstacle rule.
+    """
+    d = shape.shape[0]
+    n_controls = step.shape[1]
+    chunk = 256
+    for block in numba.prange((cells.shape[0] + chunk - 1) // chunk):
+        cur = np.empty(d, dtype=np.int64)
+        lo_idx = np.empty(d, dtype=np.int64)
+        hi_idx = np.empty(d, dtype=np.int64)
+        frac = np.empty(d)
+        idx = np.empty((n_controls, 1 << d), dtype=np.int64)
+        for row in range(block * chunk, min((block + 1) * chunk, cells.shape[0])):
+            flat = cells[row]
+            unravel(flat, shape, cur)
+            cls = np.sum(cur * class_strides)
+            _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True, idx,
+                           corner_w[row], nnz[row], tau[row], lo_idx, hi_idx, frac)
+            for k in range(n_controls):
+                for j in range(nnz[row, k]):
+                    corner_idx[row, k, j] = idx[k, j]

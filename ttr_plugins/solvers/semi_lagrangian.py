@@ -186,6 +186,17 @@ def sample_on_slab(
     return invariant, classes, slab, samples
 
 
+def _stencil_arrays(rows: int, n_controls: int, n: int, index_dtype: type) -> tuple[np.ndarray, ...]:
+    """Empty stencil tables for ``rows`` cells or classes: corner indices and weights ``(rows, K, 2^n)``,
+    corner counts and normalised steps ``(rows, K)``."""
+    return (
+        np.zeros((rows, n_controls, 2**n), dtype=index_dtype),
+        np.zeros((rows, n_controls, 2**n)),
+        np.zeros((rows, n_controls), dtype=np.int32),
+        np.full((rows, n_controls), np.inf),
+    )
+
+
 class SemiLagrangianSolver(Solver):
     """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba).
 
@@ -227,34 +238,40 @@ class SemiLagrangianSolver(Solver):
         periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
         offset_dtype = np.int32 if grid.size < 2**31 else np.int64
-        stencil_bytes = classes.count * n_controls * (2**n * (np.dtype(offset_dtype).itemsize + 8) + 16)
-        precomputed = stencil_bytes <= settings.stencil_memory_mb * 2**20
-        rows = classes.count if precomputed else 1
-        corner_off = np.zeros((rows, n_controls, 2**n), dtype=offset_dtype)
-        corner_w = np.zeros((rows, n_controls, 2**n))
-        nnz = np.zeros((rows, n_controls), dtype=np.int32)
-        tau = np.full((rows, n_controls), np.inf)
+        entry_bytes = n_controls * (2**n * (np.dtype(offset_dtype).itemsize + 8) + 12)
+        budget = settings.stencil_memory_mb * 2**20
+        precomputed = classes.count * entry_bytes <= budget
+        cell_row = np.full(grid.size, kernels.REBUILD, dtype=np.int32)
+        corner_off, corner_w, nnz, tau = _stencil_arrays(classes.count if precomputed else 0, n_controls, n, offset_dtype)
+        cell_idx, cell_w, cell_nnz, cell_tau = _stencil_arrays(0, n_controls, n, offset_dtype)
+        dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
         if precomputed:
             with _PARALLEL_KERNELS:
                 stencils.build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step,
                                               corner_off, corner_w, nnz, tau)  # fmt: skip
             regular = regular_cells(grid, status == lf.OBSTACLE, invariant, margin=radius, radius=radius)
+            cell_row[regular] = kernels.CLASS
+            own = np.flatnonzero(~regular & free)
+            if (classes.count + len(own)) * entry_bytes <= budget:
+                cell_idx, cell_w, cell_nnz, cell_tau = _stencil_arrays(len(own), n_controls, n, offset_dtype)
+                with _PARALLEL_KERNELS:
+                    stencils.build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
+                                                 step, cell_idx, cell_w, cell_nnz, cell_tau)  # fmt: skip
+                cell_row[own] = np.arange(len(own), dtype=np.int32)
             dep_start, dep_off = stencils.build_dependents(classes.rep_cells, shape, classes.class_strides,
                                                            corner_off, nnz)  # fmt: skip
-        else:
-            regular = np.zeros(grid.size, dtype=np.bool_)
-            dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
         locking = settings.locking if settings.locking != "auto" else "readers"
         if locking == "readers" and precomputed:
-            near_irregular = dilate(grid, ~regular, radius)
+            near_irregular = dilate(grid, cell_row != kernels.CLASS, radius)
         else:  # every cell unlocks its block (or axes)
             near_irregular = np.ones(grid.size, dtype=np.bool_)
             locking = locking if locking != "readers" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
-                phi, taint, status, active, regular, near_irregular, shape, strides, periodic, classes.class_strides,
-                delta, step, corner_off, corner_w, nnz, tau, dep_start, dep_off, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
+                phi, taint, status, active, cell_row, near_irregular, shape, strides, periodic, classes.class_strides,
+                delta, step, corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off,
+                orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
                 locking == "axes",
             )  # fmt: skip
             if progress is not None:

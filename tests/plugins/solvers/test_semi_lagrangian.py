@@ -46,7 +46,7 @@ def test_class_stencils_and_streamed_stencils_agree(integrator, cfl):
     """Stencils shared by a translation class and stencils rebuilt at each visit give bit-identical results."""
     grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
     goal, wall = Ball((0.0, 0.0), 0.6, dims=(0, 1)), Box((1.0, -2.0), (1.6, 2.0), dims=(0, 1))
-    settings = {"integrator": integrator, "cfl": cfl}
+    settings = {"integrator": integrator, "cfl": cfl, "locking": "block"}  # the streamed path has no readers
     fast = SOLVER.solve(DubinsCar(), grid, goal, wall, **settings)
     slow = SOLVER.solve(DubinsCar(), grid, goal, wall, stencil_memory_mb=0, **settings)
     fast_stats, slow_stats = fast.metadata["solve_stats"], slow.metadata["solve_stats"]
@@ -62,8 +62,9 @@ def test_class_stencils_agree_on_the_quadrotor_subsystem():
     quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems).subsystem_model(0)
     grid = Grid((0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, np.pi / 2, 6.0), (11, 9, 11, 9))
     goal = Box((3.5, 0.45), (4.5, 1.05), dims=(0, 2))
-    fast = solve_quiet(quad, grid, goal, tol=1e-3, control_samples=2)
-    slow = solve_quiet(quad, grid, goal, tol=1e-3, control_samples=2, stencil_memory_mb=0)
+    settings = {"tol": 1e-3, "control_samples": 2, "locking": "axes"}
+    fast = solve_quiet(quad, grid, goal, **settings)
+    slow = solve_quiet(quad, grid, goal, stencil_memory_mb=0, **settings)
     assert fast.metadata["solve_stats"]["invariant_axes"] == [0]
     np.testing.assert_array_equal(fast.values, slow.values)
 
@@ -126,13 +127,15 @@ def test_states_that_must_hit_a_wall_are_unreachable_and_the_rest_bounded():
     assert finite.max() < 20.0  # no value built from the never-reached cells' BIG
 
 
-def test_axis_locking_converges_to_the_block_locking_answer():
-    """Unlocking only axis neighbours (then verifying with a full sweep) reaches the same fixed point."""
+@pytest.mark.parametrize("locking", ["axes", "readers"])
+def test_locking_modes_converge_to_the_block_locking_answer(locking):
+    """Unlocking only the readers of a changed cell, or its axis neighbours (then verifying), reaches the
+    fixed point that unlocking its whole block reaches, also around an obstacle."""
     grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (31, 31, 16), periodic=(2,))
-    goal = Ball((0.0, 0.0), 0.6, dims=(0, 1))
-    block = SOLVER.solve(DubinsCar(), grid, goal, tol=1e-6, locking="block")
-    axes = SOLVER.solve(DubinsCar(), grid, goal, tol=1e-6, locking="axes")
-    np.testing.assert_allclose(axes.values, block.values, atol=1e-4)
+    goal, wall = Ball((0.0, 0.0), 0.6, dims=(0, 1)), Box((1.0, -2.0), (1.6, 2.0), dims=(0, 1))
+    block = SOLVER.solve(DubinsCar(), grid, goal, wall, tol=1e-6, locking="block")
+    other = SOLVER.solve(DubinsCar(), grid, goal, wall, tol=1e-6, locking=locking)
+    np.testing.assert_allclose(other.values, block.values, atol=1e-4)
 
 
 def test_parallel_subsystems_match_a_sequential_solve():
