@@ -214,8 +214,13 @@ def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, 
                     if reach > 0.0:  # O(tau^2) change: still second order; lands on a grid line
                         tau *= cfl / reach
                 step[row, c] = tau
+                fastest = 0
                 for i in range(d):  # the clip only removes rounding beyond cfl (tau |v_i| / h_i <= cfl)
                     delta[row, c, i] = min(max(tau * v[i] / h[i], -cfl), cfl)
+                    if abs(delta[row, c, i]) > abs(delta[row, c, fastest]):
+                        fastest = i
+                # exactly cfl cells along the fastest dimension (not 1 - 1e-16): one corner layer, not two
+                delta[row, c, fastest] = cfl if delta[row, c, fastest] > 0 else -cfl
 
 
 @numba.njit(cache=True)
