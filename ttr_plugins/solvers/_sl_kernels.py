@@ -84,9 +84,9 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 
 
 @numba.njit(cache=True, nogil=True)
-def sweep(phi, taint, status, active, cell_row, near_irregular, shape, strides, periodic, class_strides, delta, step,
-          corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off, ascending,
-          lock_tol, radius, axis_only):
+def sweep(phi, taint, status, active, cell_row, near_rebuild, shape, strides, periodic, class_strides, delta, step,
+          corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off, reader_start,
+          readers, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
     (BIG when a cell was reached for the first time).
 
@@ -94,8 +94,11 @@ def sweep(phi, taint, status, active, cell_row, near_irregular, shape, strides, 
     ``corner_w``, ``nnz``, ``tau``); one with a row ``>= 0`` its own precomputed
     stencil (``cell_idx``, ``cell_w``, ``cell_nnz``, ``cell_tau``); one with REBUILD
     rebuilds it from the class's ``delta`` and ``step``.
-    A change unlocks the cells that read the changed cell (its class's dependents,
-    ``dep_start``/``dep_off``), or, where ``near_irregular``, its whole block (or axes).
+    A change unlocks the cells that read the changed cell: its class's readers
+    (``dep_start``/``dep_off``: offsets, exact for cells that share their class
+    stencil, harmless extras elsewhere) and the cells with their own stencils that
+    read it (``reader_start``/``readers``); where ``near_rebuild``, its whole block
+    (or axes) instead.
     """
     d = shape.shape[0]
     n_cells = phi.shape[0]
@@ -159,11 +162,13 @@ def sweep(phi, taint, status, active, cell_row, near_irregular, shape, strides, 
                 max_change = change
             if change <= lock_tol:
                 continue
-            if not near_irregular[flat]:
+            if not near_rebuild[flat]:
                 for e in range(dep_start[cls], dep_start[cls + 1]):
                     j = flat + dep_off[e]
-                    if status[j] == FREE:
+                    if 0 <= j < n_cells and status[j] == FREE:
                         active[j] = True
+                for e in range(reader_start[flat], reader_start[flat + 1]):
+                    active[readers[e]] = True
                 continue
             interior = True
             for k in range(d):

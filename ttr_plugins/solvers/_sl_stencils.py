@@ -292,3 +292,41 @@ def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, 
             for k in range(n_controls):
                 for j in range(nnz[row, k]):
                     corner_idx[row, k, j] = idx[k, j]
+
+
+@numba.njit(cache=True)
+def build_cell_readers(cells, corner_idx, nnz, n_cells):
+    """The reverse of per-cell stencils: cell ``j`` is read by ``readers[start[j]:start[j + 1]]``.
+
+    Args:
+        cells: the cells with their own stencils, ``(M,)``.
+        corner_idx: their corners, ``(M, K, 2^d)``; ``nnz`` ``(M, K)`` counts them.
+        n_cells: the grid size ``N``.
+
+    Returns:
+        ``(start, readers)``: shapes ``(N + 1,)`` and ``(E,)``, int64; each reader once per cell.
+    """
+    counts = np.zeros(n_cells + 1, dtype=np.int64)
+    for row in range(cells.shape[0]):
+        for k in range(nnz.shape[1]):
+            for j in range(nnz[row, k]):
+                counts[corner_idx[row, k, j] + 1] += 1
+    start = np.cumsum(counts)
+    readers = np.empty(start[-1], dtype=np.int64)
+    fill = start[:-1].copy()
+    for row in range(cells.shape[0]):
+        for k in range(nnz.shape[1]):
+            for j in range(nnz[row, k]):
+                target = corner_idx[row, k, j]
+                if fill[target] > start[target] and readers[fill[target] - 1] == cells[row]:
+                    continue  # the same reader through another control
+                readers[fill[target]] = cells[row]
+                fill[target] += 1
+    out_start = np.zeros(n_cells + 1, dtype=np.int64)
+    n = 0
+    for t in range(n_cells):  # compact away the slots the duplicates left
+        for e in range(start[t], fill[t]):
+            readers[n] = readers[e]
+            n += 1
+        out_start[t + 1] = n
+    return out_start, readers[:n].copy()

@@ -245,6 +245,7 @@ class SemiLagrangianSolver(Solver):
         corner_off, corner_w, nnz, tau = _stencil_arrays(classes.count if precomputed else 0, n_controls, n, offset_dtype)
         cell_idx, cell_w, cell_nnz, cell_tau = _stencil_arrays(0, n_controls, n, offset_dtype)
         dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        reader_start, readers = np.zeros(grid.size + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
         if precomputed:
             with _PARALLEL_KERNELS:
                 stencils.build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step,
@@ -258,20 +259,21 @@ class SemiLagrangianSolver(Solver):
                     stencils.build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
                                                  step, cell_idx, cell_w, cell_nnz, cell_tau)  # fmt: skip
                 cell_row[own] = np.arange(len(own), dtype=np.int32)
+                reader_start, readers = stencils.build_cell_readers(own, cell_idx, cell_nnz, grid.size)
             dep_start, dep_off = stencils.build_dependents(classes.rep_cells, shape, classes.class_strides,
                                                            corner_off, nnz)  # fmt: skip
         locking = settings.locking if settings.locking != "auto" else "readers"
-        if locking == "readers" and precomputed:
-            near_irregular = dilate(grid, cell_row != kernels.CLASS, radius)
+        if locking == "readers" and precomputed:  # cells that rebuild their stencils have no reader lists
+            near_rebuild = dilate(grid, (cell_row == kernels.REBUILD) & free, radius)
         else:  # every cell unlocks its block (or axes)
-            near_irregular = np.ones(grid.size, dtype=np.bool_)
+            near_rebuild = np.ones(grid.size, dtype=np.bool_)
             locking = locking if locking != "readers" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
-                phi, taint, status, active, cell_row, near_irregular, shape, strides, periodic, classes.class_strides,
+                phi, taint, status, active, cell_row, near_rebuild, shape, strides, periodic, classes.class_strides,
                 delta, step, corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off,
-                orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
+                reader_start, readers, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
                 locking == "axes",
             )  # fmt: skip
             if progress is not None:
