@@ -223,7 +223,7 @@ def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, 
                 delta[row, c, fastest] = cfl if delta[row, c, fastest] > 0 else -cfl
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def build_dependents(rep_cells, shape, class_strides, corner_off, nnz):
     """For each class, the flat offsets of the cells whose class stencils read a cell of it.
 
@@ -294,7 +294,7 @@ def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, 
                     corner_idx[row, k, j] = idx[k, j]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def build_cell_readers(cells, corner_idx, nnz, n_cells):
     """The reverse of per-cell stencils: cell ``j`` is read by ``readers[start[j]:start[j + 1]]``.
 

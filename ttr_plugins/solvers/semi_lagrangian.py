@@ -197,6 +197,13 @@ def _stencil_arrays(rows: int, n_controls: int, n: int, index_dtype: type) -> tu
     )
 
 
+def _trimmed(index: np.ndarray, weight: np.ndarray, nnz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Stencil tables cut to the widest stencil in use (often ``2^(n-1)``: the fastest dimension lands
+    on a grid line), so that each visit streams half the memory."""
+    width = max(int(nnz.max(initial=0)), 1)
+    return np.ascontiguousarray(index[:, :, :width]), np.ascontiguousarray(weight[:, :, :width])
+
+
 class SemiLagrangianSolver(Solver):
     """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba).
 
@@ -250,6 +257,7 @@ class SemiLagrangianSolver(Solver):
             with _PARALLEL_KERNELS:
                 stencils.build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step,
                                               corner_off, corner_w, nnz, tau)  # fmt: skip
+            corner_off, corner_w = _trimmed(corner_off, corner_w, nnz)
             regular = regular_cells(grid, status == lf.OBSTACLE, invariant, margin=radius, radius=radius)
             cell_row[regular] = kernels.CLASS
             own = np.flatnonzero(~regular & free)
@@ -258,6 +266,7 @@ class SemiLagrangianSolver(Solver):
                 with _PARALLEL_KERNELS:
                     stencils.build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
                                                  step, cell_idx, cell_w, cell_nnz, cell_tau)  # fmt: skip
+                cell_idx, cell_w = _trimmed(cell_idx, cell_w, cell_nnz)
                 cell_row[own] = np.arange(len(own), dtype=np.int32)
                 reader_start, readers = stencils.build_cell_readers(own, cell_idx, cell_nnz, grid.size)
             dep_start, dep_off = stencils.build_dependents(classes.rep_cells, shape, classes.class_strides,
