@@ -35,3 +35,12 @@ def test_decomposed_ttr_is_lower_bound_and_exact_on_axes(tmp_path):
     np.testing.assert_allclose(split(s[on_axis]), np.maximum(np.abs(s[on_axis, 0]) - 0.2, 0), atol=0.01)
     loaded = load_ttr(split.save(tmp_path / "split.npz"))
     np.testing.assert_array_equal(loaded(s), split(s))
+
+
+def test_subsystem_dependence_is_the_full_models_restricted_to_its_dims():
+    """A subsystem depends on those of its dimensions that the full model depends on (indices renumbered)."""
+    from ttr_plugins.models.quadrotor import PlanarQuadrotor
+
+    quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems)
+    assert quad.subsystem_model(0).state_dependence() == (1, 2, 3)  # (x, v_x, psi, omega): all but x
+    assert quad.subsystem_model(1).state_dependence() == (1, 2, 3)

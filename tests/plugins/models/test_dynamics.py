@@ -72,6 +72,32 @@ def test_magnitudes_bound_every_control(model):
         assert (np.abs(model.f(s, np.tile(a, (30, 1)))) <= bound + 1e-9).all()
 
 
+@pytest.mark.parametrize("model", MODELS, ids=_ids)
+def test_f_ignores_the_states_outside_its_declared_dependence(model):
+    """Moving the states that state_dependence leaves out changes f for no control (declared exactly)."""
+    dependence = model.state_dependence()
+    assert dependence is not None and all(0 <= d < model.state_dim for d in dependence)
+    rng = np.random.default_rng(SEED)
+    s = rng.normal(size=(40, model.state_dim))
+    moved = s.copy()
+    others = [d for d in range(model.state_dim) if d not in dependence]
+    moved[:, others] += 5 * rng.normal(size=(40, len(others)))
+    for a in model.control_samples(3):
+        u = np.tile(a, (40, 1))
+        np.testing.assert_array_equal(model.f(moved, u), model.f(s, u))
+
+
+def test_declared_dependences_of_the_built_in_models():
+    """Each model lists the states its dynamics read: Dubins theta, the quadrotor its velocities and attitude."""
+    assert DubinsCar().state_dependence() == (2,)
+    assert Car5D().state_dependence() == (2, 3, 4)
+    assert PlanarQuadrotor().state_dependence() == (1, 3, 4, 5)
+    assert DoubleIntegrator().state_dependence() == (1,)
+    assert Isotropic(dim=2).state_dependence() == ()
+    assert CASADI_PENDULUM.state_dependence() == (0, 1)
+    assert CASADI_NONAFFINE.state_dependence() == (0,)  # from the symbolic graph: only x appears
+
+
 def test_dubins_hand_values():
     """Dubins f matches (v cos theta, v sin theta, omega)."""
     car = DubinsCar(speed=2.0)

@@ -55,6 +55,49 @@ def test_class_stencils_and_streamed_stencils_agree(integrator, cfl):
     np.testing.assert_array_equal(fast.values, slow.values)
 
 
+class _UndeclaredDubins(DubinsCar):
+    """The Dubins car without its declared state dependence: the solver must find the invariance itself."""
+
+    def state_dependence(self):
+        return None
+
+
+class _MudDubins(DubinsCar):
+    """A Dubins car that drives at half speed for x > 1: its dynamics depend on x."""
+
+    def drift(self, states):
+        return super().drift(states) * np.where(states[:, :1] > 1.0, 0.5, 1.0)
+
+    def state_dependence(self):
+        return None
+
+
+def test_found_and_declared_invariance_give_the_same_solve():
+    """Detecting the invariant axes from samples on every cell and trusting the declaration agree bit for bit."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
+    goal = Ball((0.0, 0.0), 0.6, dims=(0, 1))
+    declared = SOLVER.solve(DubinsCar(), grid, goal)
+    found = SOLVER.solve(_UndeclaredDubins(), grid, goal)
+    assert found.metadata["solve_stats"]["invariant_axes"] == [0, 1]
+    np.testing.assert_array_equal(found.values, declared.values)
+
+
+def test_dynamics_that_vary_along_an_axis_are_not_shared_along_it():
+    """A speed that changes with x keeps x out of the invariant axes, and shared stencils still match rebuilt ones."""
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (21, 21, 12), periodic=(2,))
+    goal = Ball((0.0, 0.0), 0.6, dims=(0, 1))
+    fast = SOLVER.solve(_MudDubins(), grid, goal, locking="block")
+    slow = SOLVER.solve(_MudDubins(), grid, goal, locking="block", stencil_memory_mb=0)
+    assert fast.metadata["solve_stats"]["invariant_axes"] == [1]
+    np.testing.assert_array_equal(fast.values, slow.values)
+    # the slow half of the plane takes longer to cross than the mirror-image fast half
+    assert phi_at(fast, (3.0, 0.0, np.pi)) > phi_at(fast, (-3.0, 0.0, 0.0)) + 1.0
+
+
+def phi_at(phi, state):
+    return float(phi(np.array(state)))
+
+
 def test_class_stencils_agree_on_the_quadrotor_subsystem():
     """On the 4-D quadrotor subsystem (invariant in x only) shared and rebuilt stencils agree bit for bit."""
     from ttr_core.decomposition import Decomposed

@@ -42,3 +42,17 @@ def test_regular_cells_keep_clear_of_invariant_edges_and_obstacles():
         near = abs(index[0] - 4) <= 1 and abs(index[1] - 1) <= 1 and min(index[2], 6 - index[2]) <= 1
         edge = any(inv and (i < 1 or i > m - 2) for inv, i, m in zip(invariant, index, grid.shape))
         assert got[index] == (not near and not edge), index
+
+
+def test_slab_keeps_a_window_of_each_invariant_axis_around_the_representatives():
+    """The slab's states are the grid's states at its indices, and its representatives sit at the classes' cells."""
+    from ttr_plugins.solvers._sl_classes import Slab
+
+    grid = Grid((0.0, -1.0, 0.0), (1.0, 1.0, 2 * np.pi), (9, 7, 6), periodic=(2,))
+    classes = StencilClasses.of(grid, (True, False, False))
+    slab = Slab.of(grid, classes, window=2)
+    assert tuple(slab.shape) == (5, 7, 6) and list(slab.index[0]) == [2, 3, 4, 5, 6]
+    assert list(slab.periodic) == [False, False, True]
+    states = grid.states()
+    np.testing.assert_array_equal(slab.states(grid), slab.restrict(grid, states))
+    np.testing.assert_array_equal(slab.states(grid)[slab.rep_cells], states[classes.rep_cells])
