@@ -144,7 +144,9 @@ def main() -> None:
         run("lax_friedrichs order 1", "lax_friedrichs", shape, order=1, tol=1e-4),
         run("lax_friedrichs order 2", "lax_friedrichs", shape, order=2, tol=1e-4, max_sweeps=300),
         run("semi_lagrangian euler", "semi_lagrangian", shape, tol=1e-3, integrator="euler"),
+        run("semi_lagrangian euler cfl=2", "semi_lagrangian", shape, tol=1e-3, integrator="euler", cfl=2.0),
         run("semi_lagrangian rk2", "semi_lagrangian", shape, tol=1e-3),
+        run("semi_lagrangian rk2 cfl=2", "semi_lagrangian", shape, tol=1e-3, cfl=2.0),
     ]
     if "value_iteration" in get_registry().entries["solver"]:
         rows.append(run("value_iteration (torch cpu)", "value_iteration", shape, tol=1e-4))
@@ -170,9 +172,15 @@ def main() -> None:
         print(f"  {label:>36}: {sec:7.2f} s, mean error {err:.2f} %")
     best_sec, best_err = list(peers.values())[-1]
     print("ratios against the most accurate baseline (time ratio < 1 is faster, error ratio < 1 is more accurate):")
-    for r in rows[:5]:
+    main_rows = [r for r in rows if r["shape"] == shape]
+    for r in main_rows:
         print(f"  {r['label']:>32}: time {r['seconds'] / best_sec:6.3f}x, error {r['mean'] / best_err:5.2f}x")
-    print("goals: first order <= 0.5 s; accurate variant <= 2 s with mean error < 1.35 % (stretch 1 %)")
+    first = min((r for r in main_rows if "euler" in r["label"]), key=lambda r: r["seconds"])
+    accurate = min((r for r in main_rows if r["mean"] < 1.35), key=lambda r: r["seconds"])
+    print(f"goals: first order <= 0.5 s: {first['label']} {first['seconds']:.2f} s "
+          f"({'met' if first['seconds'] <= 0.5 else 'NOT met'}); accurate variant <= 2 s with mean error < 1.35 % "
+          f"(stretch 1 %): {accurate['label']} {accurate['seconds']:.2f} s at {accurate['mean']:.2f} % "
+          f"({'met' if accurate['seconds'] <= 2 else 'NOT met'}{', stretch met' if accurate['mean'] < 1 else ''})")
     if args.quad:
         quadrotor(args.quad_points)
 

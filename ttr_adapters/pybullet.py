@@ -23,8 +23,9 @@ All functions take the pybullet module or a ``BulletClient`` as ``client``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 

@@ -30,7 +30,7 @@ def test_ttr_greedy_policy_reaches_goal_in_phi_steps(env, seed):
     phi = env.get_wrapper_attr("ttr")
     predicted = float(phi(obs.astype(float)))
     base = env.unwrapped
-    for step in range(1, 400):
+    for step in range(1, 400):  # noqa: B007 (step is read after the loop)
         p, v = base.state
         candidates = []
         for u in (-1.0, 1.0):  # the env's own update, one step ahead

@@ -3,8 +3,9 @@ a camera) and :class:`ArenaTask`, the env base with the sparse outcome, renderin
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar, Sequence
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np

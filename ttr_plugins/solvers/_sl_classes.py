@@ -116,13 +116,13 @@ class Slab:
                 rep_index.append(full[k])
         shape = tuple(len(i) for i in index)
         strides = np.cumprod((1,) + shape[::-1])[:-1][::-1].astype(np.int64)
-        periodic = np.array([p and not inv for p, inv in zip(grid.is_periodic, classes.invariant)], dtype=np.bool_)
+        periodic = np.array([p and not inv for p, inv in zip(grid.is_periodic, classes.invariant, strict=True)], dtype=np.bool_)
         rep_cells = np.ravel_multi_index(tuple(rep_index), shape).astype(np.int64)
         return cls(tuple(index), np.asarray(shape, dtype=np.int64), strides, periodic, rep_cells)
 
     def states(self, grid: Grid) -> np.ndarray:
         """The slab's states in C order, shape ``(M, d)``."""
-        axes = [axis[i] for axis, i in zip(grid.axes, self.index)]
+        axes = [axis[i] for axis, i in zip(grid.axes, self.index, strict=True)]
         return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, grid.ndim)
 
     def restrict(self, grid: Grid, sample: np.ndarray) -> np.ndarray:

@@ -242,9 +242,7 @@ def _activate_block(cur, shape, strides, periodic, status, active, radius):
     """Unlock every free cell of the (2 radius + 1)^d block around ``cur``."""
     d = shape.shape[0]
     width = 2 * radius + 1
-    total = 1
-    for i in range(d):
-        total *= width
+    total = width**d
     for code in range(total):
         rest = code
         idx = 0

@@ -39,7 +39,13 @@ from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
 from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
-from ttr_plugins.solvers._sl_classes import Slab, StencilClasses, dilate, invariant_axes, regular_cells
+from ttr_plugins.solvers._sl_classes import (
+    Slab,
+    StencilClasses,
+    dilate,
+    invariant_axes,
+    regular_cells,
+)
 
 _PARALLEL_KERNELS = threading.Lock()
 """Serializes the numba ``parallel=True`` kernels across threads (see SemiLagrangianSolver)."""

@@ -131,7 +131,7 @@ def test_example_config_matches_the_env_geometry(env_id, path):
     if derived.obstacles is not None:
         d, s = derived.obstacles.to_dict(), shipped.obstacles.to_dict()
         assert len(d["sets"]) == len(s["sets"])
-        for a, b in zip(d["sets"], s["sets"]):
+        for a, b in zip(d["sets"], s["sets"], strict=True):
             np.testing.assert_allclose(a["lower"], b["lower"], atol=1e-5)
             np.testing.assert_allclose(a["upper"], b["upper"], atol=1e-5)
 

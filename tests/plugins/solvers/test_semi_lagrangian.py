@@ -195,5 +195,5 @@ def test_parallel_subsystems_match_a_sequential_solve():
 
     parallel = SOLVER.solve(split, grid, goal, tol=1e-3, control_samples=2)
     sequential = Sequential().solve(split, grid, goal, tol=1e-3, control_samples=2)
-    for (_, a), (_, b) in zip(parallel.components, sequential.components):
+    for (_, a), (_, b) in zip(parallel.components, sequential.components, strict=True):
         np.testing.assert_array_equal(a.values, b.values)

@@ -40,7 +40,7 @@ def test_regular_cells_keep_clear_of_invariant_edges_and_obstacles():
     got = regular_cells(grid, obstacle.ravel(), invariant, margin=1, radius=1).reshape(grid.shape)
     for index in itertools.product(*(range(m) for m in grid.shape)):
         near = abs(index[0] - 4) <= 1 and abs(index[1] - 1) <= 1 and min(index[2], 6 - index[2]) <= 1
-        edge = any(inv and (i < 1 or i > m - 2) for inv, i, m in zip(invariant, index, grid.shape))
+        edge = any(inv and (i < 1 or i > m - 2) for inv, i, m in zip(invariant, index, grid.shape, strict=True))
         assert got[index] == (not near and not edge), index
 
 
