@@ -12,7 +12,7 @@ from the edges (and periodic seams) of the invariant axes, and no obstacle
 within ``radius`` cells. Other cells rebuild their stencil at each visit from
 the same offsets, with edge clamping and the obstacle rule. Reversing the class
 stencils gives each class its *dependents*, the cells that read it
-(:func:`~ttr_plugins.solvers._sl_stencils.build_dependents`): a change unlocks
+(:func:`~ttr_plugins.solvers._sl_readers.build_dependents`): a change unlocks
 exactly those, unless an irregular cell lies within ``radius`` of it.
 """
 

@@ -5,26 +5,27 @@ orderings and applies the dynamic-programming form of Eq. (HJPDE),
 
     phi(s) = min_k [ tau_k + I[phi](y_k(s)) ],
 
-where ``I`` is multilinear interpolation, ``y_k(s)`` is the landing point of
-control ``a_k`` after ``tau_k`` (computed by the caller, see
-:func:`~ttr_plugins.solvers.semi_lagrangian.landing_points`), and ``tau_k`` is
-the time to cross ``cfl`` cells along the fastest dimension, so with ``cfl <= 1``
-every landing point lies within the 3^d block of cells around ``s``. The cell's own interpolation weight ``w`` is
-solved exactly: ``phi = (tau + sum_{j != s} w_j phi_j) / (1 - w)``; this keeps
-slow dimensions (and stiff models such as the planar quadrotor) from stalling
-the iteration. Gauss-Seidel sweeps use each update at once, so values travel
-across the grid in a few sweeps rather than one cell per iteration.
+where ``I`` is multilinear interpolation, ``y_k(s) = s + delta_k`` is the landing
+point of control ``a_k`` after ``tau_k`` (offsets from
+:func:`~ttr_plugins.solvers.semi_lagrangian.landing_offsets`), and ``tau_k`` is
+the time to cross exactly ``cfl`` cells along the fastest dimension, so every
+landing point lies within the ``(2 ceil(cfl) + 1)^d`` block of cells around ``s``.
+The cell's own interpolation weight ``w`` is solved exactly:
+``phi = (tau + sum_{j != s} w_j phi_j) / (1 - w)``; this keeps slow dimensions (and
+stiff models such as the planar quadrotor) from stalling the iteration.
+Gauss-Seidel sweeps use each update at once, so values travel across the grid in
+a few sweeps rather than one cell per iteration.
 
 Edges: landing points beyond a non-periodic edge are clamped onto it (outflow).
 Obstacles: a control whose landing stencil touches an obstacle cell is not
-allowed, so paths never cut through or past obstacle cells. Locking: a cell is
-recomputed only after a cell of its (2 ceil(cfl) + 1)^d block changed by more
-than ``lock_tol``.
+allowed, so paths never cut through or past obstacle cells (with ``cfl <= 1``).
 
 Stencils are stored once per class of translated cells
-(:mod:`~ttr_plugins.solvers._sl_classes`; memory ``C K 2^d`` entries) and
-rebuilt at each visit for cells near an edge of an invariant axis or an obstacle
-(or for every cell when the classes do not fit in memory).
+(:mod:`~ttr_plugins.solvers._sl_classes`), once per cell for the cells near an
+edge of an invariant axis or an obstacle, and rebuilt at each visit when they do
+not fit in memory. Locking: a cell is recomputed only after a cell that its
+stencils read changed by more than ``lock_tol`` (reader lists), or, near cells
+that rebuild their stencils, after any cell of its block (or axes) changed.
 A control whose stencil still touches an unreached cell (phi >= BIG/2) is
 used only when no control has a fully reached stencil (see :func:`_best_value`).
 """

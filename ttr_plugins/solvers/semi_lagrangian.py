@@ -3,8 +3,10 @@
 The same fixed point as :mod:`~ttr_plugins.solvers.value_iteration`
 (``phi(s) = min_a [tau + phi(s + tau f(s, a))]``), but swept in place over the
 ``2^d`` orderings like the Lax-Friedrichs solver, with per-control steps that
-cross one cell, the cell's own weight solved exactly, and locking. See
-:mod:`ttr_plugins.solvers._sl_kernels` for the update, edges and obstacles.
+cross ``cfl`` cells, the cell's own weight solved exactly, one stencil per
+translation class (:mod:`~ttr_plugins.solvers._sl_classes`), and exact reader
+locking. See :mod:`ttr_plugins.solvers._sl_kernels` for the update, edges and
+obstacles.
 
 Unlike Lax-Friedrichs sweeping it has no artificial dissipation, so it neither
 slows down on stiff models (the planar quadrotor's ``l / I_yy = 16.7``) nor
@@ -22,14 +24,13 @@ Example:
 from __future__ import annotations
 
 import itertools
-import threading
 import warnings
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
+from ttr_core.dynamics import Dynamics
 from ttr_core.errors import NotConvergedWarning
 from ttr_core.grid import Grid
 from ttr_core.sets import Set
@@ -37,18 +38,10 @@ from ttr_core.solver import ProgressCallback, SolveProgress, Solver, check_setti
 from ttr_core.ttr import TTRFunction
 from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
-from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
-from ttr_plugins.solvers._sl_classes import (
-    Slab,
-    StencilClasses,
-    dilate,
-    invariant_axes,
-    regular_cells,
-)
-
-_PARALLEL_KERNELS = threading.Lock()
-"""Serializes the numba ``parallel=True`` kernels across threads (see SemiLagrangianSolver)."""
+from ttr_plugins.solvers._sl_classes import dilate
+from ttr_plugins.solvers._sl_sampling import landing_offsets, sample_on_slab
+from ttr_plugins.solvers._sl_tables import StencilTables
 
 
 @dataclass(frozen=True)
@@ -98,118 +91,6 @@ class SemiLagrangianSettings:
         check_setting("goal_boundary", self.goal_boundary, ("subcell", "staircase"))
 
 
-@dataclass(frozen=True)
-class DynamicsSamples:
-    """``f`` sampled on every grid cell, in the form the compiled kernels read.
-
-    Attributes:
-        mode: 0 for control-affine ``f0 + G a``, 2 for ``f`` per sampled control.
-        f0: drift, shape ``(N, n)`` (mode 0; else a dummy).
-        G: control Jacobian, shape ``(N, n, m)`` (mode 0; else a dummy).
-        F: ``f(s, a_k)``, shape ``(N, K, n)`` (mode 2; else a dummy).
-    """
-
-    mode: int
-    f0: np.ndarray
-    G: np.ndarray
-    F: np.ndarray
-
-    @classmethod
-    def of(cls, model: Dynamics, states: np.ndarray, controls: np.ndarray) -> DynamicsSamples:
-        """Samples of ``model`` at ``states`` ``(N, n)`` for ``controls`` ``(K, m)``."""
-        n = states.shape[1]
-        if isinstance(model, ControlAffineDynamics):
-            f0 = np.ascontiguousarray(model.drift(states), dtype=float)
-            G = np.ascontiguousarray(model.control_jacobian(states), dtype=float)
-            return cls(0, f0, G, np.zeros((1, 1, n)))
-        F = np.ascontiguousarray(sampled_derivatives(model, states, controls), dtype=float)
-        return cls(2, np.zeros((1, n)), np.zeros((1, n, 1)), F)
-
-    @property
-    def fields(self) -> list[np.ndarray]:
-        """The per-cell arrays, each with one row per cell."""
-        return [self.f0, self.G] if self.mode == 0 else [self.F]
-
-    def restrict(self, grid: Grid, slab: Slab) -> DynamicsSamples:
-        """The samples of the slab's cells only."""
-        if self.mode == 0:
-            return DynamicsSamples(0, slab.restrict(grid, self.f0), slab.restrict(grid, self.G), self.F)
-        return DynamicsSamples(2, self.f0, self.G, slab.restrict(grid, self.F))
-
-
-def landing_offsets(
-    samples: DynamicsSamples, slab: Slab, spacing: tuple[float, ...], controls: np.ndarray, cfl: float, integrator: str
-) -> tuple[np.ndarray, np.ndarray]:
-    """Where each control carries each class representative in one step, as offsets in index units.
-
-    The step ``tau = cfl / max_i (|f_i(s, a)| / h_i)`` crosses ``cfl`` cells along
-    the fastest dimension. ``"rk2"`` is the explicit midpoint rule,
-    ``y = s + tau f(s + tau/2 f(s, a), a)``, with ``f`` at the half-step point
-    interpolated from its grid samples: second order in ``tau``, which on the
-    Dubins benchmark cuts the mean error from 1.8 % (``"euler"``) to 0.5 %.
-
-    Args:
-        samples: the dynamics sampled on the slab.
-        slab: the sampled part of the grid, with the representatives.
-        spacing: the grid spacing, ``(n,)``.
-        controls: the control sample, shape ``(K, m)``.
-        cfl: cells crossed per step.
-        integrator: ``"euler"`` or ``"rk2"``.
-
-    Returns:
-        ``(delta, step)``: shapes ``(C, K, n)`` (index units, at most ``cfl`` in
-        magnitude) and ``(C, K)`` (inf where the control does not move the state).
-    """
-    delta = np.empty((len(slab.rep_cells), len(controls), len(spacing)))
-    step = np.empty((len(slab.rep_cells), len(controls)))
-    with _PARALLEL_KERNELS:
-        stencils.build_landing(
-            slab.rep_cells, slab.shape, slab.strides, slab.periodic, np.asarray(spacing, dtype=float), samples.mode,
-            samples.f0, samples.G, np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl),
-            integrator == "rk2", delta, step,
-        )  # fmt: skip
-    return delta, step
-
-
-def sample_on_slab(
-    model: Dynamics, grid: Grid, states: np.ndarray, controls: np.ndarray, window: int
-) -> tuple[tuple[bool, ...], StencilClasses, Slab, DynamicsSamples]:
-    """The invariant axes, the stencil classes, and ``f`` sampled on their slab.
-
-    A model that declares :meth:`~ttr_core.dynamics.Dynamics.state_dependence` is
-    evaluated on the slab only; otherwise on every cell, and the invariant axes
-    are those along which the samples are exactly constant.
-    """
-    declared = model.state_dependence()
-    if declared is None:
-        full = DynamicsSamples.of(model, states, controls)
-        invariant = invariant_axes(grid, full.fields, margin=window)
-    else:
-        invariant = tuple(k not in declared and m >= 2 * window + 1 for k, m in enumerate(grid.shape))
-    classes = StencilClasses.of(grid, invariant)
-    slab = Slab.of(grid, classes, window)
-    samples = full.restrict(grid, slab) if declared is None else DynamicsSamples.of(model, slab.states(grid), controls)
-    return invariant, classes, slab, samples
-
-
-def _stencil_arrays(rows: int, n_controls: int, n: int, index_dtype: type) -> tuple[np.ndarray, ...]:
-    """Empty stencil tables for ``rows`` cells or classes: corner indices and weights ``(rows, K, 2^n)``,
-    corner counts and normalised steps ``(rows, K)``."""
-    return (
-        np.zeros((rows, n_controls, 2**n), dtype=index_dtype),
-        np.zeros((rows, n_controls, 2**n)),
-        np.zeros((rows, n_controls), dtype=np.int32),
-        np.full((rows, n_controls), np.inf),
-    )
-
-
-def _trimmed(index: np.ndarray, weight: np.ndarray, nnz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Stencil tables cut to the widest stencil in use (often ``2^(n-1)``: the fastest dimension lands
-    on a grid line), so that each visit streams half the memory."""
-    width = max(int(nnz.max(initial=0)), 1)
-    return np.ascontiguousarray(index[:, :, :width]), np.ascontiguousarray(weight[:, :, :width])
-
-
 class SemiLagrangianSolver(Solver):
     """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba).
 
@@ -250,46 +131,20 @@ class SemiLagrangianSolver(Solver):
         strides = np.asarray(grid.strides, dtype=np.int64)
         periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
-        offset_dtype = np.int32 if grid.size < 2**31 else np.int64
-        entry_bytes = n_controls * (2**n * (np.dtype(offset_dtype).itemsize + 8) + 12)
-        budget = settings.stencil_memory_mb * 2**20
-        precomputed = classes.count * entry_bytes <= budget
-        cell_row = np.full(grid.size, kernels.REBUILD, dtype=np.int32)
-        corner_off, corner_w, nnz, tau = _stencil_arrays(classes.count if precomputed else 0, n_controls, n, offset_dtype)
-        cell_idx, cell_w, cell_nnz, cell_tau = _stencil_arrays(0, n_controls, n, offset_dtype)
-        dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
-        reader_start, readers = np.zeros(grid.size + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
-        if precomputed:
-            with _PARALLEL_KERNELS:
-                stencils.build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step,
-                                              corner_off, corner_w, nnz, tau)  # fmt: skip
-            corner_off, corner_w = _trimmed(corner_off, corner_w, nnz)
-            regular = regular_cells(grid, status == lf.OBSTACLE, invariant, margin=radius, radius=radius)
-            cell_row[regular] = kernels.CLASS
-            own = np.flatnonzero(~regular & free)
-            if (classes.count + len(own)) * entry_bytes <= budget:
-                cell_idx, cell_w, cell_nnz, cell_tau = _stencil_arrays(len(own), n_controls, n, offset_dtype)
-                with _PARALLEL_KERNELS:
-                    stencils.build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
-                                                 step, cell_idx, cell_w, cell_nnz, cell_tau)  # fmt: skip
-                cell_idx, cell_w = _trimmed(cell_idx, cell_w, cell_nnz)
-                cell_row[own] = np.arange(len(own), dtype=np.int32)
-                reader_start, readers = stencils.build_cell_readers(own, cell_idx, cell_nnz, grid.size)
-            dep_start, dep_off = stencils.build_dependents(classes.rep_cells, shape, classes.class_strides,
-                                                           corner_off, nnz)  # fmt: skip
+        tables = StencilTables.build(grid, status, classes, invariant, delta, step, radius, settings.stencil_memory_mb)
         locking = settings.locking if settings.locking != "auto" else "readers"
-        if locking == "readers" and precomputed:  # cells that rebuild their stencils have no reader lists
-            near_rebuild = dilate(grid, (cell_row == kernels.REBUILD) & free, radius)
+        if locking == "readers" and tables.precomputed:  # cells that rebuild their stencils have no reader lists
+            near_rebuild = dilate(grid, (tables.cell_row == kernels.REBUILD) & free, radius)
         else:  # every cell unlocks its block (or axes)
             near_rebuild = np.ones(grid.size, dtype=np.bool_)
             locking = locking if locking != "readers" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
         for sweep in range(1, settings.max_sweeps + 1):
             change = kernels.sweep(
-                phi, taint, status, active, cell_row, near_rebuild, shape, strides, periodic, classes.class_strides,
-                delta, step, corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off,
-                reader_start, readers, orderings[(sweep - 1) % len(orderings)], settings.tol, radius,
-                locking == "axes",
+                phi, taint, status, active, tables.cell_row, near_rebuild, shape, strides, periodic,
+                classes.class_strides, delta, step, *tables.class_stencils, *tables.cell_stencils,
+                tables.dep_start, tables.dep_off, tables.reader_start, tables.readers,
+                orderings[(sweep - 1) % len(orderings)], settings.tol, radius, locking == "axes",
             )  # fmt: skip
             if progress is not None:
                 progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
@@ -316,6 +171,6 @@ class SemiLagrangianSolver(Solver):
         phi = (phi - taint * lf.BIG) / np.maximum(1.0 - taint, 1e-12)
         phi[status == lf.GOAL] = 0.0
         values = np.where(tainted | (status == lf.OBSTACLE), np.inf, phi)
-        stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": precomputed,
+        stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": tables.precomputed,
                  "stencil_classes": classes.count, "invariant_axes": [k for k, inv in enumerate(invariant) if inv]}
         return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})
