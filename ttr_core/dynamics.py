@@ -23,7 +23,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from ttr_core.errors import StateShapeError
+from ttr_core.errors import SolverError, StateShapeError
 
 
 def check_batch(array: np.ndarray, width: int, what: str) -> np.ndarray:
@@ -45,6 +45,29 @@ def sampled_derivatives(model: Dynamics, states: np.ndarray, samples: np.ndarray
     n, k = states.shape[0], samples.shape[0]
     derivs = model.f(np.repeat(states, k, axis=0), np.tile(samples, (n, 1)))
     return derivs.reshape(n, k, model.state_dim)
+
+
+def checked_state_dependence(model: Dynamics) -> tuple[int, ...] | None:
+    """``model.state_dependence()``, checked: None, or distinct state indices in ``0..n-1``.
+
+    Raises:
+        SolverError: naming the model and the value it returned.
+    """
+    value = model.state_dependence()
+    if value is None:
+        return None
+    n = model.state_dim
+    try:
+        dims = tuple(int(d) for d in value)
+        valid = all(float(d) == float(v) for d, v in zip(dims, value, strict=True))
+    except (TypeError, ValueError):
+        dims, valid = (), False
+    if not valid or len(set(dims)) != len(dims) or not all(0 <= d < n for d in dims):
+        raise SolverError(
+            f"{type(model).__name__}.state_dependence() returned {value!r}; return None (unknown) or the "
+            f"distinct indices in 0..{n - 1} of the states that f reads, e.g. (2,) for theta of (x, y, theta)"
+        )
+    return tuple(sorted(dims))
 
 
 class Dynamics(ABC):

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
+from ttr_core.dynamics import ControlAffineDynamics, Dynamics, checked_state_dependence, sampled_derivatives
 from ttr_core.grid import Grid
 from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._sl_classes import Slab, StencilClasses, invariant_axes
@@ -105,7 +105,7 @@ def sample_on_slab(
     evaluated on the slab only; otherwise on every cell, and the invariant axes
     are those along which the samples are exactly constant.
     """
-    declared = model.state_dependence()
+    declared = checked_state_dependence(model)
     if declared is None:
         full = DynamicsSamples.of(model, states, controls)
         invariant = invariant_axes(grid, full.fields, margin=window)

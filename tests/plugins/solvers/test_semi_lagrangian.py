@@ -98,6 +98,19 @@ def phi_at(phi, state):
     return float(phi(np.array(state)))
 
 
+@pytest.mark.parametrize("dependence", [(3,), (2, 2), ("theta",), (0.5,), 2])
+def test_a_malformed_state_dependence_is_named(dependence):
+    """A state_dependence that is not distinct indices in range gets one error naming the model and the value."""
+
+    class Declared(DubinsCar):
+        def state_dependence(self):
+            return dependence
+
+    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (11, 11, 8), periodic=(2,))
+    with pytest.raises(SolverError, match=r"Declared.state_dependence\(\) returned .*0\.\.2"):
+        SOLVER.solve(Declared(), grid, Ball((0.0, 0.0), 1.0, dims=(0, 1)))
+
+
 def test_class_stencils_agree_on_the_quadrotor_subsystem():
     """On the 4-D quadrotor subsystem (invariant in x only) shared and rebuilt stencils agree bit for bit."""
     from ttr_core.decomposition import Decomposed
