@@ -60,7 +60,7 @@ class DecomposedTTRFunction(_Evaluable):
         self.cap = max(t.cap for _, t in self.components)
         spacing = [np.inf] * self.state_dim
         for dims, ttr in self.components:
-            for d, h in zip(dims, ttr.spacing):
+            for d, h in zip(dims, ttr.spacing, strict=True):
                 spacing[d] = min(spacing[d], h)
         self.spacing = tuple(spacing)
         self.metadata = dict(metadata or {})

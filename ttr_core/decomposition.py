@@ -197,4 +197,4 @@ def solve_decomposed(solver: Any, model: Decomposed, grid: Any, goal: Set, obsta
             results = list(pool.map(solve_one, range(total)))
     else:
         results = [solve_one(k) for k in range(total)]
-    return DecomposedTTRFunction(list(zip(model.subsystems, results)), state_dim=model.state_dim)
+    return DecomposedTTRFunction(list(zip(model.subsystems, results, strict=True)), state_dim=model.state_dim)

@@ -159,7 +159,7 @@ class Dynamics(ABC):
     def control_samples(self, points_per_dim: int = 11) -> np.ndarray:
         """A regular sample of the control box including its corners, shape ``(K, m)``."""
         lo, hi = (np.asarray(b, dtype=float) for b in self.control_bounds)
-        axes = [np.linspace(a, b, points_per_dim) for a, b in zip(lo, hi)]
+        axes = [np.linspace(a, b, points_per_dim) for a, b in zip(lo, hi, strict=True)]
         return np.array(list(itertools.product(*axes)), dtype=float).reshape(-1, len(lo))
 
     def params(self) -> dict:

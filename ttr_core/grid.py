@@ -51,7 +51,7 @@ class Grid:
                 f"grid lower, upper and shape must have the same length; got "
                 f"{len(self.lower)}, {len(self.upper)} and {len(self.shape)}"
             )
-        for i, (lo, hi, m) in enumerate(zip(self.lower, self.upper, self.shape)):
+        for i, (lo, hi, m) in enumerate(zip(self.lower, self.upper, self.shape, strict=True)):
             if not (math.isfinite(lo) and math.isfinite(hi)):
                 raise InvalidGridError(f"grid bounds of dimension {i} must be finite; got [{lo}, {hi}]")
             if lo >= hi:
@@ -87,7 +87,7 @@ class Grid:
     def periods(self) -> tuple[float | None, ...]:
         """Per-dimension period ``upper - lower``, or None for non-periodic dimensions."""
         return tuple(
-            (hi - lo) if p else None for lo, hi, p in zip(self.lower, self.upper, self.is_periodic)
+            (hi - lo) if p else None for lo, hi, p in zip(self.lower, self.upper, self.is_periodic, strict=True)
         )
 
     @property
@@ -95,7 +95,7 @@ class Grid:
         """Distance between neighbouring points per dimension."""
         return tuple(
             (hi - lo) / (m if p else m - 1)
-            for lo, hi, m, p in zip(self.lower, self.upper, self.shape, self.is_periodic)
+            for lo, hi, m, p in zip(self.lower, self.upper, self.shape, self.is_periodic, strict=True)
         )
 
     @property
@@ -111,7 +111,7 @@ class Grid:
     def axes(self) -> tuple[np.ndarray, ...]:
         """Coordinates along each dimension, arrays of shape ``(shape[i],)``."""
         return tuple(
-            lo + h * np.arange(m) for lo, h, m in zip(self.lower, self.spacing, self.shape)
+            lo + h * np.arange(m) for lo, h, m in zip(self.lower, self.spacing, self.shape, strict=True)
         )
 
     def states(self) -> np.ndarray:

@@ -46,7 +46,7 @@ def plot_slices(
     X, Y = np.meshgrid(xs, ys)
     panels = slice_values if sliced is not None else [None]
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.8), squeeze=False)
-    for ax, value in zip(axes[0], panels):
+    for ax, value in zip(axes[0], panels, strict=True):
         states = np.tile(base, (X.size, 1))
         states[:, dims[0]], states[:, dims[1]] = X.ravel(), Y.ravel()
         if sliced is not None:

@@ -13,7 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, checked_state_dependence, sampled_derivatives
+from ttr_core.dynamics import (
+    ControlAffineDynamics,
+    Dynamics,
+    checked_state_dependence,
+    sampled_derivatives,
+)
 from ttr_core.grid import Grid
 from ttr_plugins.solvers import _sl_stencils as stencils
 from ttr_plugins.solvers._sl_classes import Slab, StencilClasses, invariant_axes
