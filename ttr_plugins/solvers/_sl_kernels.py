@@ -87,10 +87,9 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 @numba.njit(cache=True, nogil=True)
 def sweep(phi, taint, status, active, cell_row, near_rebuild, shape, strides, periodic, class_strides, delta, step,
           corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off, reader_start,
-          readers, ascending, lock_tol, radius, axis_only, slab_lo, slab_hi):
-    """One Gauss-Seidel sweep in the ordering ``ascending`` over the slab ``slab_lo <= c < slab_hi``
-    of the first axis (``c`` counts in the sweep's direction; ``(0, shape[0])`` is the whole grid
-    when ``d >= 2``); returns the max decrease of phi (BIG when a cell was reached for the first time).
+          readers, ascending, lock_tol, radius, axis_only):
+    """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
+    (BIG when a cell was reached for the first time).
 
     A cell with ``cell_row`` CLASS reads its class's stencil (``corner_off`` offsets,
     ``corner_w``, ``nnz``, ``tau``); one with a row ``>= 0`` its own precomputed
@@ -118,11 +117,7 @@ def sweep(phi, taint, status, active, cell_row, near_rebuild, shape, strides, pe
     max_change = 0.0
     last = d - 1
     row_length = shape[last]
-    n_rows = n_cells // row_length
-    if d >= 2:
-        counter[0] = slab_lo
-        n_rows = n_rows // shape[0] * (slab_hi - slab_lo)
-    for _ in range(n_rows):  # rows along the last (fastest) dimension
+    for _ in range(n_cells // row_length):  # rows along the last (fastest) dimension
         row_flat = 0
         row_cls = 0
         for k in range(last):

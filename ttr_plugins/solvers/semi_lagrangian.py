@@ -40,7 +40,6 @@ from ttr_plugins.solvers import _lf_kernels as lf
 from ttr_plugins.solvers import _sl_kernels as kernels
 from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
 from ttr_plugins.solvers._sl_classes import dilate
-from ttr_plugins.solvers._sl_parallel import SlabSweeper
 from ttr_plugins.solvers._sl_sampling import landing_offsets, sample_on_slab
 from ttr_plugins.solvers._sl_tables import StencilTables
 
@@ -140,26 +139,24 @@ class SemiLagrangianSolver(Solver):
             near_rebuild = np.ones(grid.size, dtype=np.bool_)
             locking = locking if locking != "readers" else ("block" if n <= 3 else "axes")
         converged, change, verifying = False, float("inf"), False
-        arrays = (
-            phi, taint, status, active, tables.cell_row, near_rebuild, shape, strides, periodic,
-            classes.class_strides, delta, step, *tables.class_stencils, *tables.cell_stencils,
-            tables.dep_start, tables.dep_off, tables.reader_start, tables.readers,
-        )  # fmt: skip
-        with SlabSweeper(grid.shape, radius) as sweeper:
-            for sweep in range(1, settings.max_sweeps + 1):
-                ordering = orderings[(sweep - 1) % len(orderings)]
-                change = sweeper.sweep(arrays, ordering, settings.tol, radius, locking == "axes")
-                if progress is not None:
-                    progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
-                if not active.any():
-                    if locking != "axes" or (verifying and change <= settings.tol):
-                        converged = True
-                        break
-                    # axis locking can miss a diagonal dependant: verify with one sweep over every cell
-                    active[:] = free
-                    verifying = True
-                else:
-                    verifying = False
+        for sweep in range(1, settings.max_sweeps + 1):
+            change = kernels.sweep(
+                phi, taint, status, active, tables.cell_row, near_rebuild, shape, strides, periodic,
+                classes.class_strides, delta, step, *tables.class_stencils, *tables.cell_stencils,
+                tables.dep_start, tables.dep_off, tables.reader_start, tables.readers,
+                orderings[(sweep - 1) % len(orderings)], settings.tol, radius, locking == "axes",
+            )  # fmt: skip
+            if progress is not None:
+                progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
+            if not active.any():
+                if locking != "axes" or (verifying and change <= settings.tol):
+                    converged = True
+                    break
+                # axis locking can miss a diagonal dependant: verify with one sweep over every cell
+                active[:] = free
+                verifying = True
+            else:
+                verifying = False
         if not converged:
             warnings.warn(
                 f"semi_lagrangian did not converge in max_sweeps={settings.max_sweeps} sweeps "
