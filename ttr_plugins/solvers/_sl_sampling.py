@@ -30,13 +30,13 @@ their subsystems in parallel, and numba's threading layers are not all safe for 
 
 @dataclass(frozen=True)
 class DynamicsSamples:
-    """``f`` sampled on every grid cell, in the form the compiled kernels read.
+    """``f`` sampled on ``M`` cells (the whole grid or a slab), in the form the compiled kernels read.
 
     Attributes:
         mode: 0 for control-affine ``f0 + G a``, 2 for ``f`` per sampled control.
-        f0: drift, shape ``(N, n)`` (mode 0; else a dummy).
-        G: control Jacobian, shape ``(N, n, m)`` (mode 0; else a dummy).
-        F: ``f(s, a_k)``, shape ``(N, K, n)`` (mode 2; else a dummy).
+        f0: drift, shape ``(M, n)`` (mode 0; else a dummy).
+        G: control Jacobian, shape ``(M, n, m)`` (mode 0; else a dummy).
+        F: ``f(s, a_k)``, shape ``(M, K, n)`` (mode 2; else a dummy).
     """
 
     mode: int
@@ -75,8 +75,10 @@ def landing_offsets(
     The step ``tau = cfl / max_i (|f_i(s, a)| / h_i)`` crosses ``cfl`` cells along
     the fastest dimension. ``"rk2"`` is the explicit midpoint rule,
     ``y = s + tau f(s + tau/2 f(s, a), a)``, with ``f`` at the half-step point
-    interpolated from its grid samples: second order in ``tau``, which on the
-    Dubins benchmark cuts the mean error from 1.8 % (``"euler"``) to 0.5 %.
+    interpolated from its grid samples, and ``tau`` then rescaled by ``1 + O(tau)`` so
+    that the fastest dimension still moves exactly ``cfl`` cells: second order in
+    ``tau``, which on the Dubins benchmark cuts the mean error from 1.8 %
+    (``"euler"``) to 0.5 %.
 
     Args:
         samples: the dynamics sampled on the slab.
