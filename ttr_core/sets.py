@@ -119,7 +119,8 @@ class Box(Set):
                 value=list(dims),
             )
 
-    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+    def _excess(self, states: np.ndarray, grid: Grid | None) -> np.ndarray:
+        """Per constrained dimension, how far each state lies beyond the box's half-width, ``(N, len(dims))``."""
         states = self._states(states, self.dims)
         lower, upper = np.asarray(self.lower), np.asarray(self.upper)
         half = (upper - lower) / 2
@@ -130,7 +131,14 @@ class Box(Set):
                 if period is not None and lower[j] > upper[j]:
                     half[j] = (upper[j] + period - lower[j]) / 2
                     centre[j] = lower[j] + half[j]
-        excess = np.abs(_wrapped_difference(states, centre, self.dims, grid)) - half
+        return np.abs(_wrapped_difference(states, centre, self.dims, grid)) - half
+
+    def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        """Membership of states ``(N, n)``, shape ``(N,)``: ``signed_distance <= 0`` without the distance."""
+        return (self._excess(states, grid) <= 0.0).all(axis=1)
+
+    def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        excess = self._excess(states, grid)
         outside = np.linalg.norm(np.maximum(excess, 0.0), axis=1)
         inside = np.minimum(excess.max(axis=1), 0.0)
         return outside + inside

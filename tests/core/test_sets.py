@@ -54,3 +54,15 @@ def test_unknown_set_type_is_named():
     """An unknown set type names the type and the valid ones."""
     with pytest.raises(ConfigError, match="'sphere'.*ball"):
         set_from_dict({"type": "sphere"})
+
+
+def test_box_contains_agrees_with_its_signed_distance():
+    """Box.contains is exactly signed_distance <= 0, also for an interval that wraps a periodic axis."""
+    grid = Grid((-2.0, -2.0, 0.0), (2.0, 2.0, 2 * np.pi), (9, 9, 8), periodic=(2,))
+    rng = np.random.default_rng(0)
+    states = np.column_stack([rng.uniform(-2, 2, 500), rng.uniform(-2, 2, 500), rng.uniform(0, 2 * np.pi, 500)])
+    states[:50, 0] = 0.5  # exactly on a face
+    for box in [Box((-0.5, -1.0), (0.5, 1.0), dims=(0, 1)), Box((5.5, -0.5), (0.5, 0.5), dims=(2, 0))]:
+        np.testing.assert_array_equal(box.contains(states, grid), box.signed_distance(states, grid) <= 0.0)
+    on_face = Box((-0.5, -1.0), (0.5, 1.0), dims=(0, 1)).contains(states[:50])
+    np.testing.assert_array_equal(on_face, np.abs(states[:50, 1]) <= 1.0)  # the faces belong to the box
