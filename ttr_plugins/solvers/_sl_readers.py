@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ttr_plugins.solvers._sl_stencils import unravel
+from ttr_plugins.solvers._sl_stencils import class_of, unravel
 
 
 @numba.njit(cache=True, nogil=True)
@@ -32,7 +32,7 @@ def build_dependents(rep_cells, shape, class_strides, corner_off, nnz):
         for k in range(nnz.shape[1]):
             for j in range(nnz[c, k]):
                 unravel(rep_cells[c] + corner_off[c, k, j], shape, cur)
-                counts[np.sum(cur * class_strides) + 1] += 1
+                counts[class_of(cur, class_strides) + 1] += 1
     start = np.cumsum(counts)
     offsets = np.empty(start[-1], dtype=np.int64)
     fill = start[:-1].copy()
@@ -40,7 +40,7 @@ def build_dependents(rep_cells, shape, class_strides, corner_off, nnz):
         for k in range(nnz.shape[1]):
             for j in range(nnz[c, k]):
                 unravel(rep_cells[c] + corner_off[c, k, j], shape, cur)
-                t = np.sum(cur * class_strides)
+                t = class_of(cur, class_strides)
                 offsets[fill[t]] = -corner_off[c, k, j]
                 fill[t] += 1
     dep_start = np.zeros(n_classes + 1, dtype=np.int64)

@@ -101,6 +101,15 @@ def unravel(flat, shape, out):
         rest //= shape[i]
 
 
+@numba.njit(cache=True, inline="always")
+def class_of(cur, class_strides):
+    """Class index of the cell at index ``cur``: ``sum_k cur_k class_strides_k`` (no temporary array)."""
+    cls = 0
+    for k in range(cur.shape[0]):
+        cls += cur[k] * class_strides[k]
+    return cls
+
+
 @numba.njit(cache=True, parallel=True)
 def build_class_stencils(rep_cells, shape, strides, periodic, delta, step, corner_off, corner_w, nnz, tau):
     """Stencils of each class's representative cell, as flat offsets from it.
@@ -245,7 +254,7 @@ def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, 
         for row in range(block * chunk, min((block + 1) * chunk, cells.shape[0])):
             flat = cells[row]
             unravel(flat, shape, cur)
-            cls = np.sum(cur * class_strides)
+            cls = class_of(cur, class_strides)
             _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True, idx,
                            corner_w[row], nnz[row], tau[row], lo_idx, hi_idx, frac)
             for k in range(n_controls):
