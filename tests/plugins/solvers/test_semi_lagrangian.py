@@ -111,6 +111,21 @@ def test_a_malformed_state_dependence_is_named(dependence):
         SOLVER.solve(Declared(), grid, Ball((0.0, 0.0), 1.0, dims=(0, 1)))
 
 
+def test_class_stencils_agree_for_a_sampled_control_model():
+    """A non-affine CasADi model (f per sampled control) shares stencils along the axis its f ignores."""
+    from ttr_plugins.models.casadi_model import CasadiDynamics
+
+    model = CasadiDynamics.from_expressions(
+        states=["x", "y"], controls=["u"], f=["cos(u)", "sin(u) + 0.1*x"], control_lower=[-1.5],
+        control_upper=[1.5], control_points_per_dim=21,
+    )  # fmt: skip
+    grid, goal = Grid((-2.0, -2.0), (2.0, 2.0), (41, 41)), Ball((0.0, 0.0), 0.3)
+    fast = SOLVER.solve(model, grid, goal, locking="block")
+    slow = SOLVER.solve(model, grid, goal, locking="block", stencil_memory_mb=0)
+    assert fast.metadata["solve_stats"]["invariant_axes"] == [1]
+    np.testing.assert_array_equal(fast.values, slow.values)
+
+
 def test_class_stencils_agree_on_the_quadrotor_subsystem():
     """On the 4-D quadrotor subsystem (invariant in x only) shared and rebuilt stencils agree bit for bit."""
     from ttr_core.decomposition import Decomposed
