@@ -7,7 +7,7 @@ orderings and applies the dynamic-programming form of Eq. (HJPDE),
 
 where ``I`` is multilinear interpolation, ``y_k(s) = s + delta_k`` is the landing
 point of control ``a_k`` after ``tau_k`` (offsets from
-:func:`~ttr_plugins.solvers.semi_lagrangian.landing_offsets`), and ``tau_k`` is
+:func:`~ttr_plugins.solvers._sl_sampling.landing_offsets`), and ``tau_k`` is
 the time to cross exactly ``cfl`` cells along the fastest dimension, so every
 landing point lies within the ``(2 ceil(cfl) + 1)^d`` block of cells around ``s``.
 The cell's own interpolation weight ``w`` is solved exactly:
