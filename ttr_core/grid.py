@@ -107,6 +107,14 @@ class Grid:
             step *= m
         return tuple(reversed(strides))
 
+    def kernel_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(shape, strides, periodic)`` as the arrays compiled kernels take: int64, int64 and bool, each ``(n,)``."""
+        return (
+            np.asarray(self.shape, dtype=np.int64),
+            np.asarray(self.strides, dtype=np.int64),
+            np.asarray(self.is_periodic, dtype=np.bool_),
+        )
+
     @property
     def axes(self) -> tuple[np.ndarray, ...]:
         """Coordinates along each dimension, arrays of shape ``(shape[i],)``."""

@@ -85,13 +85,7 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
 @lru_cache(maxsize=64)
 def _grid_arrays(grid: Grid) -> tuple[np.ndarray, ...]:
     """The kernel's per-grid arrays, built once per grid (grids are frozen and hashable)."""
-    return (
-        np.asarray(grid.lower, dtype=np.float64),
-        np.asarray(grid.spacing, dtype=np.float64),
-        np.asarray(grid.shape, dtype=np.int64),
-        np.asarray(grid.strides, dtype=np.int64),
-        np.asarray(grid.is_periodic, dtype=np.bool_),
-    )
+    return (np.asarray(grid.lower, dtype=np.float64), np.asarray(grid.spacing, dtype=np.float64), *grid.kernel_layout())
 
 
 def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:

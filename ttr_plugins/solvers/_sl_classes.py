@@ -25,17 +25,27 @@ import numpy as np
 from ttr_core.grid import Grid
 
 
-def invariant_axes(grid: Grid, samples: list[np.ndarray], margin: int) -> tuple[bool, ...]:
-    """Axes along which every array of ``samples`` (each ``(N, ...)``, one row per cell) is constant.
+def _c_strides(shape: tuple[int, ...]) -> np.ndarray:
+    """C-order element strides of ``shape`` (last axis 1), int64 ``(len(shape),)``."""
+    return np.cumprod((1,) + tuple(shape[::-1]))[:-1][::-1].astype(np.int64)
 
-    An axis counts only when it has at least ``2 margin + 1`` points, so that its
-    representative has room on both sides. Equality is exact: a translation
-    invariance is claimed only where the sampled dynamics are identical.
+
+def invariant_axes(
+    grid: Grid, samples: list[np.ndarray], margin: int, dependence: tuple[int, ...] | None = None
+) -> tuple[bool, ...]:
+    """Axes along which stencils are translation invariant.
+
+    With ``dependence`` (the model's declared state dependence) those are the axes
+    it leaves out; otherwise the axes along which every array of ``samples`` (each
+    ``(N, ...)``, one row per cell) is exactly constant, so an invariance is claimed
+    only where the sampled dynamics are identical. Either way an axis counts only
+    when it has at least ``2 margin + 1`` points, so that its representative has
+    room on both sides.
     """
     flags = []
     for axis, m in enumerate(grid.shape):
-        same = m >= 2 * margin + 1
-        for sample in samples:
+        same = m >= 2 * margin + 1 and (dependence is None or axis not in dependence)
+        for sample in samples if dependence is None else ():
             if not same:
                 break
             field = sample.reshape(grid.shape + sample.shape[1:])
@@ -65,8 +75,7 @@ class StencilClasses:
         dependent = [k for k, inv in enumerate(invariant) if not inv]
         sub_shape = tuple(grid.shape[k] for k in dependent)
         class_strides = np.zeros(grid.ndim, dtype=np.int64)
-        sub_strides = np.cumprod((1,) + sub_shape[::-1])[:-1][::-1]
-        class_strides[dependent] = sub_strides
+        class_strides[dependent] = _c_strides(sub_shape)
         coords = np.indices(sub_shape).reshape(len(dependent), -1) if dependent else np.zeros((0, 1), dtype=int)
         index = np.empty((grid.ndim, coords.shape[1]), dtype=np.int64)
         for k, m in enumerate(grid.shape):
@@ -115,7 +124,7 @@ class Slab:
                 index.append(np.arange(m))
                 rep_index.append(full[k])
         shape = tuple(len(i) for i in index)
-        strides = np.cumprod((1,) + shape[::-1])[:-1][::-1].astype(np.int64)
+        strides = _c_strides(shape)
         periodic = np.array([p and not inv for p, inv in zip(grid.is_periodic, classes.invariant, strict=True)], dtype=np.bool_)
         rep_cells = np.ravel_multi_index(tuple(rep_index), shape).astype(np.int64)
         return cls(tuple(index), np.asarray(shape, dtype=np.int64), strides, periodic, rep_cells)

@@ -113,12 +113,9 @@ def sample_on_slab(
     are those along which the samples are exactly constant.
     """
     declared = checked_state_dependence(model)
-    if declared is None:
-        full = DynamicsSamples.of(model, states, controls)
-        invariant = invariant_axes(grid, full.fields, margin=window)
-    else:
-        invariant = tuple(k not in declared and m >= 2 * window + 1 for k, m in enumerate(grid.shape))
+    full = DynamicsSamples.of(model, states, controls) if declared is None else None
+    invariant = invariant_axes(grid, full.fields if full is not None else [], margin=window, dependence=declared)
     classes = StencilClasses.of(grid, invariant)
     slab = Slab.of(grid, classes, window)
-    samples = full.restrict(grid, slab) if declared is None else DynamicsSamples.of(model, slab.states(grid), controls)
+    samples = full.restrict(grid, slab) if full is not None else DynamicsSamples.of(model, slab.states(grid), controls)
     return invariant, classes, slab, samples

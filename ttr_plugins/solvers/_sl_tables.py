@@ -77,9 +77,7 @@ class StencilTables:
     ) -> StencilTables:
         """Tables for ``status`` ``(N,)`` from the classes' landing offsets ``delta`` ``(C, K, n)`` and steps ``(C, K)``."""
         n, n_controls = grid.ndim, step.shape[1]
-        shape = np.asarray(grid.shape, dtype=np.int64)
-        strides = np.asarray(grid.strides, dtype=np.int64)
-        periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
+        shape, strides, periodic = grid.kernel_layout()
         offset_dtype = np.int32 if grid.size < 2**31 else np.int64
         entry_bytes = n_controls * (2**n * (np.dtype(offset_dtype).itemsize + 8) + 12)
         budget = memory_mb * 2**20

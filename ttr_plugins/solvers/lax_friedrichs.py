@@ -118,9 +118,7 @@ class LaxFriedrichsSolver(Solver):
         phi = np.where(status == kernels.GOAL, 0.0, kernels.BIG)
         if settings.goal_boundary == "subcell":
             phi[status == kernels.GOAL] = goal_extension(model, grid, goal, states, status, alpha)
-        shape = np.asarray(grid.shape, dtype=np.int64)
-        strides = np.asarray(grid.strides, dtype=np.int64)
-        periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
+        shape, strides, periodic = grid.kernel_layout()
         spacing = np.asarray(grid.spacing, dtype=float)
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=grid.ndim)]
         sweeps = {}

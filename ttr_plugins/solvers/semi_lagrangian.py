@@ -127,9 +127,7 @@ class SemiLagrangianSolver(Solver):
         free = status == lf.FREE
         active = free.copy()
         taint = np.where(free, 1.0, 0.0)
-        shape = np.asarray(grid.shape, dtype=np.int64)
-        strides = np.asarray(grid.strides, dtype=np.int64)
-        periodic = np.asarray(grid.is_periodic, dtype=np.bool_)
+        shape, strides, periodic = grid.kernel_layout()
         orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
         tables = StencilTables.build(grid, status, classes, invariant, delta, step, radius, settings.stencil_memory_mb)
         locking = settings.locking if settings.locking != "auto" else "readers"

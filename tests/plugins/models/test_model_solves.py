@@ -1,13 +1,12 @@
 """Models solved end to end: CasADi against built-ins and closed forms, the quadrotor split against 6-D."""
 
-import warnings
 
 import numpy as np
 import pytest
 
+from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import double_integrator_band_fraction
 from ttr_core.decomposition import Decomposed
-from ttr_core.errors import NotConvergedWarning
 from ttr_core.grid import Grid
 from ttr_core.sets import Ball, Box
 from ttr_plugins.models.car5d import Car5D
@@ -18,12 +17,6 @@ from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver
 from ttr_plugins.solvers.semi_lagrangian import SemiLagrangianSolver
 
 
-def solve(solver, *args, **settings):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", NotConvergedWarning)
-        return solver.solve(*args, **settings)
-
-
 def test_casadi_dubins_equals_builtin_ttr():
     """A CasADi-declared Dubins car gives the built-in Dubins car's TTR on the same grid to 1e-9."""
     model = CasadiDynamics.from_expressions(
@@ -32,8 +25,8 @@ def test_casadi_dubins_equals_builtin_ttr():
     )
     grid = Grid((-3.0, -3.0, 0.0), (3.0, 3.0, 2 * np.pi), (25, 25, 16), periodic=(2,))
     goal = Ball((0.0, 0.0), 0.5, dims=(0, 1))
-    ours = solve(LaxFriedrichsSolver(), model, grid, goal, tol=1e-4)
-    builtin = solve(LaxFriedrichsSolver(), DubinsCar(), grid, goal, tol=1e-4)
+    ours = solve_ignoring_convergence(LaxFriedrichsSolver(), model, grid, goal, tol=1e-4)
+    builtin = solve_ignoring_convergence(LaxFriedrichsSolver(), DubinsCar(), grid, goal, tol=1e-4)
     finite = np.isfinite(builtin.values)
     assert finite.mean() > 0.99
     np.testing.assert_allclose(ours.values[finite], builtin.values[finite], atol=1e-9, rtol=0)
@@ -46,7 +39,7 @@ def test_casadi_double_integrator_matches_closed_form():
     )
     radius = 0.05
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (61, 61))
-    phi = solve(LaxFriedrichsSolver(), model, grid, Ball((0.0, 0.0), radius), order=2)
+    phi = solve_ignoring_convergence(LaxFriedrichsSolver(), model, grid, Ball((0.0, 0.0), radius), order=2)
     assert double_integrator_band_fraction(phi.values.ravel(), grid.states(), radius) > 0.95
 
 
@@ -54,8 +47,8 @@ def test_car5d_solves_and_slows_with_weaker_acceleration():
     """Car5D's TTR is finite off the goal, 0 on it, and grows when the acceleration bounds shrink."""
     grid = Grid((-2.0, -2.0, 0.0, 0.0, -1.0), (2.0, 2.0, 2 * np.pi, 1.0, 1.0), (11, 11, 8, 5, 5), periodic=(2,))
     goal = Ball((0.0, 0.0), 0.6, dims=(0, 1))
-    fast = solve(SemiLagrangianSolver(), Car5D(2.0, 2.0), grid, goal, tol=1e-3)
-    slow = solve(SemiLagrangianSolver(), Car5D(0.5, 0.5), grid, goal, tol=1e-3)
+    fast = solve_ignoring_convergence(SemiLagrangianSolver(), Car5D(2.0, 2.0), grid, goal, tol=1e-3)
+    slow = solve_ignoring_convergence(SemiLagrangianSolver(), Car5D(0.5, 0.5), grid, goal, tol=1e-3)
     s = grid.states()
     on_goal = goal.contains(s, grid)
     assert (fast.values.ravel()[on_goal] == 0).all()
@@ -63,7 +56,7 @@ def test_car5d_solves_and_slows_with_weaker_acceleration():
     assert np.isfinite(fast.values.ravel()[far]).all()
     assert np.median(slow.values.ravel()[far]) > np.median(fast.values.ravel()[far])
     # a 3-D Dubins car with the top speed and turn rate can only be faster
-    dubins = solve(SemiLagrangianSolver(), DubinsCar(speed=1.0, max_turn_rate=1.0),
+    dubins = solve_ignoring_convergence(SemiLagrangianSolver(), DubinsCar(speed=1.0, max_turn_rate=1.0),
                    Grid((-2.0, -2.0, 0.0), (2.0, 2.0, 2 * np.pi), (11, 11, 8), periodic=(2,)), goal, tol=1e-3)
     assert np.median(fast.values.ravel()[far]) > np.median(dubins(s[far][:, :3]))
 
@@ -78,8 +71,8 @@ def test_quadrotor_split_is_a_lower_bound_of_the_full_6d_ttr():
     grid = Grid((-2.0, -2.0, -2.0, -2.0, -1.0, -2.0), (2.0, 2.0, 2.0, 2.0, 1.0, 2.0), (5,) * 6)
     goal = Box((-0.6, -0.6, -0.35), (0.6, 0.6, 0.35), dims=(0, 2, 4))
     solver = ValueIterationSolver()  # the vectorized solver is the quicker one on a full 6-D grid
-    full = solve(solver, quad, grid, goal, tol=1e-3, evaluation_steps=16)
-    split = solve(solver, Decomposed(quad, quad.default_subsystems), grid, goal, tol=1e-3, evaluation_steps=16)
+    full = solve_ignoring_convergence(solver, quad, grid, goal, tol=1e-3, evaluation_steps=16)
+    split = solve_ignoring_convergence(solver, Decomposed(quad, quad.default_subsystems), grid, goal, tol=1e-3, evaluation_steps=16)
     s = grid.states()
     exact, lower = full.values.ravel(), split(s)
     assert np.isfinite(exact).all()

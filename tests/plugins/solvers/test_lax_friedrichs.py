@@ -1,10 +1,11 @@
 """Accuracy, determinism and convergence of the Lax-Friedrichs sweeping solver."""
 
-import warnings
+import functools
 
 import numpy as np
 import pytest
 
+from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import (
     dubins_disk_ttr,
 )
@@ -18,16 +19,7 @@ from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver
 SOLVER = LaxFriedrichsSolver()
 
 
-def solve_quiet(*args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", NotConvergedWarning)
-        return SOLVER.solve(*args, **kwargs)
-
-
-
-
-
-
+solve_quiet = functools.partial(solve_ignoring_convergence, SOLVER)
 
 
 def test_dubins_matches_cs_paths():
@@ -39,8 +31,6 @@ def test_dubins_matches_cs_paths():
     exact = dubins_disk_ttr(s[mask], 0.5)
     rel = np.abs(phi.values.ravel()[mask] - exact) / exact
     assert rel.mean() < 0.15
-
-
 
 
 def test_cap_warns_when_not_converged():

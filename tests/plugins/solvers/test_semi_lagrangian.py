@@ -1,10 +1,12 @@
 """Accuracy and behaviour of the numba Gauss-Seidel semi-Lagrangian solver."""
 
+import functools
 import warnings
 
 import numpy as np
 import pytest
 
+from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import (
     dubins_disk_ttr,
 )
@@ -19,10 +21,7 @@ from ttr_plugins.solvers.semi_lagrangian import SemiLagrangianSolver
 SOLVER = SemiLagrangianSolver()
 
 
-def solve_quiet(*args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", NotConvergedWarning)
-        return SOLVER.solve(*args, **kwargs)
+solve_quiet = functools.partial(solve_ignoring_convergence, SOLVER)
 
 
 def test_rk2_beats_euler_on_dubins():
@@ -126,13 +125,18 @@ def test_class_stencils_agree_for_a_sampled_control_model():
     np.testing.assert_array_equal(fast.values, slow.values)
 
 
-def test_class_stencils_agree_on_the_quadrotor_subsystem():
-    """On the 4-D quadrotor subsystem (invariant in x only) shared and rebuilt stencils agree bit for bit."""
+def _quadrotor_x_subsystem():
+    """The stiff (x, v_x, psi, omega) quadrotor subsystem on a small grid, with its goal box."""
     from ttr_core.decomposition import Decomposed
 
     quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems).subsystem_model(0)
     grid = Grid((0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, np.pi / 2, 6.0), (11, 9, 11, 9))
-    goal = Box((3.5, 0.45), (4.5, 1.05), dims=(0, 2))
+    return quad, grid, Box((3.5, 0.45), (4.5, 1.05), dims=(0, 2))
+
+
+def test_class_stencils_agree_on_the_quadrotor_subsystem():
+    """On the 4-D quadrotor subsystem (invariant in x only) shared and rebuilt stencils agree bit for bit."""
+    quad, grid, goal = _quadrotor_x_subsystem()
     settings = {"tol": 1e-3, "control_samples": 2, "locking": "axes"}
     fast = solve_quiet(quad, grid, goal, **settings)
     slow = solve_quiet(quad, grid, goal, stencil_memory_mb=0, **settings)
@@ -142,11 +146,7 @@ def test_class_stencils_agree_on_the_quadrotor_subsystem():
 
 def test_stiff_quadrotor_subsystem_converges():
     """On the stiff (x, v_x, psi, omega) quadrotor subsystem the solve converges with finite values."""
-    from ttr_core.decomposition import Decomposed
-
-    quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems).subsystem_model(0)
-    grid = Grid((0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, np.pi / 2, 6.0), (11, 9, 11, 9))
-    goal = Box((3.5, 0.45), (4.5, 1.05), dims=(0, 2))
+    quad, grid, goal = _quadrotor_x_subsystem()
     with warnings.catch_warnings():
         warnings.simplefilter("error", NotConvergedWarning)
         phi = SOLVER.solve(quad, grid, goal, tol=1e-3, control_samples=2)

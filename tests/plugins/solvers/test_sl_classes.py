@@ -17,6 +17,8 @@ def test_invariant_axes_are_those_the_samples_do_not_vary_along():
     assert invariant_axes(grid, [drift], margin=1) == (True, True, False)
     assert invariant_axes(grid, [drift, jacobian], margin=1) == (True, False, False)
     assert invariant_axes(grid, [drift], margin=3) == (False, False, False)  # axes too short for the margin
+    assert invariant_axes(grid, [], margin=1, dependence=(2,)) == (True, True, False)  # declared, not sampled
+    assert invariant_axes(grid, [], margin=3, dependence=(2,)) == (False, False, False)
 
 
 def test_classes_cover_the_dependent_axes_with_representatives_in_the_middle():

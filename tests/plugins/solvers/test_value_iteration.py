@@ -1,10 +1,11 @@
 """Accuracy and behaviour of the torch semi-Lagrangian value-iteration solver."""
 
-import warnings
+import functools
 
 import numpy as np
 import pytest
 
+from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import (
     dubins_disk_ttr,
     isotropic_ttr,
@@ -21,16 +22,7 @@ torch = pytest.importorskip("torch")
 SOLVER = ValueIterationSolver()
 
 
-def solve_quiet(*args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", NotConvergedWarning)
-        return SOLVER.solve(*args, **kwargs)
-
-
-
-
-
-
+solve_quiet = functools.partial(solve_ignoring_convergence, SOLVER)
 
 
 def test_precomputed_and_streamed_stencils_agree():
@@ -40,10 +32,6 @@ def test_precomputed_and_streamed_stencils_agree():
     fast = solve_quiet(*args, control_samples=5, tol=1e-10)
     slow = solve_quiet(*args, control_samples=5, tol=1e-10, stencil_memory_mb=0, max_iterations=20000)
     np.testing.assert_allclose(fast.values, slow.values, atol=1e-6)
-
-
-
-
 
 
 def test_dubins_matches_cs_paths():
@@ -80,8 +68,6 @@ def test_constraint_boundary_forbids_leaving_the_grid():
     assert np.isfinite(clamped.values[-1, -1])
     finite = np.isfinite(phi.values)
     assert (phi.values[finite] >= clamped.values[finite] - 1e-9).all()
-
-
 
 
 def test_float32_close_to_float64():
