@@ -99,10 +99,12 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         gym.Wrapper.__init__(self, env)
         self._setup(config, ttr, transform)
         self._prev_ttr: float | None = None
+        self._prev_state: np.ndarray | None = None
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         obs, info = self.env.reset(seed=seed, options=options)
-        self._prev_ttr = self.ttr.evaluate_one(self.extract(self.env, obs, info))[0]
+        self._prev_state = self.extract(self.env, obs, info)
+        self._prev_ttr = self.ttr.evaluate_one(self._prev_state)[0]
         info = dict(info)
         info["ttr"] = self._prev_ttr
         return obs, info
@@ -113,9 +115,10 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         phi, outside = self.ttr.evaluate_one(state)
         collided = self.detect_collision.one(self.env, obs, info, state, terminated)
         goal = not collided and self.detect_goal.one(self.env, obs, info, state, terminated, other=collided)
-        step = Transition(state, phi, goal, collided, float(reward), self._prev_ttr, outside, bool(terminated))
+        step = Transition(state, phi, goal, collided, float(reward), self._prev_ttr, outside, bool(terminated),
+                          self._prev_state)
         shaped, parts = self.transform.single(step, self.gamma)
-        self._prev_ttr = phi
+        self._prev_ttr, self._prev_state = phi, state
         info = dict(info)
         info["ttr"] = phi
         info["reward_original"] = float(reward)

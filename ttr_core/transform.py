@@ -54,6 +54,7 @@ class Transition:
         prev_ttr: phi(s~) before the step, or None on the first step after a reset.
         outside: True where s~' was outside the TTR grid.
         terminated: the env's termination flag.
+        prev_state: s~ before the step ``(n,)``, or None on the first step after a reset.
     """
 
     state: np.ndarray
@@ -64,13 +65,15 @@ class Transition:
     prev_ttr: float | None = None
     outside: bool = False
     terminated: bool = False
+    prev_state: np.ndarray | None = None
 
     def as_batch(self) -> TransitionBatch:
         """The same step as a batch of one."""
         valid = self.prev_ttr is not None
         return TransitionBatch(
             np.asarray(self.state, dtype=float)[None], np.array([self.ttr]), np.array([self.reached_goal]),
-            np.array([self.collided]), np.array([self.env_reward]), None,
+            np.array([self.collided]), np.array([self.env_reward]),
+            None if self.prev_state is None else np.asarray(self.prev_state, dtype=float)[None],
             np.array([self.prev_ttr if valid else self.ttr]), np.array([valid]), np.array([self.outside]),
             extras={"terminated": np.array([self.terminated])},
         )  # fmt: skip

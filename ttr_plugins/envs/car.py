@@ -20,17 +20,14 @@ import numpy as np
 from gymnasium import spaces
 
 from ttr_adapters.pybullet import body_state, in_collision, lidar, planar_ray_directions
-from ttr_plugins.envs._arena import Arena, ArenaTask, BoxObstacle, walls
-
-ARENA = ((-5.0, -5.0), (5.0, 5.0))
-OBSTACLES = (
-    BoxObstacle((-1.5, 0.0, 0.25), (1.5, 0.25, 0.25)),
-    BoxObstacle((2.5, -1.0, 0.25), (0.25, 1.5, 0.25)),
-    BoxObstacle((1.0, 2.5, 0.25), (0.5, 0.5, 0.25)),
+from ttr_plugins.envs._arena import Arena, ArenaTask, walls
+from ttr_plugins.envs.car_layout import (
+    ARENA, BODY_RADIUS, GOAL_LOWER, GOAL_UPPER, PAPER_OBSTACLES, START_LOWER, START_UPPER, car_ttr_config,
+    layout_obstacles,
 )
-GOAL_LOWER, GOAL_UPPER = (3.7, 3.7, 0.45), (4.3, 4.3, 1.05)
-START_LOWER, START_UPPER = (-1.0, -4.0), (1.0, -3.0)
-BODY_RADIUS, WHEEL_RADIUS, TRACK = 0.17, 0.035, 0.23
+
+OBSTACLES = PAPER_OBSTACLES
+WHEEL_RADIUS, TRACK = 0.035, 0.23
 
 
 class TTRCarEnv(ArenaTask):
@@ -43,6 +40,8 @@ class TTRCarEnv(ArenaTask):
         dt: control period (s); the physics runs at ``dt / substeps``.
         substeps: physics steps per control step.
         lidar_range: maximum lidar range (m).
+        layout: ``"paper"`` (the paper's three boxes) or ``"blocked"`` (plus a wall across the
+            straight line to the goal), see :mod:`ttr_plugins.envs.car_layout`.
 
     Attributes:
         goal_lower, goal_upper: the goal region on ``(x, y, theta)``.
@@ -61,12 +60,14 @@ class TTRCarEnv(ArenaTask):
         dt: float = 0.1,
         substeps: int = 6,
         lidar_range: float = 5.0,
+        layout: str = "paper",
     ) -> None:
         self.render_mode = render_mode
         self.max_speed, self.max_turn_rate, self.dt, self.substeps = max_speed, max_turn_rate, dt, substeps
         self.lidar_range = lidar_range
         self.goal_lower, self.goal_upper = np.array(GOAL_LOWER), np.array(GOAL_UPPER)
-        self.obstacles, self.arena = OBSTACLES, ARENA
+        self.layout = layout
+        self.obstacles, self.arena = layout_obstacles(layout), ARENA
         self.action_space = spaces.Box(
             np.array([0.0, -max_turn_rate], dtype=np.float32), np.array([max_speed, max_turn_rate], dtype=np.float32)
         )
@@ -79,7 +80,7 @@ class TTRCarEnv(ArenaTask):
     def _build(self) -> None:
         goal_center = ((GOAL_LOWER[0] + GOAL_UPPER[0]) / 2, (GOAL_LOWER[1] + GOAL_UPPER[1]) / 2, 0.005)
         goal_half = ((GOAL_UPPER[0] - GOAL_LOWER[0]) / 2, (GOAL_UPPER[1] - GOAL_LOWER[1]) / 2, 0.005)
-        boxes = list(OBSTACLES) + walls(ARENA[0], ARENA[1], thickness=0.2, height=0.5)
+        boxes = list(self.obstacles) + walls(ARENA[0], ARENA[1], thickness=0.2, height=0.5)
         self._world = world = Arena(self.dt / self.substeps, 9.81, boxes, (goal_center, goal_half))
         c, p = world.client, world.p
         base = c.createCollisionShape(p.GEOM_CYLINDER, radius=BODY_RADIUS, height=0.09)
@@ -169,19 +170,4 @@ class TTRCarEnv(ArenaTask):
         Obstacles and walls are grown by the robot's radius (plus 5 cm) so the Dubins car's
         point state stays clear of them.
         """
-        grow = BODY_RADIUS + 0.05 if inflate is None else inflate
-        obstacles = []
-        for box in self.obstacles:
-            lower, upper = box.bounds((0, 1), grow)
-            obstacles.append({"type": "box", "lower": lower, "upper": upper, "dims": [0, 1]})
-        (x0, y0), (x1, y1) = ARENA
-        for lower, upper in (([x0 - 1, y0 - 1], [x1 + 1, y0 + grow]), ([x0 - 1, y1 - grow], [x1 + 1, y1 + 1]),
-                             ([x0 - 1, y0 - 1], [x0 + grow, y1 + 1]), ([x1 - grow, y0 - 1], [x1 + 1, y1 + 1])):
-            obstacles.append({"type": "box", "lower": lower, "upper": upper, "dims": [0, 1]})
-        return {
-            "model": {"name": "dubins", "params": {"speed": self.max_speed, "max_turn_rate": self.max_turn_rate}},
-            "grid": {"lower": [x0, y0, -np.pi], "upper": [x1, y1, np.pi], "shape": list(shape), "periodic": [2]},
-            "goal": {"type": "box", "lower": list(GOAL_LOWER), "upper": list(GOAL_UPPER)},
-            "obstacles": obstacles,
-            "solver": {"name": "semi_lagrangian", "settings": {"tol": 1.0e-4}},
-        }
+        return car_ttr_config(self.layout, shape, self.max_speed, self.max_turn_rate, inflate)

@@ -8,10 +8,12 @@ from ttr_core.hookspecs import hookimpl
 @hookimpl
 def ttr_register_transforms() -> dict[str, type]:
     from ttr_plugins.transforms.rewards import (
+        DistancePotentialShaping,
         DistanceReward,
         PotentialShaping,
         SparseReward,
         TTRShapedReward,
     )
 
-    return {"ttr": TTRShapedReward, "distance": DistanceReward, "sparse": SparseReward, "potential": PotentialShaping}
+    return {"ttr": TTRShapedReward, "distance": DistanceReward, "sparse": SparseReward, "potential": PotentialShaping,
+            "distance_potential": DistancePotentialShaping}

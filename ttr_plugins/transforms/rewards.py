@@ -139,14 +139,18 @@ class DistanceReward(_EventRewards):
             )
         object.__setattr__(self, "dims", dims)
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp = namespace(batch.states)
-        states = xp.asarray(batch.states, xp.float)
+    def distance(self, states: Any) -> Any:
+        """``d(s)`` of states ``(N, n)``, shape ``(N,)`` (numpy or torch)."""
+        xp = namespace(states)
+        states = xp.asarray(states, xp.float)
         diff = states[:, list(self.dims)] - xp.asarray(self.target, states.dtype)
         for j in self.angle_dims:
             diff[:, j] = xp.remainder(diff[:, j] + np.pi, 2 * np.pi) - np.pi
         weights = xp.asarray(self.weights if self.weights else [1.0] * len(self.dims), states.dtype)
-        dist = xp.sqrt((weights * diff**2).sum(1))
+        return xp.sqrt((weights * diff**2).sum(1))
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        dist = self.distance(batch.states)
         return self._with_events(batch, -dist, {"distance": dist})
 
 
@@ -176,13 +180,7 @@ class PotentialShaping(RewardTransform):
         prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
         if self.cap is not None:
             phi, prev = xp.minimum(phi, self.cap), xp.minimum(prev, self.cap)
-        potential_next = -self.scale * phi
-        terminal = batch.extras.get("terminated")
-        if terminal is not None:
-            potential_next = xp.where(terminal, 0.0, potential_next)
-        shaping = gamma * potential_next - (-self.scale * prev)
-        if batch.valid_prev is not None:
-            shaping = xp.where(batch.valid_prev, shaping, 0.0)
+        shaping = _potential_difference(batch, -self.scale * phi, -self.scale * prev, gamma)
         env_reward = xp.asarray(batch.env_reward, phi.dtype)
         return RewardOutput(env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward})
 
@@ -199,3 +197,50 @@ class PotentialShaping(RewardTransform):
             phi = min(phi, self.cap)
         env_reward = float(step.env_reward)
         return env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward}
+
+
+def _potential_difference(batch: TransitionBatch, potential_next: Any, potential_prev: Any, gamma: float) -> Any:
+    """``gamma Phi(s') - Phi(s)``, ``(N,)``, with ``Phi(s') = 0`` where the episode terminated
+    and 0 where the previous state is not valid (the first step after a reset)."""
+    xp = namespace(potential_next)
+    terminal = batch.extras.get("terminated")
+    if terminal is not None:
+        potential_next = xp.where(terminal, 0.0, potential_next)
+    shaping = gamma * potential_next - potential_prev
+    if batch.valid_prev is not None:
+        shaping = xp.where(batch.valid_prev, shaping, 0.0)
+    return shaping
+
+
+@dataclass(frozen=True)
+class DistancePotentialShaping(DistanceReward):
+    """Potential-based shaping with the paper's distance: ``Phi = -scale * d(s)``.
+
+    ``r = r_env + gamma Phi(s') - Phi(s)``, the same form as :class:`PotentialShaping`
+    with the distance ``d`` of :class:`DistanceReward` in place of phi, so the two
+    potentials can be compared on equal terms. It needs the previous state.
+
+    Example:
+        >>> r = DistancePotentialShaping(target=(0.0,), scale=2.0)
+        >>> b = TransitionBatch(np.array([[1.0]]), np.zeros(1), np.zeros(1, bool), np.zeros(1, bool), np.zeros(1),
+        ...                     prev_states=np.array([[3.0]]), valid_prev=np.ones(1, bool))
+        >>> r(b, gamma=1.0).reward.tolist()   # 2 * (3 - 1)
+        [4.0]
+    """
+
+    name: ClassVar[str] = "distance_potential"
+    needs_previous: ClassVar[bool] = True
+    scale: float = 1.0
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        dist = self.distance(batch.states)
+        xp = namespace(dist)
+        prev = self.distance(batch.prev_states) if batch.prev_states is not None else dist
+        shaping = _potential_difference(batch, -self.scale * dist, -self.scale * prev, gamma)
+        env_reward = xp.asarray(batch.env_reward, dist.dtype)
+        return RewardOutput(env_reward + shaping, {"distance": dist, "shaping": shaping, "reward_original": env_reward})
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        batch = step.as_batch()
+        out = self(batch, gamma)
+        return float(out.reward[0]), {name: float(np.asarray(v)[0]) for name, v in out.parts.items()}

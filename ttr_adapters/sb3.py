@@ -1,0 +1,261 @@
+"""Stable-Baselines3 adapters: the TTR reward on any SB3 ``VecEnv``, and batched simulators as SB3 VecEnvs.
+
+* :class:`VecTTRReward`: a ``VecEnvWrapper`` that replaces (or shapes) the reward of any
+  SB3 VecEnv, batched over its envs. For an env that is done it reads the real last
+  observation from ``infos[i]["terminal_observation"]``. It must sit *inside*
+  ``VecNormalize``: ``VecNormalize(VecTTRReward(venv, cfg))``.
+* :class:`VectorEnvToSB3`: an SB3 ``VecEnv`` over a ``gymnasium.vector.VectorEnv`` with
+  ``SAME_STEP`` autoreset, such as :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv`.
+* :class:`TTRLoggerCallback`: logs the episode means of the shaped reward, the original
+  reward and every reward part to the SB3 logger (``ttr/ep_shaped_mean``, ...).
+
+Example:
+    >>> from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    >>> import gymnasium as gym, ttr_plugins.envs
+    >>> venv = DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")] * 2)
+    >>> venv = VecNormalize(VecTTRReward(venv, "examples/point_ttr.yaml"))
+    >>> _ = venv.reset()
+    >>> _, rewards, dones, infos = venv.step(np.zeros((2, 2), dtype=np.float32))
+    >>> sorted(k for k in infos[0] if k.startswith("ttr"))
+    ['ttr', 'ttr/reward_original', 'ttr/ttr']
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+from gymnasium.vector import AutoresetMode
+from pydantic import BaseModel
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize
+
+from ttr_adapters.batch import TTRRewardFunction
+from ttr_adapters.extract import StateExtractor
+from ttr_core.errors import ConfigError
+from ttr_core.transform import RewardTransform
+
+EPISODE_KEY = "ttr_episode"
+"""``infos[i][EPISODE_KEY]``: at an episode's end, the episode's sums of ``shaped``,
+``original`` and every reward part."""
+
+
+def _find_wrapper(venv: Any, kind: type) -> Any:
+    while venv is not None:
+        if isinstance(venv, kind):
+            return venv
+        venv = getattr(venv, "venv", None)
+    return None
+
+
+class VecTTRReward(VecEnvWrapper):
+    """Replace the reward of an SB3 VecEnv with the TTR reward of ``config``, for all envs at once.
+
+    Args:
+        venv: any SB3 VecEnv (``DummyVecEnv``, ``SubprocVecEnv``, :class:`VectorEnvToSB3`).
+        config: YAML path, dict or validated config (the ``env`` section is ignored). The
+            state comes from the observation (``state.source: obs``) or from each env's
+            info (``source: info``); events from info keys, the TTR sets or termination.
+        ttr: a TTR artifact, ``.npz`` path or cache key instead of the config's solve.
+        transform: a transform instance instead of the config's ``transform`` section.
+
+    Raises:
+        ConfigError: ``venv`` already contains a ``VecNormalize`` (the reward would read
+            normalized observations), or the state source cannot be read from a VecEnv.
+    """
+
+    def __init__(self, venv: VecEnv, config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None,
+                 transform: RewardTransform | None = None) -> None:
+        if _find_wrapper(venv, VecNormalize) is not None:
+            raise ConfigError(
+                "VecTTRReward must sit inside VecNormalize, not outside it (it would read normalized "
+                "observations): write VecNormalize(VecTTRReward(venv, config))",
+                field="venv", value=type(venv).__name__,
+            )  # fmt: skip
+        super().__init__(venv)
+        self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
+        self.config = self.reward_fn.config
+        if self.config.state.source not in ("obs", "info"):
+            raise ConfigError(
+                f"state.source={self.config.state.source!r} cannot be read from an SB3 VecEnv; use 'obs' or 'info' "
+                "(or the gymnasium wrapper ttr_adapters.TTRReward inside each env)",
+                field="state.source", value=self.config.state.source,
+            )  # fmt: skip
+        self.extract = StateExtractor(self.config.state, self.reward_fn.problem.model.state_dim)
+        self._prev_states: np.ndarray | None = None
+        self._prev_ttr: np.ndarray | None = None
+        self._sums: dict[str, np.ndarray] = {}
+
+    # -- helpers -----------------------------------------------------------------------------
+    def _states(self, obs: Any, infos: list[dict] | None) -> np.ndarray:
+        if self.config.state.source == "info":
+            key = self.config.state.key
+            return self.extract(None, obs, {key: np.stack([np.asarray(i[key], float) for i in infos])}, batched=True)
+        return self.extract(None, obs, {}, batched=True)
+
+    def _flags(self, which: str, states: np.ndarray, infos: list[dict], terminated: np.ndarray,
+               other: np.ndarray | None = None) -> np.ndarray | None:
+        spec = getattr(self.config, which)
+        if spec.source == "info":
+            return np.array([bool(info.get(spec.key, False)) for info in infos])
+        if spec.source == "terminated":
+            return terminated & ~other if other is not None else terminated.copy()
+        if spec.source == "none":
+            return np.zeros(len(states), dtype=bool)
+        if spec.source in ("ttr_goal", "obstacles"):
+            return np.asarray(self.reward_fn.in_set("goal" if spec.source == "ttr_goal" else "obstacles", states))
+        raise ConfigError(f"{which}.source={spec.source!r} is not supported on an SB3 VecEnv",
+                          field=f"{which}.source", value=spec.source)
+
+    # -- VecEnv API ---------------------------------------------------------------------------
+    def reset(self) -> Any:
+        obs = self.venv.reset()
+        self._prev_states = self._states(obs, self.venv.reset_infos if self.config.state.source == "info" else None)
+        self._prev_ttr = self.reward_fn.ttr.evaluate(self._prev_states)[0]
+        self._sums = {}
+        return obs
+
+    def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict]]:
+        obs, rewards, dones, infos = self.venv.step_wait()
+        done_index = np.flatnonzero(dones)
+        last_obs = obs
+        if len(done_index):
+            last_obs = np.array(obs, copy=True)
+            for i in done_index:
+                last_obs[i] = infos[i]["terminal_observation"]
+        states = self._states(last_obs, infos)
+        truncated = np.array([bool(info.get("TimeLimit.truncated", False)) for info in infos])
+        terminated = np.asarray(dones, dtype=bool) & ~truncated
+        collided = self._flags("collision_detection", states, infos, terminated)
+        goal = self._flags("goal_detection", states, infos, terminated, other=collided)
+        env_reward = np.asarray(rewards, dtype=float)
+        out = self.reward_fn(
+            states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
+            prev_states=self._prev_states, prev_ttr=self._prev_ttr, valid_prev=np.ones(len(states), dtype=bool),
+        )  # fmt: skip
+        shaped = np.asarray(out.reward, dtype=np.float32)
+        parts = {name: np.asarray(value, dtype=float) for name, value in out.parts.items()}
+        parts.setdefault("reward_original", env_reward)
+        for name, value in {"shaped": shaped.astype(float), "original": env_reward, **parts}.items():
+            self._sums[name] = self._sums.get(name, np.zeros(len(states))) + value
+        for i, info in enumerate(infos):
+            info["ttr"] = float(parts["ttr"][i])
+            info["reward_original"] = float(env_reward[i])
+            for name, value in parts.items():
+                info.setdefault(f"ttr/{name}", float(value[i]))
+        for i in done_index:
+            infos[i][EPISODE_KEY] = {name: float(total[i]) for name, total in self._sums.items()}
+            for total in self._sums.values():
+                total[i] = 0.0
+        # the next step's previous state: this step's observation (the reset one where done)
+        self._prev_states = states if not len(done_index) else self._states(obs, infos)
+        self._prev_ttr = parts["ttr"] if not len(done_index) else self.reward_fn.ttr.evaluate(self._prev_states)[0]
+        return obs, shaped, dones, infos
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state.pop("venv", None)
+        state.pop("class_attributes", None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+
+    def set_venv(self, venv: VecEnv) -> None:
+        """Attach the wrapped VecEnv after unpickling (as ``VecNormalize.set_venv``)."""
+        VecEnvWrapper.__init__(self, venv)
+
+
+class VectorEnvToSB3(VecEnv):
+    """An SB3 VecEnv over a ``gymnasium.vector.VectorEnv`` whose autoreset mode is ``SAME_STEP``.
+
+    Array-valued ``info`` entries become per-env dicts (keys starting with ``_`` and
+    ``final_obs`` are dropped); ``terminal_observation`` and ``TimeLimit.truncated`` are
+    set as SB3 expects.
+
+    Raises:
+        ConfigError: the vector env does not autoreset in the same step.
+    """
+
+    def __init__(self, env: Any) -> None:
+        mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        if mode != AutoresetMode.SAME_STEP:
+            raise ConfigError(
+                f"VectorEnvToSB3 needs a vector env with autoreset_mode SAME_STEP (SB3's convention); "
+                f"{type(env).__name__} has {mode}. Build it with autoreset_mode=AutoresetMode.SAME_STEP.",
+                field="env.metadata.autoreset_mode", value=str(mode),
+            )  # fmt: skip
+        self.env = env
+        super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
+        self._actions: Any = None
+
+    def reset(self) -> np.ndarray:
+        seed = self._seeds[0] if self._seeds and self._seeds[0] is not None else None
+        obs, _ = self.env.reset(seed=seed)
+        self._reset_seeds()
+        self.reset_infos = [{} for _ in range(self.num_envs)]
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
+        obs, rewards, terminated, truncated, info = self.env.step(self._actions)
+        dones = np.asarray(terminated) | np.asarray(truncated)
+        infos: list[dict] = [{} for _ in range(self.num_envs)]
+        for key, value in info.items():
+            if key.startswith("_") or key == "final_obs":
+                continue
+            value = np.asarray(value)
+            for i in range(self.num_envs):
+                infos[i][key] = value[i].item() if value[i].ndim == 0 else value[i]
+        final = info.get("final_obs")
+        for i in np.flatnonzero(dones):
+            infos[i]["terminal_observation"] = final[i]
+            infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+        return obs, np.asarray(rewards, dtype=np.float32), dones, infos
+
+    def close(self) -> None:
+        self.env.close()
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        return [getattr(self.env, attr_name)] * len(self._get_indices(indices))
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        setattr(self.env, attr_name, value)
+
+    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
+        return [getattr(self.env, method_name)(*args, **kwargs)] * len(self._get_indices(indices))
+
+    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        return [False] * len(self._get_indices(indices))
+
+    def get_images(self) -> list[Any]:
+        return [None] * self.num_envs
+
+
+class TTRLoggerCallback(BaseCallback):
+    """Logs, per rollout, the mean episode sums of every reward term of :class:`VecTTRReward`.
+
+    Keys: ``ttr/ep_shaped_mean``, ``ttr/ep_original_mean`` and ``ttr/ep_<part>_mean`` for
+    each reward part (``ttr``, ``distance``, ``shaping``...), over the episodes that ended
+    since the last rollout; the same wherever ``Monitor`` sits.
+    """
+
+    def __init__(self, verbose: int = 0) -> None:
+        super().__init__(verbose)
+        self._episodes: list[dict[str, float]] = []
+
+    def _on_step(self) -> bool:
+        for info in self.locals.get("infos", []):
+            if EPISODE_KEY in info:
+                self._episodes.append(info[EPISODE_KEY])
+        return True
+
+    def _on_rollout_end(self) -> None:
+        if not self._episodes:
+            return
+        for name in self._episodes[0]:
+            self.logger.record(f"ttr/ep_{name.replace('/', '_')}_mean", float(np.mean([e[name] for e in self._episodes])))
+        self._episodes = []

@@ -1,0 +1,78 @@
+"""The geometry of the paper's car task, shared by the pybullet and the torch-batched car.
+
+Two layouts:
+
+* ``"paper"``: the walled 10 m x 10 m arena with the three boxes between the start area
+  (bottom middle) and the goal ``S_g`` (top right), as in ``TTRCar-v0`` since 0.2.
+* ``"blocked"``: the same plus one wall across the straight line from the start to the goal
+  (x from 1.0 to 4.8 at y = 1.2), so that a reward that only measures the distance to the
+  goal has a local optimum in front of the wall: the setting the TTR reward is meant for.
+
+Nothing here imports pybullet or torch.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from ttr_plugins.envs.geometry import BoxObstacle
+
+ARENA = ((-5.0, -5.0), (5.0, 5.0))
+"""``((x0, y0), (x1, y1))``: the inside of the arena's walls."""
+GOAL_LOWER, GOAL_UPPER = (3.7, 3.7, 0.45), (4.3, 4.3, 1.05)
+"""The goal region ``S_g`` on ``(x, y, theta)``: G = (4, 4, 0.75) within 0.3 m and 0.3 rad."""
+START_LOWER, START_UPPER = (-1.0, -4.0), (1.0, -3.0)
+"""The start area on ``(x, y)``; the start heading is uniform in ``[-pi, pi)``."""
+BODY_RADIUS = 0.17
+"""The robot's disk radius (m), about a TurtleBot 2."""
+WALL_THICKNESS, WALL_HEIGHT = 0.2, 0.5
+
+PAPER_OBSTACLES = (
+    BoxObstacle((-1.5, 0.0, 0.25), (1.5, 0.25, 0.25)),
+    BoxObstacle((2.5, -1.0, 0.25), (0.25, 1.5, 0.25)),
+    BoxObstacle((1.0, 2.5, 0.25), (0.5, 0.5, 0.25)),
+)
+BLOCKING_WALL = BoxObstacle((2.9, 1.2, 0.25), (1.9, 0.15, 0.25))
+"""x in [1.0, 4.8], y in [1.05, 1.35]: closes the straight line from the start area to S_g."""
+
+LAYOUTS: dict[str, tuple[BoxObstacle, ...]] = {
+    "paper": PAPER_OBSTACLES,
+    "blocked": PAPER_OBSTACLES + (BLOCKING_WALL,),
+}
+
+
+def layout_obstacles(layout: str) -> tuple[BoxObstacle, ...]:
+    """The fixed obstacles (walls not included) of a named layout.
+
+    Raises:
+        ValueError: naming the layout and the valid names.
+    """
+    if layout not in LAYOUTS:
+        raise ValueError(f"layout={layout!r} is not a car layout; choose one of {sorted(LAYOUTS)}")
+    return LAYOUTS[layout]
+
+
+def car_ttr_config(layout: str = "paper", shape: Sequence[int] = (81, 81, 48), speed: float = 1.0,
+                   max_turn_rate: float = 1.0, inflate: float | None = None) -> dict:
+    """A TTR config dict (model, grid, goal, obstacles, solver) for a car layout.
+
+    Obstacles and walls are grown by the robot's radius (plus 5 cm) so the Dubins car's
+    point state stays clear of them.
+    """
+    grow = BODY_RADIUS + 0.05 if inflate is None else inflate
+    obstacles = []
+    for box in layout_obstacles(layout):
+        lower, upper = box.bounds((0, 1), grow)
+        obstacles.append({"type": "box", "lower": lower, "upper": upper, "dims": [0, 1]})
+    (x0, y0), (x1, y1) = ARENA
+    for lower, upper in (([x0 - 1, y0 - 1], [x1 + 1, y0 + grow]), ([x0 - 1, y1 - grow], [x1 + 1, y1 + 1]),
+                         ([x0 - 1, y0 - 1], [x0 + grow, y1 + 1]), ([x1 - grow, y0 - 1], [x1 + 1, y1 + 1])):
+        obstacles.append({"type": "box", "lower": lower, "upper": upper, "dims": [0, 1]})
+    return {
+        "model": {"name": "dubins", "params": {"speed": speed, "max_turn_rate": max_turn_rate}},
+        "grid": {"lower": [x0, y0, -math.pi], "upper": [x1, y1, math.pi], "shape": list(shape), "periodic": [2]},
+        "goal": {"type": "box", "lower": list(GOAL_LOWER), "upper": list(GOAL_UPPER)},
+        "obstacles": obstacles,
+        "solver": {"name": "semi_lagrangian", "settings": {"tol": 1.0e-4}},
+    }
