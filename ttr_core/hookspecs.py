@@ -63,6 +63,18 @@ def ttr_register_transforms() -> dict[str, type]:
     """
 
 
+@hookspec
+def ttr_add_cli_commands(subparsers: object) -> None:
+    """Add subcommands to the ``ttr`` command line.
+
+    Called once by :func:`ttr_core.cli.build_parser` on every registered plugin.
+
+    :param subparsers: the ``argparse`` sub-parser action of ``ttr``; call
+        ``subparsers.add_parser(name, help=...)`` and ``set_defaults(func=handler)``,
+        where ``handler(args) -> int`` returns the exit code.
+    """
+
+
 HOOK_KINDS = {
     "ttr_register_models": "model",
     "ttr_register_solvers": "solver",

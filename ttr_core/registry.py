@@ -25,7 +25,9 @@ import pluggy
 from ttr_core import hookspecs
 from ttr_core.errors import DuplicatePluginError, PluginLoadError, UnknownPluginError
 
-BUILTIN_PLUGINS: tuple[str, ...] = ("ttr_plugins.models", "ttr_plugins.solvers", "ttr_plugins.transforms")
+BUILTIN_PLUGINS: tuple[str, ...] = (
+    "ttr_plugins.models", "ttr_plugins.solvers", "ttr_plugins.transforms", "ttr_experiments.cli",
+)
 """Modules registered as plugins on every plugin manager."""
 
 DISABLE_AUTOLOAD_ENV = "TTR_DISABLE_PLUGIN_AUTOLOAD"

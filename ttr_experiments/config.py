@@ -1,0 +1,168 @@
+"""The experiment config: tasks x rewards x algorithms x seeds, the budget and the evaluation.
+
+Example (``examples/experiments/smoke.yaml``)::
+
+    name: smoke
+    total_steps: 2048
+    eval_every: 1024
+    eval_episodes: 4
+    tasks:
+      car: {env: batched_car, ttr_config: examples/car_ttr.yaml, n_envs: 8}
+    rewards:
+      ttr: {transform: ttr}
+      sparse: {transform: sparse}
+    algorithms:
+      PPO: {kwargs: {n_steps: 64, batch_size: 128}}
+    seeds: [0]
+
+Runs are the product of every section unless ``grid`` lists sub-grids (each with its own
+``tasks``, ``rewards``, ``algorithms`` and ``seeds``, any left out meaning "all"), so a
+screening pass with one seed and a full pass with five fit in one file.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, Field, PositiveInt, model_validator
+
+from ttr_core.config import _Strict, load_config
+
+ALGORITHMS = {
+    "PPO": "stable_baselines3:PPO",
+    "A2C": "stable_baselines3:A2C",
+    "DDPG": "stable_baselines3:DDPG",
+    "TD3": "stable_baselines3:TD3",
+    "SAC": "stable_baselines3:SAC",
+    "TRPO": "sb3_contrib:TRPO",
+}
+"""Algorithm names understood without a ``class`` field, and where they live."""
+
+
+class TaskSpec(_Strict):
+    """One task: an env, how many copies train in parallel, and its TTR config.
+
+    ``env`` is ``batched_car`` (the torch-batched car, :mod:`ttr_plugins.envs.batched_car`)
+    or a gymnasium id (``"ttr_plugins.envs:TTRCar-v0"``). ``ttr_config`` is an env-wrapping
+    config (state, events, model, grid, goal, obstacles) whose ``env`` section is ignored.
+    """
+
+    env: str
+    kwargs: dict[str, Any] = {}
+    ttr_config: str
+    n_envs: PositiveInt = 16
+    rescale_actions: bool = True
+
+
+class RewardSpec(_Strict):
+    """One reward: a registered transform and its parameters.
+
+    ``scale_to_goal: true`` sets the transform's ``scale`` so that ``scale`` times the mean
+    potential (phi, or the distance) over the task's start states equals the transform's
+    goal reward (1000): the same rule for every potential, so none is tuned by hand.
+    """
+
+    transform: str
+    params: dict[str, Any] = {}
+    scale_to_goal: bool = False
+
+
+class AlgorithmSpec(_Strict):
+    """One algorithm: an SB3-style class (by name in :data:`ALGORITHMS` or ``module:Class``)
+    and its keyword arguments; ``n_envs`` overrides the task's."""
+
+    cls: str | None = Field(default=None, alias="class")
+    kwargs: dict[str, Any] = {}
+    n_envs: PositiveInt | None = None
+
+
+class SubGrid(_Strict):
+    """A part of the run grid; a missing list means every entry of that section."""
+
+    tasks: list[str] | None = None
+    rewards: list[str] | None = None
+    algorithms: list[str] | None = None
+    seeds: list[int] | None = None
+    total_steps: PositiveInt | None = None
+
+
+class ExperimentConfig(_Strict):
+    """The whole experiment; see the module docstring."""
+
+    name: str
+    output: str | None = None
+    tasks: dict[str, TaskSpec]
+    rewards: dict[str, RewardSpec]
+    algorithms: dict[str, AlgorithmSpec]
+    seeds: list[int] = [0]
+    grid: list[SubGrid] | None = None
+    total_steps: PositiveInt
+    eval_every: PositiveInt
+    eval_episodes: PositiveInt = 20
+    eval_seed: int = 100_000
+    normalize: bool = True
+    gamma: float = Field(0.99, gt=0, le=1)
+    log_states_every: int = 4
+
+    @model_validator(mode="after")
+    def _known_names(self) -> ExperimentConfig:
+        sections = {"tasks": self.tasks, "rewards": self.rewards, "algorithms": self.algorithms}
+        for i, sub in enumerate(self.grid or []):
+            for section, table in sections.items():
+                for name in getattr(sub, section) or []:
+                    if name not in table:
+                        raise ValueError(f"grid[{i}].{section} names {name!r}, which is not in {section} "
+                                         f"(known: {sorted(table)})")
+        for name, algo in self.algorithms.items():
+            if algo.cls is None and name not in ALGORITHMS:
+                raise ValueError(f"algorithms.{name}: unknown algorithm name; give 'class: module:Class' "
+                                 f"or use one of {sorted(ALGORITHMS)}")
+        return self
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One training run of the grid."""
+
+    task: str
+    reward: str
+    algorithm: str
+    seed: int
+    total_steps: int
+
+    @property
+    def run_id(self) -> str:
+        """A file-name-safe id, ``task__reward__algorithm__s<seed>``."""
+        return f"{self.task}__{self.reward}__{self.algorithm}__s{self.seed}"
+
+
+def load_experiment(source: str | os.PathLike | dict | BaseModel) -> ExperimentConfig:
+    """Validate an experiment config (YAML path, dict or model).
+
+    Raises:
+        ConfigError: naming the field path and the bad value.
+    """
+    return load_config(source, ExperimentConfig)
+
+
+def output_dir(config: ExperimentConfig) -> Path:
+    """Where the experiment writes: ``output``, or ``results/<name>``."""
+    return Path(config.output or Path("results") / config.name)
+
+
+def run_specs(config: ExperimentConfig) -> list[RunSpec]:
+    """Every run of the grid, without duplicates, in a stable order (seed-major, so a
+    partial experiment has every cell at its first seed first)."""
+    subgrids = config.grid or [SubGrid()]
+    runs: dict[str, RunSpec] = {}
+    for sub in subgrids:
+        for seed in sub.seeds or config.seeds:
+            for task in sub.tasks or list(config.tasks):
+                for algorithm in sub.algorithms or list(config.algorithms):
+                    for reward in sub.rewards or list(config.rewards):
+                        spec = RunSpec(task, reward, algorithm, seed, sub.total_steps or config.total_steps)
+                        runs.setdefault(spec.run_id, spec)
+    return sorted(runs.values(), key=lambda r: (r.seed, list(config.tasks).index(r.task)))

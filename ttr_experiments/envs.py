@@ -1,0 +1,101 @@
+"""The env stack of one run: task env -> actions in [-1, 1] -> TTR reward -> VecNormalize.
+
+``VecNormalize`` sits outside the reward, so the reward reads raw observations (as
+:class:`~ttr_adapters.sb3.VecTTRReward` requires) and the learner sees normalized ones.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
+
+from ttr_adapters.sb3 import VecTTRReward, VectorEnvToSB3
+from ttr_core.registry import get_registry
+from ttr_experiments.config import RewardSpec, TaskSpec
+
+BATCHED_CAR = "batched_car"
+
+
+class VecRescaleAction(VecEnvWrapper):
+    """Actions in ``[-1, 1]`` mapped affinely onto the wrapped VecEnv's Box action space,
+    so Gaussian policies start at the middle of the range instead of at 0 (zero thrust,
+    zero speed)."""
+
+    def __init__(self, venv: VecEnv) -> None:
+        box = venv.action_space
+        self._low, self._high = box.low.astype(np.float64), box.high.astype(np.float64)
+        unit = spaces.Box(-1.0, 1.0, shape=box.shape, dtype=np.float32)
+        super().__init__(venv, action_space=unit)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        unit = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
+        self.venv.step_async((self._low + (unit + 1.0) * 0.5 * (self._high - self._low)).astype(np.float32))
+
+    def reset(self) -> Any:
+        return self.venv.reset()
+
+    def step_wait(self) -> Any:
+        return self.venv.step_wait()
+
+
+def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:
+    """The task's envs as one SB3 VecEnv (no reward wrapper, no normalization)."""
+    if task.env == BATCHED_CAR:
+        from ttr_plugins.envs.batched_car import BatchedCarEnv
+
+        venv: VecEnv = VectorEnvToSB3(BatchedCarEnv(num_envs=n_envs, **task.kwargs))
+    else:
+        import ttr_plugins.envs  # noqa: F401  (registers the built-in tasks)
+
+        venv = DummyVecEnv([lambda: gym.make(task.env, **task.kwargs)] * n_envs)
+    venv = VecMonitor(venv)
+    return VecRescaleAction(venv) if task.rescale_actions else venv
+
+
+def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float | None = None) -> dict:
+    """The task's TTR config with the run's transform and discount in place."""
+    with open(task.ttr_config) as handle:
+        config = yaml.safe_load(handle)
+    config.pop("env", None)
+    params = dict(reward.params)
+    if scale is not None:
+        params["scale"] = scale
+    config["transform"] = {"name": reward.transform, "params": params}
+    config["gamma"] = gamma
+    return config
+
+
+def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: int = 256) -> float:
+    """The mean potential of the reward (phi, or the distance of a distance transform) over
+    ``samples`` start states of the task (fixed seeds)."""
+    from ttr_adapters.batch import TTRRewardFunction
+    from ttr_adapters.extract import StateExtractor
+
+    config = reward_config(task, reward, gamma)
+    function = TTRRewardFunction(config)
+    extract = StateExtractor(function.config.state, function.problem.model.state_dim)
+    n_envs = min(samples, 32)
+    venv = base_vec_env(task, n_envs)
+    states = []
+    for k in range(-(-samples // n_envs)):
+        venv.seed(12_345 + k * n_envs)
+        states.append(extract(None, venv.reset(), {}, batched=True))
+    venv.close()
+    states = np.concatenate(states)[:samples]
+    transform = get_registry().transform(reward.transform)(**reward.params)
+    if hasattr(transform, "distance"):
+        return float(np.mean(transform.distance(states)))
+    return float(np.mean(function.ttr.evaluate(states)[0]))
+
+
+def training_vec_env(task: TaskSpec, reward: RewardSpec, n_envs: int, seed: int, gamma: float,
+                     scale: float | None = None) -> VecEnv:
+    """Task envs with the run's reward (not yet normalized), seeded."""
+    venv = VecTTRReward(base_vec_env(task, n_envs), reward_config(task, reward, gamma, scale))
+    venv.seed(seed)
+    return venv

@@ -1,0 +1,98 @@
+"""Results on disk: one CSV per run, written row by row, merged into one tidy CSV.
+
+Layout of an experiment's output folder::
+
+    runs/<run_id>.csv     one row per evaluation (appended as it happens)
+    runs/<run_id>.done    written last: the run is complete
+    states/<run_id>.npz   visited low-dimensional states, rows (step, s~...)
+    results.csv           every complete run's rows (task, reward, algorithm, seed, step, ...)
+
+A run without its ``.done`` marker is incomplete; :func:`pending_runs` restarts it, so an
+interrupted experiment resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ttr_experiments.config import RunSpec
+
+COLUMNS = ["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate", "mean_length",
+           "mean_return", "wall_s", "scale"]
+
+
+class RunWriter:
+    """Appends one run's evaluation rows to ``runs/<run_id>.csv``, flushed at once."""
+
+    def __init__(self, out_dir: Path, spec: RunSpec, extra: dict[str, Any] | None = None) -> None:
+        self.out_dir, self.spec, self.extra = Path(out_dir), spec, extra or {}
+        (self.out_dir / "runs").mkdir(parents=True, exist_ok=True)
+        self.path = self.out_dir / "runs" / f"{spec.run_id}.csv"
+        self._file = open(self.path, "w", newline="")
+        self._csv = csv.DictWriter(self._file, fieldnames=COLUMNS)
+        self._csv.writeheader()
+        self.last_step = -1
+
+    def row(self, step: int, result: Any, wall_s: float) -> None:
+        """Write the evaluation ``result`` (an :class:`~ttr_experiments.evaluation.Evaluation`) at ``step``."""
+        s = self.spec
+        self._csv.writerow({
+            "task": s.task, "reward": s.reward, "algorithm": s.algorithm, "seed": s.seed, "step": step,
+            "success_rate": result.success_rate, "collision_rate": result.collision_rate,
+            "mean_length": result.mean_length, "mean_return": result.mean_return, "wall_s": round(wall_s, 2),
+            "scale": self.extra.get("scale", ""),
+        })  # fmt: skip
+        self._file.flush()
+        self.last_step = step
+
+    def finish(self, states: np.ndarray) -> None:
+        """Save the visited states, close the CSV and mark the run done."""
+        (self.out_dir / "states").mkdir(exist_ok=True)
+        tmp = self.out_dir / "states" / f".{self.spec.run_id}.tmp.npz"
+        np.savez_compressed(tmp, states=states)
+        os.replace(tmp, self.out_dir / "states" / f"{self.spec.run_id}.npz")
+        self._file.close()
+        (self.out_dir / "runs" / f"{self.spec.run_id}.done").write_text("done\n")
+
+
+def is_done(out_dir: Path, spec: RunSpec) -> bool:
+    """True when the run's done marker exists."""
+    return (Path(out_dir) / "runs" / f"{spec.run_id}.done").exists()
+
+
+def pending_runs(out_dir: Path, specs: list[RunSpec]) -> list[RunSpec]:
+    """The runs that are not done yet, in order."""
+    return [spec for spec in specs if not is_done(out_dir, spec)]
+
+
+def merge(out_dir: Path) -> Path:
+    """Concatenate the rows of every complete run into ``results.csv`` (atomically)."""
+    out_dir = Path(out_dir)
+    rows = []
+    for done in sorted((out_dir / "runs").glob("*.done")):
+        with open(done.with_suffix(".csv"), newline="") as handle:
+            rows.extend(csv.DictReader(handle))
+    tmp = out_dir / ".results.csv.tmp"
+    with open(tmp, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(tmp, out_dir / "results.csv")
+    return out_dir / "results.csv"
+
+
+def read_results(out_dir: Path) -> list[dict[str, Any]]:
+    """The rows of ``results.csv`` with numbers as numbers."""
+    with open(Path(out_dir) / "results.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    for row in rows:
+        for key in ("seed", "step"):
+            row[key] = int(row[key])
+        for key in ("success_rate", "collision_rate", "mean_length", "mean_return", "wall_s"):
+            row[key] = float(row[key])
+    return rows
