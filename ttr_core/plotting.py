@@ -16,6 +16,7 @@ def plot_slices(
     dims: tuple[int, int] = (0, 1),
     resolution: int = 200,
     slice_dim: int | None = None,
+    regions: list[tuple[list[float], list[float], str]] | None = None,
 ) -> Path:
     """Write a PNG with one panel per value of the remaining dimension.
 
@@ -30,6 +31,8 @@ def plot_slices(
         dims: the two plotted state dimensions.
         resolution: points per axis of each panel.
         slice_dim: the sliced dimension (default: the first one not in ``dims``).
+        regions: extra rectangles ``(lower, upper, label)`` on ``dims`` to outline in every
+            panel (a start area, say).
     """
     import matplotlib
 
@@ -59,6 +62,10 @@ def plot_slices(
         if problem.obstacles is not None:
             blocked = problem.obstacles.contains(grid.wrap(states), grid).reshape(X.shape)
             ax.contourf(X, Y, blocked.astype(float), levels=[0.5, 1.5], colors="black", alpha=0.6)
+        for lower, upper, label in regions or []:
+            ax.add_patch(plt.Rectangle((lower[0], lower[1]), upper[0] - lower[0], upper[1] - lower[1], fill=False,
+                                       edgecolor="white", linestyle="--", linewidth=1.5))
+            ax.annotate(label, (lower[0], upper[1]), color="white", fontsize=8, va="bottom")
         ax.set_xlabel(names[dims[0]])
         ax.set_ylabel(names[dims[1]])
         if sliced is not None:

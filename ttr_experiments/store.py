@@ -87,9 +87,23 @@ def merge(out_dir: Path) -> Path:
 
 
 def read_results(out_dir: Path) -> list[dict[str, Any]]:
-    """The rows of ``results.csv`` with numbers as numbers."""
-    with open(Path(out_dir) / "results.csv", newline="") as handle:
+    """The rows of ``results.csv`` with numbers as numbers.
+
+    Raises:
+        ConfigError: no run of the experiment has finished yet.
+    """
+    path = Path(out_dir) / "results.csv"
+    if not path.exists() or path.stat().st_size == 0:
+        from ttr_core.errors import ConfigError
+
+        raise ConfigError(f"no results yet in {str(out_dir)!r}: run `ttr experiment CONFIG` first (each finished run "
+                          "adds its rows to results.csv)", field="output", value=str(out_dir))
+    with open(path, newline="") as handle:
         rows = list(csv.DictReader(handle))
+    if not rows:
+        from ttr_core.errors import ConfigError
+
+        raise ConfigError(f"no results yet in {str(out_dir)!r}: no run has finished", field="output", value=str(out_dir))
     for row in rows:
         for key in ("seed", "step"):
             row[key] = int(row[key])

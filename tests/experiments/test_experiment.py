@@ -1,0 +1,93 @@
+"""The experiment pipeline at a CI-sized budget: CSV, resume, figures, config errors."""
+
+import csv
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+pytest.importorskip("matplotlib")
+
+from ttr_core.errors import ConfigError  # noqa: E402
+from ttr_experiments import load_experiment, run_specs  # noqa: E402
+from ttr_experiments.store import COLUMNS  # noqa: E402
+
+SMOKE = "examples/experiments/smoke.yaml"
+
+
+@pytest.fixture
+def smoke_config(tmp_path):
+    config = yaml.safe_load(open(SMOKE))
+    config["output"] = str(tmp_path / "out")
+    path = tmp_path / "smoke.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path, tmp_path / "out"
+
+
+def _ttr(*args):
+    return subprocess.run([sys.executable, "-m", "ttr_core.cli", *args], capture_output=True, text=True, timeout=600)
+
+
+def test_smoke_experiment_writes_a_tidy_csv_resumes_and_plots(smoke_config):
+    """`ttr experiment` writes one row per run and evaluation, skips done runs, and `plot` writes the figures."""
+    path, out = smoke_config
+    first = _ttr("experiment", str(path), "--workers", "1")
+    assert first.returncode == 0, first.stderr
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert list(rows[0]) == COLUMNS
+    runs = {(r["task"], r["reward"], r["algorithm"], r["seed"]) for r in rows}
+    assert runs == {("car", "ttr", "PPO", "0"), ("car", "sparse", "PPO", "0")}
+    for run in runs:
+        steps = [int(r["step"]) for r in rows if (r["task"], r["reward"], r["algorithm"], r["seed"]) == run]
+        assert steps[0] == 0 and steps == sorted(steps) and steps[-1] >= 1024
+        assert all(0.0 <= float(r["success_rate"]) <= 1.0 for r in rows)
+    again = _ttr("experiment", str(path), "--workers", "1")
+    assert again.returncode == 0 and "0 to run now" in again.stderr
+    (out / "runs" / "car__sparse__PPO__s0.done").unlink()
+    rerun = _ttr("experiment", str(path), "--workers", "1")
+    assert "1 to run now" in rerun.stderr
+    plot = _ttr("experiment", "plot", str(path))
+    assert plot.returncode == 0, plot.stderr
+    for name in ("learning_curves.png", "ttr_car.png", "visits_car_PPO.png"):
+        data = (out / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+    summary = (out / "summary.md").read_text()
+    assert summary.count("| car | PPO |") == 2 and "steps to 90 %" in summary
+
+
+def test_grid_runs_are_the_union_of_sub_grids_without_duplicates():
+    """A screening sub-grid and a full sub-grid give each run once, seed-major."""
+    config = load_experiment({
+        "name": "x", "total_steps": 10, "eval_every": 5, "seeds": [0, 1],
+        "tasks": {"a": {"env": "batched_car", "ttr_config": "examples/car_ttr.yaml"}},
+        "rewards": {"ttr": {"transform": "ttr"}, "d": {"transform": "sparse"}},
+        "algorithms": {"PPO": {}},
+        "grid": [{"seeds": [0]}, {"rewards": ["ttr"], "seeds": [0, 1, 2]}],
+    })  # fmt: skip
+    ids = [r.run_id for r in run_specs(config)]
+    assert ids == ["a__ttr__PPO__s0", "a__d__PPO__s0", "a__ttr__PPO__s1", "a__ttr__PPO__s2"]
+
+
+def test_unknown_names_are_config_errors():
+    """A sub-grid naming an unknown reward, or an unknown algorithm, names the field and the known names."""
+    base = {"name": "x", "total_steps": 10, "eval_every": 5,
+            "tasks": {"a": {"env": "batched_car", "ttr_config": "examples/car_ttr.yaml"}},
+            "rewards": {"ttr": {"transform": "ttr"}}, "algorithms": {"PPO": {}}}
+    with pytest.raises(ConfigError, match="ttrr"):
+        load_experiment({**base, "grid": [{"rewards": ["ttrr"]}]})
+    with pytest.raises(ConfigError, match="PPOO"):
+        load_experiment({**base, "algorithms": {"PPOO": {}}})
+    with pytest.raises(ConfigError, match="total_steps"):
+        load_experiment({**base, "total_steps": 0})
+
+
+def test_plot_without_results_is_one_clear_error(tmp_path):
+    """`ttr experiment plot` before any run finished says so, with exit code 2."""
+    config = yaml.safe_load(open(SMOKE))
+    config["output"] = str(tmp_path / "empty")
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(config))
+    result = _ttr("experiment", "plot", str(path))
+    assert result.returncode == 2 and "no results yet" in result.stderr

@@ -1,0 +1,206 @@
+"""The paper's figures from an experiment's results, and a summary table.
+
+* ``learning_curves.png`` (Figs. 3 and 4): success rate against environment steps, one
+  panel per task and algorithm, one line per reward (mean over seeds, band: min to max).
+* ``ttr_<task>.png`` (Fig. 1): TTR slices at four angles with the goal and the start area.
+* ``visits_<task>_<algorithm>.png`` (Fig. 5): where training went, per reward and window of
+  steps: a heatmap of the visited positions and the log-density of the angle.
+* ``summary.md``: steps to 90 % success and final success per (task, algorithm, reward).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ttr_experiments.config import ExperimentConfig
+from ttr_experiments.store import read_results
+
+SUCCESS_TARGET = 0.9
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def curves(rows: list[dict]) -> dict[tuple[str, str, str], dict[int, list[float]]]:
+    """``(task, algorithm, reward) -> {step: [success per seed]}``."""
+    table: dict[tuple[str, str, str], dict[int, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for row in rows:
+        table[(row["task"], row["algorithm"], row["reward"])][row["step"]].append(row["success_rate"])
+    return table
+
+
+def summarize(rows: list[dict]) -> list[dict[str, Any]]:
+    """Per (task, algorithm, reward): seeds, steps until the mean success first reaches 90 %,
+    final mean success and final collision rate (at each run's last evaluation)."""
+    table = curves(rows)
+    last: dict[tuple[str, str, str, int], dict] = {}
+    for row in rows:
+        key = (row["task"], row["algorithm"], row["reward"], row["seed"])
+        if key not in last or row["step"] > last[key]["step"]:
+            last[key] = row
+    summary = []
+    for (task, algorithm, reward), by_step in sorted(table.items()):
+        finals = [r for k, r in last.items() if k[:3] == (task, algorithm, reward)]
+        complete = {step: v for step, v in by_step.items() if len(v) == len(finals)}
+        reached = next((step for step in sorted(complete) if np.mean(complete[step]) >= SUCCESS_TARGET), None)
+        summary.append({
+            "task": task, "algorithm": algorithm, "reward": reward, "seeds": len(finals),
+            "steps": max(r["step"] for r in finals),
+            "steps_to_90": reached,
+            "final_success": float(np.mean([r["success_rate"] for r in finals])),
+            "final_collision": float(np.mean([r["collision_rate"] for r in finals])),
+        })  # fmt: skip
+    return summary
+
+
+def summary_markdown(summary: list[dict[str, Any]]) -> str:
+    """The summary as a Markdown table."""
+    lines = ["| task | algorithm | reward | seeds | steps | steps to 90 % | final success | final collisions |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for s in summary:
+        reached = f"{s['steps_to_90']:,}" if s["steps_to_90"] is not None else "not reached"
+        lines.append(f"| {s['task']} | {s['algorithm']} | {s['reward']} | {s['seeds']} | {s['steps']:,} | {reached} | "
+                     f"{s['final_success']:.2f} | {s['final_collision']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_learning_curves(rows: list[dict], path: Path) -> Path:
+    """Success rate against steps, a panel per (task, algorithm), a line per reward."""
+    plt = _pyplot()
+    table = curves(rows)
+    tasks = sorted({k[0] for k in table})
+    algorithms = sorted({k[1] for k in table})
+    rewards = sorted({k[2] for k in table})
+    colors = {r: plt.cm.tab10(i % 10) for i, r in enumerate(rewards)}
+    fig, axes = plt.subplots(len(tasks), len(algorithms), figsize=(5 * len(algorithms), 3.6 * len(tasks)),
+                             squeeze=False, sharey=True)
+    for i, task in enumerate(tasks):
+        for j, algorithm in enumerate(algorithms):
+            ax = axes[i][j]
+            for reward in rewards:
+                by_step = table.get((task, algorithm, reward))
+                if not by_step:
+                    continue
+                steps = np.array(sorted(by_step))
+                values = [by_step[s] for s in steps]
+                mean = np.array([np.mean(v) for v in values])
+                ax.plot(steps, mean, color=colors[reward], label=f"{reward} ({len(values[0])})")
+                ax.fill_between(steps, [min(v) for v in values], [max(v) for v in values], color=colors[reward],
+                                alpha=0.15)
+            ax.axhline(SUCCESS_TARGET, color="grey", linewidth=0.6, linestyle=":")
+            ax.set_title(f"{task}, {algorithm}")
+            ax.set_xlabel("environment steps")
+            ax.set_ylim(-0.03, 1.03)
+            if j == 0:
+                ax.set_ylabel("success rate")
+            ax.legend(fontsize=7, loc="upper left", title="reward (seeds)", title_fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _plot_dims(config_path: str) -> tuple[int, int, int, list[str]]:
+    """The position pair and the angle among the TTR state dimensions (the goal's dims)."""
+    from ttr_core.problem import TTRProblem
+
+    problem = TTRProblem.from_config(_ttr_only(config_path))
+    dims = list(problem.goal.to_dict().get("dims") or range(problem.grid.ndim))
+    return dims[0], dims[1], dims[2], list(problem.model.state_names)
+
+
+def _ttr_only(config_path: str) -> dict:
+    import yaml
+
+    with open(config_path) as handle:
+        data = yaml.safe_load(handle)
+    return {k: data[k] for k in ("model", "grid", "goal", "obstacles", "solver") if k in data}
+
+
+def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path:
+    """Fig. 1: TTR slices at four angles, with the goal and (for the car) the start area."""
+    from ttr_core.plotting import plot_slices
+    from ttr_core.problem import TTRProblem
+
+    spec = config.tasks[task]
+    problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
+    ttr, _ = problem.solve_cached()
+    px, py, angle, _ = _plot_dims(spec.ttr_config)
+    regions = []
+    if spec.env == "batched_car" or "Car" in spec.env:
+        from ttr_plugins.envs.car_layout import START_LOWER, START_UPPER
+
+        regions.append((list(START_LOWER), list(START_UPPER), "start"))
+    elif "Quad" in spec.env:
+        from ttr_plugins.envs.quadrotor import START_LOWER, START_UPPER
+
+        regions.append((list(START_LOWER), list(START_UPPER), "start"))
+    angles = [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4] if problem.grid.upper[angle] > 3 else [-0.5, 0.0, 0.5, 0.75]
+    return plot_slices(ttr, problem, path, slice_values=angles, dims=(px, py), slice_dim=angle, regions=regions)
+
+
+def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: str, rewards: list[str],
+                path: Path, windows: int = 3) -> Path | None:
+    """Fig. 5: visited positions (heatmaps) and angle log-densities, per reward and step window."""
+    plt = _pyplot()
+    spec = config.tasks[task]
+    px, py, angle, names = _plot_dims(spec.ttr_config)
+    seed = min(config.seeds)
+    data = {}
+    for reward in rewards:
+        file = out_dir / "states" / f"{task}__{reward}__{algorithm}__s{seed}.npz"
+        if file.exists():
+            data[reward] = np.load(file)["states"]
+    if not data:
+        return None
+    from ttr_core.problem import TTRProblem
+
+    grid = TTRProblem.from_config(_ttr_only(spec.ttr_config)).grid
+    extent = [[grid.lower[px], grid.upper[px]], [grid.lower[py], grid.upper[py]]]
+    fig, axes = plt.subplots(2 * len(data), windows, figsize=(3.4 * windows, 5.2 * len(data)), squeeze=False)
+    for r, (reward, states) in enumerate(data.items()):
+        edges = np.linspace(0, states[:, 0].max() + 1, windows + 1)
+        for w in range(windows):
+            part = states[(states[:, 0] >= edges[w]) & (states[:, 0] < edges[w + 1])]
+            ax = axes[2 * r][w]
+            ax.hist(part[:, 1 + angle], bins=60, density=True, log=True, color="tab:blue")
+            ax.set_title(f"{reward}: steps {edges[w]:,.0f}-{edges[w + 1]:,.0f}", fontsize=8)
+            ax.set_xlabel(names[angle], fontsize=8)
+            ax = axes[2 * r + 1][w]
+            ax.hist2d(part[:, 1 + px], part[:, 1 + py], bins=60, range=extent, cmap="magma", cmin=1)
+            ax.set_xlabel(names[px], fontsize=8)
+            ax.set_ylabel(names[py], fontsize=8)
+            ax.set_aspect("equal")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
+    """Write every figure and ``summary.md`` into ``out_dir``; returns the paths written."""
+    out_dir = Path(out_dir)
+    rows = read_results(out_dir)
+    written = [plot_learning_curves(rows, out_dir / "learning_curves.png")]
+    summary = summarize(rows)
+    (out_dir / "summary.md").write_text(summary_markdown(summary))
+    written.append(out_dir / "summary.md")
+    for task in sorted({r["task"] for r in rows}):
+        written.append(plot_ttr(config, task, out_dir / f"ttr_{task}.png"))
+        for algorithm in sorted({r["algorithm"] for r in rows if r["task"] == task}):
+            rewards = sorted({r["reward"] for r in rows if r["task"] == task and r["algorithm"] == algorithm})
+            path = plot_visits(out_dir, config, task, algorithm, rewards, out_dir / f"visits_{task}_{algorithm}.png")
+            if path is not None:
+                written.append(path)
+    return written
