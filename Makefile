@@ -11,16 +11,24 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[all]"
 	touch $(STAMP)
 
-.PHONY: setup demo test bench clean
+.PHONY: setup demo test test-all experiment bench clean
 setup: $(STAMP)
 
+# the main job, short: solve the car's TTR, train PPO with the TTR and the sparse reward, compare
 demo: $(STAMP)
 	mkdir -p out
-	$(VENV)/bin/ttr solve examples/dubins.yaml
-	$(VENV)/bin/ttr plot examples/dubins.yaml -o out/dubins_slices.png
+	$(VENV)/bin/ttr plot examples/car_ttr.yaml -o out/car_ttr_slices.png --slices=-0.785,0,1.571,2.356
+	$(VENV)/bin/ttr experiment examples/experiments/demo.yaml --plot
 
 test: $(STAMP)
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -m "not slow" -n 2
+
+test-all: $(STAMP)
+	$(PY) -m pytest -n 2
+
+# the paper's experiments (hours; resumable: run it again to continue)
+experiment: $(STAMP)
+	$(VENV)/bin/ttr experiment examples/experiments/paper.yaml --plot
 
 bench: $(STAMP)
 	$(PY) benchmarks/solvers.py --scaling --quad

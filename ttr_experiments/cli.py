@@ -3,7 +3,7 @@
 Registered on the ``ttr`` command line through the ``ttr_add_cli_commands`` hook; importing
 this module imports neither SB3 nor torch.
 
-    ttr experiment CONFIG [--workers N] [--ray ADDRESS] [--limit K]   # train what is not done yet
+    ttr experiment CONFIG [--workers N] [--ray ADDRESS] [--limit K] [--plot]   # train what is not done yet
     ttr experiment plot CONFIG                                       # figures and summary.md
 """
 
@@ -31,9 +31,20 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         return 0
     from ttr_experiments.executors import run_experiment
 
+    from ttr_experiments.figures import summarize, summary_markdown
+    from ttr_experiments.store import read_results
+
     config = load_experiment(args.target)
     out = run_experiment(config, workers=args.workers, ray_address=args.ray, limit=args.limit)
-    print(f"results: {out / 'results.csv'}; figures: ttr experiment plot {args.target}")
+    if (out / "results.csv").exists() and (out / "results.csv").stat().st_size > 100:
+        print(summary_markdown(summarize(read_results(out))))
+    if args.plot:
+        from ttr_experiments.figures import plot_experiment
+
+        for path in plot_experiment(config, out):
+            print(f"wrote {path}")
+    else:
+        print(f"results: {out / 'results.csv'}; figures: ttr experiment plot {args.target}")
     return 0
 
 
@@ -50,4 +61,5 @@ def ttr_add_cli_commands(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--ray", default=None, metavar="ADDRESS",
                         help="run on Ray: 'auto', 'ray://host:10001', or 'local' for a local Ray instance")
     parser.add_argument("--limit", type=int, default=None, help="run at most this many pending runs")
+    parser.add_argument("--plot", action="store_true", help="write the figures and summary.md when done")
     parser.set_defaults(func=_cmd_experiment)

@@ -54,8 +54,11 @@ def layout_obstacles(layout: str) -> tuple[BoxObstacle, ...]:
 
 
 def car_ttr_config(layout: str = "paper", shape: Sequence[int] = (81, 81, 48), speed: float = 1.0,
-                   max_turn_rate: float = 1.0, inflate: float | None = None) -> dict:
+                   max_turn_rate: float = 1.0, inflate: float | None = None, model: str = "dubins") -> dict:
     """A TTR config dict (model, grid, goal, obstacles, solver) for a car layout.
+
+    ``model`` is ``"dubins"`` (the paper's constant-speed car, Eq. 3d_car) or
+    ``"diff_drive"`` (speed in ``[0, speed]``: it can turn in place, as the robot can).
 
     Obstacles and walls are grown by the robot's radius (plus 5 cm) so the Dubins car's
     point state stays clear of them.
@@ -70,7 +73,8 @@ def car_ttr_config(layout: str = "paper", shape: Sequence[int] = (81, 81, 48), s
                          ([x0 - 1, y0 - 1], [x0 + grow, y1 + 1]), ([x1 - grow, y0 - 1], [x1 + 1, y1 + 1])):
         obstacles.append({"type": "box", "lower": lower, "upper": upper, "dims": [0, 1]})
     return {
-        "model": {"name": "dubins", "params": {"speed": speed, "max_turn_rate": max_turn_rate}},
+        "model": {"name": "dubins", "params": {"speed": speed, "max_turn_rate": max_turn_rate}} if model == "dubins"
+        else {"name": model, "params": {"max_speed": speed, "max_turn_rate": max_turn_rate}},
         "grid": {"lower": [x0, y0, -math.pi], "upper": [x1, y1, math.pi], "shape": list(shape), "periodic": [2]},
         "goal": {"type": "box", "lower": list(GOAL_LOWER), "upper": list(GOAL_UPPER)},
         "obstacles": obstacles,

@@ -10,12 +10,14 @@ from ttr_core.hookspecs import hookimpl
 @hookimpl
 def ttr_register_models() -> dict[str, Any]:
     from ttr_plugins.models.car5d import Car5D
+    from ttr_plugins.models.diff_drive import DifferentialDrive
     from ttr_plugins.models.dubins import DubinsCar
     from ttr_plugins.models.quadrotor import PlanarQuadrotor
     from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
 
     models: dict[str, Any] = {
         "dubins": DubinsCar,
+        "diff_drive": DifferentialDrive,
         "car5d": Car5D,
         "planar_quadrotor": PlanarQuadrotor,
         "isotropic": Isotropic,

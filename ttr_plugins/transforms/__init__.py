@@ -9,11 +9,14 @@ from ttr_core.hookspecs import hookimpl
 def ttr_register_transforms() -> dict[str, type]:
     from ttr_plugins.transforms.rewards import (
         DistancePotentialShaping,
+        DistanceProgressReward,
         DistanceReward,
         PotentialShaping,
         SparseReward,
+        TTRProgressReward,
         TTRShapedReward,
     )
 
     return {"ttr": TTRShapedReward, "distance": DistanceReward, "sparse": SparseReward, "potential": PotentialShaping,
-            "distance_potential": DistancePotentialShaping}
+            "distance_potential": DistancePotentialShaping, "progress": TTRProgressReward,
+            "distance_progress": DistanceProgressReward}

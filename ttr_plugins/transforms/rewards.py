@@ -244,3 +244,70 @@ class DistancePotentialShaping(DistanceReward):
         batch = step.as_batch()
         out = self(batch, gamma)
         return float(out.reward[0]), {name: float(np.asarray(v)[0]) for name, v in out.parts.items()}
+
+
+@dataclass(frozen=True)
+class TTRProgressReward(RewardTransform):
+    """The time-to-reach a step took off: ``r = r_env + scale * (phi(s) - phi(s'))``.
+
+    Potential shaping with ``Phi = -scale * phi`` but without discount and without zeroing
+    ``Phi`` at termination: standing still earns 0 wherever it happens (the discounted
+    form pays ``scale * (1 - gamma) * phi`` per step for standing far from the goal), and
+    a collision keeps the TTR of the state where it happened. It is not exactly
+    policy-invariant under discounting; the sparse outcome still dominates.
+
+    Example:
+        >>> b = TransitionBatch(np.zeros((1, 1)), np.array([3.0]), np.zeros(1, bool), np.zeros(1, bool),
+        ...                     np.array([0.0]), prev_ttr=np.array([4.0]), valid_prev=np.ones(1, bool))
+        >>> TTRProgressReward(scale=10.0)(b, gamma=0.99).reward.tolist()
+        [10.0]
+    """
+
+    name: ClassVar[str] = "progress"
+    needs_previous: ClassVar[bool] = True
+    scale: float = 1.0
+    cap: float | None = None
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        xp = namespace(batch.ttr)
+        phi = xp.asarray(batch.ttr, xp.float)
+        prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
+        if self.cap is not None:
+            phi, prev = xp.minimum(phi, self.cap), xp.minimum(prev, self.cap)
+        progress = _progress(batch, self.scale * (prev - phi))
+        env_reward = xp.asarray(batch.env_reward, phi.dtype)
+        return RewardOutput(env_reward + progress, {"ttr": phi, "progress": progress, "reward_original": env_reward})
+
+
+@dataclass(frozen=True)
+class DistanceProgressReward(DistanceReward):
+    """:class:`TTRProgressReward` with the paper's distance: ``r = r_env + scale * (d(s) - d(s'))``.
+
+    Example:
+        >>> r = DistanceProgressReward(target=(0.0,), scale=2.0)
+        >>> b = TransitionBatch(np.array([[1.0]]), np.zeros(1), np.zeros(1, bool), np.zeros(1, bool), np.zeros(1),
+        ...                     prev_states=np.array([[3.0]]), valid_prev=np.ones(1, bool))
+        >>> r(b).reward.tolist()
+        [4.0]
+    """
+
+    name: ClassVar[str] = "distance_progress"
+    needs_previous: ClassVar[bool] = True
+    scale: float = 1.0
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        dist = self.distance(batch.states)
+        xp = namespace(dist)
+        prev = self.distance(batch.prev_states) if batch.prev_states is not None else dist
+        progress = _progress(batch, self.scale * (prev - dist))
+        env_reward = xp.asarray(batch.env_reward, dist.dtype)
+        return RewardOutput(env_reward + progress, {"distance": dist, "progress": progress, "reward_original": env_reward})
+
+    single = DistancePotentialShaping.single
+
+
+def _progress(batch: TransitionBatch, progress: Any) -> Any:
+    """``progress`` ``(N,)`` with 0 where the previous state is not valid (first step after a reset)."""
+    if batch.valid_prev is None:
+        return progress
+    return namespace(progress).where(batch.valid_prev, progress, 0.0)
