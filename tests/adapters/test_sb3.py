@@ -83,12 +83,16 @@ def test_episode_sums_are_the_sums_of_the_step_rewards():
         pytest.fail("no episode ended")
 
 
-def test_potential_shaping_matches_the_single_env_wrapper():
-    """The same actions give the same potential-shaped rewards through VecTTRReward and ttr_adapters.TTRReward."""
+@pytest.mark.parametrize(("transform", "params"), [
+    ("potential", {"scale": 3.0}), ("progress", {"scale": 3.0}),
+    ("distance_progress", {"target": [0.6, 0.6], "scale": 2.0}), ("distance_potential", {"target": [0.6, 0.6]}),
+])
+def test_shaping_with_previous_states_matches_the_single_env_wrapper(transform, params):
+    """The same actions give the same rewards through VecTTRReward and ttr_adapters.TTRReward."""
     import ttr_adapters
 
     config = yaml.safe_load(open(POINT))
-    config["transform"] = {"name": "potential", "params": {"scale": 3.0}}
+    config["transform"] = {"name": transform, "params": params}
     single = ttr_adapters.make(config)
     vec = VecTTRReward(DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")]), config)
     vec.seed(7)
