@@ -63,11 +63,14 @@ class RewardSpec(_Strict):
     ``scale_to_goal: true`` sets the transform's ``scale`` so that ``scale`` times the mean
     potential (phi, or the distance) over the task's start states equals the transform's
     goal reward (1000): the same rule for every potential, so none is tuned by hand.
+    ``model`` replaces the ``model`` section of the task's TTR config (the approximate
+    model is a choice of the reward, not of the task).
     """
 
     transform: str
     params: dict[str, Any] = {}
     scale_to_goal: bool = False
+    model: dict[str, Any] | None = None
 
 
 class AlgorithmSpec(_Strict):
@@ -154,8 +157,8 @@ def output_dir(config: ExperimentConfig) -> Path:
 
 
 def run_specs(config: ExperimentConfig) -> list[RunSpec]:
-    """Every run of the grid, without duplicates, in a stable order (seed-major, so a
-    partial experiment has every cell at its first seed first)."""
+    """Every run of the grid, without duplicates, in the order of the sub-grids (each one
+    seed-major), so the config decides what a partial experiment has first."""
     subgrids = config.grid or [SubGrid()]
     runs: dict[str, RunSpec] = {}
     for sub in subgrids:
@@ -165,4 +168,4 @@ def run_specs(config: ExperimentConfig) -> list[RunSpec]:
                     for reward in sub.rewards or list(config.rewards):
                         spec = RunSpec(task, reward, algorithm, seed, sub.total_steps or config.total_steps)
                         runs.setdefault(spec.run_id, spec)
-    return sorted(runs.values(), key=lambda r: (r.seed, list(config.tasks).index(r.task)))
+    return list(runs.values())

@@ -62,6 +62,8 @@ def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float
     with open(task.ttr_config) as handle:
         config = yaml.safe_load(handle)
     config.pop("env", None)
+    if reward.model is not None:
+        config["model"] = dict(reward.model)
     params = dict(reward.params)
     if scale is not None:
         params["scale"] = scale

@@ -1,14 +1,17 @@
-# The paper's experiments (Figs. 3-5), sized for a 2-core machine: `ttr experiment examples/experiments/paper.yaml`.
+# The paper's experiments (Figs. 3-5), sized for a 2-core machine:
+#   ttr experiment examples/experiments/paper.yaml      (hours; run it again to resume)
+#   ttr experiment plot examples/experiments/paper.yaml (figures and summary.md)
 #
-# Tasks: the torch-batched car (the paper's car task, and a layout with a wall across the
-# straight line to the goal) and the pybullet planar quadrotor. Rewards: the paper's three
-# (sparse, distance with lambda in {0, 0.1, 1, 10}, TTR at scale 1), and potential-based
-# shaping with TTR and with the distance (scaled by the same rule: scale x mean start
-# potential = the goal reward). Actions are rescaled to [-1, 1]; observations and rewards
-# are normalized by VecNormalize, outside the reward wrapper.
+# Tasks: the torch-batched car on the paper's layout and on a layout with a wall across the
+# straight line to the goal, and the pybullet planar quadrotor. Rewards: the paper's three
+# (sparse, distance with lambda in {0, 0.1, 1, 10}, TTR at scale 1 with the paper's Dubins
+# model), and the progress form (transforms.md) of TTR and of the distance, scaled by one
+# rule (scale x mean start potential = the goal reward), with the TTR of the
+# differential-drive model that can turn in place as the robot can. Actions are rescaled to
+# [-1, 1]; VecNormalize normalizes observations and rewards, outside the reward wrapper.
 #
-# Budget: every cell with seed 0 first (the lambda screening), then seeds 1 and 2 for the
-# rewards that matter; see docs/results.md for what this produced.
+# The sub-grids run in order: what the comparison rests on first, then the lambda
+# screening, then more seeds. docs/results.md reports what this produced.
 name: paper
 total_steps: 150000
 eval_every: 15000
@@ -24,21 +27,32 @@ rewards:
   distance_l1: {transform: distance, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 1], angle_dims: [2]}}
   distance_l10: {transform: distance, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 10], angle_dims: [2]}}
   ttr: {transform: ttr}
-  ttr_potential: {transform: potential, scale_to_goal: true}
-  distance_potential: {transform: distance_potential, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 1], angle_dims: [2]}, scale_to_goal: true}
+  ttr_progress:
+    transform: progress
+    scale_to_goal: true
+    model: {name: diff_drive, params: {max_speed: 1.0, min_speed: 0.0, max_turn_rate: 1.0}}
+  distance_progress: {transform: distance_progress, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 1], angle_dims: [2]}, scale_to_goal: true}
+  # ablations: the paper's Dubins model with the progress form; discounted potential shaping
+  ttr_dubins_progress: {transform: progress, scale_to_goal: true}
+  ttr_potential:
+    transform: potential
+    scale_to_goal: true
+    model: {name: diff_drive, params: {max_speed: 1.0, min_speed: 0.0, max_turn_rate: 1.0}}
   # the quadrotor's distance is on (x, z, psi), dims 0, 2, 4 of its TTR state
   quad_distance_l0: {transform: distance, params: {target: [4.0, 9.0, 0.75], dims: [0, 2, 4], weights: [1, 1, 0], angle_dims: [2]}}
   quad_distance_l10: {transform: distance, params: {target: [4.0, 9.0, 0.75], dims: [0, 2, 4], weights: [1, 1, 10], angle_dims: [2]}}
-  quad_distance_potential: {transform: distance_potential, params: {target: [4.0, 9.0, 0.75], dims: [0, 2, 4], weights: [1, 1, 10], angle_dims: [2]}, scale_to_goal: true}
+  quad_ttr_progress: {transform: progress, scale_to_goal: true}
+  quad_distance_progress: {transform: distance_progress, params: {target: [4.0, 9.0, 0.75], dims: [0, 2, 4], weights: [1, 1, 10], angle_dims: [2]}, scale_to_goal: true}
 algorithms:
   PPO: {kwargs: {n_steps: 64, batch_size: 256}}
   TRPO: {kwargs: {n_steps: 64, batch_size: 256}}
   DDPG: {n_envs: 8, kwargs: {learning_starts: 1000, action_noise_std: 0.1}}
 seeds: [0, 1, 2]
 grid:
-  # seed 0: every reward (lambda screening) on both car layouts under the three algorithms
-  - {tasks: [car, car_blocked], rewards: [sparse, distance_l0, distance_l0.1, distance_l1, distance_l10, ttr, ttr_potential, distance_potential], seeds: [0]}
-  # the quadrotor under PPO: the paper's rewards with its best distance (lambda = 10) and lambda = 0
-  - {tasks: [quad], algorithms: [PPO], rewards: [sparse, quad_distance_l0, quad_distance_l10, ttr, ttr_potential, quad_distance_potential], seeds: [0]}
-  # more seeds for the rewards the comparison rests on
-  - {tasks: [car, car_blocked], rewards: [sparse, distance_l1, ttr, ttr_potential, distance_potential], seeds: [1, 2]}
+  - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
+  - {tasks: [car, car_blocked], algorithms: [TRPO, DDPG], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
+  - {tasks: [quad], algorithms: [PPO], rewards: [sparse, quad_distance_l10, ttr, quad_ttr_progress, quad_distance_progress], seeds: [0]}
+  - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [distance_l0, distance_l0.1, distance_l10, ttr_dubins_progress, ttr_potential], seeds: [0]}
+  - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
+  - {tasks: [car, car_blocked], algorithms: [TRPO, DDPG], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
+  - {tasks: [quad], algorithms: [PPO], rewards: [quad_distance_l0], seeds: [0]}
