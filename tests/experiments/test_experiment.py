@@ -91,3 +91,17 @@ def test_plot_without_results_is_one_clear_error(tmp_path):
     path.write_text(yaml.safe_dump(config))
     result = _ttr("experiment", "plot", str(path))
     assert result.returncode == 2 and "no results yet" in result.stderr
+
+
+@pytest.mark.slow
+def test_ray_executor_runs_the_grid_on_a_local_ray(tmp_path):
+    """`--ray local` trains the smoke grid on a local Ray instance and writes the same tidy CSV."""
+    pytest.importorskip("ray")
+    config = yaml.safe_load(open(SMOKE))
+    config["output"] = str(tmp_path / "ray")
+    path = tmp_path / "ray.yaml"
+    path.write_text(yaml.safe_dump(config))
+    result = _ttr("experiment", str(path), "--ray", "local")
+    assert result.returncode == 0, result.stderr[-2000:]
+    rows = list(csv.DictReader(open(tmp_path / "ray" / "results.csv")))
+    assert {r["reward"] for r in rows} == {"ttr", "sparse"} and all(r["step"] for r in rows)
