@@ -166,8 +166,10 @@ def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: s
         return None
     from ttr_core.problem import TTRProblem
 
-    grid = TTRProblem.from_config(_ttr_only(spec.ttr_config)).grid
+    problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
+    grid = problem.grid
     extent = [[grid.lower[px], grid.upper[px]], [grid.lower[py], grid.upper[py]]]
+    X, Y, blocked = _obstacle_mask(problem, px, py)
     fig, axes = plt.subplots(2 * len(data), windows, figsize=(3.4 * windows, 5.2 * len(data)), squeeze=False)
     for r, (reward, states) in enumerate(data.items()):
         edges = np.linspace(0, states[:, 0].max() + 1, windows + 1)
@@ -179,6 +181,8 @@ def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: s
             ax.set_xlabel(names[angle], fontsize=8)
             ax = axes[2 * r + 1][w]
             ax.hist2d(part[:, 1 + px], part[:, 1 + py], bins=60, range=extent, cmap="magma", cmin=1)
+            if blocked is not None:
+                ax.contour(X, Y, blocked, levels=[0.5], colors="tab:cyan", linewidths=0.8)
             ax.set_xlabel(names[px], fontsize=8)
             ax.set_ylabel(names[py], fontsize=8)
             ax.set_aspect("equal")
@@ -186,6 +190,19 @@ def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: s
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def _obstacle_mask(problem: Any, px: int, py: int, points: int = 200) -> tuple[Any, Any, Any]:
+    """The TTR obstacles on the ``(px, py)`` plane (other dims at the grid's centre), as a 0/1 image."""
+    grid = problem.grid
+    xs = np.linspace(grid.lower[px], grid.upper[px], points)
+    ys = np.linspace(grid.lower[py], grid.upper[py], points)
+    X, Y = np.meshgrid(xs, ys)
+    if problem.obstacles is None:
+        return X, Y, None
+    states = np.tile((np.asarray(grid.lower) + np.asarray(grid.upper)) / 2, (X.size, 1))
+    states[:, px], states[:, py] = X.ravel(), Y.ravel()
+    return X, Y, problem.obstacles.contains(grid.wrap(states), grid).reshape(X.shape).astype(float)
 
 
 def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:

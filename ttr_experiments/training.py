@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import sys
 import time
 import warnings
 from pathlib import Path
@@ -102,7 +103,10 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
 
     def evaluate_at(step: int) -> None:
         result = evaluate(model, eval_env, config.eval_seed, normalizer)
-        writer.row(step, result, time.perf_counter() - started)
+        elapsed = time.perf_counter() - started
+        writer.row(step, result, elapsed)
+        print(f"  {spec.run_id}: step {step:,}/{spec.total_steps:,}, success {result.success_rate:.2f}, "
+              f"collisions {result.collision_rate:.2f} ({elapsed:.0f} s)", file=sys.stderr, flush=True)
 
     cls = algorithm_class(spec.algorithm, algo.cls)
     kwargs = _policy_kwargs(spec.algorithm, algo.kwargs, venv.action_space.shape[0])
