@@ -46,7 +46,7 @@ rewards:
 algorithms:
   PPO: {kwargs: {n_steps: 64, batch_size: 256}}
   TRPO: {kwargs: {n_steps: 64, batch_size: 256}}
-  DDPG: {n_envs: 8, kwargs: {learning_starts: 1000, action_noise_std: 0.1}}
+  DDPG: {n_envs: 8, kwargs: {learning_starts: 1000, action_noise_std: 0.1, policy_kwargs: {net_arch: [64, 64]}}}
 seeds: [0, 1, 2]
 grid:
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}

@@ -1,4 +1,7 @@
-"""A real training run: SB3 PPO learns the far point task with the TTR reward, not with the sparse one."""
+"""A real training run: SB3 PPO learns the far point task with the TTR reward, not with the sparse one.
+
+Slow (about a minute on a quiet machine, 15 on a busy one): `make test-all`. The default suite keeps
+real PPO runs in tests/adapters/test_sb3.py and tests/experiments/test_experiment.py."""
 
 import warnings
 
@@ -42,6 +45,7 @@ def train(transform, seed):
     return success_rate(model, config["env"])
 
 
+@pytest.mark.slow
 def test_ppo_learns_better_with_ttr_than_sparse():
     """Same seeds, same 12k-step budget: the TTR reward's mean success beats the sparse reward's by >= 0.3."""
     pytest.importorskip("stable_baselines3")
