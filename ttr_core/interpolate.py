@@ -17,8 +17,12 @@ import numpy as np
 from ttr_core.grid import Grid
 
 
-@numba.njit(parallel=True, cache=True, fastmath=False)
-def _multilinear_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):
+PARALLEL_MIN_STATES = 4096
+"""Batches smaller than this run the serial kernel: threads cost more than they save on a
+few states, and on a busy machine waiting for them costs 100x more."""
+
+
+def _multilinear(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
     n_states, ndim = states.shape
     n_corners = 1 << ndim
     for k in numba.prange(n_states):
@@ -26,6 +30,16 @@ def _multilinear_kernel(values, lower, spacing, shape, strides, periodic, states
         fracs = np.empty(ndim)
         steps = np.empty(ndim, dtype=np.int64)
         flag = False
+        finite = True
+        for d in range(ndim):
+            x = states[k, d]
+            if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
+                finite = False  # NaN anywhere, or +-inf in a periodic dimension: no cell to read
+                break
+        if not finite:
+            out[k] = np.nan
+            outside[k] = True
+            continue
         for d in range(ndim):
             t = (states[k, d] - lower[d]) / spacing[d]
             m = shape[d]
@@ -41,8 +55,6 @@ def _multilinear_kernel(values, lower, spacing, shape, strides, periodic, states
                     t, flag = 0.0, True
                 elif t > m - 1:
                     t, flag = float(m - 1), True
-                elif t != t:  # NaN state
-                    flag = True
                 i0 = int(np.floor(t))
                 if i0 > m - 2:
                     i0 = m - 2
@@ -67,18 +79,25 @@ def _multilinear_kernel(values, lower, spacing, shape, strides, periodic, states
         outside[k] = flag
 
 
+_parallel_kernel = numba.njit(parallel=True, cache=True)(_multilinear)
+_serial_kernel = numba.njit(parallel=False, cache=True)(_multilinear)
+
+
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Interpolate ``values`` (shape ``grid.shape``) at states ``(N, n)``.
 
     Returns:
         ``(result, outside)``: float64 of shape ``(N,)`` and bool of shape ``(N,)``,
-        True where a non-periodic coordinate was clamped to the grid.
+        True where a non-periodic coordinate was clamped to the grid. A state with a NaN
+        (or an infinite periodic coordinate) gives NaN and ``outside``; an infinite
+        non-periodic coordinate is clamped like any state beyond the grid.
     """
     flat = np.ascontiguousarray(values, dtype=np.float64).reshape(-1)
     states = np.ascontiguousarray(states, dtype=np.float64)
     out = np.empty(states.shape[0])
     outside = np.empty(states.shape[0], dtype=np.bool_)
-    _multilinear_kernel(flat, *_grid_arrays(grid), states, out, outside)
+    kernel = _serial_kernel if states.shape[0] < PARALLEL_MIN_STATES else _parallel_kernel
+    kernel(flat, *_grid_arrays(grid), states, out, outside)
     return out, outside
 
 
@@ -103,6 +122,7 @@ def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:
         m = grid.shape[d]
         td = t[:, d]
         if d in grid.periodic:
+            outside |= ~torch.isfinite(td)  # NaN or +-inf: no cell to read
             td = torch.remainder(td, m)
             i0 = torch.floor(td).long().clamp_(0, m - 1)
             i1 = torch.remainder(i0 + 1, m)

@@ -1,0 +1,75 @@
+"""Malformed states never crash the interpolation: NaN gives NaN and 'outside', inf is outside.
+
+Each check runs in a subprocess, so a segmentation fault fails the test instead of the suite.
+"""
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from ttr_core.grid import Grid
+from ttr_core.interpolate import PARALLEL_MIN_STATES, _parallel_kernel, _serial_kernel, _grid_arrays, interpolate_numpy
+
+SCRIPT = textwrap.dedent("""
+    import numpy as np, json, sys
+    from ttr_core.problem import TTRProblem
+    problem = TTRProblem.from_config({
+        "model": {"name": "dubins"}, "grid": {"lower": [-5, -5, "-pi"], "upper": [5, 5, "pi"],
+        "shape": SHAPE, "periodic": [2]}, "goal": {"type": "ball", "center": [0, 0], "radius": 0.5, "dims": [0, 1]},
+        "solver": {"name": "semi_lagrangian", "settings": {"tol": 1e-3}}})
+    phi = problem.solve()
+    nan, inf = float("nan"), float("inf")
+    rows = [[-5, -5, nan], [nan, 0, 0], [inf, 0, 0], [-inf, 0, 0], [0, 0, inf], [0, 0, -inf], [1, 1, 0]]
+    values, outside = phi.evaluate(np.array(rows, dtype=float))
+    big = phi.evaluate(np.full((N_BIG, 3), nan))
+    print(json.dumps({"values": [None if v != v else float(v) for v in values], "outside": outside.tolist(),
+                      "big_nan": bool(np.isnan(big[0]).all()), "big_outside": bool(big[1].all())}))
+""")
+
+
+@pytest.mark.parametrize("shape", [[21, 21, 16], [301, 301, 16]])
+def test_nan_and_inf_states_do_not_crash(shape):
+    """NaN rows give NaN and outside; +-inf are outside; a finite row is unaffected; no crash on any grid size."""
+    import json
+
+    code = SCRIPT.replace("SHAPE", str(shape)).replace("N_BIG", str(2 * PARALLEL_MIN_STATES))
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, f"rc {result.returncode}: {result.stderr[-1500:]}"
+    data = json.loads(result.stdout.strip().splitlines()[-1])
+    values, outside = data["values"], data["outside"]
+    assert values[0] is None and values[1] is None and values[4] is None and values[5] is None
+    assert outside[:6] == [True] * 6 and outside[6] is False
+    assert values[2] is not None and values[3] is not None  # clamped to the grid's edge
+    assert values[6] is not None and values[6] > 0
+    assert data["big_nan"] and data["big_outside"]
+
+
+def test_serial_and_parallel_kernels_agree_bit_for_bit():
+    """The serial kernel (small batches) and the parallel one give identical values and flags."""
+    grid = Grid(lower=(-1.0, -2.0, -np.pi), upper=(1.0, 2.0, np.pi), shape=(11, 13, 8), periodic=(2,))
+    values = np.random.default_rng(0).random(grid.shape).reshape(-1)
+    states = np.random.default_rng(1).uniform([-1.5, -2.5, -7], [1.5, 2.5, 7], (500, 3))
+    a, b = np.empty(500), np.empty(500)
+    fa, fb = np.empty(500, bool), np.empty(500, bool)
+    _serial_kernel(values, *_grid_arrays(grid), states, a, fa)
+    _parallel_kernel(values, *_grid_arrays(grid), states, b, fb)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(fa, fb)
+    small, _ = interpolate_numpy(values, grid, states[:3])
+    np.testing.assert_array_equal(small, a[:3])
+
+
+def test_torch_flags_nan_in_periodic_dimensions():
+    """The torch path flags NaN and inf in a periodic dimension as outside, like the numpy kernel."""
+    torch = pytest.importorskip("torch")
+    from ttr_core.interpolate import interpolate_torch
+
+    grid = Grid(lower=(-1.0, -np.pi), upper=(1.0, np.pi), shape=(5, 8), periodic=(1,))
+    values = torch.rand(grid.shape, dtype=torch.float64)
+    states = torch.tensor([[0.0, float("nan")], [0.0, float("inf")], [0.2, 0.1]], dtype=torch.float64)
+    result, outside = interpolate_torch(values, grid, states)
+    assert outside.tolist() == [True, True, False]
+    assert torch.isnan(result[0]) and torch.isfinite(result[2])
