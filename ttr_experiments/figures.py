@@ -146,6 +146,12 @@ def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path:
         from ttr_plugins.envs.quadrotor import START_LOWER, START_UPPER
 
         regions.append((list(START_LOWER), list(START_UPPER), "start"))
+    goal = problem.goal.to_dict()
+    if goal.get("type") == "box":
+        dims = list(goal.get("dims") or range(problem.grid.ndim))
+        lower, upper = goal["lower"], goal["upper"]
+        regions.append(([lower[dims.index(px)], lower[dims.index(py)]], [upper[dims.index(px)], upper[dims.index(py)]],
+                        "goal"))
     angles = [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4] if problem.grid.upper[angle] > 3 else [-0.5, 0.0, 0.5, 0.75]
     return plot_slices(ttr, problem, path, slice_values=angles, dims=(px, py), slice_dim=angle, regions=regions)
 
