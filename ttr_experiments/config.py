@@ -119,6 +119,10 @@ class ExperimentConfig(_Strict):
                     if name not in table:
                         raise ValueError(f"grid[{i}].{section} names {name!r}, which is not in {section} "
                                          f"(known: {sorted(table)})")
+        for name, task in self.tasks.items():
+            if not Path(task.ttr_config).is_file():
+                raise ValueError(f"tasks.{name}.ttr_config: no file {task.ttr_config!r} (paths are relative to the "
+                                 "folder you run `ttr experiment` from)")
         for name, algo in self.algorithms.items():
             if algo.cls is None and name not in ALGORITHMS:
                 raise ValueError(f"algorithms.{name}: unknown algorithm name; give 'class: module:Class' "

@@ -63,7 +63,13 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
     data = config.model_dump(by_alias=True)
     started = time.perf_counter()
 
-    def finished(spec: RunSpec) -> None:
+    failed: list[str] = []
+
+    def finished(spec: RunSpec, error: BaseException | None = None) -> None:
+        if error is not None:  # one broken run does not stop the others; it stays pending
+            failed.append(f"{spec.run_id}: {type(error).__name__}: {error}")
+            bar.write(f"run {spec.run_id} failed: {type(error).__name__}: {error}", file=sys.stderr)
+            return
         merge(out)
         bar.set_postfix_str(f"last: {spec.run_id}", refresh=False)
         bar.update(1)
@@ -74,8 +80,12 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
         elif (workers or os.cpu_count() or 1) <= 1 or len(todo) <= 1:
             _worker_init()
             for spec in todo:
-                _run(data, spec, str(out))
-                finished(spec)
+                try:
+                    _run(data, spec, str(out))
+                except Exception as exc:  # noqa: BLE001 - reported per run, then raised below
+                    finished(spec, exc)
+                else:
+                    finished(spec)
         else:
             os.environ.update(SINGLE_THREAD)  # read by the BLAS and numba of the spawned workers at import
             context = multiprocessing.get_context("spawn")
@@ -83,12 +93,17 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
                                              initializer=_worker_init) as pool:
                 jobs = {pool.submit(_run, data, spec, str(out)): spec for spec in todo}
                 for job in futures.as_completed(jobs):
-                    job.result()
-                    finished(jobs[job])
+                    finished(jobs[job], job.exception())
     finally:
         bar.close()
     merge(out)
-    print(f"experiment {config.name!r}: {len(todo)} runs in {time.perf_counter() - started:.0f} s", file=sys.stderr)
+    print(f"experiment {config.name!r}: {len(todo) - len(failed)} runs in {time.perf_counter() - started:.0f} s",
+          file=sys.stderr)
+    if failed:
+        from ttr_core.errors import TTRError
+
+        raise TTRError(f"{len(failed)} of {len(todo)} runs failed (they stay pending; fix and run again):\n  "
+                       + "\n  ".join(failed))
     return out
 
 
@@ -106,5 +121,10 @@ def _run_on_ray(data: dict, todo: list[RunSpec], out: Path, address: str, finish
     while pending:
         done, _ = ray.wait(list(pending), num_returns=1)
         for ref in done:
-            ray.get(ref)
-            finished(pending.pop(ref))
+            spec = pending.pop(ref)
+            try:
+                ray.get(ref)
+            except Exception as exc:  # noqa: BLE001 - reported per run
+                finished(spec, exc)
+            else:
+                finished(spec)

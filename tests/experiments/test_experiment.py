@@ -105,3 +105,26 @@ def test_ray_executor_runs_the_grid_on_a_local_ray(tmp_path):
     assert result.returncode == 0, result.stderr[-2000:]
     rows = list(csv.DictReader(open(tmp_path / "ray" / "results.csv")))
     assert {r["reward"] for r in rows} == {"ttr", "sparse"} and all(r["step"] for r in rows)
+
+
+def test_a_failing_run_is_reported_and_the_others_still_run(tmp_path):
+    """A run whose learner cannot be built fails alone: the other run finishes, the exit code is 2."""
+    config = yaml.safe_load(open(SMOKE))
+    config["output"] = str(tmp_path / "out")
+    config["algorithms"]["Broken"] = {"class": "stable_baselines3:PPO", "kwargs": {"no_such_argument": 1}}
+    config["grid"] = [{"algorithms": ["Broken"], "rewards": ["sparse"]}, {"algorithms": ["PPO"], "rewards": ["ttr"]}]
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(config))
+    result = _ttr("experiment", str(path), "--workers", "1")
+    assert result.returncode == 2
+    assert "car__sparse__Broken__s0" in result.stderr and "no_such_argument" in result.stderr
+    assert (tmp_path / "out" / "runs" / "car__ttr__PPO__s0.done").exists()
+    assert not (tmp_path / "out" / "runs" / "car__sparse__Broken__s0.done").exists()
+
+
+def test_missing_ttr_config_names_the_task():
+    """A task whose ttr_config file does not exist is refused at load, naming the task's field."""
+    with pytest.raises(ConfigError, match="tasks.car.ttr_config"):
+        load_experiment({"name": "x", "total_steps": 10, "eval_every": 5,
+                         "tasks": {"car": {"env": "batched_car", "ttr_config": "nope.yaml"}},
+                         "rewards": {"ttr": {"transform": "ttr"}}, "algorithms": {"PPO": {}}})
