@@ -254,7 +254,9 @@ class TTRProgressReward(RewardTransform):
     ``Phi`` at termination: standing still earns 0 wherever it happens (the discounted
     form pays ``scale * (1 - gamma) * phi`` per step for standing far from the goal), and
     a collision keeps the TTR of the state where it happened. It is not exactly
-    policy-invariant under discounting; the sparse outcome still dominates.
+    policy-invariant under discounting; the sparse outcome still dominates. A step that
+    collides gets no progress term, only the env's reward: phi jumps to its cap inside an
+    obstacle, which would add a second, larger collision penalty that the distance lacks.
 
     Example:
         >>> b = TransitionBatch(np.zeros((1, 1)), np.array([3.0]), np.zeros(1, bool), np.zeros(1, bool),
@@ -307,7 +309,11 @@ class DistanceProgressReward(DistanceReward):
 
 
 def _progress(batch: TransitionBatch, progress: Any) -> Any:
-    """``progress`` ``(N,)`` with 0 where the previous state is not valid (first step after a reset)."""
+    """``progress`` ``(N,)`` with 0 where the previous state is not valid (first step after a
+    reset) and on a step that collided: a collision is judged by the collision reward alone,
+    not by the TTR of the obstacle it ran into (phi jumps to its cap there)."""
+    xp = namespace(progress)
+    progress = xp.where(xp.asarray(batch.collided, xp.bool), 0.0, progress)
     if batch.valid_prev is None:
         return progress
-    return namespace(progress).where(batch.valid_prev, progress, 0.0)
+    return xp.where(batch.valid_prev, progress, 0.0)

@@ -53,3 +53,15 @@ def test_distance_potential_gives_back_the_start_potential_at_termination():
         batch = _batch([0.0], [0.0], xs[t + 1:t + 2], xs[t:t + 1], terminated=(t == 1))
         total += float(transform(batch, gamma=1.0).reward[0])
     assert total == pytest.approx(3.0 * 5.0)
+
+
+def test_a_collision_step_carries_no_progress_term():
+    """On a step that collided, progress rewards give the env's reward alone, not scale * (phi - cap)."""
+    batch = _batch([25.0], [6.0])
+    batch.collided = np.array([True])
+    batch.env_reward = np.array([-400.0])
+    assert float(TTRProgressReward(scale=100.0)(batch).reward[0]) == -400.0
+    dist = DistanceProgressReward(target=(0.0,), scale=100.0)
+    moved = _batch([0.0], [0.0], np.array([[3.0]]), np.array([[1.0]]))
+    moved.collided, moved.env_reward = np.array([True]), np.array([-400.0])
+    assert float(dist(moved).reward[0]) == -400.0
