@@ -175,11 +175,7 @@ class PotentialShaping(RewardTransform):
     cap: float | None = None
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp = namespace(batch.ttr)
-        phi = xp.asarray(batch.ttr, xp.float)
-        prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
-        if self.cap is not None:
-            phi, prev = xp.minimum(phi, self.cap), xp.minimum(prev, self.cap)
+        xp, phi, prev = _ttr_pair(batch, self.cap)
         shaping = _potential_difference(batch, -self.scale * phi, -self.scale * prev, gamma)
         env_reward = xp.asarray(batch.env_reward, phi.dtype)
         return RewardOutput(env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward})
@@ -197,6 +193,16 @@ class PotentialShaping(RewardTransform):
             phi = min(phi, self.cap)
         env_reward = float(step.env_reward)
         return env_reward + shaping, {"ttr": phi, "shaping": shaping, "reward_original": env_reward}
+
+
+def _ttr_pair(batch: TransitionBatch, cap: float | None) -> tuple[Any, Any, Any]:
+    """The array namespace, phi(s') and phi(s) ``(N,)`` (phi(s') where there is no previous), capped."""
+    xp = namespace(batch.ttr)
+    phi = xp.asarray(batch.ttr, xp.float)
+    prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
+    if cap is not None:
+        phi, prev = xp.minimum(phi, cap), xp.minimum(prev, cap)
+    return xp, phi, prev
 
 
 def _potential_difference(batch: TransitionBatch, potential_next: Any, potential_prev: Any, gamma: float) -> Any:
@@ -271,11 +277,7 @@ class TTRProgressReward(RewardTransform):
     cap: float | None = None
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp = namespace(batch.ttr)
-        phi = xp.asarray(batch.ttr, xp.float)
-        prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
-        if self.cap is not None:
-            phi, prev = xp.minimum(phi, self.cap), xp.minimum(prev, self.cap)
+        xp, phi, prev = _ttr_pair(batch, self.cap)
         progress = _progress(batch, self.scale * (prev - phi))
         env_reward = xp.asarray(batch.env_reward, phi.dtype)
         return RewardOutput(env_reward + progress, {"ttr": phi, "progress": progress, "reward_original": env_reward})
