@@ -149,6 +149,12 @@ class DistanceReward(_EventRewards):
         weights = xp.asarray(self.weights if self.weights else [1.0] * len(self.dims), states.dtype)
         return xp.sqrt((weights * diff**2).sum(1))
 
+    def _distance_pair(self, batch: TransitionBatch) -> tuple[Any, Any, Any]:
+        """The array namespace, d(s') and d(s) ``(N,)`` (d(s') where there is no previous state)."""
+        dist = self.distance(batch.states)
+        prev = self.distance(batch.prev_states) if batch.prev_states is not None else dist
+        return namespace(dist), dist, prev
+
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
         dist = self.distance(batch.states)
         return self._with_events(batch, -dist, {"distance": dist})
@@ -239,9 +245,7 @@ class DistancePotentialShaping(DistanceReward):
     scale: float = 1.0
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        dist = self.distance(batch.states)
-        xp = namespace(dist)
-        prev = self.distance(batch.prev_states) if batch.prev_states is not None else dist
+        xp, dist, prev = self._distance_pair(batch)
         shaping = _potential_difference(batch, -self.scale * dist, -self.scale * prev, gamma)
         env_reward = xp.asarray(batch.env_reward, dist.dtype)
         return RewardOutput(env_reward + shaping, {"distance": dist, "shaping": shaping, "reward_original": env_reward})
@@ -300,9 +304,7 @@ class DistanceProgressReward(DistanceReward):
     scale: float = 1.0
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        dist = self.distance(batch.states)
-        xp = namespace(dist)
-        prev = self.distance(batch.prev_states) if batch.prev_states is not None else dist
+        xp, dist, prev = self._distance_pair(batch)
         progress = _progress(batch, self.scale * (prev - dist))
         env_reward = xp.asarray(batch.env_reward, dist.dtype)
         return RewardOutput(env_reward + progress, {"distance": dist, "progress": progress, "reward_original": env_reward})
