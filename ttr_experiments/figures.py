@@ -88,6 +88,10 @@ def plot_learning_curves(rows: list[dict], path: Path) -> Path:
     for i, task in enumerate(tasks):
         for j, algorithm in enumerate(algorithms):
             ax = axes[i][j]
+            if not any((task, algorithm, reward) in table for reward in rewards):
+                ax.set_visible(False)  # this task was not run with this algorithm
+                continue
+            ax.xaxis.set_major_formatter(plt.FuncFormatter(lambda x, _: f"{x / 1000:.0f}k"))
             for reward in rewards:
                 by_step = table.get((task, algorithm, reward))
                 if not by_step:

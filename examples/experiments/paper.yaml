@@ -20,6 +20,9 @@ tasks:
   car: {env: batched_car, ttr_config: examples/car_ttr.yaml, n_envs: 32}
   car_blocked: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_ttr.yaml, n_envs: 32}
   quad: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", ttr_config: examples/quad_ttr.yaml, n_envs: 8}
+  # the same envs with the differential-drive TTR on the exact configuration space, 161 x 161 x 48
+  car_cspace: {env: batched_car, ttr_config: examples/car_cspace_ttr.yaml, n_envs: 32}
+  car_blocked_cspace: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_cspace_ttr.yaml, n_envs: 32}
 rewards:
   sparse: {transform: sparse}
   distance_l0: {transform: distance, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 0], angle_dims: [2]}}
@@ -51,6 +54,7 @@ seeds: [0, 1, 2]
 grid:
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [TRPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
+  - {tasks: [car_cspace, car_blocked_cspace], algorithms: [PPO], rewards: [ttr_progress], seeds: [0, 1, 2]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
   - {tasks: [quad], algorithms: [PPO], rewards: [sparse, quad_distance_l10, ttr, quad_ttr_progress, quad_distance_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [distance_l0, distance_l0.1, distance_l10, ttr_dubins_progress, ttr_potential], seeds: [0]}
