@@ -38,3 +38,22 @@ def test_blocked_config_file_matches_the_env_geometry():
         np.testing.assert_allclose(a["lower"], b["lower"], atol=1e-5)
         np.testing.assert_allclose(a["upper"], b["upper"], atol=1e-5)
     assert derived.goal.to_dict() == shipped.goal.to_dict()
+
+
+@pytest.mark.parametrize(("path", "layout", "shape", "inflate"), [
+    ("examples/car_diffdrive_ttr.yaml", "paper", (81, 81, 48), None),
+    ("examples/car_blocked_diffdrive_ttr.yaml", "blocked", (81, 81, 48), None),
+    ("examples/car_cspace_ttr.yaml", "paper", (161, 161, 48), 0.17),
+    ("examples/car_blocked_cspace_ttr.yaml", "blocked", (161, 161, 48), 0.17),
+])
+def test_differential_drive_configs_match_the_layout(path, layout, shape, inflate):
+    """Each shipped diff-drive config is car_ttr_config of its layout, grid and inflation with the diff_drive model."""
+    from ttr_plugins.envs.car_layout import car_ttr_config
+
+    derived = TTRProblem.from_config(car_ttr_config(layout, shape, inflate=inflate, model="diff_drive"))
+    shipped = TTRProblem.from_config(path)
+    assert type(shipped.model).__name__ == "DifferentialDrive" and shipped.model.min_speed == 0.0
+    assert derived.grid.shape == shipped.grid.shape
+    for a, b in zip(derived.obstacles.to_dict()["sets"], shipped.obstacles.to_dict()["sets"], strict=True):
+        np.testing.assert_allclose(a["lower"], b["lower"], atol=1e-4)
+        np.testing.assert_allclose(a["upper"], b["upper"], atol=1e-4)
