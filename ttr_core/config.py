@@ -147,9 +147,10 @@ class GridSpec(_Strict):
 
 
 class SolverSpec(_Strict):
-    """Solver plugin name and its settings."""
+    """Solver plugin name and its settings; without a ``solver`` section a config gets
+    ``semi_lagrangian``, the fastest and most accurate built-in (docs/solvers.md)."""
 
-    name: str = "lax_friedrichs"
+    name: str = "semi_lagrangian"
     settings: dict[str, Any] = {}
 
 

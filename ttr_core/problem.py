@@ -84,7 +84,7 @@ class TTRProblem:
     grid: Grid
     goal: Set
     obstacles: Set | None = None
-    solver: str = "lax_friedrichs"
+    solver: str = "semi_lagrangian"
     settings: dict[str, Any] = field(default_factory=dict)
 
     @classmethod

@@ -151,3 +151,12 @@ def test_cli_plot_writes_png(tmp_path):
     out = tmp_path / "slices.png"
     assert main(["plot", str(cfg), "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_config_without_solver_gets_semi_lagrangian():
+    """The default solver is semi_lagrangian, as docs/solvers.md says (not the slower lax_friedrichs)."""
+    from ttr_core.problem import TTRProblem
+
+    config = {"model": {"name": "dubins"}, "grid": {"lower": [-1, -1, "-pi"], "upper": [1, 1, "pi"],
+              "shape": [11, 11, 8], "periodic": [2]}, "goal": {"type": "ball", "center": [0, 0], "radius": 0.3, "dims": [0, 1]}}
+    assert TTRProblem.from_config(config).solver == "semi_lagrangian"
