@@ -55,8 +55,11 @@ grid:
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [TRPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
   - {tasks: [car_cspace, car_blocked_cspace], algorithms: [PPO], rewards: [ttr_progress], seeds: [0, 1, 2]}
-  - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
   - {tasks: [quad], algorithms: [PPO], rewards: [sparse, quad_distance_l10, ttr, quad_ttr_progress, quad_distance_progress], seeds: [0]}
+  - {tasks: [car_cspace], algorithms: [DDPG, TRPO], rewards: [ttr_progress], seeds: [0]}
+  - {tasks: [car], algorithms: [DDPG], rewards: [distance_progress], seeds: [0]}
+  - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
+  - {tasks: [car_blocked_cspace], algorithms: [TRPO], rewards: [ttr_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [distance_l0, distance_l0.1, distance_l10, ttr_dubins_progress, ttr_potential], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [DDPG], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [TRPO, DDPG], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
