@@ -41,8 +41,9 @@ def curves(rows: list[dict]) -> dict[tuple[str, str, str], dict[int, list[float]
 
 
 def summarize(rows: list[dict]) -> list[dict[str, Any]]:
-    """Per (task, algorithm, reward): seeds, steps until the mean success first reaches 90 %,
-    final mean success and final collision rate (at each run's last evaluation)."""
+    """Per (task, algorithm, reward): seeds, steps until the mean success first reaches 90 %
+    (and for each seed, None where it never did), final mean success and final collision
+    rate (at each run's last evaluation)."""
     table = curves(rows)
     last: dict[tuple[str, str, str, int], dict] = {}
     for row in rows:
@@ -54,8 +55,16 @@ def summarize(rows: list[dict]) -> list[dict[str, Any]]:
         finals = [r for k, r in last.items() if k[:3] == (task, algorithm, reward)]
         complete = {step: v for step, v in by_step.items() if len(v) == len(finals)}
         reached = next((step for step in sorted(complete) if np.mean(complete[step]) >= SUCCESS_TARGET), None)
+        per_seed = []
+        for key, final in sorted(last.items()):
+            if key[:3] != (task, algorithm, reward):
+                continue
+            steps = sorted((r["step"], r["success_rate"]) for r in rows
+                           if (r["task"], r["algorithm"], r["reward"], r["seed"]) == key)
+            per_seed.append(next((step for step, rate in steps if rate >= SUCCESS_TARGET), None))
         summary.append({
             "task": task, "algorithm": algorithm, "reward": reward, "seeds": len(finals),
+            "steps_to_90_per_seed": per_seed,
             "steps": max(r["step"] for r in finals),
             "steps_to_90": reached,
             "final_success": float(np.mean([r["success_rate"] for r in finals])),
@@ -66,12 +75,13 @@ def summarize(rows: list[dict]) -> list[dict[str, Any]]:
 
 def summary_markdown(summary: list[dict[str, Any]]) -> str:
     """The summary as a Markdown table."""
-    lines = ["| task | algorithm | reward | seeds | steps | steps to 90 % | final success | final collisions |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| task | algorithm | reward | seeds | steps | steps to 90 % (mean curve) | each seed | final success "
+             "| final collisions |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for s in summary:
         reached = f"{s['steps_to_90']:,}" if s["steps_to_90"] is not None else "not reached"
+        each = ", ".join("-" if v is None else f"{v / 1000:.0f}k" for v in s.get("steps_to_90_per_seed", []))
         lines.append(f"| {s['task']} | {s['algorithm']} | {s['reward']} | {s['seeds']} | {s['steps']:,} | {reached} | "
-                     f"{s['final_success']:.2f} | {s['final_collision']:.2f} |")
+                     f"{each} | {s['final_success']:.2f} | {s['final_collision']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
