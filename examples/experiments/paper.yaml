@@ -56,6 +56,7 @@ grid:
   - {tasks: [car, car_blocked], algorithms: [TRPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
   - {tasks: [car_cspace, car_blocked_cspace], algorithms: [PPO], rewards: [ttr_progress], seeds: [0, 1, 2]}
   - {tasks: [quad], algorithms: [PPO], rewards: [sparse, quad_distance_l10, ttr, quad_ttr_progress, quad_distance_progress], seeds: [0]}
+  - {tasks: [quad], algorithms: [PPO], rewards: [quad_ttr_progress, quad_distance_progress], seeds: [1]}
   - {tasks: [car_cspace], algorithms: [DDPG, TRPO], rewards: [ttr_progress], seeds: [0]}
   - {tasks: [car], algorithms: [DDPG], rewards: [distance_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
