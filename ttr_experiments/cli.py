@@ -15,12 +15,18 @@ from ttr_core.hookspecs import hookimpl
 
 
 def _cmd_experiment(args: argparse.Namespace) -> int:
+    import importlib.util
+
+    from ttr_core.errors import ConfigError
     from ttr_experiments.config import load_experiment, output_dir
+
+    missing = [m for m in ("stable_baselines3", "torch", "matplotlib") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise ConfigError(f"`ttr experiment` needs {', '.join(missing)}: pip install \"ttr-shaping[sb3,torch,plot]\"",
+                          field="experiment", value=missing)
 
     if args.target == "plot":
         if args.config is None:
-            from ttr_core.errors import ConfigError
-
             raise ConfigError("`ttr experiment plot` needs the experiment's CONFIG: ttr experiment plot CONFIG",
                               field="config", value=None)
         from ttr_experiments.figures import plot_experiment
