@@ -92,7 +92,7 @@ def plot_learning_curves(rows: list[dict], path: Path) -> Path:
     tasks = sorted({k[0] for k in table})
     algorithms = sorted({k[1] for k in table})
     rewards = sorted({k[2] for k in table})
-    colors = {r: plt.cm.tab10(i % 10) for i, r in enumerate(rewards)}
+    colors = {r: plt.cm.tab20(i % 20) for i, r in enumerate(rewards)}
     fig, axes = plt.subplots(len(tasks), len(algorithms), figsize=(5 * len(algorithms), 3.6 * len(tasks)),
                              squeeze=False, sharey=True)
     for i, task in enumerate(tasks):
