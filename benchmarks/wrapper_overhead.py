@@ -46,6 +46,7 @@ def main() -> None:
     ttr = TTRFunction(np.random.default_rng(0).random(grid.shape), grid)
     states = np.random.default_rng(1).uniform(grid.lower, grid.upper, size=(10_000_000, 3))
     ttr(states[:1000])
+    ttr(states[:10_000])  # warm both kernels: batches under 4,096 states run the serial one
     start = time.perf_counter()
     ttr(states)
     rate = len(states) / (time.perf_counter() - start)

@@ -22,65 +22,68 @@ PARALLEL_MIN_STATES = 4096
 few states, and on a busy machine waiting for them costs 100x more."""
 
 
-def _multilinear(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
-    n_states, ndim = states.shape
+@numba.njit(cache=True, inline="always")
+def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k):  # noqa: ANN001, ANN202
+    """phi and the outside flag of state ``k``: NaN and True for a NaN (or an infinite periodic) coordinate."""
+    ndim = states.shape[1]
     n_corners = 1 << ndim
-    for k in numba.prange(n_states):
-        base = 0
-        fracs = np.empty(ndim)
-        steps = np.empty(ndim, dtype=np.int64)
-        flag = False
-        finite = True
+    base = 0
+    fracs = np.empty(ndim)
+    steps = np.empty(ndim, dtype=np.int64)
+    flag = False
+    for d in range(ndim):
+        x = states[k, d]
+        t = (x - lower[d]) / spacing[d]
+        m = shape[d]
+        if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
+            return np.nan, True  # no cell to read
+        if periodic[d]:
+            t = t - np.floor(t / m) * m
+            i0 = int(np.floor(t))
+            if i0 >= m:
+                i0 = m - 1
+            frac = t - i0
+            step = strides[d] if i0 + 1 < m else -(m - 1) * strides[d]
+        else:
+            if t < 0.0:
+                t, flag = 0.0, True
+            elif t > m - 1:
+                t, flag = float(m - 1), True
+            i0 = int(np.floor(t))
+            if i0 > m - 2:
+                i0 = m - 2
+            frac = t - i0
+            step = strides[d]
+        base += i0 * strides[d]
+        fracs[d] = frac
+        steps[d] = step
+    acc = 0.0
+    for c in range(n_corners):
+        w = 1.0
+        idx = base
         for d in range(ndim):
-            x = states[k, d]
-            if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
-                finite = False  # NaN anywhere, or +-inf in a periodic dimension: no cell to read
-                break
-        if not finite:
-            out[k] = np.nan
-            outside[k] = True
-            continue
-        for d in range(ndim):
-            t = (states[k, d] - lower[d]) / spacing[d]
-            m = shape[d]
-            if periodic[d]:
-                t = t - np.floor(t / m) * m
-                i0 = int(np.floor(t))
-                if i0 >= m:
-                    i0 = m - 1
-                frac = t - i0
-                step = strides[d] if i0 + 1 < m else -(m - 1) * strides[d]
+            if (c >> d) & 1:
+                w *= fracs[d]
+                idx += steps[d]
             else:
-                if t < 0.0:
-                    t, flag = 0.0, True
-                elif t > m - 1:
-                    t, flag = float(m - 1), True
-                i0 = int(np.floor(t))
-                if i0 > m - 2:
-                    i0 = m - 2
-                frac = t - i0
-                step = strides[d]
-            base += i0 * strides[d]
-            fracs[d] = frac
-            steps[d] = step
-        acc = 0.0
-        for c in range(n_corners):
-            w = 1.0
-            idx = base
-            for d in range(ndim):
-                if (c >> d) & 1:
-                    w *= fracs[d]
-                    idx += steps[d]
-                else:
-                    w *= 1.0 - fracs[d]
-            if w != 0.0:
-                acc += w * values[idx]
-        out[k] = acc
-        outside[k] = flag
+                w *= 1.0 - fracs[d]
+        if w != 0.0:
+            acc += w * values[idx]
+    return acc, flag
 
 
-_parallel_kernel = numba.njit(parallel=True, cache=True)(_multilinear)
-_serial_kernel = numba.njit(parallel=False, cache=True)(_multilinear)
+# Two kernels with their own names, so numba's on-disk cache keeps them apart (one cache entry
+# per function: a serial kernel loaded from a parallel one's entry would start OpenMP).
+@numba.njit(parallel=True, cache=True)
+def _parallel_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
+    for k in numba.prange(states.shape[0]):
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k)
+
+
+@numba.njit(cache=True)
+def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
+    for k in range(states.shape[0]):
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k)
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
