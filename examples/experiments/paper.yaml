@@ -2,8 +2,9 @@
 #   ttr experiment examples/experiments/paper.yaml      (hours; run it again to resume)
 #   ttr experiment plot examples/experiments/paper.yaml (figures and summary.md)
 #
-# Tasks: the torch-batched car on the paper's layout and on a layout with a wall across the
-# straight line to the goal, and the pybullet planar quadrotor. Rewards: the paper's three
+# Tasks: the torch-batched car on the paper's layout, on a layout with a wall across the
+# straight line to the goal and on one with a U-shaped cup in front of the goal (300k steps),
+# and the pybullet planar quadrotor. Rewards: the paper's three
 # (sparse, distance with lambda in {0, 0.1, 1, 10}, TTR at scale 1 with the paper's Dubins
 # model), and the progress form (transforms.md) of TTR and of the distance, scaled by one
 # rule (scale x mean start potential = the goal reward), with the TTR of the
@@ -23,6 +24,8 @@ tasks:
   # the same envs with the differential-drive TTR on the exact configuration space, 161 x 161 x 48
   car_cspace: {env: batched_car, ttr_config: examples/car_cspace_ttr.yaml, n_envs: 32}
   car_blocked_cspace: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_cspace_ttr.yaml, n_envs: 32}
+  # beyond the paper: a U-shaped cup in front of the goal, a deep local optimum for the distance
+  car_trap: {env: batched_car, kwargs: {layout: trap}, ttr_config: examples/car_trap_ttr.yaml, n_envs: 32}
 rewards:
   sparse: {transform: sparse}
   distance_l0: {transform: distance, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 0], angle_dims: [2]}}
@@ -60,6 +63,8 @@ grid:
   - {tasks: [car_cspace], algorithms: [DDPG, TRPO], rewards: [ttr_progress], seeds: [0]}
   - {tasks: [car], algorithms: [DDPG], rewards: [distance_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
+  - {tasks: [car_trap], algorithms: [PPO], rewards: [ttr_progress, distance_progress, distance_l1, ttr, ttr_potential, sparse], seeds: [0, 1, 2], total_steps: 300000}
+  - {tasks: [car_trap], algorithms: [TRPO], rewards: [ttr_progress, distance_progress, distance_l1, sparse], seeds: [0], total_steps: 300000}
   - {tasks: [car_blocked_cspace], algorithms: [TRPO], rewards: [ttr_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [distance_l0, distance_l0.1, distance_l10, ttr_dubins_progress, ttr_potential], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [DDPG], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}

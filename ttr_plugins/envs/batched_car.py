@@ -50,7 +50,7 @@ class BatchedCarEnv(VectorEnv):
     Args:
         num_envs: number of envs ``N``.
         device: torch device of the state tensors (``"cpu"``, ``"cuda"``).
-        layout: ``"paper"`` or ``"blocked"`` (:mod:`ttr_plugins.envs.car_layout`).
+        layout: ``"paper"``, ``"blocked"`` or ``"trap"`` (:mod:`ttr_plugins.envs.car_layout`).
         max_speed: bound on the commanded ``v`` (m/s), ``v`` in ``[0, max_speed]``.
         max_turn_rate: bound on the commanded ``|omega|`` (rad/s).
         dt: control period (s).

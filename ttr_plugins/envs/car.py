@@ -40,8 +40,9 @@ class TTRCarEnv(ArenaTask):
         dt: control period (s); the physics runs at ``dt / substeps``.
         substeps: physics steps per control step.
         lidar_range: maximum lidar range (m).
-        layout: ``"paper"`` (the paper's three boxes) or ``"blocked"`` (plus a wall across the
-            straight line to the goal), see :mod:`ttr_plugins.envs.car_layout`.
+        layout: ``"paper"`` (the paper's three boxes), ``"blocked"`` (plus a wall across the
+            straight line to the goal) or ``"trap"`` (a U-shaped cup in front of the goal),
+            see :mod:`ttr_plugins.envs.car_layout`.
 
     Attributes:
         goal_lower, goal_upper: the goal region on ``(x, y, theta)``.

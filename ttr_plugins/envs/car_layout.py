@@ -1,12 +1,17 @@
 """The geometry of the paper's car task, shared by the pybullet and the torch-batched car.
 
-Two layouts:
+Three layouts:
 
 * ``"paper"``: the walled 10 m x 10 m arena with the three boxes between the start area
   (bottom middle) and the goal ``S_g`` (top right), as in ``TTRCar-v0`` since 0.2.
 * ``"blocked"``: the same plus one wall across the straight line from the start to the goal
   (x from 1.0 to 4.8 at y = 1.2), so that a reward that only measures the distance to the
   goal has a local optimum in front of the wall: the setting the TTR reward is meant for.
+* ``"trap"``: no boxes, but a U-shaped cup open towards the start area with ``S_g`` behind
+  its bottom (a wall x from -2.5 to the arena's right wall at y = 2.0, and a wall down its
+  left end to y = -1.65). Driving at the goal leads into the cup, 2.4 m from ``S_g``; the
+  way out and around starts 9 m from it. A distance reward has a deep local optimum here,
+  the TTR has none.
 
 Nothing here imports pybullet or torch.
 """
@@ -36,9 +41,16 @@ PAPER_OBSTACLES = (
 BLOCKING_WALL = BoxObstacle((2.9, 1.2, 0.25), (1.9, 0.15, 0.25))
 """x in [1.0, 4.8], y in [1.05, 1.35]: closes the straight line from the start area to S_g."""
 
+TRAP_OBSTACLES = (
+    BoxObstacle((1.25, 2.0, 0.25), (3.75, 0.15, 0.25)),
+    BoxObstacle((-2.35, 0.25, 0.25), (0.15, 1.9, 0.25)),
+)
+"""The cup: x in [-2.5, 5.0] at y in [1.85, 2.15], and x in [-2.5, -2.2] for y in [-1.65, 2.15]."""
+
 LAYOUTS: dict[str, tuple[BoxObstacle, ...]] = {
     "paper": PAPER_OBSTACLES,
     "blocked": PAPER_OBSTACLES + (BLOCKING_WALL,),
+    "trap": TRAP_OBSTACLES,
 }
 
 

@@ -30,6 +30,10 @@ OBSTACLES = (
     BoxObstacle((1.25, 0.0, 6.0), (0.75, 0.5, 0.5)),
     BoxObstacle((5.5, 0.0, 4.5), (0.5, 0.5, 0.5)),
 )
+BLOCKING_SLAB = BoxObstacle((4.3, 0.0, 7.0), (1.7, 0.5, 0.2))
+"""x in [2.6, 6.0], z in [6.8, 7.2]: closes the straight line from the start area to S_g, leaving
+a 2.6 m gap on the left, above the first box."""
+LAYOUTS = {"paper": OBSTACLES, "blocked": OBSTACLES + (BLOCKING_SLAB,)}
 GOAL_LOWER, GOAL_UPPER = (3.5, 8.5, 0.45), (4.5, 9.5, 1.05)  # on (x, z, psi)
 START_LOWER, START_UPPER = (2.5, 2.5), (3.5, 3.5)
 
@@ -43,6 +47,8 @@ class TTRPlanarQuadEnv(ArenaTask):
         dt: control period (s).
         substeps: physics steps per control step.
         lidar_range: maximum lidar range (m).
+        layout: ``"paper"`` (the paper's two boxes) or ``"blocked"`` (plus a slab across the
+            straight line to the goal, which the decomposed TTR cannot see either).
 
     Attributes:
         goal_lower, goal_upper: the goal region on ``(x, z, psi)``.
@@ -59,12 +65,15 @@ class TTRPlanarQuadEnv(ArenaTask):
         dt: float = 0.05,
         substeps: int = 5,
         lidar_range: float = 10.0,
+        layout: str = "paper",
     ) -> None:
+        if layout not in LAYOUTS:
+            raise ValueError(f"layout={layout!r} is not a quadrotor layout; choose one of {sorted(LAYOUTS)}")
         self.render_mode = render_mode
         self.model = model or PlanarQuadrotor()
         self.dt, self.substeps, self.lidar_range = dt, substeps, lidar_range
         self.goal_lower, self.goal_upper = np.array(GOAL_LOWER), np.array(GOAL_UPPER)
-        self.obstacles, self.arena = OBSTACLES, ARENA
+        self.obstacles, self.arena = LAYOUTS[layout], ARENA
         m = self.model
         self.action_space = spaces.Box(
             np.full(2, m.min_thrust, dtype=np.float32), np.full(2, m.max_thrust, dtype=np.float32)
@@ -80,7 +89,7 @@ class TTRPlanarQuadEnv(ArenaTask):
         m = self.model
         center = ((GOAL_LOWER[0] + GOAL_UPPER[0]) / 2, 0.0, (GOAL_LOWER[1] + GOAL_UPPER[1]) / 2)
         half = ((GOAL_UPPER[0] - GOAL_LOWER[0]) / 2, 0.02, (GOAL_UPPER[1] - GOAL_LOWER[1]) / 2)
-        boxes = list(OBSTACLES) + walls(ARENA[0], ARENA[1], thickness=0.2, height=1.0, plane="xz")
+        boxes = list(self.obstacles) + walls(ARENA[0], ARENA[1], thickness=0.2, height=1.0, plane="xz")
         self._world = world = Arena(self.dt / self.substeps, m.gravity, boxes, (center, half), ground=False)
         c, p = world.client, world.p
         body_half = [m.arm_length, 0.1, 0.04]

@@ -81,9 +81,9 @@ def test_lag_makes_the_speed_follow_the_command():
     assert 0.3 < obs[0, 3] < 0.9
 
 
-@pytest.mark.parametrize("layout", ["paper", "blocked"])
+@pytest.mark.parametrize("layout", ["paper", "blocked", "trap"])
 def test_greedy_ttr_controller_reaches_the_goal(layout):
-    """One-step greedy descent of the Dubins TTR drives >= 80 % of 16 batched cars to S_g in both layouts."""
+    """One-step greedy descent of the Dubins TTR drives >= 80 % of 16 batched cars to S_g in every layout."""
     env = BatchedCarEnv(num_envs=16, layout=layout)
     phi = TTRProblem.from_config(env.ttr_config()).solve()
     env.reset(seed=1)

@@ -1,4 +1,4 @@
-"""The car layouts: the blocked one closes the straight path, and the shipped configs match the envs."""
+"""The car layouts: the blocked and trap ones close the straight path, and the shipped configs match the envs."""
 
 import gymnasium as gym
 import numpy as np
@@ -6,7 +6,9 @@ import pytest
 
 import ttr_plugins.envs  # noqa: F401
 from ttr_core.problem import TTRProblem
-from ttr_plugins.envs.car_layout import BLOCKING_WALL, GOAL_LOWER, GOAL_UPPER, START_LOWER, START_UPPER, layout_obstacles
+from ttr_plugins.envs.car_layout import (
+    BLOCKING_WALL, GOAL_LOWER, GOAL_UPPER, START_LOWER, START_UPPER, TRAP_OBSTACLES, layout_obstacles,
+)
 
 
 def test_unknown_layout_names_the_valid_ones():
@@ -15,9 +17,10 @@ def test_unknown_layout_names_the_valid_ones():
         layout_obstacles("blokced")
 
 
-def test_blocking_wall_crosses_every_straight_line_from_start_to_goal():
+@pytest.mark.parametrize("wall", [BLOCKING_WALL, TRAP_OBSTACLES[0]], ids=["blocked", "trap"])
+def test_blocking_wall_crosses_every_straight_line_from_start_to_goal(wall):
     """Segments from the start area's corners to the goal's corners all cross the blocking wall's band."""
-    (lo_x, lo_y), (hi_x, hi_y) = BLOCKING_WALL.bounds((0, 1))
+    (lo_x, lo_y), (hi_x, hi_y) = wall.bounds((0, 1))
     for sx in (START_LOWER[0], START_UPPER[0]):
         for gx in (GOAL_LOWER[0], GOAL_UPPER[0]):
             for sy, gy in ((START_UPPER[1], GOAL_LOWER[1]), (START_LOWER[1], GOAL_UPPER[1])):
@@ -45,6 +48,7 @@ def test_blocked_config_file_matches_the_env_geometry():
     ("examples/car_blocked_diffdrive_ttr.yaml", "blocked", (81, 81, 48), None),
     ("examples/car_cspace_ttr.yaml", "paper", (161, 161, 48), 0.17),
     ("examples/car_blocked_cspace_ttr.yaml", "blocked", (161, 161, 48), 0.17),
+    ("examples/car_trap_ttr.yaml", "trap", (161, 161, 48), 0.17),
 ])
 def test_differential_drive_configs_match_the_layout(path, layout, shape, inflate):
     """Each shipped diff-drive config is car_ttr_config of its layout, grid and inflation with the diff_drive model."""
@@ -57,3 +61,14 @@ def test_differential_drive_configs_match_the_layout(path, layout, shape, inflat
     for a, b in zip(derived.obstacles.to_dict()["sets"], shipped.obstacles.to_dict()["sets"], strict=True):
         np.testing.assert_allclose(a["lower"], b["lower"], atol=1e-4)
         np.testing.assert_allclose(a["upper"], b["upper"], atol=1e-4)
+
+
+def test_trap_is_a_local_optimum_of_the_distance_but_not_of_the_ttr():
+    """In the trap layout the cup's bottom is nearer S_g than the way out, yet its TTR is higher."""
+    from ttr_plugins.envs.car_layout import car_ttr_config
+
+    phi = TTRProblem.from_config(car_ttr_config("trap", (81, 81, 24), inflate=0.17, model="diff_drive")).solve()
+    goal = np.array([4.0, 4.0])
+    in_cup, way_out = np.array([3.5, 1.4, 1.57]), np.array([-3.0, -1.5, 1.57])
+    assert np.linalg.norm(in_cup[:2] - goal) < np.linalg.norm(way_out[:2] - goal) - 5.0
+    assert phi(in_cup[None])[0] > phi(way_out[None])[0] + 3.0

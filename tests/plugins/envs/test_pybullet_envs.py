@@ -101,6 +101,27 @@ def test_car_goal_region_terminates_with_success(car):
     assert terminated and info["is_success"] and reward == 1000.0
 
 
+@pytest.mark.parametrize(("layout", "collides"), [("paper", False), ("blocked", True)])
+def test_quad_blocked_layout_closes_the_straight_line(layout, collides):
+    """Hovering at (4, 7), on the straight line from the start to S_g, collides only with the blocking slab."""
+    env = gym.make(IDS[1], layout=layout)
+    env.reset(seed=0)
+    base = env.unwrapped
+    base._state = np.array([4.0, 0.0, 7.0, 0.0, 0.0, 0.0])
+    base._set_state(base._state)
+    hover = base.model.mass * base.model.gravity / 2
+    _, reward, terminated, _, info = env.step(np.array([hover, hover], dtype=np.float32))
+    env.close()
+    assert info["collision"] is collides and terminated is collides
+    assert reward == (-400.0 if collides else 0.0)
+
+
+def test_quad_unknown_layout_names_the_valid_ones():
+    """A misspelt quadrotor layout raises naming the valid ones."""
+    with pytest.raises(ValueError, match="blocked"):
+        gym.make(IDS[1], layout="blokced")
+
+
 def test_quad_hover_thrust_holds_altitude_and_torque_sign(quad):
     """Level hover thrust keeps z; T1 > T2 pitches up (omega > 0), as in Eq. (6d_quad)."""
     base = quad.unwrapped
