@@ -17,7 +17,7 @@ import numpy as np
 import torch
 import yaml
 
-from ttr_adapters.sb3 import VecTTRReward, VectorEnvToSB3
+from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
 from ttr_plugins.envs.batched_car import BatchedCarEnv
 
 

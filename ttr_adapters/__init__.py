@@ -8,6 +8,11 @@ nor pybullet:
 * :mod:`ttr_adapters.batch`: ``TTRRewardFunction``, the reward as a batched function of
   numpy arrays or torch tensors (for tensor-stepped simulators).
 * :mod:`ttr_adapters.config`: the env-wrapping config schema.
+* :mod:`ttr_adapters.sb3`: ``VecTTRReward`` (any SB3 VecEnv), ``VectorEnvToSB3`` and
+  ``TTRLoggerCallback``.
+* :mod:`ttr_adapters.pybullet`: state, collision and lidar helpers for your own robot.
+
+The public API is :data:`__all__` (docs/api.md).
 """
 
 from __future__ import annotations
@@ -24,6 +29,9 @@ _LAZY = {
     "TTRRewardFunction": "ttr_adapters.batch",
     "EnvTTRConfig": "ttr_adapters.config",
     "load_env_config": "ttr_adapters.config",
+    "VecTTRReward": "ttr_adapters.sb3",
+    "VectorEnvToSB3": "ttr_adapters.sb3",
+    "TTRLoggerCallback": "ttr_adapters.sb3",
 }
 
 __all__ = sorted(_LAZY)

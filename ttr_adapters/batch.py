@@ -26,10 +26,10 @@ from ttr_adapters.config import EnvTTRConfig, load_env_config
 from ttr_core.arrays import is_tensor, namespace
 from ttr_core.cache import TTRCache
 from ttr_core.errors import ConfigError
+from ttr_core.load import load_ttr
 from ttr_core.problem import TTRProblem
 from ttr_core.registry import get_registry
 from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
-from ttr_core.ttr import load_ttr
 
 
 def load_reference(reference: str | os.PathLike) -> Any:

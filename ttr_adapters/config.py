@@ -21,6 +21,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, model_validator
 
 from ttr_core.config import TTRConfig, _Strict, load_config
+from ttr_core.hookspecs import hookimpl
 
 
 class EnvSpec(_Strict):
@@ -98,6 +99,13 @@ class EnvTTRConfig(TTRConfig):
     collision_detection: EventSpec = EventSpec(source="none")
     transform: TransformSpec = TransformSpec()
     gamma: float = 0.99
+
+
+@hookimpl
+def ttr_config_schema() -> type:
+    """Hand the env sections to the core, so ``ttr solve`` and ``TTRProblem.from_config``
+    take env-wrapping configs (and still check their env sections)."""
+    return EnvTTRConfig
 
 
 def load_env_config(source: str | os.PathLike | dict | BaseModel) -> EnvTTRConfig:

@@ -20,7 +20,7 @@ import platformdirs
 from ttr_core._version import __version__
 from ttr_core.errors import CacheError
 from ttr_core.hashing import stable_hash
-from ttr_core.ttr import load_ttr
+from ttr_core.load import load_ttr
 
 CACHE_DIR_ENV = "TTR_CACHE_DIR"
 

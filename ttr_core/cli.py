@@ -126,9 +126,9 @@ def build_parser() -> argparse.ArgumentParser:
     cache = sub.add_parser("cache", help="list or clear cached TTR functions")
     cache.add_argument("action", choices=["list", "clear"])
     cache.set_defaults(func=_cmd_cache)
-    from ttr_core.registry import get_plugin_manager
+    from ttr_core.registry import get_registry
 
-    get_plugin_manager().hook.ttr_add_cli_commands(subparsers=sub)  # e.g. `ttr experiment`
+    get_registry().pm.hook.ttr_add_cli_commands(subparsers=sub)  # e.g. `ttr experiment`
     return parser
 
 

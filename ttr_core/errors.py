@@ -84,3 +84,8 @@ class SolverError(TTRError, ValueError):
 
 class NotConvergedWarning(UserWarning):
     """A solver stopped at its iteration cap before reaching its tolerance."""
+
+
+class PluginWarning(UserWarning):
+    """A third-party plugin was skipped (it failed to import, register or answer a hook, or
+    it repeats a name); set ``TTR_STRICT_PLUGINS=1`` to make it an error."""

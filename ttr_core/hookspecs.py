@@ -36,7 +36,8 @@ def ttr_register_models() -> dict[str, type]:
     raises :class:`~ttr_core.errors.DuplicatePluginError` naming both.
 
     :returns: A mapping of model name to a :class:`~ttr_core.dynamics.Dynamics`
-        subclass, e.g. ``{"dubins": DubinsCar}``.
+        subclass, e.g. ``{"dubins": DubinsCar}``, or to a factory that builds one from
+        the config's ``params`` as keywords (``{"casadi": CasadiDynamics.from_expressions}``).
     """
 
 
@@ -72,6 +73,20 @@ def ttr_add_cli_commands(subparsers: object) -> None:
     :param subparsers: the ``argparse`` sub-parser action of ``ttr``; call
         ``subparsers.add_parser(name, help=...)`` and ``set_defaults(func=handler)``,
         where ``handler(args) -> int`` returns the exit code.
+    """
+
+
+@hookspec
+def ttr_config_schema() -> type:
+    """Extend the config language with the sections a plugin reads.
+
+    Called once when the registry is built. The core validates every TTR config against
+    the union of the returned schemas, so a config written for a plugin (for example the
+    env-wrapping configs of :mod:`ttr_adapters.config`, with ``env``, ``state`` and
+    ``transform`` sections) solves as a TTR problem, and its extra sections are still
+    checked. The core itself never imports the plugin.
+
+    :returns: A subclass of :class:`~ttr_core.config.TTRConfig`.
     """
 
 

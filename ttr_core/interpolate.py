@@ -16,7 +16,6 @@ import numpy as np
 
 from ttr_core.grid import Grid
 
-
 PARALLEL_MIN_STATES = 4096
 """Batches smaller than this run the serial kernel: threads cost more than they save on a
 few states, and on a busy machine waiting for them costs 100x more."""

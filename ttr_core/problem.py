@@ -24,7 +24,7 @@ from pydantic import BaseModel, TypeAdapter, ValidationError
 
 from ttr_core.cache import TTRCache, cache_key
 from ttr_core.config import TTRConfig, format_validation_error, load_config
-from ttr_core.decomposition import Decomposed
+from ttr_core.decomposed_model import Decomposed
 from ttr_core.dynamics import Dynamics
 from ttr_core.errors import ConfigError, SolverError
 from ttr_core.grid import Grid
@@ -57,14 +57,10 @@ def build_model(name: str, params: dict[str, Any], registry: Registry | None = N
         raise ConfigError(f"{field_path}.params: {exc}", field=f"{field_path}.params", value=params) from exc
 
 
-def load_problem_config(source: str | os.PathLike | dict | BaseModel) -> TTRConfig:
-    """Validate a TTR config, or an env-wrapping config (a TTR config plus the env sections of
-    :mod:`ttr_adapters.config`, which a TTR problem ignores)."""
-    try:
-        from ttr_adapters.config import EnvTTRConfig
-    except ImportError:  # ttr_adapters is part of the distribution, but stay usable without it
-        return load_config(source, TTRConfig)
-    return load_config(source, EnvTTRConfig)
+def load_problem_config(source: str | os.PathLike | dict | BaseModel, registry: Registry | None = None) -> TTRConfig:
+    """Validate a TTR config against :class:`TTRConfig` as the plugins extend it
+    (``ttr_config_schema``: the adapters add their env sections, which a TTR problem ignores)."""
+    return load_config(source, (registry or get_registry()).config_schema())
 
 
 @dataclass(frozen=True)
@@ -72,7 +68,7 @@ class TTRProblem:
     """Everything that determines a TTR function.
 
     Attributes:
-        model: the approximate model (possibly :class:`~ttr_core.decomposition.Decomposed`).
+        model: the approximate model (possibly :class:`~ttr_core.decomposed_model.Decomposed`).
         grid: the computational grid.
         goal: the target set.
         obstacles: set trajectories may not enter, or None.
@@ -91,8 +87,8 @@ class TTRProblem:
     def from_config(cls, source: str | os.PathLike | dict | BaseModel, registry: Registry | None = None) -> TTRProblem:
         """Build from a YAML path, a dict or a validated :class:`~ttr_core.config.TTRConfig`
         (env-wrapping configs such as ``examples/car_ttr.yaml`` work too)."""
-        cfg = source if isinstance(source, TTRConfig) else load_problem_config(source)
         registry = registry or get_registry()
+        cfg = source if isinstance(source, TTRConfig) else load_problem_config(source, registry)
         model: Any = build_model(cfg.model.name, cfg.model.params, registry)
         if cfg.model.decomposition is not None:
             subsystems = cfg.model.decomposition

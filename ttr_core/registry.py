@@ -3,65 +3,91 @@
 Loading order, as in pytest and pluggy's eggsample host:
 
 1. add the hookspecs of :mod:`ttr_core.hookspecs`;
-2. load the ``ttr`` entry-point group, unless ``TTR_DISABLE_PLUGIN_AUTOLOAD`` is set;
-3. register the built-in plugins of :data:`BUILTIN_PLUGINS` through the same
-   :func:`register_plugin` call;
-4. ``check_pending()``, so a misspelled hook name fails loudly.
+2. register the built-in plugins of :data:`BUILTIN_PLUGINS` (module names, as pytest's
+   ``default_plugins``), with ``check_pending()``, so a misspelt hook name fails loudly;
+3. load the ``ttr`` entry-point group through pluggy's
+   ``load_setuptools_entrypoints``, one entry point at a time, unless
+   ``TTR_DISABLE_PLUGIN_AUTOLOAD`` is set. pluggy records each plugin's distribution
+   (``list_plugin_distributions()``), and the registry reads it from there.
 
-Nothing happens at import time: call :func:`get_plugin_manager` or
-:func:`get_registry`.
+A third-party plugin that fails (an import error, an invalid hook, a hook that raises or
+returns something other than ``{name: class}``, a name that is already taken) is skipped
+with one :class:`~ttr_core.errors.PluginWarning` naming the plugin and its distribution,
+so the built-ins and the other plugins stay usable; with ``TTR_STRICT_PLUGINS=1`` it is
+an error instead. A failing built-in is always an error.
+
+Nothing happens at import time: call :func:`get_plugin_manager` or :func:`get_registry`.
 """
 
 from __future__ import annotations
 
-import importlib
+import inspect
 import os
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
+from importlib import import_module
 from importlib import metadata as importlib_metadata
+from typing import Any
 
 import pluggy
 
 from ttr_core import hookspecs
-from ttr_core.errors import DuplicatePluginError, PluginLoadError, UnknownPluginError
+from ttr_core._version import __version__
+from ttr_core.config import TTRConfig
+from ttr_core.dynamics import Dynamics
+from ttr_core.errors import (
+    DuplicatePluginError,
+    PluginError,
+    PluginLoadError,
+    PluginWarning,
+    UnknownPluginError,
+)
+from ttr_core.solver import Solver
+from ttr_core.transform import RewardTransform
 
 BUILTIN_PLUGINS: tuple[str, ...] = (
-    "ttr_plugins.models", "ttr_plugins.solvers", "ttr_plugins.transforms", "ttr_experiments.cli",
+    "ttr_plugins.models", "ttr_plugins.solvers", "ttr_plugins.transforms",
+    "ttr_adapters.config", "ttr_experiments.cli",
 )
-"""Modules registered as plugins on every plugin manager."""
+"""Modules registered as plugins on every plugin manager, before the entry points."""
 
+BUILTIN_DISTRIBUTION = f"ttr-shaping {__version__}"
 DISABLE_AUTOLOAD_ENV = "TTR_DISABLE_PLUGIN_AUTOLOAD"
+STRICT_ENV = "TTR_STRICT_PLUGINS"
+BASES: dict[str, type] = {"model": Dynamics, "solver": Solver, "transform": RewardTransform}
+"""The class every registered entry of a kind must derive from (models may also be factories)."""
 
 
-def register_plugin(pm: pluggy.PluginManager, plugin: object, name: str, distribution: str) -> None:
-    """Register one plugin object, recording the distribution that provides it.
+def strict_plugins() -> bool:
+    """True when ``TTR_STRICT_PLUGINS`` is set: a failing third-party plugin is an error."""
+    return os.environ.get(STRICT_ENV, "").lower() not in ("", "0", "false", "no")
 
-    Raises:
-        PluginLoadError: the plugin's hooks do not match the hookspecs.
-    """
-    try:
-        pm.register(plugin, name=name)
-    except pluggy.PluginValidationError as exc:
-        raise PluginLoadError(f"plugin {name!r} (from {distribution}) is invalid: {exc}", plugin=name) from exc
-    pm.ttr_distributions[name] = distribution  # type: ignore[attr-defined]
+
+def _fail(error: PluginError, builtin: bool) -> None:
+    """Raise ``error`` for built-ins and in strict mode; else warn that the plugin is skipped."""
+    if builtin or strict_plugins():
+        raise error
+    warnings.warn(f"{str(error).rstrip('.')}. The plugin is skipped; set {STRICT_ENV}=1 to make this an error.",
+                  PluginWarning, stacklevel=4)
 
 
 def _load_entry_points(pm: pluggy.PluginManager) -> None:
-    for ep in importlib_metadata.entry_points(group=hookspecs.ENTRY_POINT_GROUP):
-        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist else "unknown distribution"
+    group = hookspecs.ENTRY_POINT_GROUP
+    for ep in importlib_metadata.entry_points(group=group):
         if ep.value.split(":")[0] in BUILTIN_PLUGINS or pm.has_plugin(ep.name):
             continue
+        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist else "unknown distribution"
         try:
-            plugin = ep.load()
-        except Exception as exc:  # any import failure is the plugin's, say so
-            raise PluginLoadError(
-                f"plugin {ep.name!r} from {dist} (entry point {ep.value!r} in group "
-                f"{hookspecs.ENTRY_POINT_GROUP!r}) failed to import: {type(exc).__name__}: {exc}. "
-                f"Fix or uninstall that distribution, or set {DISABLE_AUTOLOAD_ENV}=1 to skip "
-                "third-party plugins.",
-                plugin=ep.name,
-            ) from exc
-        register_plugin(pm, plugin, ep.name, dist)
+            pm.load_setuptools_entrypoints(group, name=ep.name)
+            pm.check_pending()
+        except Exception as exc:  # any failure is the plugin's: say whose
+            if pm.has_plugin(ep.name):
+                pm.unregister(name=ep.name)
+            _fail(PluginLoadError(
+                f"plugin {ep.name!r} from {dist} (entry point {ep.value!r} in group {group!r}) failed to "
+                f"load: {type(exc).__name__}: {exc}. Fix or uninstall that distribution, or set "
+                f"{DISABLE_AUTOLOAD_ENV}=1 to skip third-party plugins.", plugin=ep.name), builtin=False)
 
 
 def get_plugin_manager(autoload: bool | None = None) -> pluggy.PluginManager:
@@ -72,32 +98,58 @@ def get_plugin_manager(autoload: bool | None = None) -> pluggy.PluginManager:
             ``TTR_DISABLE_PLUGIN_AUTOLOAD`` is set to a non-empty value.
     """
     pm = pluggy.PluginManager(hookspecs.PROJECT_NAME)
-    pm.ttr_distributions = {}  # type: ignore[attr-defined]
     pm.add_hookspecs(hookspecs)
+    for modname in BUILTIN_PLUGINS:
+        try:
+            pm.register(import_module(modname), name=modname)
+        except pluggy.PluginValidationError as exc:
+            raise PluginLoadError(f"built-in plugin {modname!r} is invalid: {exc}", plugin=modname) from exc
+    pm.check_pending()
     if autoload is None:
         autoload = not os.environ.get(DISABLE_AUTOLOAD_ENV)
     if autoload:
         _load_entry_points(pm)
-    from ttr_core._version import __version__
-
-    for modname in BUILTIN_PLUGINS:
-        register_plugin(pm, importlib.import_module(modname), modname, f"ttr-shaping {__version__}")
-    pm.check_pending()
     return pm
+
+
+def plugin_distributions(pm: pluggy.PluginManager) -> dict[str, str]:
+    """``{plugin name: "distribution version"}`` as pluggy recorded them; built-ins are ours."""
+    found = {pm.get_name(plugin): f"{dist.metadata['Name']} {dist.version}"
+             for plugin, dist in pm.list_plugin_distributions()}
+    return {name: found.get(name, BUILTIN_DISTRIBUTION) for name, _ in pm.list_name_plugin()}
 
 
 @dataclass(frozen=True)
 class PluginEntry:
-    """One registered class and where it came from."""
+    """One registered class (or model factory) and where it came from."""
 
     name: str
-    cls: type
+    cls: Any
     plugin: str
     distribution: str
 
 
+def _check_entry(kind: str, name: Any, cls: Any) -> str | None:
+    """Why ``name -> cls`` is not a valid entry of ``kind``, or None."""
+    if not isinstance(name, str) or not name.isidentifier():
+        return f"the name {name!r} is not an identifier"
+    base = BASES[kind]
+    if isinstance(cls, type):
+        if not issubclass(cls, base):
+            return f"{name!r} -> {cls.__qualname__} is not a subclass of {base.__module__}.{base.__qualname__}"
+        if inspect.isabstract(cls):
+            missing = sorted(getattr(cls, "__abstractmethods__", ()))
+            return f"{name!r} -> {cls.__qualname__} is abstract (it does not implement {', '.join(missing)})"
+        return None
+    if kind == "model" and callable(cls):
+        return None
+    return f"{name!r} -> {cls!r} is not a {base.__qualname__} subclass"
+
+
 class Registry:
     """Name lookup over every registered model, solver and transform.
+
+    Built-ins are read first, so a third-party plugin cannot shadow them.
 
     Example:
         >>> registry = get_registry()
@@ -107,38 +159,70 @@ class Registry:
 
     def __init__(self, pm: pluggy.PluginManager) -> None:
         self.pm = pm
+        self.distributions = plugin_distributions(pm)
         self.entries: dict[str, dict[str, PluginEntry]] = {kind: {} for kind in hookspecs.HOOK_KINDS.values()}
-        for hook_name, kind in hookspecs.HOOK_KINDS.items():
-            for impl in getattr(pm.hook, hook_name).get_hookimpls():
-                provided = impl.function() or {}
-                if not isinstance(provided, dict):
-                    raise PluginLoadError(
-                        f"plugin {impl.plugin_name!r}: hook {hook_name}() must return a dict of "
-                        f"name -> class; got {type(provided).__name__}",
-                        plugin=impl.plugin_name,
-                    )
-                for name, cls in provided.items():
-                    if name in self.entries[kind]:
-                        other = self.entries[kind][name]
-                        raise DuplicatePluginError(
-                            f"{kind} name {name!r} is registered twice: by plugin {other.plugin!r} "
-                            f"({other.distribution}) and by plugin {impl.plugin_name!r} "
-                            f"({pm.ttr_distributions.get(impl.plugin_name, '?')}). Rename one of them "
-                            "or uninstall one distribution."
-                        )
-                    self.entries[kind][name] = PluginEntry(
-                        name, cls, impl.plugin_name, pm.ttr_distributions.get(impl.plugin_name, "?")
-                    )
+        self.config_schemas: list[type] = []
+        for plugin_name, plugin in self._plugins_builtins_first():
+            self._read_plugin(plugin_name, plugin)
 
-    def get(self, kind: str, name: str) -> type:
+    def _plugins_builtins_first(self) -> list[tuple[str, object]]:
+        plugins = self.pm.list_name_plugin()
+        return sorted(plugins, key=lambda item: item[0] not in BUILTIN_PLUGINS)
+
+    def _call(self, hook_name: str, plugin: object) -> list:
+        """Call ``hook_name`` through pluggy on ``plugin`` alone."""
+        others = [p for _, p in self.pm.list_name_plugin() if p is not plugin]
+        return self.pm.subset_hook_caller(hook_name, remove_plugins=others)()
+
+    def _read_plugin(self, plugin_name: str, plugin: object) -> None:
+        """Collect one plugin's entries, all or none, so a bad plugin leaves nothing half-registered."""
+        dist, builtin = self.distributions.get(plugin_name, "?"), plugin_name in BUILTIN_PLUGINS
+        found: dict[str, dict[str, PluginEntry]] = {kind: {} for kind in self.entries}
+        schemas: list[type] = []
+        try:
+            for hook_name, kind in hookspecs.HOOK_KINDS.items():
+                for provided in self._call(hook_name, plugin):
+                    if not isinstance(provided, dict):
+                        raise PluginLoadError(
+                            f"plugin {plugin_name!r} ({dist}): hook {hook_name}() must return a dict of name -> "
+                            f"class; got {type(provided).__name__}", plugin=plugin_name)
+                    for name, cls in provided.items():
+                        problem = _check_entry(kind, name, cls)
+                        if problem:
+                            raise PluginLoadError(f"plugin {plugin_name!r} ({dist}): {hook_name}(): {problem}",
+                                                  plugin=plugin_name)
+                        if name in self.entries[kind]:
+                            other = self.entries[kind][name]
+                            raise DuplicatePluginError(
+                                f"{kind} name {name!r} is registered twice: by plugin {other.plugin!r} "
+                                f"({other.distribution}) and by plugin {plugin_name!r} ({dist}). Rename one of "
+                                "them or uninstall one distribution.")
+                        found[kind][name] = PluginEntry(name, cls, plugin_name, dist)
+            for schema in self._call("ttr_config_schema", plugin):
+                if not (isinstance(schema, type) and issubclass(schema, TTRConfig)):
+                    raise PluginLoadError(f"plugin {plugin_name!r} ({dist}): ttr_config_schema() must return a "
+                                          f"subclass of TTRConfig; got {schema!r}", plugin=plugin_name)
+                schemas.append(schema)
+        except PluginError as exc:
+            _fail(exc, builtin)
+            return
+        except Exception as exc:  # a hook that raises: name the plugin
+            _fail(PluginLoadError(f"plugin {plugin_name!r} ({dist}): a hook raised {type(exc).__name__}: {exc}",
+                                  plugin=plugin_name), builtin)
+            return
+        for kind, table in found.items():
+            self.entries[kind].update(table)
+        self.config_schemas.extend(schemas)
+
+    def get(self, kind: str, name: str) -> Any:
         """The class registered as ``name`` for ``kind`` (model, solver, transform)."""
         table = self.entries[kind]
         if name not in table:
             raise UnknownPluginError(kind, name, table)
         return table[name].cls
 
-    def model(self, name: str) -> type:
-        """The model class registered as ``name``."""
+    def model(self, name: str) -> Any:
+        """The model class (or factory) registered as ``name``."""
         return self.get("model", name)
 
     def solver(self, name: str) -> type:
@@ -149,15 +233,29 @@ class Registry:
         """The reward-transform class registered as ``name``."""
         return self.get("transform", name)
 
+    def config_schema(self) -> type:
+        """The config schema: :class:`TTRConfig` extended by every plugin's ``ttr_config_schema``."""
+        schemas = list(dict.fromkeys(self.config_schemas))
+        if not schemas:
+            return TTRConfig
+        if len(schemas) == 1:
+            return schemas[0]
+        return _combined_schema(tuple(schemas))
+
+
+@lru_cache(maxsize=8)
+def _combined_schema(schemas: tuple[type, ...]) -> type:
+    return type("CombinedTTRConfig", schemas, {"__doc__": "TTRConfig with the sections of every plugin."})
+
 
 @lru_cache(maxsize=1)
-def _default_registry(autoload_env: str) -> Registry:
+def _default_registry(autoload_env: str, strict_env: str) -> Registry:
     return Registry(get_plugin_manager())
 
 
 def get_registry() -> Registry:
-    """The process-wide registry, built on first use (rebuilt if the autoload switch changes)."""
-    return _default_registry(os.environ.get(DISABLE_AUTOLOAD_ENV, ""))
+    """The process-wide registry, built on first use (rebuilt if the autoload or strict switch changes)."""
+    return _default_registry(os.environ.get(DISABLE_AUTOLOAD_ENV, ""), os.environ.get(STRICT_ENV, ""))
 
 
 def clear_registry_cache() -> None:

@@ -9,16 +9,18 @@ from __future__ import annotations
 
 import dataclasses
 from abc import ABC, abstractmethod
-from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from ttr_core.decomposition import Decomposed, solve_decomposed
+from ttr_core.decomposed_model import Decomposed
+from ttr_core.decomposed_solve import solve_decomposed
 from ttr_core.dynamics import Dynamics
 from ttr_core.errors import SolverError
 from ttr_core.grid import Grid
+from ttr_core.progress import ProgressCallback, SolveProgress
 from ttr_core.sets import Set
 from ttr_core.ttr import TTRFunction
+
+__all__ = ["ProgressCallback", "SolveProgress", "Solver", "check_setting"]
 
 
 def check_setting(name: str, value: Any, valid: bool | tuple, requirement: str = "") -> None:
@@ -41,26 +43,6 @@ def check_setting(name: str, value: Any, valid: bool | tuple, requirement: str =
             raise SolverError(f"{name} must be one of {valid}; got {value!r}")
     elif not valid:
         raise SolverError(f"{name} must be {requirement}; got {value!r}")
-
-
-@dataclass(frozen=True)
-class SolveProgress:
-    """One progress report from a running solve.
-
-    Attributes:
-        iteration: sweep or iteration number, from 1.
-        residual: max change of phi in that iteration.
-        max_iterations: the iteration cap.
-        stage: free-form stage label, e.g. ``"order 1"`` or ``"subsystem 2/2"``.
-    """
-
-    iteration: int
-    residual: float
-    max_iterations: int
-    stage: str = ""
-
-
-ProgressCallback = Callable[[SolveProgress], None]
 
 
 class Solver(ABC):

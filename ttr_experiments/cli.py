@@ -36,7 +36,6 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             print(f"wrote {path}")
         return 0
     from ttr_experiments.executors import run_experiment
-
     from ttr_experiments.figures import summarize, summary_markdown
     from ttr_experiments.store import read_results
 

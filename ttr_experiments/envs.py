@@ -14,7 +14,7 @@ import yaml
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
 
-from ttr_adapters.sb3 import VecTTRReward, VectorEnvToSB3
+from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
 from ttr_core.registry import get_registry
 from ttr_experiments.config import RewardSpec, TaskSpec
 

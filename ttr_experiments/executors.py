@@ -17,7 +17,6 @@ from pathlib import Path
 from ttr_experiments.config import ExperimentConfig, RunSpec, output_dir, run_specs
 from ttr_experiments.store import merge, pending_runs
 
-
 SINGLE_THREAD = {name: "1" for name in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
 """One learner per core: no thread pools inside a worker (they only fight over the cores)."""
 

@@ -1,5 +1,50 @@
 """Built-in plugins of ttr-shaping: models, solvers, reward transforms and envs.
 
-They are registered through :func:`ttr_core.registry.get_plugin_manager` exactly
-as third-party plugins are.
+They are registered through :func:`ttr_core.registry.get_plugin_manager` exactly as
+third-party plugins are; most users reach them by name in a config (``model: {name:
+dubins}``). The classes are public too (:data:`__all__`, docs/api.md), for use from
+Python; they load lazily, so ``import ttr_plugins`` imports neither numba kernels,
+torch, casadi nor pybullet.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_LAZY = {
+    # models
+    "DubinsCar": "ttr_plugins.models.dubins",
+    "DifferentialDrive": "ttr_plugins.models.diff_drive",
+    "Car5D": "ttr_plugins.models.car5d",
+    "PlanarQuadrotor": "ttr_plugins.models.quadrotor",
+    "Isotropic": "ttr_plugins.models.simple",
+    "DoubleIntegrator": "ttr_plugins.models.simple",
+    "CasadiDynamics": "ttr_plugins.models.casadi_model",
+    # solvers
+    "SemiLagrangianSolver": "ttr_plugins.solvers.semi_lagrangian",
+    "LaxFriedrichsSolver": "ttr_plugins.solvers.lax_friedrichs",
+    "ValueIterationSolver": "ttr_plugins.solvers.value_iteration",
+    # reward transforms
+    "TTRShapedReward": "ttr_plugins.transforms.rewards",
+    "TTRProgressReward": "ttr_plugins.transforms.rewards",
+    "PotentialShaping": "ttr_plugins.transforms.rewards",
+    "DistanceReward": "ttr_plugins.transforms.rewards",
+    "DistanceProgressReward": "ttr_plugins.transforms.rewards",
+    "DistancePotentialShaping": "ttr_plugins.transforms.rewards",
+    "SparseReward": "ttr_plugins.transforms.rewards",
+    # tasks
+    "BatchedCarEnv": "ttr_plugins.envs.batched_car",
+}
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'ttr_plugins' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

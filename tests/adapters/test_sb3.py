@@ -14,7 +14,7 @@ from stable_baselines3 import PPO  # noqa: E402
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize  # noqa: E402
 
 import ttr_plugins.envs  # noqa: E402, F401
-from ttr_adapters.sb3 import EPISODE_KEY, TTRLoggerCallback, VecTTRReward, VectorEnvToSB3  # noqa: E402
+from ttr_adapters.sb3 import EPISODE_KEY, TTRLoggerCallback, VectorEnvToSB3, VecTTRReward  # noqa: E402
 from ttr_core.errors import ConfigError  # noqa: E402
 from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
 

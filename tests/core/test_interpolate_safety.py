@@ -11,7 +11,13 @@ import numpy as np
 import pytest
 
 from ttr_core.grid import Grid
-from ttr_core.interpolate import PARALLEL_MIN_STATES, _parallel_kernel, _serial_kernel, _grid_arrays, interpolate_numpy
+from ttr_core.interpolate import (
+    PARALLEL_MIN_STATES,
+    _grid_arrays,
+    _parallel_kernel,
+    _serial_kernel,
+    interpolate_numpy,
+)
 
 SCRIPT = textwrap.dedent("""
     import numpy as np, json, sys

@@ -5,7 +5,8 @@ import pytest
 
 from ttr_core.errors import CacheError, StateShapeError
 from ttr_core.grid import Grid
-from ttr_core.ttr import TTRFunction, load_ttr
+from ttr_core.load import load_ttr
+from ttr_core.ttr import TTRFunction
 
 SEED = 42
 

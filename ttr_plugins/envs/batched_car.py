@@ -35,8 +35,16 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ttr_plugins.envs.car_layout import (
-    ARENA, BODY_RADIUS, GOAL_LOWER, GOAL_UPPER, START_LOWER, START_UPPER, WALL_HEIGHT, WALL_THICKNESS,
-    car_ttr_config, layout_obstacles,
+    ARENA,
+    BODY_RADIUS,
+    GOAL_LOWER,
+    GOAL_UPPER,
+    START_LOWER,
+    START_UPPER,
+    WALL_HEIGHT,
+    WALL_THICKNESS,
+    car_ttr_config,
+    layout_obstacles,
 )
 from ttr_plugins.envs.geometry import walls
 

@@ -19,12 +19,19 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ttr_adapters.pybullet import body_state, in_collision, lidar, planar_ray_directions
 from ttr_plugins.envs._arena import Arena, ArenaTask, walls
 from ttr_plugins.envs.car_layout import (
-    ARENA, BODY_RADIUS, GOAL_LOWER, GOAL_UPPER, PAPER_OBSTACLES, START_LOWER, START_UPPER, car_ttr_config,
+    ARENA,
+    BODY_RADIUS,
+    GOAL_LOWER,
+    GOAL_UPPER,
+    PAPER_OBSTACLES,
+    START_LOWER,
+    START_UPPER,
+    car_ttr_config,
     layout_obstacles,
 )
+from ttr_plugins.envs.pybullet_helpers import body_state, in_collision, lidar, planar_ray_directions
 
 OBSTACLES = PAPER_OBSTACLES
 WHEEL_RADIUS, TRACK = 0.035, 0.23

@@ -7,7 +7,13 @@ import pytest
 import ttr_plugins.envs  # noqa: F401
 from ttr_core.problem import TTRProblem
 from ttr_plugins.envs.car_layout import (
-    BLOCKING_WALL, GOAL_LOWER, GOAL_UPPER, START_LOWER, START_UPPER, TRAP_OBSTACLES, layout_obstacles,
+    BLOCKING_WALL,
+    GOAL_LOWER,
+    GOAL_UPPER,
+    START_LOWER,
+    START_UPPER,
+    TRAP_OBSTACLES,
+    layout_obstacles,
 )
 
 

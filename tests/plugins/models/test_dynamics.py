@@ -140,7 +140,7 @@ def test_quadrotor_hand_values():
 
 def test_quadrotor_default_split_is_closed():
     """The default subsystems (x, v_x, psi, omega), (z, v_z, psi, omega) pass the closedness check."""
-    from ttr_core.decomposition import Decomposed
+    from ttr_core.decomposed_model import Decomposed
 
     split = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems)
     for k in range(2):

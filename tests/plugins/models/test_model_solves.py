@@ -6,7 +6,7 @@ import pytest
 
 from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import double_integrator_band_fraction
-from ttr_core.decomposition import Decomposed
+from ttr_core.decomposed_model import Decomposed
 from ttr_core.grid import Grid
 from ttr_core.sets import Ball, Box
 from ttr_plugins.models.car5d import Car5D

@@ -1,4 +1,4 @@
-"""System decomposition: solve low-dimensional subsystems, combine with max.
+"""System decomposition, the model: closed low-dimensional subsystems of a model.
 
 A :class:`Decomposed` model lists subsystems by their state dimensions,
 possibly overlapping (the planar quadrotor uses (x, v_x, psi, omega) and
@@ -6,22 +6,20 @@ possibly overlapping (the planar quadrotor uses (x, v_x, psi, omega) and
 dimensions depend only on those dimensions and the controls. Each subsystem is
 solved on the grid restricted to its dimensions with the goal projected onto
 them; the results combine by ``max`` into a
-:class:`~ttr_core.decomposed.DecomposedTTRFunction`, a lower bound on the full
-TTR. An obstacle joins a subsystem only if every dimension it constrains is one
-of the subsystem's.
+:class:`~ttr_core.decomposed_ttr.DecomposedTTRFunction`, a lower bound on the full
+TTR (:mod:`ttr_core.decomposed_solve` does the solving). An obstacle joins a
+subsystem only if every dimension it constrains is one of the subsystem's.
 """
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from ttr_core.dynamics import ControlAffineDynamics, Dynamics, SampledControlDynamics, check_batch
 from ttr_core.errors import SolverError
-from ttr_core.sets import Set, Union
+from ttr_core.sets import Set
 
 
 def set_dims(s: Set) -> set[int]:
@@ -160,41 +158,3 @@ class ProjectedDynamics(_Projection, SampledControlDynamics):
 
     def partial_max_magnitudes(self, states: np.ndarray) -> np.ndarray:
         return self.model.partial_max_magnitudes(self._embed(states))[:, list(self.dims)]
-
-
-def solve_decomposed(solver: Any, model: Decomposed, grid: Any, goal: Set, obstacles: Set | None, progress: Any, **settings: Any) -> Any:
-    """Solve every subsystem with ``solver`` and combine them by max.
-
-    Solvers that set ``parallel_subsystems = True`` (their hot loop releases the GIL)
-    solve the subsystems in parallel threads, one per core at most; each subsystem's
-    result is the same as in a sequential solve.
-    """
-    from concurrent.futures import ThreadPoolExecutor
-
-    from ttr_core.decomposed import DecomposedTTRFunction
-    from ttr_core.solver import SolveProgress
-
-    total = len(model.subsystems)
-
-    def solve_one(k: int) -> Any:
-        dims = model.subsystems[k]
-        sub_obstacles = None
-        if obstacles is not None:
-            parts = [o for o in getattr(obstacles, "sets", (obstacles,)) if set_dims(o) <= set(dims)]
-            if parts:
-                sub_obstacles = Union(tuple(o.project(dims) for o in parts))
-
-        def report(p: SolveProgress) -> None:
-            if progress is not None:
-                progress(SolveProgress(p.iteration, p.residual, p.max_iterations, f"subsystem {k + 1}/{total} {p.stage}".strip()))
-
-        return solver.solve(model.subsystem_model(k), grid.subgrid(dims), goal.project(dims), sub_obstacles,
-                            progress=report, **settings)
-
-    workers = min(total, os.cpu_count() or 1) if getattr(solver, "parallel_subsystems", False) else 1
-    if workers > 1:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(solve_one, range(total)))
-    else:
-        results = [solve_one(k) for k in range(total)]
-    return DecomposedTTRFunction(list(zip(model.subsystems, results, strict=True)), state_dim=model.state_dim)

@@ -15,19 +15,14 @@ from typing import Any
 import numpy as np
 
 from ttr_core._version import __version__
+from ttr_core.arrays import is_tensor as _is_tensor
+from ttr_core.artifact import OutsidePolicy, TTRArtifact, atomic_savez, metadata_digest
 from ttr_core.errors import CacheError
 from ttr_core.grid import Grid
-from ttr_core.ttr import (
-    OutsidePolicy,
-    TTRFunction,
-    _atomic_savez,
-    _Evaluable,
-    _is_tensor,
-    _meta_digest,
-)
+from ttr_core.ttr import TTRFunction
 
 
-class DecomposedTTRFunction(_Evaluable):
+class DecomposedTTRFunction(TTRArtifact):
     """Combine subsystem TTR functions with ``max`` to evaluate full states.
 
     Args:
@@ -76,7 +71,7 @@ class DecomposedTTRFunction(_Evaluable):
     def content_hash(self) -> str:
         """Hash over every component's values and the metadata."""
         meta = {k: v for k, v in self.metadata.items() if k != "content_hash"}
-        return "".join(t.content_hash[:8] for _, t in self.components) + _meta_digest(meta)
+        return "".join(t.content_hash[:8] for _, t in self.components) + metadata_digest(meta)
 
     def _raw(self, states: Any) -> tuple[Any, Any]:
         results = [ttr._raw(states[:, list(dims)]) for dims, ttr in self.components]
@@ -93,7 +88,7 @@ class DecomposedTTRFunction(_Evaluable):
     def save(self, path: str | os.PathLike) -> Path:
         """Write all components to one ``.npz`` atomically."""
         arrays = {f"values_{i}": ttr.values for i, (_, ttr) in enumerate(self.components)}
-        return _atomic_savez(Path(path), arrays, self.metadata)
+        return atomic_savez(Path(path), arrays, self.metadata)
 
     @classmethod
     def from_arrays(cls, arrays: dict[str, np.ndarray], metadata: dict, **policies: Any) -> DecomposedTTRFunction:

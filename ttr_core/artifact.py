@@ -1,0 +1,168 @@
+"""What every TTR artifact shares: the outside policies, evaluation, the file format.
+
+Two artifacts derive from :class:`TTRArtifact`: the grid TTR
+(:class:`~ttr_core.ttr.TTRFunction`) and the max over subsystems
+(:class:`~ttr_core.decomposed_ttr.DecomposedTTRFunction`); :func:`~ttr_core.load.load_ttr`
+reads either. Files are ``.npz`` (``allow_pickle=False``) with a JSON metadata record,
+written atomically.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import zipfile
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from ttr_core.arrays import is_tensor as _is_tensor
+from ttr_core.errors import CacheError, ConfigError, StateShapeError
+from ttr_core.hashing import canonical_json
+
+OutsidePolicy = Literal["clamp", "cap", "nan", "raise"]
+OUTSIDE_POLICIES = ("clamp", "cap", "nan", "raise")
+FORMAT_VERSION = 1
+
+
+class TTRArtifact:
+    """What every TTR artifact shares: input checking, the outside policy, evaluation
+    (numpy or torch), the gradient and the content-hash check on load.
+
+    A subclass sets ``state_dim``, ``outside``, ``metadata``, ``cap`` and ``spacing`` and
+    implements ``_raw(states) -> (values, outside_flags)`` and ``content_hash``.
+    """
+
+    state_dim: int
+    outside: OutsidePolicy
+    metadata: dict
+
+    def _check_policy(self, outside: str) -> None:
+        if outside not in OUTSIDE_POLICIES:
+            raise ConfigError(
+                f"outside policy must be one of {OUTSIDE_POLICIES}; got {outside!r}",
+                field="outside",
+                value=outside,
+            )
+
+    def _prepare(self, states: Any) -> tuple[Any, bool]:
+        single = states.ndim == 1 if hasattr(states, "ndim") else np.ndim(states) == 1
+        if not _is_tensor(states):
+            states = np.asarray(states, dtype=np.float64)
+        if single:
+            states = states[None, :]
+        if states.ndim != 2 or states.shape[1] != self.state_dim:
+            raise StateShapeError(
+                f"states must have shape (N, {self.state_dim}) or ({self.state_dim},) for this "
+                f"{self.state_dim}-D TTR function; got shape {tuple(states.shape)}"
+            )
+        return states, single
+
+    def __call__(self, states: Any) -> Any:
+        """TTR values at ``states``: shape ``(N,)`` for a batch ``(N, n)``, a float for ``(n,)``.
+
+        numpy in, numpy out; a torch tensor in gives a tensor on the same device.
+        """
+        return self._evaluate(states, with_flags=False)
+
+    def evaluate(self, states: Any) -> tuple[Any, Any]:
+        """Like ``__call__`` but also returns the boolean ``outside`` flags, shape ``(N,)``."""
+        return self._evaluate(states, with_flags=True)
+
+    def evaluate_one(self, state: np.ndarray) -> tuple[float, bool]:
+        """``(phi, outside)`` of one numpy state ``(n,)`` as Python scalars (the single-env fast path)."""
+        value, outside = self._evaluate(state, with_flags=True)
+        return float(value), bool(outside)
+
+    def _evaluate(self, states: Any, with_flags: bool) -> Any:
+        states, single = self._prepare(states)
+        values, outside = self._raw(states)
+        if self.outside == "raise" and bool(outside.any()):
+            first = int(np.flatnonzero(np.asarray(outside.cpu() if _is_tensor(outside) else outside))[0])
+            raise StateShapeError(
+                f"state {states[first].tolist()} (row {first}) is outside the TTR grid and the "
+                "outside policy is 'raise'; use outside='clamp' to clamp it instead"
+            )
+        if self.outside in ("cap", "nan"):
+            fill = self.cap if self.outside == "cap" else float("nan")
+            if _is_tensor(values):
+                values = values.masked_fill(outside, fill)
+            else:
+                values = np.where(outside, fill, values)
+        if single:
+            values, outside = values[0], outside[0]
+            values = values if _is_tensor(values) else float(values)
+            outside = outside if _is_tensor(outside) else bool(outside)
+        return (values, outside) if with_flags else values
+
+    def gradient(self, states: np.ndarray, step: float | None = None) -> np.ndarray:
+        """Central-difference gradient of the interpolated TTR, shape ``(N, n)``."""
+        states, _ = self._prepare(states)
+        step = step if step is not None else 0.5 * min(self.spacing)
+        grad = np.empty_like(states)
+        for d in range(self.state_dim):
+            offset = np.zeros(self.state_dim)
+            offset[d] = step
+            grad[:, d] = (self._raw(states + offset)[0] - self._raw(states - offset)[0]) / (2 * step)
+        return grad
+
+    def verified(self, metadata: dict, path: Any) -> TTRArtifact:
+        """``self`` if its content hash is the one ``metadata`` recorded.
+
+        Raises:
+            CacheError: the hashes differ (the file is corrupted).
+        """
+        if self.content_hash != metadata.get("content_hash"):
+            raise CacheError(
+                f"TTR file {path} fails its content-hash check (stored {metadata.get('content_hash')!r}, "
+                f"computed {self.content_hash!r}); it is corrupted. Delete it and solve again."
+            )
+        return self
+
+
+def metadata_digest(meta: dict) -> str:
+    """The first 32 hex digits of the SHA-256 of ``meta`` as canonical JSON."""
+    return hashlib.sha256(canonical_json(meta).encode()).hexdigest()[:32]
+
+
+def atomic_savez(path: Path, arrays: dict[str, np.ndarray], metadata: dict) -> Path:
+    """Write an ``.npz`` through a temporary file in the same folder, then rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, metadata=np.array(json.dumps(metadata, sort_keys=True)), **arrays)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def read_artifact_file(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict]:
+    """The arrays and the metadata record of an artifact file (``allow_pickle=False``).
+
+    Raises:
+        FileNotFoundError: there is no such file.
+        CacheError: naming the file, when it is truncated or corrupted.
+    """
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+        metadata = json.loads(str(arrays.pop("metadata")))
+    except FileNotFoundError:
+        raise
+    except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError, json.JSONDecodeError) as exc:
+        raise CacheError(
+            f"cannot read TTR file {path}: {type(exc).__name__}: {exc}. The file is truncated or "
+            "corrupted; delete it (or run `ttr cache clear`) and solve again."
+        ) from exc
+    if not isinstance(metadata, dict):
+        raise CacheError(f"TTR file {path} has a metadata record of type {type(metadata).__name__}, not a mapping; "
+                         "it was not written by ttr-shaping. Delete it and solve again.")
+    return arrays, metadata
