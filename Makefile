@@ -22,9 +22,11 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -m "not slow" -n 2
+	$(VENV)/bin/lint-imports
 
 test-all: $(STAMP)
 	$(PY) -m pytest -n 2
+	$(VENV)/bin/lint-imports
 
 # the paper's experiments (hours; resumable: run it again to continue)
 experiment: $(STAMP)

@@ -4,7 +4,7 @@
 #
 # Tasks: the torch-batched car on the paper's layout, on a layout with a wall across the
 # straight line to the goal and on one with a U-shaped cup in front of the goal (300k steps),
-# and the pybullet planar quadrotor. Rewards: the paper's three
+# and the pybullet planar quadrotor, also with a slab across its straight line (quad_blocked). Rewards: the paper's three
 # (sparse, distance with lambda in {0, 0.1, 1, 10}, TTR at scale 1 with the paper's Dubins
 # model), and the progress form (transforms.md) of TTR and of the distance, scaled by one
 # rule (scale x mean start potential = the goal reward), with the TTR of the
@@ -21,6 +21,8 @@ tasks:
   car: {env: batched_car, ttr_config: examples/car_ttr.yaml, n_envs: 32}
   car_blocked: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_ttr.yaml, n_envs: 32}
   quad: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", ttr_config: examples/quad_ttr.yaml, n_envs: 8}
+  # beyond the paper: a slab across the straight line, which the decomposed TTR cannot see
+  quad_blocked: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: blocked}, ttr_config: examples/quad_ttr.yaml, n_envs: 8}
   # the same envs with the differential-drive TTR on the exact configuration space, 161 x 161 x 48
   car_cspace: {env: batched_car, ttr_config: examples/car_cspace_ttr.yaml, n_envs: 32}
   car_blocked_cspace: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_cspace_ttr.yaml, n_envs: 32}
@@ -65,6 +67,7 @@ grid:
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [1, 2]}
   - {tasks: [car_trap], algorithms: [PPO], rewards: [ttr_progress, distance_progress, distance_l1, ttr, ttr_potential, sparse], seeds: [0, 1, 2], total_steps: 300000}
   - {tasks: [car_trap], algorithms: [TRPO], rewards: [ttr_progress, distance_progress, distance_l1, sparse], seeds: [0], total_steps: 300000}
+  - {tasks: [quad_blocked], algorithms: [PPO], rewards: [quad_ttr_progress, quad_distance_progress, ttr, sparse], seeds: [0]}
   - {tasks: [car_blocked_cspace], algorithms: [TRPO], rewards: [ttr_progress], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [PPO], rewards: [distance_l0, distance_l0.1, distance_l10, ttr_dubins_progress, ttr_potential], seeds: [0]}
   - {tasks: [car, car_blocked], algorithms: [DDPG], rewards: [sparse, distance_l1, ttr, ttr_progress, distance_progress], seeds: [0]}
