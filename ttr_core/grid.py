@@ -4,10 +4,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from ttr_core.errors import InvalidGridError, StateShapeError
+
+
+class KernelLayout(NamedTuple):
+    """A grid's layout as compiled kernels take it (one argument, unpacked inside the kernel)."""
+
+    shape: np.ndarray
+    """``(n,)`` int64 points per dimension."""
+    strides: np.ndarray
+    """``(n,)`` int64 C-order strides of the flat index."""
+    periodic: np.ndarray
+    """``(n,)`` bool, True for periodic dimensions."""
 
 
 @dataclass(frozen=True)
@@ -107,9 +119,9 @@ class Grid:
             step *= m
         return tuple(reversed(strides))
 
-    def kernel_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def kernel_layout(self) -> KernelLayout:
         """``(shape, strides, periodic)`` as the arrays compiled kernels take: int64, int64 and bool, each ``(n,)``."""
-        return (
+        return KernelLayout(
             np.asarray(self.shape, dtype=np.int64),
             np.asarray(self.strides, dtype=np.int64),
             np.asarray(self.is_periodic, dtype=np.bool_),

@@ -1,7 +1,10 @@
 """Vectorized multilinear interpolation on a :class:`~ttr_core.grid.Grid`.
 
-The numpy path is a compiled numba kernel that runs over the batch in parallel;
-the torch path uses only tensor operations, so it runs on the tensor's device.
+One implementation per array backend. numpy: a compiled numba kernel over the batch
+(serial for small batches, parallel for large ones) built on :func:`cell_corners` and
+:func:`corner`, which the semi-Lagrangian solver's kernels call too. torch:
+:func:`stencil_torch`, tensor operations only, so it runs on the tensor's device;
+:func:`interpolate_torch` applies its stencils.
 Both wrap periodic dimensions and clamp other dimensions to the grid, reporting
 which states were outside.
 """
@@ -22,50 +25,76 @@ few states, and on a busy machine waiting for them costs 100x more."""
 
 
 @numba.njit(cache=True, inline="always")
+def cell_corners(t, shape, strides, periodic, fracs, steps):  # noqa: ANN001, ANN201
+    """The grid cell that holds a point, for multilinear interpolation (compiled; the one
+    numba implementation, which the solvers' kernels call too).
+
+    Args:
+        t: the point in index units, ``(d,)``; may be the same array as ``fracs``.
+        shape, strides, periodic: the grid's kernel layout, each ``(d,)``.
+        fracs: out, the point's fraction of the way to the upper neighbour per axis, ``(d,)``.
+        steps: out, the flat offset of the upper neighbour per axis (wrapped on periodic axes), ``(d,)``.
+
+    Returns:
+        ``(base, clamped)``: the flat index of the lower corner, and whether a non-periodic
+        coordinate was clamped onto the grid.
+    """
+    base = 0
+    clamped = False
+    for d in range(shape.shape[0]):
+        m = shape[d]
+        x = t[d]
+        if periodic[d]:
+            x = x - np.floor(x / m) * m
+            i0 = int(np.floor(x))
+            if i0 >= m:
+                i0 = m - 1
+            step = strides[d] if i0 + 1 < m else -(m - 1) * strides[d]
+        else:
+            if x < 0.0:
+                x, clamped = 0.0, True
+            elif x > m - 1:
+                x, clamped = float(m - 1), True
+            i0 = int(np.floor(x))
+            if i0 > m - 2:
+                i0 = m - 2
+            step = strides[d]
+        base += i0 * strides[d]
+        fracs[d] = x - i0
+        steps[d] = step
+    return base, clamped
+
+
+@numba.njit(cache=True, inline="always")
+def corner(c, base, fracs, steps):  # noqa: ANN001, ANN201
+    """Flat index and weight of corner ``c`` of the cell of :func:`cell_corners` (bit ``d`` of
+    ``c`` set: the upper neighbour along axis ``d``)."""
+    w = 1.0
+    idx = base
+    for d in range(fracs.shape[0]):
+        if (c >> d) & 1:
+            w *= fracs[d]
+            idx += steps[d]
+        else:
+            w *= 1.0 - fracs[d]
+    return idx, w
+
+
+@numba.njit(cache=True, inline="always")
 def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k):  # noqa: ANN001, ANN202
     """phi and the outside flag of state ``k``: NaN and True for a NaN (or an infinite periodic) coordinate."""
     ndim = states.shape[1]
-    n_corners = 1 << ndim
-    base = 0
     fracs = np.empty(ndim)
     steps = np.empty(ndim, dtype=np.int64)
-    flag = False
     for d in range(ndim):
         x = states[k, d]
-        t = (x - lower[d]) / spacing[d]
-        m = shape[d]
         if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
             return np.nan, True  # no cell to read
-        if periodic[d]:
-            t = t - np.floor(t / m) * m
-            i0 = int(np.floor(t))
-            if i0 >= m:
-                i0 = m - 1
-            frac = t - i0
-            step = strides[d] if i0 + 1 < m else -(m - 1) * strides[d]
-        else:
-            if t < 0.0:
-                t, flag = 0.0, True
-            elif t > m - 1:
-                t, flag = float(m - 1), True
-            i0 = int(np.floor(t))
-            if i0 > m - 2:
-                i0 = m - 2
-            frac = t - i0
-            step = strides[d]
-        base += i0 * strides[d]
-        fracs[d] = frac
-        steps[d] = step
+        fracs[d] = (x - lower[d]) / spacing[d]
+    base, flag = cell_corners(fracs, shape, strides, periodic, fracs, steps)
     acc = 0.0
-    for c in range(n_corners):
-        w = 1.0
-        idx = base
-        for d in range(ndim):
-            if (c >> d) & 1:
-                w *= fracs[d]
-                idx += steps[d]
-            else:
-                w *= 1.0 - fracs[d]
+    for c in range(1 << ndim):
+        idx, w = corner(c, base, fracs, steps)
         if w != 0.0:
             acc += w * values[idx]
     return acc, flag
@@ -139,8 +168,9 @@ def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:
     return i0s, i1s, fracs, outside
 
 
-def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
-    """Torch version of :func:`interpolate_numpy`.
+def interpolate_torch(values: Any, grid: Grid, states: Any, chunk: int = 65536) -> tuple[Any, Any]:
+    """Torch version of :func:`interpolate_numpy`: the stencils of :func:`stencil_torch`
+    applied to ``values``, ``chunk`` states at a time (bounded memory on large batches).
 
     Args:
         values: tensor of shape ``grid.shape`` on the same device as ``states``.
@@ -152,21 +182,14 @@ def interpolate_torch(values: Any, grid: Grid, states: Any) -> tuple[Any, Any]:
     import torch
 
     flat = values.reshape(-1)
-    n_states, ndim = states.shape
-    i0s, i1s, fracs, outside = _torch_axis_terms(grid, states)
-    result = torch.zeros(n_states, dtype=flat.dtype, device=states.device)
-    for c in range(1 << ndim):
-        idx = torch.zeros(n_states, dtype=torch.long, device=states.device)
-        w = torch.ones(n_states, dtype=states.dtype, device=states.device)
-        for d in range(ndim):
-            if (c >> d) & 1:
-                idx = idx + i1s[d]
-                w = w * fracs[d]
-            else:
-                idx = idx + i0s[d]
-                w = w * (1 - fracs[d])
-        result = result + w.to(flat.dtype) * flat[idx]
-    return result, outside
+    results, flags = [], []
+    for start in range(0, max(states.shape[0], 1), chunk):
+        idx, weights, outside = stencil_torch(grid, states[start:start + chunk])
+        results.append((flat[idx] * weights.to(flat.dtype)).sum(dim=0))
+        flags.append(outside)
+    if len(results) == 1:
+        return results[0], flags[0]
+    return torch.cat(results), torch.cat(flags)
 
 
 def stencil_torch(grid: Grid, states: Any) -> tuple[Any, Any, Any]:

@@ -1,26 +1,38 @@
 """The solver interface: compute phi from a model, a grid, a goal and obstacles.
 
 A solver plugin subclasses :class:`Solver`, names a frozen ``Settings``
-dataclass, and implements :meth:`Solver._solve`. ``solve`` validates the
-settings, so an unknown or mistyped setting fails before any work starts.
+dataclass, and implements :meth:`Solver._start`, which prepares a
+:class:`SolverRun` (its precomputation, its update). The skeleton in
+:meth:`Solver._solve` does the rest, the same for every solver: cell labels,
+the iteration loop with progress and the not-converged warning, and the final
+values. ``solve`` validates the settings first, so an unknown or mistyped
+setting fails before any work starts; decomposed models are solved one
+subsystem at a time (:mod:`ttr_core.decomposed_solve`).
+
+Like hj_reachability's one ``solve`` with pluggable schemes, a new solver writes
+only what differs.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from abc import ABC, abstractmethod
 from typing import Any, ClassVar
 
+import numpy as np
+
+from ttr_core.cells import cell_status, final_values
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.decomposed_solve import solve_decomposed
 from ttr_core.dynamics import Dynamics
-from ttr_core.errors import SolverError
+from ttr_core.errors import NotConvergedWarning, SolverError
 from ttr_core.grid import Grid
 from ttr_core.progress import ProgressCallback, SolveProgress
 from ttr_core.sets import Set
 from ttr_core.ttr import TTRFunction
 
-__all__ = ["ProgressCallback", "SolveProgress", "Solver", "check_setting"]
+__all__ = ["ProgressCallback", "SolveProgress", "Solver", "SolverRun", "check_setting"]
 
 
 def check_setting(name: str, value: Any, valid: bool | tuple, requirement: str = "") -> None:
@@ -117,7 +129,6 @@ class Solver(ABC):
         ttr.metadata["content_hash"] = ttr.content_hash
         return ttr
 
-    @abstractmethod
     def _solve(
         self,
         model: Dynamics,
@@ -127,4 +138,85 @@ class Solver(ABC):
         settings: Any,
         progress: ProgressCallback | None,
     ) -> TTRFunction:
-        """Do the work; ``settings`` is a validated ``Settings`` instance."""
+        """The skeleton every grid solver shares; ``settings`` is a validated ``Settings``.
+
+        1. label the cells (:func:`~ttr_core.cells.cell_status`);
+        2. let the solver prepare its run (:meth:`_start`: sample the dynamics, seed phi);
+        3. iterate each stage until it converges or hits its cap (a
+           :class:`~ttr_core.errors.NotConvergedWarning`), reporting progress;
+        4. read phi as the TTR (:func:`~ttr_core.cells.final_values`: 0 on the goal,
+           inf where unreachable) with the run's statistics.
+        """
+        states = grid.states()
+        status = cell_status(grid, states, goal, obstacles)
+        run = self._start(model, grid, goal, states, status, settings)
+        del states
+        iterations: dict[str, int] = {}
+        for stage in run.stages:
+            run.start_stage(stage)
+            converged, change, n = False, float("inf"), 0
+            for n in range(1, run.max_iterations + 1):
+                change, converged = run.iterate(n)
+                if progress is not None:
+                    progress(SolveProgress(n, float(change), run.max_iterations, stage))
+                if converged:
+                    break
+            iterations[stage] = n
+            if not converged:
+                where = f" ({stage})" if len(run.stages) > 1 else ""
+                warnings.warn(
+                    f"{self.name}{where} did not converge in {run.cap_name}={run.max_iterations} "
+                    f"(last max change {change:.3g} > tol {run.tol:g}); {run.advice}",
+                    NotConvergedWarning,
+                    stacklevel=3,
+                )
+        values = final_values(run.values(), status, run.unreachable())
+        return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": run.stats(iterations)})
+
+    @abstractmethod
+    def _start(
+        self, model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray, settings: Any
+    ) -> SolverRun:
+        """Prepare a solve: what this solver precomputes, and phi's first values.
+
+        Args:
+            states: every cell's state, ``grid.states()``, shape ``(N, n)``.
+            status: every cell's :data:`~ttr_core.cells.FREE`, ``GOAL`` or ``OBSTACLE``, ``(N,)``.
+        """
+
+
+class SolverRun(ABC):
+    """One solve in progress: the part of the skeleton that differs between solvers.
+
+    Attributes:
+        stages: labels of the passes, run in order (Lax-Friedrichs: ``"order 1"``, ``"order 2"``).
+        max_iterations: the cap on iterations per stage.
+        tol: the tolerance, for the not-converged warning.
+        cap_name: the setting that holds the cap, e.g. ``"max_sweeps"``.
+        advice: what to change when the cap is hit.
+    """
+
+    stages: tuple[str, ...]
+    max_iterations: int
+    tol: float
+    cap_name: str = "max_sweeps"
+    advice: str = "raise max_sweeps or tol"
+
+    def start_stage(self, stage: str) -> None:  # noqa: B027 (optional hook)
+        """Called before the first iteration of each stage."""
+
+    @abstractmethod
+    def iterate(self, n: int) -> tuple[float, bool]:
+        """Iteration ``n`` (from 1) of the current stage; returns ``(max change of phi, converged)``."""
+
+    @abstractmethod
+    def values(self) -> np.ndarray:
+        """phi after the last iteration as float64, shape ``(N,)``; cells never reached hold >= BIG/2."""
+
+    def unreachable(self) -> np.ndarray | None:
+        """Cells to report unreachable besides those never reached, ``(N,)`` bool, or None."""
+        return None
+
+    @abstractmethod
+    def stats(self, iterations: dict[str, int]) -> dict:
+        """The ``solve_stats`` metadata, given the iterations each stage took."""

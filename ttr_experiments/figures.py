@@ -56,7 +56,7 @@ def summarize(rows: list[dict]) -> list[dict[str, Any]]:
         complete = {step: v for step, v in by_step.items() if len(v) == len(finals)}
         reached = next((step for step in sorted(complete) if np.mean(complete[step]) >= SUCCESS_TARGET), None)
         per_seed = []
-        for key, final in sorted(last.items()):
+        for key in sorted(last):
             if key[:3] != (task, algorithm, reward):
                 continue
             steps = sorted((r["step"], r["success_rate"]) for r in rows

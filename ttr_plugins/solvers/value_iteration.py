@@ -29,21 +29,19 @@ Example:
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
+from ttr_core.cells import BIG, FREE, initial_values
 from ttr_core.dynamics import Dynamics, sampled_derivatives
-from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.errors import SolverError
 from ttr_core.grid import Grid
 from ttr_core.interpolate import interpolate_torch, stencil_torch
 from ttr_core.sets import Set
-from ttr_core.solver import ProgressCallback, SolveProgress, Solver, check_setting
-from ttr_core.ttr import TTRFunction
-from ttr_plugins.solvers import _lf_kernels as kernels
-from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
+from ttr_core.solver import Solver, SolverRun, check_setting
+from ttr_plugins.solvers.sampled_dynamics import control_set_samples
 
 
 @dataclass(frozen=True)
@@ -151,15 +149,8 @@ class ValueIterationSolver(Solver):
             current = torch.where(free, torch.minimum(current, value), current)
         return current
 
-    def _solve(
-        self,
-        model: Dynamics,
-        grid: Grid,
-        goal: Set,
-        obstacles: Set | None,
-        settings: ValueIterationSettings,
-        progress: ProgressCallback | None,
-    ) -> TTRFunction:
+    def _start(self, model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray,
+               settings: ValueIterationSettings) -> ValueIterationRun:
         import torch
 
         try:
@@ -168,8 +159,6 @@ class ValueIterationSolver(Solver):
         except (RuntimeError, AssertionError) as exc:
             raise SolverError(f"device {settings.device!r} is not available: {exc}") from None
         dtype = getattr(torch, settings.dtype)
-        states = grid.states()
-        status = cell_status(grid, states, goal, obstacles)
         controls = control_set_samples(model, settings.control_samples)
         derivs = sampled_derivatives(model, states, controls)  # (N, K, n)
         alpha = np.abs(derivs).max(axis=(0, 1))
@@ -178,7 +167,6 @@ class ValueIterationSolver(Solver):
         dt = settings.dt if settings.dt is not None else settings.cfl * float(crossing)
         if not np.isfinite(dt):
             raise SolverError("the model does not move on this grid (f = 0 everywhere); set dt explicitly")
-
         to = dict(device=device, dtype=dtype)
         landing = [torch.as_tensor(states + dt * derivs[:, k, :], **to) for k in range(len(controls))]
         del derivs
@@ -187,53 +175,61 @@ class ValueIterationSolver(Solver):
         if stencil_bytes <= settings.stencil_memory_mb * 2**20:  # gather once per iteration instead of 2^n times
             stencils = self_excluded_stencils(grid, landing)
             landing = []
-        free = torch.as_tensor(status == kernels.FREE, device=device)
-        big = torch.tensor(kernels.BIG, **to)
-        goal_cells = status == kernels.GOAL
-        start = np.where(goal_cells, 0.0, kernels.BIG)
-        if settings.goal_boundary == "subcell":
-            start[goal_cells] = goal_extension(model, grid, goal, states, status)
-        phi = torch.as_tensor(start, **to)
-        constrained = settings.boundary == "constraint"
+        phi = initial_values(model, grid, goal, states, status, settings.goal_boundary == "subcell")
+        return ValueIterationRun(grid, torch.as_tensor(phi, **to), torch.as_tensor(status == FREE, device=device),
+                                 stencils, landing, dt, len(controls), settings)
 
-        converged, change = False, float("inf")
-        for it in range(1, settings.max_iterations + 1):
-            previous = phi
-            if stencils is not None:
-                idx, weights, stay, outside = stencils
-                # phi_i = (dt + sum_{j != i} w_j phi_j) / (1 - w_i): the cell's own weight solved exactly
-                value = ((phi[idx] * weights).sum(dim=1) + dt) / stay  # (K, N)
-                if constrained:
+
+class ValueIterationRun(SolverRun):
+    """One value-iteration solve in torch: full Bellman updates, plus policy-evaluation steps."""
+
+    cap_name = "max_iterations"
+    advice = "raise max_iterations or cfl"
+    stages = ("value iteration",)
+
+    def __init__(self, grid: Grid, phi: Any, free: Any, stencils: Any, landing: list, dt: float, n_controls: int,
+                 settings: ValueIterationSettings) -> None:
+        import torch
+
+        self.grid, self.phi, self.free, self.stencils, self.landing = grid, phi, free, stencils, landing
+        self.dt, self.n_controls, self.settings = dt, n_controls, settings
+        self.max_iterations, self.tol = settings.max_iterations, settings.tol
+        self.big = torch.tensor(BIG, dtype=phi.dtype, device=phi.device)
+        self.constrained = settings.boundary == "constraint"
+
+    def iterate(self, n: int) -> tuple[float, bool]:
+        import torch
+
+        phi, dt, big = self.phi, self.dt, self.big
+        if self.stencils is not None:
+            idx, weights, stay, outside = self.stencils
+            # phi_i = (dt + sum_{j != i} w_j phi_j) / (1 - w_i): the cell's own weight solved exactly
+            value = ((phi[idx] * weights).sum(dim=1) + dt) / stay  # (K, N)
+            if self.constrained:
+                value = torch.where(outside, big, value)
+            arrival, policy = value.min(dim=0)
+            if self.settings.evaluation_steps > 0:  # modified policy iteration: cheap steps with the policy fixed
+                phi = ValueIterationSolver._evaluate_policy(phi, self.free, torch.minimum(phi, arrival), self.stencils,
+                                                            policy, dt, big, self.constrained,
+                                                            self.settings.evaluation_steps)
+        else:
+            best = torch.full_like(phi, BIG)
+            for points in self.landing:
+                value, outside = interpolate_torch(phi, self.grid, points)
+                if self.constrained:
                     value = torch.where(outside, big, value)
-                arrival, policy = value.min(dim=0)
-                if settings.evaluation_steps > 0:  # modified policy iteration: cheap steps with the policy fixed
-                    phi = self._evaluate_policy(phi, free, torch.minimum(phi, arrival), stencils, policy, dt,
-                                                big, constrained, settings.evaluation_steps)
-            else:
-                best = torch.full_like(phi, kernels.BIG)
-                for points in landing:
-                    value, outside = interpolate_torch(phi, grid, points)
-                    if constrained:
-                        value = torch.where(outside, big, value)
-                    best = torch.minimum(best, value)
-                arrival = dt + best
-            new = torch.where(free, torch.minimum(phi, arrival), phi)
-            change = float((previous - new).max())  # monotone: new <= previous
-            phi = new
-            if progress is not None:
-                progress(SolveProgress(it, change, settings.max_iterations, "value iteration"))
-            if change < settings.tol:
-                converged = True
-                break
-        if not converged:
-            warnings.warn(
-                f"value_iteration did not converge in max_iterations={settings.max_iterations} "
-                f"(last max change {change:.3g} > tol {settings.tol:g}); raise max_iterations or cfl",
-                NotConvergedWarning,
-                stacklevel=3,
-            )
-        values = phi.to(torch.float64).cpu().numpy()
-        stats = {"iterations": it, "dt": dt, "controls": len(controls), "device": str(device)}
-        values[goal_cells] = 0.0
-        values = np.where((values >= kernels.BIG / 2) | (status == kernels.OBSTACLE), np.inf, values)
-        return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})
+                best = torch.minimum(best, value)
+            arrival = dt + best
+        new = torch.where(self.free, torch.minimum(phi, arrival), phi)
+        change = float((self.phi - new).max())  # monotone: new <= previous
+        self.phi = new
+        return change, change < self.tol
+
+    def values(self) -> np.ndarray:
+        import torch
+
+        return self.phi.to(torch.float64).cpu().numpy()
+
+    def stats(self, iterations: dict[str, int]) -> dict:
+        return {"iterations": iterations[self.stages[0]], "dt": self.dt, "controls": self.n_controls,
+                "device": str(self.phi.device)}

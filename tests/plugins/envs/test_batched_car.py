@@ -68,7 +68,7 @@ def test_time_limit_truncates():
     """An episode that neither collides nor succeeds is truncated after max_episode_steps."""
     env = BatchedCarEnv(num_envs=1, max_episode_steps=5)
     env.reset(seed=0)
-    for step in range(5):
+    for _ in range(5):
         _, _, terminated, truncated, _ = env.step(np.array([[0.0, 0.0]]))
     assert truncated[0] and not terminated[0]
 

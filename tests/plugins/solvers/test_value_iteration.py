@@ -15,7 +15,7 @@ from ttr_core.grid import Grid
 from ttr_core.sets import Ball
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
-from ttr_plugins.solvers._common import control_set_samples
+from ttr_plugins.solvers.sampled_dynamics import control_set_samples
 from ttr_plugins.solvers.value_iteration import ValueIterationSolver
 
 torch = pytest.importorskip("torch")

@@ -33,9 +33,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-FREE, GOAL, OBSTACLE = 0, 1, 2
-BIG = 1.0e6
-"""Initial value of unsolved cells; values above BIG/2 after solving are unreachable."""
+from ttr_core.cells import BIG, FREE, GOAL, OBSTACLE  # noqa: F401 (the kernels read them as constants)
 
 
 @numba.njit(cache=True, inline="always")

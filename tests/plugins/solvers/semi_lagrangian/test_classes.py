@@ -5,7 +5,11 @@ import itertools
 import numpy as np
 
 from ttr_core.grid import Grid
-from ttr_plugins.solvers._sl_classes import StencilClasses, invariant_axes, regular_cells
+from ttr_plugins.solvers.semi_lagrangian.classes import (
+    StencilClasses,
+    invariant_axes,
+    regular_cells,
+)
 
 
 def test_invariant_axes_are_those_the_samples_do_not_vary_along():
@@ -48,7 +52,7 @@ def test_regular_cells_keep_clear_of_invariant_edges_and_obstacles():
 
 def test_slab_keeps_a_window_of_each_invariant_axis_around_the_representatives():
     """The slab's states are the grid's states at its indices, and its representatives sit at the classes' cells."""
-    from ttr_plugins.solvers._sl_classes import Slab
+    from ttr_plugins.solvers.semi_lagrangian.classes import Slab
 
     grid = Grid((0.0, -1.0, 0.0), (1.0, 1.0, 2 * np.pi), (9, 7, 6), periodic=(2,))
     classes = StencilClasses.of(grid, (True, False, False))

@@ -2,14 +2,13 @@
 
 import numpy as np
 
+from ttr_core.cells import FREE, cell_status
 from ttr_core.grid import Grid
 from ttr_core.sets import Ball, Box
 from ttr_plugins.models.dubins import DubinsCar
-from ttr_plugins.solvers import _lf_kernels as lf
-from ttr_plugins.solvers import _sl_kernels as kernels
-from ttr_plugins.solvers._common import cell_status, control_set_samples
-from ttr_plugins.solvers._sl_sampling import landing_offsets, sample_on_slab
-from ttr_plugins.solvers._sl_tables import StencilTables
+from ttr_plugins.solvers.sampled_dynamics import control_set_samples
+from ttr_plugins.solvers.semi_lagrangian.landing import landing_offsets, sample_on_slab
+from ttr_plugins.solvers.semi_lagrangian.stencils import CLASS, REBUILD, StencilTables
 
 
 def _tables(cfl):
@@ -27,7 +26,7 @@ def _tables(cfl):
 def _reads(grid, classes, tables, cell):
     """The cells the stencils of ``cell`` read, from whichever table it uses."""
     row = tables.cell_row[cell]
-    if row == kernels.CLASS:
+    if row == CLASS:
         cls = int(np.dot(np.unravel_index(cell, grid.shape), classes.class_strides))
         off, _, nnz, tau = tables.class_stencils
         return {cell + int(off[cls, k, j]) for k in range(nnz.shape[1]) if np.isfinite(tau[cls, k])
@@ -40,20 +39,20 @@ def test_reader_lists_cover_every_reader_and_are_exact_inside():
     """Unlocking a cell's reader lists reaches every cell that reads it; away from edges, no other cell."""
     for cfl in (1.0, 2.0):
         grid, status, classes, tables = _tables(cfl)
-        assert (tables.cell_row != kernels.REBUILD)[status == lf.FREE].all()
+        assert (tables.cell_row != REBUILD)[status == FREE].all()
         readers = {j: set() for j in range(grid.size)}
         deep_cells = 0
-        for i in np.flatnonzero(status == lf.FREE):
+        for i in np.flatnonzero(status == FREE):
             for j in _reads(grid, classes, tables, int(i)):
                 readers[j].add(int(i))
         for j in range(grid.size):
             cls = int(np.dot(np.unravel_index(j, grid.shape), classes.class_strides))
             listed = {j + int(o) for o in tables.dep_off[tables.dep_start[cls] : tables.dep_start[cls + 1]]}
-            listed = {i for i in listed if 0 <= i < grid.size and status[i] == lf.FREE}
+            listed = {i for i in listed if 0 <= i < grid.size and status[i] == FREE}
             listed |= {int(i) for i in tables.readers[tables.reader_start[j] : tables.reader_start[j + 1]]}
             assert readers[j] <= listed, (cfl, j)
             index = np.unravel_index(j, grid.shape)
-            deep = 3 <= index[0] < grid.shape[0] - 3 and (tables.cell_row[list(listed)] == kernels.CLASS).all()
+            deep = 3 <= index[0] < grid.shape[0] - 3 and (tables.cell_row[list(listed)] == CLASS).all()
             if deep:
                 deep_cells += 1
                 assert listed == readers[j], (cfl, j)

@@ -1,4 +1,4 @@
-"""Stencil classes: cells whose semi-Lagrangian stencils are translates of each other.
+"""Stage 1 of a semi-Lagrangian solve: stencil classes, cells whose stencils are translates of each other.
 
 Where the sampled dynamics do not depend on a grid axis (the Dubins car's ``x``
 and ``y``, the quadrotor subsystem's position), every cell along that axis
@@ -12,7 +12,7 @@ from the edges (and periodic seams) of the invariant axes, and no obstacle
 within ``radius`` cells. Other cells rebuild their stencil at each visit from
 the same offsets, with edge clamping and the obstacle rule. Reversing the class
 stencils gives each class its *dependents*, the cells that read it
-(:func:`~ttr_plugins.solvers._sl_readers.build_dependents`): a change unlocks
+(:func:`~ttr_plugins.solvers.semi_lagrangian.readers.build_dependents`): a change unlocks
 exactly those, unless an irregular cell lies within ``radius`` of it.
 """
 
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from ttr_core.grid import Grid
@@ -184,3 +185,21 @@ def regular_cells(grid: Grid, obstacle: np.ndarray, invariant: tuple[bool, ...],
             edge[axis] = np.r_[0:margin, grid.shape[axis] - margin : grid.shape[axis]]
             regular[tuple(edge)] = False
     return regular.ravel()
+
+
+@numba.njit(cache=True)
+def unravel(flat, shape, out):
+    """C-order index of ``flat`` into ``out`` (int64, shape ``(d,)``)."""
+    rest = flat
+    for i in range(shape.shape[0] - 1, -1, -1):
+        out[i] = rest % shape[i]
+        rest //= shape[i]
+
+
+@numba.njit(cache=True, inline="always")
+def class_of(cur, class_strides):
+    """Class index of the cell at index ``cur``: ``sum_k cur_k class_strides_k`` (no temporary array)."""
+    cls = 0
+    for k in range(cur.shape[0]):
+        cls += cur[k] * class_strides[k]
+    return cls

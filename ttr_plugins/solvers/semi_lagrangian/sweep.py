@@ -1,4 +1,4 @@
-"""Compiled Gauss-Seidel semi-Lagrangian sweeps for the stationary TTR equation.
+"""Stage 4 of a semi-Lagrangian solve: the compiled Gauss-Seidel sweeps, and the run that calls them.
 
 One call of :func:`sweep` visits every free cell once in one of the ``2^d``
 orderings and applies the dynamic-programming form of Eq. (HJPDE),
@@ -7,7 +7,7 @@ orderings and applies the dynamic-programming form of Eq. (HJPDE),
 
 where ``I`` is multilinear interpolation, ``y_k(s) = s + delta_k`` is the landing
 point of control ``a_k`` after ``tau_k`` (offsets from
-:func:`~ttr_plugins.solvers._sl_sampling.landing_offsets`), and ``tau_k`` is
+:func:`~ttr_plugins.solvers.semi_lagrangian.landing.landing_offsets`), and ``tau_k`` is
 the time to cross exactly ``cfl`` cells along the fastest dimension, so every
 landing point lies within the ``(2 ceil(cfl) + 1)^d`` block of cells around ``s``.
 The cell's own interpolation weight ``w`` is solved exactly:
@@ -21,7 +21,7 @@ Obstacles: a control whose landing stencil touches an obstacle cell is not
 allowed, so paths never cut through or past obstacle cells (with ``cfl <= 1``).
 
 Stencils are stored once per class of translated cells
-(:mod:`~ttr_plugins.solvers._sl_classes`), once per cell for the cells near an
+(:mod:`~ttr_plugins.solvers.semi_lagrangian.classes`), once per cell for the cells near an
 edge of an invariant axis or an obstacle, and rebuilt at each visit when they do
 not fit in memory. Locking: a cell is recomputed only after a cell that its
 stencils read changed by more than ``lock_tol`` (reader lists), or, near cells
@@ -32,14 +32,26 @@ used only when no control has a fully reached stencil (see :func:`_best_value`).
 
 from __future__ import annotations
 
+import itertools
+from typing import NamedTuple
+
 import numba
 import numpy as np
 
-from ttr_plugins.solvers._lf_kernels import BIG, FREE
-from ttr_plugins.solvers._sl_stencils import _cell_stencils
+from ttr_core.cells import BIG, FREE
+from ttr_core.solver import SolverRun
+from ttr_plugins.solvers.semi_lagrangian.stencils import CLASS, StencilTables, cell_stencils
 
-CLASS, REBUILD = -1, -2
-"""``cell_row`` codes: the cell shares its class stencil, or rebuilds its stencil at each visit."""
+
+class Landing(NamedTuple):
+    """Where each class's controls land (stage 2), as the sweep reads it."""
+
+    class_strides: np.ndarray
+    """``(d,)`` int64: a cell's class is ``sum_k index_k class_strides_k``."""
+    delta: np.ndarray
+    """``(C, K, d)`` landing offsets in index units."""
+    step: np.ndarray
+    """``(C, K)`` time steps (inf: the control does not move)."""
 
 
 @numba.njit(cache=True, inline="always")
@@ -48,7 +60,7 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 
     Control ``k`` has ``nnz[k]`` corners; corner ``j`` is cell ``base + idx[k, j]``
     (``base`` 0 for flat indices, the cell itself for class offsets), with the
-    normalised weights of :func:`~ttr_plugins.solvers._sl_stencils._cell_stencils`.
+    normalised weights of :func:`~ttr_plugins.solvers.semi_lagrangian.stencils.cell_stencils`.
     Controls whose stencil touches an unreached cell (phi >= BIG/2) count only when
     no control has a fully reached stencil: every candidate is a Bellman update of
     an upper bound, so phi stays an upper bound either way. The taint
@@ -85,11 +97,18 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 
 
 @numba.njit(cache=True, nogil=True)
-def sweep(phi, taint, status, active, cell_row, near_rebuild, shape, strides, periodic, class_strides, delta, step,
-          corner_off, corner_w, nnz, tau, cell_idx, cell_w, cell_nnz, cell_tau, dep_start, dep_off, reader_start,
-          readers, ascending, lock_tol, radius, axis_only):
+def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
     (BIG when a cell was reached for the first time).
+
+    Args:
+        phi, taint: ``(N,)`` values and taints, updated in place.
+        status, active: ``(N,)`` cell status and the cells still to visit (cleared on visit).
+        near_rebuild: ``(N,)`` cells that unlock their block (or axes) instead of reader lists.
+        layout: the grid's :class:`~ttr_core.grid.KernelLayout`.
+        landing: the classes' :class:`Landing`.
+        tables: the :class:`~ttr_plugins.solvers.semi_lagrangian.stencils.StencilTables`.
+        ascending: ``(d,)`` bool, the ordering; lock_tol, radius, axis_only: the locking rule.
 
     A cell with ``cell_row`` CLASS reads its class's stencil (``corner_off`` offsets,
     ``corner_w``, ``nnz``, ``tau``); one with a row ``>= 0`` its own precomputed
@@ -101,6 +120,12 @@ def sweep(phi, taint, status, active, cell_row, near_rebuild, shape, strides, pe
     read it (``reader_start``/``readers``); where ``near_rebuild``, its whole block
     (or axes) instead.
     """
+    shape, strides, periodic = layout
+    class_strides, delta, step = landing
+    corner_off, corner_w, nnz, tau = tables.class_stencils
+    cell_idx, cell_w, cell_nnz, cell_tau = tables.cell_stencils
+    cell_row, dep_start, dep_off = tables.cell_row, tables.dep_start, tables.dep_off
+    reader_start, readers = tables.reader_start, tables.readers
     d = shape.shape[0]
     n_cells = phi.shape[0]
     n_controls = step.shape[1]
@@ -149,7 +174,7 @@ def sweep(phi, taint, status, active, cell_row, near_rebuild, shape, strides, pe
                 best, best_taint = _best_value(phi, taint, 0, cell_idx[row], cell_w[row], cell_nnz[row], cell_tau[row],
                                                phi0, taint[flat])
             else:
-                _cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,
+                cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,
                                idx_buf, w_buf, nnz_buf, tau_buf, lo_buf, hi_buf, frac_buf)
                 best, best_taint = _best_value(phi, taint, 0, idx_buf, w_buf, nnz_buf, tau_buf, phi0, taint[flat])
             if best >= phi0:
@@ -260,3 +285,52 @@ def _activate_block(cur, shape, strides, periodic, status, active, radius):
             idx += j * strides[i]
         if ok and status[idx] == FREE:
             active[idx] = True
+
+
+class SemiLagrangianRun(SolverRun):
+    """One semi-Lagrangian solve: sweeps over the ``2^d`` orderings with exact reader locking.
+
+    With axis locking a sweep that leaves no cell active is verified by one sweep over
+    every free cell, since axis locking can miss a diagonal dependant.
+    """
+
+    stages = ("semi-Lagrangian",)
+    cap_name = "max_sweeps"
+    advice = "raise max_sweeps or tol"
+
+    def __init__(self, phi: np.ndarray, status: np.ndarray, layout: tuple, landing: Landing, tables: StencilTables,
+                 near_rebuild: np.ndarray, locking: str, radius: int, tol: float, max_sweeps: int,
+                 taint_tol: float, stats: dict) -> None:
+        self.phi, self.status, self.layout, self.landing, self.tables = phi, status, layout, landing, tables
+        self.near_rebuild, self.locking, self.radius, self.tol = near_rebuild, locking, radius, tol
+        self.max_iterations, self.taint_tol, self._stats = max_sweeps, taint_tol, stats
+        self.free = status == FREE
+        self.active = self.free.copy()
+        self.taint = np.where(self.free, 1.0, 0.0)
+        self.orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=len(layout[0]))]
+        self.verifying = False
+
+    def iterate(self, n: int) -> tuple[float, bool]:
+        change = float(sweep(self.phi, self.taint, self.status, self.active, self.near_rebuild, self.layout,
+                             self.landing, self.tables, self.orderings[(n - 1) % len(self.orderings)], self.tol,
+                             self.radius, self.locking == "axes"))
+        if self.active.any():
+            self.verifying = False
+            return change, False
+        if self.locking != "axes" or (self.verifying and change <= self.tol):
+            return change, True
+        self.active[:] = self.free  # verify with one sweep over every cell
+        self.verifying = True
+        return change, False
+
+    def values(self) -> np.ndarray:
+        # phi = legit part + taint * BIG (the update is linear). Read the scheme as a Markov chain:
+        # taint is the chance of ending in a never-reached cell, so a cell is unreachable when that
+        # chance exceeds taint_tol, and otherwise its time is the legit part given it does not.
+        return (self.phi - self.taint * BIG) / np.maximum(1.0 - self.taint, 1e-12)
+
+    def unreachable(self) -> np.ndarray:
+        return self.taint > self.taint_tol
+
+    def stats(self, iterations: dict[str, int]) -> dict:
+        return {"sweeps": iterations[self.stages[0]], **self._stats}

@@ -4,9 +4,9 @@ The same fixed point as :mod:`~ttr_plugins.solvers.value_iteration`
 (``phi(s) = min_a [tau + phi(s + tau f(s, a))]``), but swept in place over the
 ``2^d`` orderings like the Lax-Friedrichs solver, with per-control steps that
 cross ``cfl`` cells, the cell's own weight solved exactly, one stencil per
-translation class (:mod:`~ttr_plugins.solvers._sl_classes`), and exact reader
-locking. See :mod:`ttr_plugins.solvers._sl_kernels` for the update, edges and
-obstacles.
+translation class (:mod:`~ttr_plugins.solvers.semi_lagrangian.classes`), and exact
+reader locking. See :mod:`ttr_plugins.solvers.semi_lagrangian.sweep` for the update,
+edges and obstacles.
 
 Unlike Lax-Friedrichs sweeping it has no artificial dissipation, so it neither
 slows down on stiff models (the planar quadrotor's ``l / I_yy = 16.7``) nor
@@ -23,25 +23,21 @@ Example:
 
 from __future__ import annotations
 
-import itertools
-import warnings
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
+from ttr_core.cells import FREE, initial_values
 from ttr_core.dynamics import Dynamics
-from ttr_core.errors import NotConvergedWarning
 from ttr_core.grid import Grid
 from ttr_core.sets import Set
-from ttr_core.solver import ProgressCallback, SolveProgress, Solver, check_setting
-from ttr_core.ttr import TTRFunction
-from ttr_plugins.solvers import _lf_kernels as lf
-from ttr_plugins.solvers import _sl_kernels as kernels
-from ttr_plugins.solvers._common import cell_status, control_set_samples, goal_extension
-from ttr_plugins.solvers._sl_classes import dilate
-from ttr_plugins.solvers._sl_sampling import landing_offsets, sample_on_slab
-from ttr_plugins.solvers._sl_tables import StencilTables
+from ttr_core.solver import Solver, check_setting
+from ttr_plugins.solvers.sampled_dynamics import control_set_samples
+from ttr_plugins.solvers.semi_lagrangian.classes import dilate
+from ttr_plugins.solvers.semi_lagrangian.landing import landing_offsets, sample_on_slab
+from ttr_plugins.solvers.semi_lagrangian.stencils import REBUILD, StencilTables
+from ttr_plugins.solvers.semi_lagrangian.sweep import Landing, SemiLagrangianRun
 
 
 @dataclass(frozen=True)
@@ -103,72 +99,26 @@ class SemiLagrangianSolver(Solver):
     Settings: ClassVar[type] = SemiLagrangianSettings
     parallel_subsystems: ClassVar[bool] = True
 
-    def _solve(
-        self,
-        model: Dynamics,
-        grid: Grid,
-        goal: Set,
-        obstacles: Set | None,
-        settings: SemiLagrangianSettings,
-        progress: ProgressCallback | None,
-    ) -> TTRFunction:
-        states = grid.states()
-        status = cell_status(grid, states, goal, obstacles)
+    def _start(self, model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray,
+               settings: SemiLagrangianSettings) -> SemiLagrangianRun:
         controls = control_set_samples(model, settings.control_samples)
-        n, n_controls = grid.ndim, len(controls)
         radius = int(np.ceil(settings.cfl))
+        # stage 1-2: stencil classes, f on their slab, and where each control lands
         invariant, classes, slab, samples = sample_on_slab(model, grid, states, controls, window=radius + 1)
         delta, step = landing_offsets(samples, slab, grid.spacing, controls, settings.cfl, settings.integrator)
         del samples
-        phi = np.where(status == lf.GOAL, 0.0, lf.BIG)
-        if settings.goal_boundary == "subcell":
-            phi[status == lf.GOAL] = goal_extension(model, grid, goal, states, status)
-        del states
-        free = status == lf.FREE
-        active = free.copy()
-        taint = np.where(free, 1.0, 0.0)
-        shape, strides, periodic = grid.kernel_layout()
-        orderings = [np.array(o, dtype=np.bool_) for o in itertools.product((True, False), repeat=n)]
+        phi = initial_values(model, grid, goal, states, status, settings.goal_boundary == "subcell")
+        # stage 3: the stencil tables and reader lists
         tables = StencilTables.build(grid, status, classes, invariant, delta, step, radius, settings.stencil_memory_mb)
         locking = settings.locking if settings.locking != "auto" else "readers"
         if locking == "readers" and tables.precomputed:  # cells that rebuild their stencils have no reader lists
-            near_rebuild = dilate(grid, (tables.cell_row == kernels.REBUILD) & free, radius)
+            near_rebuild = dilate(grid, (tables.cell_row == REBUILD) & (status == FREE), radius)
         else:  # every cell unlocks its block (or axes)
             near_rebuild = np.ones(grid.size, dtype=np.bool_)
-            locking = locking if locking != "readers" else ("block" if n <= 3 else "axes")
-        converged, change, verifying = False, float("inf"), False
-        for sweep in range(1, settings.max_sweeps + 1):
-            change = kernels.sweep(
-                phi, taint, status, active, tables.cell_row, near_rebuild, shape, strides, periodic,
-                classes.class_strides, delta, step, *tables.class_stencils, *tables.cell_stencils,
-                tables.dep_start, tables.dep_off, tables.reader_start, tables.readers,
-                orderings[(sweep - 1) % len(orderings)], settings.tol, radius, locking == "axes",
-            )  # fmt: skip
-            if progress is not None:
-                progress(SolveProgress(sweep, float(change), settings.max_sweeps, "semi-Lagrangian"))
-            if not active.any():
-                if locking != "axes" or (verifying and change <= settings.tol):
-                    converged = True
-                    break
-                # axis locking can miss a diagonal dependant: verify with one sweep over every cell
-                active[:] = free
-                verifying = True
-            else:
-                verifying = False
-        if not converged:
-            warnings.warn(
-                f"semi_lagrangian did not converge in max_sweeps={settings.max_sweeps} sweeps "
-                f"(last max change {change:.3g} > tol {settings.tol:g}); raise max_sweeps or tol",
-                NotConvergedWarning,
-                stacklevel=3,
-            )
-        # phi = legit part + taint * BIG (the update is linear). Read the scheme as a Markov chain:
-        # taint is the chance of ending in a never-reached cell, so a cell is unreachable when that
-        # chance exceeds taint_tol, and otherwise its time is the legit part given it does not.
-        tainted = taint > settings.taint_tol
-        phi = (phi - taint * lf.BIG) / np.maximum(1.0 - taint, 1e-12)
-        phi[status == lf.GOAL] = 0.0
-        values = np.where(tainted | (status == lf.OBSTACLE), np.inf, phi)
-        stats = {"sweeps": sweep, "controls": n_controls, "precomputed_stencils": tables.precomputed,
+            locking = locking if locking != "readers" else ("block" if grid.ndim <= 3 else "axes")
+        stats = {"controls": len(controls), "precomputed_stencils": tables.precomputed,
                  "stencil_classes": classes.count, "invariant_axes": [k for k, inv in enumerate(invariant) if inv]}
-        return TTRFunction(values.reshape(grid.shape), grid, {"solve_stats": stats})
+        # stage 4: the sweeps
+        return SemiLagrangianRun(phi, status, grid.kernel_layout(), Landing(classes.class_strides, delta, step),
+                                 tables, near_rebuild, locking, radius, settings.tol, settings.max_sweeps,
+                                 settings.taint_tol, stats)

@@ -4,7 +4,7 @@ Locking recomputes a cell only after a cell it reads has changed. Reversing the
 stencils gives that set exactly: :func:`build_dependents` reverses the class
 stencils (one list of offsets per class, valid for every cell that shares its
 class stencil), :func:`build_cell_readers` the stencils of the cells that keep
-their own. :func:`~ttr_plugins.solvers._sl_kernels.sweep` unlocks both lists.
+their own. :func:`~ttr_plugins.solvers.semi_lagrangian.sweep.sweep` unlocks both lists.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ttr_plugins.solvers._sl_stencils import class_of, unravel
+from ttr_plugins.solvers.semi_lagrangian.classes import class_of, unravel
 
 
 @numba.njit(cache=True, nogil=True)
