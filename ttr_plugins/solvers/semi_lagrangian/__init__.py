@@ -11,7 +11,8 @@ Python that calls it:
    the landing points, per class and per cell, with the reader lists for locking
    (:mod:`~ttr_plugins.solvers.semi_lagrangian.readers`);
 4. :mod:`~ttr_plugins.solvers.semi_lagrangian.sweep`: the Gauss-Seidel sweeps until phi
-   converges.
+   converges (:mod:`~ttr_plugins.solvers.semi_lagrangian.locking`: block and axis
+   unlocking where there are no reader lists).
 
 :mod:`~ttr_plugins.solvers.semi_lagrangian.solver` holds the settings and chains the
 stages in the skeleton of :class:`~ttr_core.solver.Solver`.

@@ -40,6 +40,12 @@ import numpy as np
 
 from ttr_core.cells import BIG, FREE
 from ttr_core.solver import SolverRun
+from ttr_plugins.solvers.semi_lagrangian.locking import (
+    activate_axes,
+    activate_block,
+    axis_offsets,
+    block_offsets,
+)
 from ttr_plugins.solvers.semi_lagrangian.stencils import CLASS, StencilTables, cell_stencils
 
 
@@ -138,7 +144,7 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
     lo_buf = np.empty(d, dtype=np.int64)
     hi_buf = np.empty(d, dtype=np.int64)
     frac_buf = np.empty(d)
-    block_offsets = _axis_offsets(shape, strides, radius) if axis_only else _block_offsets(shape, strides, radius)
+    unlock_offsets = axis_offsets(shape, strides, radius) if axis_only else block_offsets(shape, strides, radius)
     max_change = 0.0
     last = d - 1
     row_length = shape[last]
@@ -201,90 +207,15 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
                 if cur[k] < radius or cur[k] >= shape[k] - radius:
                     interior = False
             if interior:
-                for o in block_offsets:
+                for o in unlock_offsets:
                     j = flat + o
                     if status[j] == FREE:
                         active[j] = True
             elif axis_only:
-                _activate_axes(cur, shape, strides, periodic, status, active, radius)
+                activate_axes(cur, shape, strides, periodic, status, active, radius)
             else:
-                _activate_block(cur, shape, strides, periodic, status, active, radius)
+                activate_block(cur, shape, strides, periodic, status, active, radius)
     return max_change
-
-
-@numba.njit(cache=True)
-def _axis_offsets(shape, strides, radius):
-    """Flat offsets of the cells up to ``radius`` steps along each axis of an interior cell."""
-    d = shape.shape[0]
-    offsets = np.empty(2 * radius * d, dtype=np.int64)
-    k = 0
-    for i in range(d):
-        for step in range(1, radius + 1):
-            offsets[k] = step * strides[i]
-            offsets[k + 1] = -step * strides[i]
-            k += 2
-    return offsets
-
-
-@numba.njit(cache=True, inline="always")
-def _activate_axes(cur, shape, strides, periodic, status, active, radius):
-    """Unlock the free cells up to ``radius`` steps along each axis from ``cur`` (edges and seams)."""
-    d = shape.shape[0]
-    base = 0
-    for i in range(d):
-        base += cur[i] * strides[i]
-    for i in range(d):
-        for step in range(1, radius + 1):
-            for sign in (-1, 1):
-                j = cur[i] + sign * step
-                if periodic[i]:
-                    j = j % shape[i]
-                elif j < 0 or j >= shape[i]:
-                    continue
-                idx = base + (j - cur[i]) * strides[i]
-                if status[idx] == FREE:
-                    active[idx] = True
-
-
-@numba.njit(cache=True)
-def _block_offsets(shape, strides, radius):
-    """Flat offsets of the (2 radius + 1)^d block around an interior cell."""
-    d = shape.shape[0]
-    width = 2 * radius + 1
-    total = width**d
-    offsets = np.empty(total, dtype=np.int64)
-    for code in range(total):
-        rest = code
-        o = 0
-        for i in range(d):
-            o += (rest % width - radius) * strides[i]
-            rest //= width
-        offsets[code] = o
-    return offsets
-
-
-@numba.njit(cache=True, inline="always")
-def _activate_block(cur, shape, strides, periodic, status, active, radius):
-    """Unlock every free cell of the (2 radius + 1)^d block around ``cur``."""
-    d = shape.shape[0]
-    width = 2 * radius + 1
-    total = width**d
-    for code in range(total):
-        rest = code
-        idx = 0
-        ok = True
-        for i in range(d):
-            o = rest % width - radius
-            rest //= width
-            j = cur[i] + o
-            if periodic[i]:
-                j = j % shape[i]
-            elif j < 0 or j >= shape[i]:
-                ok = False
-                break
-            idx += j * strides[i]
-        if ok and status[idx] == FREE:
-            active[idx] = True
 
 
 class SemiLagrangianRun(SolverRun):
