@@ -1,56 +1,213 @@
-"""Per-step overhead of TTRReward and batched TTR lookup throughput.
+"""Per-step overhead of the TTR reward wrappers, quiet and on a busy machine, and batched lookup throughput.
 
-Prints the raw env's step time (the baseline) and the wrapped env's, from the same run,
-and the states per second of a batched lookup on a 3-D grid.
+The matrix: each state source (obs, info, attr, callable) x each event source (info,
+ttr_goal, none) with the ``ttr`` transform, and each registered transform with the obs
+state and info events, on ``TTRPoint-v0`` (a numpy env of about 10-50 us per step). Every
+cell reports the wrapped env's step time minus the raw env's, both measured in the same
+run, interleaved. It runs twice: on a quiet machine, and with ``--load`` CPU-bound
+processes that the benchmark starts itself (a learner keeps the cores busy during
+training). torch is imported first, as in a training script. Then the batched numpy lookup
+on a 3-D grid, quiet and under load.
 
-Run: python benchmarks/wrapper_overhead.py
+Run: python benchmarks/wrapper_overhead.py [--load 2] [--steps 3000] [--quick]
 """
 
 from __future__ import annotations
 
+import argparse
+import multiprocessing as mp
+import statistics
+import sys
 import time
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 
-import ttr_plugins.envs  # noqa: F401
-from ttr_adapters.gymnasium import TTRReward
-from ttr_core import Grid, TTRFunction
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-CONFIG = Path(__file__).resolve().parents[1] / "examples" / "point_ttr.yaml"
+import torch  # noqa: E402,F401  (imported as in a training script: its thread pools exist)
+import gymnasium as gym  # noqa: E402
+
+import ttr_plugins.envs  # noqa: E402,F401
+from ttr_adapters.gymnasium import TTRReward, TTRRewardVector  # noqa: E402
+from ttr_core import Grid, TTRFunction  # noqa: E402
+from ttr_core.registry import get_registry  # noqa: E402
+from ttr_plugins.envs.point import PointGoalEnv  # noqa: E402
+
+GOAL_US = 15.0
 
 
-def steps_per_second(env: gym.Env, n: int = 20000) -> float:
+class PointWithInfo(PointGoalEnv):
+    """TTRPoint with its state also in ``info["state"]`` (the raw baseline uses it too)."""
+
+    def step(self, action):  # noqa: ANN001, ANN201
+        obs, reward, terminated, truncated, info = super().step(action)
+        info["state"] = self.state
+        return obs, reward, terminated, truncated, info
+
+
+def point_state(env, obs, info):  # noqa: ANN001, ANN201
+    """The ``callable`` state source of the benchmark."""
+    return env.unwrapped.state
+
+
+STATE_SOURCES = {
+    "obs": {"source": "obs", "indices": [0, 1]},
+    "info": {"source": "info", "key": "state"},
+    "attr": {"source": "attr", "path": "state"},
+    "callable": {"source": "callable", "fn": "__main__:point_state"},
+}
+EVENT_SOURCES = {
+    "info": ({"source": "info", "key": "is_success"}, {"source": "info", "key": "collision"}),
+    "ttr_goal": ({"source": "ttr_goal"}, {"source": "none"}),
+    "none": ({"source": "none"}, {"source": "none"}),
+}
+TRANSFORM_PARAMS = {
+    "distance": {"target": [0.6, 0.6]}, "distance_progress": {"target": [0.6, 0.6]},
+    "distance_potential": {"target": [0.6, 0.6]},
+}
+
+
+def config(state: dict, events: tuple[dict, dict], transform: str) -> dict:
+    return {
+        "state": state, "goal_detection": events[0], "collision_detection": events[1],
+        "transform": {"name": transform, "params": TRANSFORM_PARAMS.get(transform, {})},
+        "model": {"name": "isotropic", "params": {"dim": 2, "max_speed": 1.0}},
+        "grid": {"lower": [-1, -1], "upper": [1, 1], "shape": [41, 41]},
+        "goal": {"type": "ball", "center": [0.6, 0.6], "radius": 0.15},
+    }
+
+
+def time_steps(env: gym.Env, n: int) -> float:
+    """Seconds per step over ``n`` steps of a fixed action (resets included, as in training)."""
     env.reset(seed=0)
-    action = np.zeros(2, dtype=np.float32)
+    action = np.array([0.3, 0.2], dtype=np.float32)
     start = time.perf_counter()
     for _ in range(n):
         _, _, term, trunc, _ = env.step(action)
         if term or trunc:
             env.reset()
-    return n / (time.perf_counter() - start)
+    return (time.perf_counter() - start) / n
 
 
-def main() -> None:
-    raw = gym.make("ttr_plugins.envs:TTRPoint-v0")
-    wrapped = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG)
-    steps_per_second(wrapped, 200)  # warm up numba
-    raw_rate, wrapped_rate = steps_per_second(raw), steps_per_second(wrapped)
-    overhead_us = 1e6 * (1 / wrapped_rate - 1 / raw_rate)
-    print(f"raw env:     {raw_rate:10.0f} steps/s ({1e6 / raw_rate:.1f} us/step)")
-    print(f"TTRReward:   {wrapped_rate:10.0f} steps/s ({1e6 / wrapped_rate:.1f} us/step)")
-    print(f"overhead:    {overhead_us:.1f} us/step (goal <= 15), ratio {raw_rate / wrapped_rate:.2f}x")
+def overhead(raw: gym.Env, wrapped: gym.Env, n: int, repeats: int = 3) -> tuple[float, float]:
+    """Median raw step time and median overhead (us), raw and wrapped interleaved."""
+    raws, overheads = [], []
+    for _ in range(repeats):
+        r = time_steps(raw, n)
+        w = time_steps(wrapped, n)
+        raws.append(r)
+        overheads.append(w - r)
+    return 1e6 * statistics.median(raws), 1e6 * statistics.median(overheads)
 
+
+def busy(stop: mp.Event) -> None:
+    x = 0
+    while not stop.is_set():
+        for _ in range(100_000):
+            x += 1
+
+
+class Load:
+    """``n`` CPU-bound processes in the background while the block runs."""
+
+    def __init__(self, n: int) -> None:
+        self.n, self.stop, self.procs = n, mp.Event(), []
+
+    def __enter__(self) -> Load:
+        self.procs = [mp.Process(target=busy, args=(self.stop,), daemon=True) for _ in range(self.n)]
+        for p in self.procs:
+            p.start()
+        time.sleep(0.5)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop.set()
+        for p in self.procs:
+            p.join()
+
+
+def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float]]:
+    cells = [(s, e, "ttr") for s in STATE_SOURCES for e in EVENT_SOURCES]
+    transforms = sorted(get_registry().entries["transform"])
+    cells += [("obs", "info", t) for t in transforms if t != "ttr"]
+    if quick:
+        cells = cells[:2] + [("obs", "info", "potential")]
+    rows = []
+    for state, events, transform in cells:
+        raw = gym.wrappers.TimeLimit(PointWithInfo(), 60)
+        wrapped = TTRReward(gym.wrappers.TimeLimit(PointWithInfo(), 60),
+                            config(STATE_SOURCES[state], EVENT_SOURCES[events], transform))
+        time_steps(wrapped, 200)  # compile and warm
+        raw_us, over_us = overhead(raw, wrapped, n)
+        rows.append((state, events, transform, raw_us, over_us))
+    return rows
+
+
+def lookup_rate(n_states: int) -> tuple[float, float]:
+    """M states/s of a batched 3-D lookup: ``n_states`` at once, and one state per call (us)."""
     grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (101, 101, 64), periodic=(2,))
     ttr = TTRFunction(np.random.default_rng(0).random(grid.shape), grid)
-    states = np.random.default_rng(1).uniform(grid.lower, grid.upper, size=(10_000_000, 3))
+    states = np.random.default_rng(1).uniform(grid.lower, grid.upper, size=(n_states, 3))
     ttr(states[:1000])
     ttr(states[:10_000])  # warm both kernels: batches under 4,096 states run the serial one
     start = time.perf_counter()
     ttr(states)
-    rate = len(states) / (time.perf_counter() - start)
-    print(f"batched lookup (numba, 3-D, 10M states): {rate / 1e6:.1f} M states/s (goal >= 10)")
+    rate = n_states / (time.perf_counter() - start) / 1e6
+    one = states[:2000]
+    start = time.perf_counter()
+    for s in one:
+        ttr.evaluate_one(s)
+    return rate, 1e6 * (time.perf_counter() - start) / len(one)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--load", type=int, default=2, help="CPU-bound background processes for the busy run")
+    parser.add_argument("--steps", type=int, default=3000, help="steps per timing (median of 3)")
+    parser.add_argument("--lookup-states", type=int, default=5_000_000)
+    parser.add_argument("--quick", action="store_true", help="three cells only (a smoke run)")
+    args = parser.parse_args()
+
+    results = {"quiet": matrix(args.steps, args.quick)}
+    with Load(args.load):
+        results[f"load {args.load}"] = matrix(args.steps, args.quick)
+    print(f"TTRReward overhead per step (us; goal <= {GOAL_US:g}), TTRPoint-v0, torch imported, median of 3 x "
+          f"{args.steps} steps; raw = the unwrapped env's step time in the same run")
+    print(f"{'state':>9} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>9} | "
+          f"{'busy raw':>9} {'overhead':>9}")
+    worst = {}
+    for quiet, loaded in zip(results["quiet"], results[f"load {args.load}"], strict=True):
+        state, events, transform, raw_q, over_q = quiet
+        raw_l, over_l = loaded[3], loaded[4]
+        worst["quiet"] = max(worst.get("quiet", 0.0), over_q)
+        worst["busy"] = max(worst.get("busy", 0.0), over_l)
+        print(f"{state:>9} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:9.1f} | {raw_l:9.1f} {over_l:9.1f}")
+    print(f"worst overhead: quiet {worst['quiet']:.1f} us, busy {worst['busy']:.1f} us "
+          f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell)")
+
+    vec = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
+    raw_vec = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
+    wrapped_vec = TTRRewardVector(vec, config(STATE_SOURCES["obs"], EVENT_SOURCES["info"], "ttr"))
+    for env in (raw_vec, wrapped_vec):
+        env.reset(seed=0)
+    actions = np.tile(np.array([0.3, 0.2], dtype=np.float32), (64, 1))
+    timings = {}
+    for name, env in (("raw", raw_vec), ("wrapped", wrapped_vec)):
+        env.step(actions)
+        start = time.perf_counter()
+        for _ in range(300):
+            env.step(actions)
+        timings[name] = 1e6 * (time.perf_counter() - start) / 300 / 64
+    print(f"TTRRewardVector, 64 envs: raw {timings['raw']:.1f} us per env step, overhead "
+          f"{timings['wrapped'] - timings['raw']:.1f} us per env step")
+
+    quiet_rate, quiet_one = lookup_rate(args.lookup_states)
+    with Load(args.load):
+        busy_rate, busy_one = lookup_rate(args.lookup_states)
+    print(f"batched numpy lookup (3-D, {args.lookup_states:,} states): quiet {quiet_rate:.1f} M states/s, "
+          f"busy {busy_rate:.1f} M states/s (goal >= 20 quiet); one state per call: quiet {quiet_one:.1f} us, "
+          f"busy {busy_one:.1f} us")
 
 
 if __name__ == "__main__":

@@ -25,7 +25,9 @@ from pydantic import BaseModel
 from ttr_adapters.config import EnvTTRConfig, load_env_config
 from ttr_core.arrays import is_tensor, namespace
 from ttr_core.cache import TTRCache
+from ttr_core.config import instantiate
 from ttr_core.errors import ConfigError
+from ttr_core.hashing import canonical_json
 from ttr_core.load import load_ttr
 from ttr_core.problem import TTRProblem
 from ttr_core.registry import get_registry
@@ -51,6 +53,38 @@ def load_reference(reference: str | os.PathLike) -> Any:
             "`ttr cache list` shows the keys", field="ttr", value=str(reference),
         )  # fmt: skip
     return found
+
+
+def check_pinned(ttr: Any, problem: TTRProblem) -> None:
+    """Check a pinned TTR against the config's problem: state dimension, grid, model, goal, obstacles.
+
+    Only what the artifact records is compared (a hand-built ``TTRFunction`` has a grid but no model).
+
+    Raises:
+        ConfigError: field ``ttr``, naming each part that differs, with both values.
+    """
+    expected = {
+        "grid": problem.grid.to_dict(),
+        "model": {"class": problem.description()["model_class"], "params": problem.model.params()},
+        "goal": problem.goal.to_dict(),
+        "obstacles": problem.obstacles.to_dict() if problem.obstacles is not None else None,
+    }
+    metadata = getattr(ttr, "metadata", {}) or {}
+    differ = []
+    if getattr(ttr, "state_dim", problem.model.state_dim) != problem.model.state_dim:
+        differ.append(f"state dimension: the TTR has {ttr.state_dim}, the config's model {problem.model.state_dim}")
+    for part, value in expected.items():
+        if part in metadata and canonical_json(metadata[part]) != canonical_json(value):
+            differ.append(f"{part}: the TTR has {_short(metadata[part])}, the config {_short(value)}")
+    if differ:
+        raise ConfigError("ttr: the pinned TTR was not solved for this config's problem; " + "; ".join(differ)
+                          + ". Solve the config again (`ttr solve CONFIG -o FILE.npz`) or pin the matching TTR",
+                          field="ttr", value=metadata.get("content_hash"))
+
+
+def _short(value: Any, limit: int = 160) -> str:
+    text = canonical_json(value)
+    return text if len(text) <= limit else text[:limit] + "..."
 
 
 class TTRRewardFunction:
@@ -81,12 +115,15 @@ class TTRRewardFunction:
         self.problem = TTRProblem.from_config(self.config)
         if ttr is None:
             ttr = self.problem.solve_cached()[0]
-        elif isinstance(ttr, (str, os.PathLike)):
-            ttr = load_reference(ttr)
+        else:
+            if isinstance(ttr, (str, os.PathLike)):
+                ttr = load_reference(ttr)
+            check_pinned(ttr, self.problem)
         self.ttr = ttr
         if transform is None:
             spec = self.config.transform
-            transform = get_registry().transform(spec.name)(**spec.params)
+            transform = instantiate(get_registry().transform(spec.name), spec.params, "transform.params",
+                                    f"transform {spec.name!r}")
         self.transform = transform
         self.gamma = self.config.gamma
 

@@ -99,6 +99,8 @@ class EnvTTRConfig(TTRConfig):
     collision_detection: EventSpec = EventSpec(source="none")
     transform: TransformSpec = TransformSpec()
     gamma: float = 0.99
+    strict: bool = False
+    """Raise instead of warn on what is found only at run time (an event key that never appears in ``info``)."""
 
 
 @hookimpl

@@ -2,9 +2,12 @@
 
 * :class:`TTRReward`: one env; it needs s and s', so it is a ``gymnasium.Wrapper``,
   not a ``RewardWrapper``. It keeps the environment's reward in
-  ``info["reward_original"]`` and adds ``info["ttr"]`` and ``info["reward_shaped"]``.
+  ``info["reward_original"]`` and adds ``info["ttr"]``, ``info["reward_shaped"]``,
+  ``info["ttr/<part>"]`` for every part of the transform and, at an episode's end,
+  ``info["ttr_episode"]`` (:mod:`ttr_adapters.episodes`).
 * :class:`TTRRewardVector`: the batched version for ``gymnasium.vector`` envs,
-  correct under both autoreset modes.
+  correct under both autoreset modes, with the same keys as arrays. Both wrappers give
+  the same rewards (tested bit for bit for every transform, state source and event source).
 * :func:`make`, :func:`wrap`, :func:`wrapper_spec`: build from a config.
 
 ``gymnasium.make`` has no ``additional_wrappers`` argument in gymnasium 1.4; attach the
@@ -30,7 +33,9 @@ from pydantic import BaseModel
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
-from ttr_adapters.extract import EventDetector, StateExtractor
+from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.extract import EventDetector, StateExtractor, check_observation_indices
+from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform, Transition
 
 
@@ -38,17 +43,24 @@ class _TTRLogic:
     """Config resolution and event detection shared by both wrappers; rewards come from
     :class:`~ttr_adapters.batch.TTRRewardFunction`."""
 
-    def _setup(self, config: Any, ttr: Any, transform: RewardTransform | None) -> None:
+    def _setup(self, config: Any, ttr: Any, transform: RewardTransform | None, observation_space: Any) -> None:
         self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
         self.config: EnvTTRConfig = self.reward_fn.config
         self.problem, self.ttr, self.transform = self.reward_fn.problem, self.reward_fn.ttr, self.reward_fn.transform
         self.gamma = self.reward_fn.gamma
-        problem = self.problem
+        problem, strict = self.problem, self.config.strict
+        check_observation_indices(self.config.state, observation_space)
         self.extract = StateExtractor(self.config.state, problem.model.state_dim)
-        self.detect_goal = EventDetector(self.config.goal_detection, problem.goal, problem.grid, "goal_detection")
+        self.detect_goal = EventDetector(self.config.goal_detection, problem.goal, problem.grid, "goal_detection",
+                                         strict)
         self.detect_collision = EventDetector(
-            self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection"
+            self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection", strict
         )
+
+    def _episode_ended(self) -> None:
+        """Report event keys that never appeared during the first episode."""
+        self.detect_goal.episode_ended()
+        self.detect_collision.episode_ended()
 
     def _reward(self, env: Any, obs: Any, info: dict, states: np.ndarray, env_reward: np.ndarray,
                 terminated: np.ndarray, prev_states: Any, prev_ttr: Any, valid_prev: Any) -> tuple[Any, Any]:
@@ -97,14 +109,17 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
             recorded["ttr"] = str(ttr)
         RecordConstructorArgs.__init__(self, **recorded)
         gym.Wrapper.__init__(self, env)
-        self._setup(config, ttr, transform)
+        self._setup(config, ttr, transform, env.observation_space)
         self._prev_ttr: float | None = None
         self._prev_state: np.ndarray | None = None
+        self._episode = EpisodeSums()
+        self._part_keys: dict[str, str] = {}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         obs, info = self.env.reset(seed=seed, options=options)
         self._prev_state = self.extract(self.env, obs, info)
         self._prev_ttr = self.ttr.evaluate_one(self._prev_state)[0]
+        self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr
         return obs, info
@@ -118,13 +133,21 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         step = Transition(state, phi, goal, collided, float(reward), self._prev_ttr, outside, bool(terminated),
                           self._prev_state)
         shaped, parts = self.transform.single(step, self.gamma)
+        parts.setdefault("ttr", phi)  # as TTRRewardFunction does for the batched path
         self._prev_ttr, self._prev_state = phi, state
         info = dict(info)
         info["ttr"] = phi
-        info["reward_original"] = float(reward)
+        info["reward_original"] = step.env_reward
         info["reward_shaped"] = shaped
+        keys = self._part_keys
         for name, value in parts.items():
-            info.setdefault(f"ttr/{name}", value)
+            key = keys.get(name) or keys.setdefault(name, f"ttr/{name}")
+            if key not in info:
+                info[key] = value
+        self._episode.add(shaped, step.env_reward, parts)
+        if terminated or truncated:
+            info[EPISODE_KEY] = self._episode.pop()
+            self._episode_ended()
         return obs, shaped, terminated, truncated, info
 
 
@@ -150,41 +173,81 @@ class TTRRewardVector(VectorWrapper, _TTRLogic):
 
     def __init__(self, env: VectorEnv, config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, transform: RewardTransform | None = None) -> None:
         super().__init__(env)
-        self._setup(config, ttr, transform)
+        self._setup(config, ttr, transform, env.single_observation_space)
         self.autoreset_mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        source = self.config.state.source
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and source in ("attr", "callable"):
+            raise ConfigError(
+                f"state.source={source!r} cannot read the last state of an episode under SAME_STEP autoreset (the env "
+                "has already reset when the step returns); use source 'obs' or 'info', or a NEXT_STEP vector env",
+                field="state.source", value=source,
+            )  # fmt: skip
         self._prev_state = None
         self._prev_ttr = None
         self._needs_reset = np.zeros(env.num_envs, dtype=bool)
+        self._episode = EpisodeSums(env.num_envs)
 
     def reset(self, *, seed: Any = None, options: dict | None = None) -> tuple[Any, dict]:
         obs, info = self.env.reset(seed=seed, options=options)
         self._prev_state = self.extract(self.env, obs, info, batched=True)
         self._prev_ttr = self.ttr.evaluate(self._prev_state)[0]
         self._needs_reset[:] = False
+        self._episode.reset()
+        info = dict(info)
+        info["ttr"] = self._prev_ttr
         return obs, info
 
     def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
         obs, rewards, terminated, truncated, info = self.env.step(actions)
         states = self.extract(self.env, obs, info, batched=True)
         done = np.asarray(terminated) | np.asarray(truncated)
-        last_states = states.copy()
+        last_states, last_info = states, info
         if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
+            # the returned obs and info are the reset ones: read the step's from final_obs and final_info
+            last_states, last_info = states.copy(), _last_info(info, done)
             final = info["final_obs"]
             for j in np.flatnonzero(done):
-                last_states[j] = self.extract(self.env, final[j], {}, batched=False)
+                info_j = {k: v[j] for k, v in last_info.items() if isinstance(v, np.ndarray) and v.shape[:1] == done.shape}
+                last_states[j] = self.extract(self.env, final[j], info_j, batched=False)
         valid = ~self._needs_reset
         out, phi = self._reward(
-            self.env, obs, info, last_states, np.asarray(rewards, dtype=float), np.asarray(terminated),
+            self.env, obs, last_info, last_states, np.asarray(rewards, dtype=float), np.asarray(terminated),
             self._prev_state, self._prev_ttr, valid,
         )
-        shaped = np.where(valid, out.reward, np.asarray(rewards, dtype=float))
+        original = np.asarray(rewards, dtype=float)
+        shaped = np.where(valid, out.reward, original)
         info = dict(info)
-        info["ttr"], info["reward_original"], info["reward_shaped"] = phi, np.asarray(rewards, dtype=float), shaped
+        info["ttr"], info["reward_original"], info["reward_shaped"] = phi, original, shaped
+        parts = {name: np.where(valid, np.asarray(value, dtype=float), 0.0) for name, value in out.parts.items()}
+        for name, value in parts.items():
+            info.setdefault(f"ttr/{name}", value)
+        # a NEXT_STEP reset step belongs to no episode: it adds nothing to the sums
+        self._episode.add(np.where(valid, shaped, 0.0), np.where(valid, original, 0.0), parts)
+        if done.any():
+            info[EPISODE_KEY], info[f"_{EPISODE_KEY}"] = self._episode.pop_done(done), done.copy()
+            self._episode_ended()
         # the next step's previous state: the reset state where this step ended an episode (SAME_STEP)
         self._prev_state = states
         self._prev_ttr = self.ttr.evaluate(states)[0] if self.autoreset_mode == AutoresetMode.SAME_STEP else phi
         self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
         return obs, shaped, terminated, truncated, info
+
+
+def _last_info(info: dict, done: np.ndarray) -> dict:
+    """``info`` with the values of ``info["final_info"]`` for the envs that are ``done`` (SAME_STEP)."""
+    final = info.get("final_info")
+    if not isinstance(final, dict):
+        return info
+    merged = dict(info)
+    for key, value in final.items():
+        if key.startswith("_"):
+            continue
+        value = np.asarray(value)
+        mask = done & np.asarray(final.get(f"_{key}", done), dtype=bool)
+        base = np.array(info[key], copy=True) if key in info else np.zeros_like(value)
+        base[mask] = value[mask]
+        merged[key] = base
+    return merged
 
 
 def _make_env(spec: Any, **overrides: Any) -> gym.Env:
@@ -206,14 +269,19 @@ def wrap(env: gym.Env | VectorEnv, config: str | os.PathLike | dict | BaseModel,
     return TTRReward(env, config, **kwargs)
 
 
-def make(config: str | os.PathLike | dict | BaseModel, **env_kwargs: Any) -> gym.Env:
-    """Build the env named in ``config["env"]`` and wrap it with the TTR reward."""
+def make(config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, transform: RewardTransform | None = None,
+         **env_kwargs: Any) -> gym.Env:
+    """Build the env named in ``config["env"]`` and wrap it with the TTR reward.
+
+    Args:
+        config: the env-wrapping config.
+        ttr, transform: passed to :class:`TTRReward` (a pinned TTR, a transform object).
+        **env_kwargs: passed to the env's constructor, over ``env.kwargs`` of the config.
+    """
     cfg = load_env_config(config)
     if cfg.env is None:
-        from ttr_core.errors import ConfigError
-
         raise ConfigError("config has no 'env' section; add env: {id: ...} or use wrap(env, config)", field="env", value=None)
-    return TTRReward(_make_env(cfg.env, **env_kwargs), config)
+    return TTRReward(_make_env(cfg.env, **env_kwargs), config, ttr=ttr, transform=transform)
 
 
 def wrapper_spec(config: str | os.PathLike | dict | BaseModel) -> WrapperSpec:

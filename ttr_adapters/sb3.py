@@ -32,13 +32,12 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize
 
 from ttr_adapters.batch import TTRRewardFunction
-from ttr_adapters.extract import StateExtractor
+from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.extract import EventDetector, StateExtractor, check_observation_indices
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform
 
-EPISODE_KEY = "ttr_episode"
-"""``infos[i][EPISODE_KEY]``: at an episode's end, the episode's sums of ``shaped``,
-``original`` and every reward part."""
+__all__ = ["EPISODE_KEY", "TTRLoggerCallback", "VecTTRReward", "VectorEnvToSB3"]
 
 
 def _find_wrapper(venv: Any, kind: type) -> Any:
@@ -82,10 +81,16 @@ class VecTTRReward(VecEnvWrapper):
                 "(or the gymnasium wrapper ttr_adapters.TTRReward inside each env)",
                 field="state.source", value=self.config.state.source,
             )  # fmt: skip
-        self.extract = StateExtractor(self.config.state, self.reward_fn.problem.model.state_dim)
+        check_observation_indices(self.config.state, venv.observation_space)
+        problem = self.reward_fn.problem
+        self.extract = StateExtractor(self.config.state, problem.model.state_dim)
+        self.detectors = {
+            which: EventDetector(getattr(self.config, which), region, problem.grid, which, self.config.strict)
+            for which, region in (("goal_detection", problem.goal), ("collision_detection", problem.obstacles))
+        }
         self._prev_states: np.ndarray | None = None
         self._prev_ttr: np.ndarray | None = None
-        self._sums: dict[str, np.ndarray] = {}
+        self._episode = EpisodeSums(venv.num_envs)
 
     # -- helpers -----------------------------------------------------------------------------
     def _states(self, obs: Any, infos: list[dict] | None) -> np.ndarray:
@@ -98,6 +103,10 @@ class VecTTRReward(VecEnvWrapper):
                other: np.ndarray | None = None) -> np.ndarray | None:
         spec = getattr(self.config, which)
         if spec.source == "info":
+            detector = self.detectors[which]
+            if detector.watching:
+                for info in infos:
+                    detector.watch(info)
             return np.array([bool(info.get(spec.key, False)) for info in infos])
         if spec.source == "terminated":
             return terminated & ~other if other is not None else terminated.copy()
@@ -113,7 +122,7 @@ class VecTTRReward(VecEnvWrapper):
         obs = self.venv.reset()
         self._prev_states = self._states(obs, self.venv.reset_infos if self.config.state.source == "info" else None)
         self._prev_ttr = self.reward_fn.ttr.evaluate(self._prev_states)[0]
-        self._sums = {}
+        self._episode.reset()
         return obs
 
     def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict]]:
@@ -137,17 +146,19 @@ class VecTTRReward(VecEnvWrapper):
         shaped = np.asarray(out.reward, dtype=np.float32)
         parts = {name: np.asarray(value, dtype=float) for name, value in out.parts.items()}
         parts.setdefault("reward_original", env_reward)
-        for name, value in {"shaped": shaped.astype(float), "original": env_reward, **parts}.items():
-            self._sums[name] = self._sums.get(name, np.zeros(len(states))) + value
+        self._episode.add(shaped.astype(float), env_reward, parts)
         for i, info in enumerate(infos):
             info["ttr"] = float(parts["ttr"][i])
             info["reward_original"] = float(env_reward[i])
             for name, value in parts.items():
                 info.setdefault(f"ttr/{name}", float(value[i]))
-        for i in done_index:
-            infos[i][EPISODE_KEY] = {name: float(total[i]) for name, total in self._sums.items()}
-            for total in self._sums.values():
-                total[i] = 0.0
+        if len(done_index):
+            done = np.asarray(dones, dtype=bool)
+            totals = self._episode.pop_done(done)
+            for i in done_index:
+                infos[i][EPISODE_KEY] = {name: float(total[i]) for name, total in totals.items()}
+            for detector in self.detectors.values():
+                detector.episode_ended()
         # the next step's previous state: this step's observation (the reset one where done)
         self._prev_states = states if not len(done_index) else self._states(obs, infos)
         self._prev_ttr = parts["ttr"] if not len(done_index) else self.reward_fn.ttr.evaluate(self._prev_states)[0]

@@ -19,14 +19,25 @@ Example:
 from __future__ import annotations
 
 import ast
+import dataclasses
+import difflib
 import math
 import operator
 import os
+import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    TypeAdapter,
+    ValidationError,
+    model_validator,
+)
 
 from ttr_core.errors import ConfigError
 from ttr_core.grid import Grid
@@ -175,13 +186,66 @@ def format_validation_error(exc: ValidationError, source: str) -> ConfigError:
     return ConfigError(message, field=first[0] if first else None, value=first[1] if first else None)
 
 
+class _Loader(yaml.SafeLoader):
+    """YAML 1.1 with YAML 1.2's floats: ``1e-3`` and ``5E+2`` are numbers, not strings."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
+def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) -> Any:
+    """``cls(**params)`` with the parameters validated: a dataclass's fields by type (numeric
+    strings such as ``"1e-3"`` become numbers), an unknown name named with the valid ones.
+
+    Args:
+        cls: a dataclass (validated field by field) or any callable.
+        params: the keyword parameters from the config.
+        field_path: where they sit in the config, e.g. ``"transform.params"``.
+        what: what is built, for the message, e.g. ``"transform 'ttr'"``.
+
+    Raises:
+        ConfigError: naming ``field_path.<name>``, the value and the valid parameters.
+    """
+    if dataclasses.is_dataclass(cls):
+        names = sorted(f.name for f in dataclasses.fields(cls) if f.init)
+        unknown = sorted(set(params) - set(names))
+        if unknown:
+            close = difflib.get_close_matches(unknown[0], names, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(f"{field_path}.{unknown[0]}: {what} has no parameter {unknown[0]!r}{hint}; "
+                              f"its parameters are {names}", field=f"{field_path}.{unknown[0]}",
+                              value=params[unknown[0]])
+        try:
+            return TypeAdapter(cls).validate_python(params)
+        except ValidationError as exc:
+            err = exc.errors()[0]
+            loc = ".".join(str(p) for p in err["loc"])
+            value = err.get("input")
+            raise ConfigError(f"{field_path}.{loc}: {err['msg']} (got {_short(value)}) for {what}",
+                              field=f"{field_path}.{loc}", value=value) from None
+    try:
+        return cls(**params)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{field_path}: {exc} ({what})", field=field_path, value=params) from exc
+
+
+def _short(value: Any, limit: int = 200) -> str:
+    """``repr(value)``, cut to ``limit`` characters."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 def read_yaml(source: str | os.PathLike) -> dict:
     """Read a YAML mapping from a file, with errors that name the file and line."""
     path = Path(source)
     if not path.exists():
         raise ConfigError(f"config file {str(path)!r} does not exist", field="path", value=str(path))
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as exc:
         raise ConfigError(f"config file {path} is not valid YAML: {exc}", field="path", value=str(path)) from exc
     if not isinstance(data, dict):

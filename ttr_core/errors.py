@@ -89,3 +89,7 @@ class NotConvergedWarning(UserWarning):
 class PluginWarning(UserWarning):
     """A third-party plugin was skipped (it failed to import, register or answer a hook, or
     it repeats a name); set ``TTR_STRICT_PLUGINS=1`` to make it an error."""
+
+
+class ConfigWarning(UserWarning):
+    """A config that validates but looks wrong at run time (an ``info`` key that never appears)."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -80,29 +81,29 @@ class Grid:
             if not 0 <= d < n:
                 raise InvalidGridError(f"periodic dimension {d} is out of range for a {n}-D grid")
 
-    @property
+    @cached_property
     def ndim(self) -> int:
         """Number of dimensions ``n``."""
         return len(self.shape)
 
-    @property
+    @cached_property
     def size(self) -> int:
         """Total number of grid points."""
         return int(np.prod(self.shape))
 
-    @property
+    @cached_property
     def is_periodic(self) -> tuple[bool, ...]:
         """Per-dimension flag, True where the dimension wraps around."""
         return tuple(i in self.periodic for i in range(self.ndim))
 
-    @property
+    @cached_property
     def periods(self) -> tuple[float | None, ...]:
         """Per-dimension period ``upper - lower``, or None for non-periodic dimensions."""
         return tuple(
             (hi - lo) if p else None for lo, hi, p in zip(self.lower, self.upper, self.is_periodic, strict=True)
         )
 
-    @property
+    @cached_property
     def spacing(self) -> tuple[float, ...]:
         """Distance between neighbouring points per dimension."""
         return tuple(
@@ -110,7 +111,7 @@ class Grid:
             for lo, hi, m, p in zip(self.lower, self.upper, self.shape, self.is_periodic, strict=True)
         )
 
-    @property
+    @cached_property
     def strides(self) -> tuple[int, ...]:
         """C-order element strides of a value array of shape ``shape`` (last dimension 1)."""
         strides, step = [], 1

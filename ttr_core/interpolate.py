@@ -81,13 +81,13 @@ def corner(c, base, fracs, steps):  # noqa: ANN001, ANN201
 
 
 @numba.njit(cache=True, inline="always")
-def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k):  # noqa: ANN001, ANN202
-    """phi and the outside flag of state ``k``: NaN and True for a NaN (or an infinite periodic) coordinate."""
-    ndim = states.shape[1]
+def _multilinear_point(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN202
+    """phi and the outside flag of one state ``(n,)``: NaN and True for a NaN (or an infinite periodic) coordinate."""
+    ndim = state.shape[0]
     fracs = np.empty(ndim)
     steps = np.empty(ndim, dtype=np.int64)
     for d in range(ndim):
-        x = states[k, d]
+        x = state[d]
         if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
             return np.nan, True  # no cell to read
         fracs[d] = (x - lower[d]) / spacing[d]
@@ -105,13 +105,20 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, states,
 @numba.njit(parallel=True, cache=True)
 def _parallel_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
     for k in numba.prange(states.shape[0]):
-        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k)
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states[k])
 
 
 @numba.njit(cache=True)
 def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
     for k in range(states.shape[0]):
-        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k)
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states[k])
+
+
+@numba.njit(cache=True)
+def interpolate_one(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+    """``(phi, outside)`` of one state ``(n,)`` float64, as scalars: the single-env path, with no
+    arrays to allocate for the result. ``values`` is flat; the rest as :func:`grid_arrays` gives them."""
+    return _multilinear_point(values, lower, spacing, shape, strides, periodic, state)
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -128,12 +135,12 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
     out = np.empty(states.shape[0])
     outside = np.empty(states.shape[0], dtype=np.bool_)
     kernel = _serial_kernel if states.shape[0] < PARALLEL_MIN_STATES else _parallel_kernel
-    kernel(flat, *_grid_arrays(grid), states, out, outside)
+    kernel(flat, *grid_arrays(grid), states, out, outside)
     return out, outside
 
 
 @lru_cache(maxsize=64)
-def _grid_arrays(grid: Grid) -> tuple[np.ndarray, ...]:
+def grid_arrays(grid: Grid) -> tuple[np.ndarray, ...]:
     """The kernel's per-grid arrays, built once per grid (grids are frozen and hashable)."""
     return (np.asarray(grid.lower, dtype=np.float64), np.asarray(grid.spacing, dtype=np.float64), *grid.kernel_layout())
 

@@ -15,15 +15,14 @@ Example:
 
 from __future__ import annotations
 
-import dataclasses
 import os
 from dataclasses import dataclass, field
 from typing import Any
 
-from pydantic import BaseModel, TypeAdapter, ValidationError
+from pydantic import BaseModel
 
 from ttr_core.cache import TTRCache, cache_key
-from ttr_core.config import TTRConfig, format_validation_error, load_config
+from ttr_core.config import TTRConfig, instantiate, load_config
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.dynamics import Dynamics
 from ttr_core.errors import ConfigError, SolverError
@@ -36,25 +35,7 @@ from ttr_core.solver import ProgressCallback
 def build_model(name: str, params: dict[str, Any], registry: Registry | None = None, field_path: str = "model") -> Dynamics:
     """Instantiate the registered model ``name`` with validated ``params``."""
     registry = registry or get_registry()
-    cls = registry.model(name)
-    if dataclasses.is_dataclass(cls):
-        names = {f.name for f in dataclasses.fields(cls) if f.init}
-        unknown = sorted(set(params) - names)
-        if unknown:
-            raise ConfigError(
-                f"{field_path}.params.{unknown[0]}: model {name!r} has no parameter {unknown[0]!r}; "
-                f"its parameters are {sorted(names)}",
-                field=f"{field_path}.params.{unknown[0]}",
-                value=params[unknown[0]],
-            )
-        try:
-            return TypeAdapter(cls).validate_python(params)
-        except ValidationError as exc:
-            raise format_validation_error(exc, f"({field_path}.params of model {name!r})") from None
-    try:
-        return cls(**params)
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(f"{field_path}.params: {exc}", field=f"{field_path}.params", value=params) from exc
+    return instantiate(registry.model(name), params, f"{field_path}.params", f"model {name!r}")
 
 
 def load_problem_config(source: str | os.PathLike | dict | BaseModel, registry: Registry | None = None) -> TTRConfig:

@@ -38,7 +38,7 @@ from ttr_core.artifact import (
 from ttr_core.errors import CacheError, StateShapeError
 from ttr_core.grid import Grid
 from ttr_core.hashing import array_hash
-from ttr_core.interpolate import interpolate_numpy, interpolate_torch
+from ttr_core.interpolate import grid_arrays, interpolate_numpy, interpolate_one, interpolate_torch
 
 
 class TTRFunction(TTRArtifact):
@@ -102,6 +102,7 @@ class TTRFunction(TTRArtifact):
     def _set_cap(self, cap: float) -> None:
         self.cap = cap
         self._capped = np.where(np.isfinite(self.values), self.values, cap)
+        self._one_args = (self._capped.reshape(-1), *grid_arrays(self.grid))  # the single-state kernel's
         self._torch_cache: dict[tuple, Any] = {}
 
     def _raw(self, states: Any) -> tuple[Any, Any]:
@@ -119,8 +120,7 @@ class TTRFunction(TTRArtifact):
         point = np.asarray(state, dtype=np.float64)
         if point.shape != (self.state_dim,):
             return super().evaluate_one(state)  # the general path raises the shape error
-        value, outside = interpolate_numpy(self._capped, self.grid, point.reshape(1, -1))
-        value, outside = float(value[0]), bool(outside[0])
+        value, outside = interpolate_one(*self._one_args, point)
         if outside and self.outside != "clamp":
             return super().evaluate_one(state)  # raise / cap / nan through the general path
         return value, outside

@@ -13,7 +13,7 @@ import pytest
 from ttr_core.grid import Grid
 from ttr_core.interpolate import (
     PARALLEL_MIN_STATES,
-    _grid_arrays,
+    grid_arrays,
     _parallel_kernel,
     _serial_kernel,
     interpolate_numpy,
@@ -60,8 +60,8 @@ def test_serial_and_parallel_kernels_agree_bit_for_bit():
     states = np.random.default_rng(1).uniform([-1.5, -2.5, -7], [1.5, 2.5, 7], (500, 3))
     a, b = np.empty(500), np.empty(500)
     fa, fb = np.empty(500, bool), np.empty(500, bool)
-    _serial_kernel(values, *_grid_arrays(grid), states, a, fa)
-    _parallel_kernel(values, *_grid_arrays(grid), states, b, fb)
+    _serial_kernel(values, *grid_arrays(grid), states, a, fa)
+    _parallel_kernel(values, *grid_arrays(grid), states, b, fb)
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(fa, fb)
     small, _ = interpolate_numpy(values, grid, states[:3])

@@ -1,0 +1,53 @@
+"""Episode totals of the reward terms, for loggers: what every wrapper puts in ``info`` at an episode's end.
+
+At the step that ends an episode (terminated or truncated), the wrappers add
+``info["ttr_episode"]``: the episode's sums of ``shaped`` (the reward the learner got),
+``original`` (the env's own reward) and each part of the transform (``ttr``, ``shaping``,
+``progress``, ...). They are computed inside the TTR wrapper, so they are the same whatever
+wraps the env outside (``Monitor``, ``RecordEpisodeStatistics``, ``VecNormalize``).
+Vector envs follow gymnasium's convention: ``info["ttr_episode"][name]`` is an ``(N,)``
+array, valid where the mask ``info["_ttr_episode"]`` is True.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+EPISODE_KEY = "ttr_episode"
+"""The ``info`` key of the episode totals."""
+
+
+class EpisodeSums:
+    """Running sums of the reward terms of ``num_envs`` envs (floats for one env, ``(N,)`` arrays for more)."""
+
+    def __init__(self, num_envs: int | None = None) -> None:
+        self.num_envs = num_envs
+        self.sums: dict[str, Any] = {}
+
+    def add(self, shaped: Any, original: Any, parts: dict[str, Any]) -> None:
+        """Add one step's terms: scalars for one env, ``(N,)`` arrays for a vector."""
+        sums = self.sums
+        for name, value in (("shaped", shaped), ("original", original), *parts.items()):
+            sums[name] = sums.get(name, 0.0) + value
+
+    def pop(self) -> dict[str, float]:
+        """The totals of the episode that just ended (one env), and start a new episode."""
+        totals = {name: float(value) for name, value in self.sums.items()}
+        self.sums = {}
+        return totals
+
+    def pop_done(self, done: np.ndarray) -> dict[str, np.ndarray]:
+        """The totals of the envs where ``done`` ``(N,)`` (0 elsewhere), and restart those envs' sums."""
+        totals = {}
+        for name, value in self.sums.items():
+            value = np.broadcast_to(np.asarray(value, dtype=float), done.shape).copy()
+            totals[name] = np.where(done, value, 0.0)
+            value[done] = 0.0
+            self.sums[name] = value
+        return totals
+
+    def reset(self) -> None:
+        """Forget the running sums (at a full reset)."""
+        self.sums = {}
