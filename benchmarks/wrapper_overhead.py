@@ -25,8 +25,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import torch  # noqa: E402,F401  (imported as in a training script: its thread pools exist)
 import gymnasium as gym  # noqa: E402
+import torch  # noqa: E402,F401  (imported as in a training script: its thread pools exist)
 
 import ttr_plugins.envs  # noqa: E402,F401
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector  # noqa: E402

@@ -13,9 +13,9 @@ import pytest
 from ttr_core.grid import Grid
 from ttr_core.interpolate import (
     PARALLEL_MIN_STATES,
-    grid_arrays,
     _parallel_kernel,
     _serial_kernel,
+    grid_arrays,
     interpolate_numpy,
 )
 
