@@ -45,6 +45,11 @@ class PointWithInfo(PointGoalEnv):
         info["state"] = self.state
         return obs, reward, terminated, truncated, info
 
+    def reset(self, *, seed=None, options=None):  # noqa: ANN001, ANN201
+        obs, info = super().reset(seed=seed, options=options)
+        info["state"] = self.state
+        return obs, info
+
 
 def point_state(env, obs, info):  # noqa: ANN001, ANN201
     """The ``callable`` state source of the benchmark."""

@@ -133,6 +133,8 @@ class EventDetector:
             return bool(terminated) and not other
         if src == "none":
             return False
+        if src in ("ttr_goal", "obstacles"):
+            return self.region.contains_one(self.grid.wrap(state), self.grid)
         return bool(self(env, obs, info, state[None], np.array([terminated]), np.array([other]))[0])
 
     def __call__(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:

@@ -17,6 +17,7 @@ Example:
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import ClassVar
@@ -31,10 +32,11 @@ _SET_TYPES: dict[str, type[Set]] = {}
 
 def _wrapped_difference(states: np.ndarray, ref: np.ndarray, dims: tuple[int, ...], grid: Grid | None) -> np.ndarray:
     """``states[:, dims] - ref`` with periodic dimensions wrapped into ``[-P/2, P/2)``."""
-    diff = states[:, list(dims)] - ref
-    if grid is not None:
+    diff = (states if dims == tuple(range(states.shape[1])) else states[:, list(dims)]) - ref
+    if grid is not None and grid.periodic:
+        periods = grid.periods
         for j, d in enumerate(dims):
-            period = grid.periods[d]
+            period = periods[d]
             if period is not None:
                 diff[:, j] = np.mod(diff[:, j] + period / 2, period) - period / 2
     return diff
@@ -61,6 +63,11 @@ class Set(ABC):
         """Membership of states ``(N, n)``: boolean array of shape ``(N,)``."""
         return self.signed_distance(states, grid) <= 0.0
 
+    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
+        """Membership of one state ``(n,)`` as a bool: the single-env path. Box and Ball compute it
+        in scalar arithmetic (several times faster than a batch of one); others use :meth:`contains`."""
+        return bool(self.contains(np.asarray(state, dtype=float)[None], grid)[0])
+
     def on_grid(self, grid: Grid) -> np.ndarray:
         """Membership of every grid point, boolean array of shape ``grid.shape``."""
         return self.contains(grid.states(), grid).reshape(grid.shape)
@@ -80,7 +87,8 @@ class Set(ABC):
 
     @staticmethod
     def _states(states: np.ndarray, dims: tuple[int, ...]) -> np.ndarray:
-        states = np.asarray(states, dtype=float)
+        if not (type(states) is np.ndarray and states.dtype == np.float64):
+            states = np.asarray(states, dtype=float)
         if states.ndim != 2 or (dims and states.shape[1] <= max(dims)):
             raise StateShapeError(
                 f"states must have shape (N, n) with n > {max(dims) if dims else 0}; got {states.shape}"
@@ -119,23 +127,42 @@ class Box(Set):
                 value=list(dims),
             )
 
-    def _excess(self, states: np.ndarray, grid: Grid | None) -> np.ndarray:
-        """Per constrained dimension, how far each state lies beyond the box's half-width, ``(N, len(dims))``."""
-        states = self._states(states, self.dims)
-        lower, upper = np.asarray(self.lower), np.asarray(self.upper)
-        half = (upper - lower) / 2
-        centre = (upper + lower) / 2
-        if grid is not None:  # a wrapping interval on a periodic dimension
-            for j, d in enumerate(self.dims):
-                period = grid.periods[d]
+    def _centre_half(self, grid: Grid | None) -> tuple[np.ndarray, np.ndarray]:
+        """The box's centre and half-widths on ``dims``, each ``(len(dims),)``, computed once per grid."""
+        periods = grid.periods if grid is not None else None
+        cache = self.__dict__.setdefault("_centre_half_cache", {})
+        if periods not in cache:
+            lower, upper = np.asarray(self.lower), np.asarray(self.upper)
+            half, centre = (upper - lower) / 2, (upper + lower) / 2
+            for j, d in enumerate(self.dims):  # a wrapping interval on a periodic dimension
+                period = periods[d] if periods is not None else None
                 if period is not None and lower[j] > upper[j]:
                     half[j] = (upper[j] + period - lower[j]) / 2
                     centre[j] = lower[j] + half[j]
+            cache[periods] = (centre, half)
+        return cache[periods]
+
+    def _excess(self, states: np.ndarray, grid: Grid | None) -> np.ndarray:
+        """Per constrained dimension, how far each state lies beyond the box's half-width, ``(N, len(dims))``."""
+        states = self._states(states, self.dims)
+        centre, half = self._centre_half(grid)
         return np.abs(_wrapped_difference(states, centre, self.dims, grid)) - half
 
     def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         """Membership of states ``(N, n)``, shape ``(N,)``: ``signed_distance <= 0`` without the distance."""
         return (self._excess(states, grid) <= 0.0).all(axis=1)
+
+    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
+        centre, half = self._centre_half(grid)
+        periods = grid.periods if grid is not None else None
+        for j, d in enumerate(self.dims):
+            diff = float(state[d]) - centre[j]
+            period = periods[d] if periods is not None else None
+            if period is not None:
+                diff = (diff + period / 2) % period - period / 2
+            if not abs(diff) - half[j] <= 0.0:
+                return False
+        return True
 
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         excess = self._excess(states, grid)
@@ -187,8 +214,22 @@ class Ball(Set):
 
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         states = self._states(states, self.dims)
-        diff = _wrapped_difference(states, np.asarray(self.center), self.dims, grid)
-        return np.linalg.norm(diff, axis=1) - self.radius
+        centre = self.__dict__.get("_centre_array")
+        if centre is None:
+            centre = self.__dict__.setdefault("_centre_array", np.asarray(self.center))
+        diff = _wrapped_difference(states, centre, self.dims, grid)
+        return np.sqrt(np.einsum("ij,ij->i", diff, diff)) - self.radius
+
+    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
+        periods = grid.periods if grid is not None else None
+        total = 0.0
+        for j, d in enumerate(self.dims):
+            diff = float(state[d]) - self.center[j]
+            period = periods[d] if periods is not None else None
+            if period is not None:
+                diff = (diff + period / 2) % period - period / 2
+            total += diff * diff
+        return math.sqrt(total) - self.radius <= 0.0
 
     def project(self, dims: tuple[int, ...]) -> Set:
         if not set(self.dims) <= set(dims):
@@ -232,6 +273,9 @@ class Union(_Combination):
     type_name: ClassVar[str] = "union"
     _reduce = staticmethod(lambda distances: distances.min(axis=0))
 
+    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
+        return any(s.contains_one(state, grid) for s in self.sets)
+
 
 @dataclass(frozen=True)
 class Intersection(_Combination):
@@ -239,6 +283,9 @@ class Intersection(_Combination):
 
     type_name: ClassVar[str] = "intersection"
     _reduce = staticmethod(lambda distances: distances.max(axis=0))
+
+    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
+        return all(s.contains_one(state, grid) for s in self.sets)
 
 
 @dataclass(frozen=True)

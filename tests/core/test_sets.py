@@ -66,3 +66,20 @@ def test_box_contains_agrees_with_its_signed_distance():
         np.testing.assert_array_equal(box.contains(states, grid), box.signed_distance(states, grid) <= 0.0)
     on_face = Box((-0.5, -1.0), (0.5, 1.0), dims=(0, 1)).contains(states[:50])
     np.testing.assert_array_equal(on_face, np.abs(states[:50, 1]) <= 1.0)  # the faces belong to the box
+
+
+def test_contains_one_agrees_with_contains_on_random_states():
+    """The scalar single-state membership equals the batched one for boxes, balls, wrapping boxes and combinations."""
+    import numpy as np
+
+    from ttr_core.grid import Grid
+    from ttr_core.sets import Ball, Box, Complement, Intersection, Union
+
+    grid = Grid((-1.0, -1.0, 0.0), (1.0, 1.0, 2 * np.pi), (5, 5, 8), periodic=(2,))
+    sets = [Box((-0.5, -0.2), (0.3, 0.6)), Box((5.9,), (0.4,), dims=(2,)), Ball((0.2, 0.1, 6.0), 0.7),
+            Ball((0.0,), 0.3, dims=(1,))]
+    sets += [Union(tuple(sets[:2])), Intersection((sets[0], sets[2])), Complement(sets[3])]
+    states = np.random.default_rng(0).uniform((-1.2, -1.2, -7.0), (1.2, 1.2, 14.0), size=(500, 3))
+    for s in sets:
+        batched = s.contains(states, grid)
+        assert [s.contains_one(x, grid) for x in states] == batched.tolist(), s

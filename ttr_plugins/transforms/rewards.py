@@ -13,6 +13,7 @@ device (:mod:`ttr_core.arrays`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -149,6 +150,27 @@ class DistanceReward(_EventRewards):
         weights = xp.asarray(self.weights if self.weights else [1.0] * len(self.dims), states.dtype)
         return xp.sqrt((weights * diff**2).sum(1))
 
+    def distance_one(self, state: np.ndarray) -> float:
+        """``d(s)`` of one state ``(n,)`` in scalar arithmetic (the single-env path; the same
+        operations in the same order as :meth:`distance`, so the same bits)."""
+        weights = self.weights or (1.0,) * len(self.dims)
+        total = 0.0
+        for j, d in enumerate(self.dims):
+            diff = float(state[d]) - float(self.target[j])
+            if j in self.angle_dims:
+                diff = (diff + np.pi) % (2 * np.pi) - np.pi
+            total += float(weights[j]) * (diff * diff)
+        return math.sqrt(total)
+
+    def _distance_one_pair(self, step: Transition) -> tuple[float, float]:
+        """d(s') and d(s) of one transition (d(s') where there is no previous state)."""
+        dist = self.distance_one(step.state)
+        return dist, (self.distance_one(step.prev_state) if step.prev_state is not None else dist)
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        dist = self.distance_one(step.state)
+        return self._single_with_events(step, -dist, {"distance": dist})
+
     def _distance_pair(self, batch: TransitionBatch) -> tuple[Any, Any, Any]:
         """The array namespace, d(s') and d(s) ``(N,)`` (d(s') where there is no previous state)."""
         dist = self.distance(batch.states)
@@ -251,9 +273,13 @@ class DistancePotentialShaping(DistanceReward):
         return RewardOutput(env_reward + shaping, {"distance": dist, "shaping": shaping, "reward_original": env_reward})
 
     def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        batch = step.as_batch()
-        out = self(batch, gamma)
-        return float(out.reward[0]), {name: float(np.asarray(v)[0]) for name, v in out.parts.items()}
+        dist, prev = self._distance_one_pair(step)
+        shaping = 0.0
+        if step.prev_ttr is not None:  # no shaping on the first step after a reset
+            potential_next = 0.0 if step.terminated else -self.scale * dist
+            shaping = gamma * potential_next + self.scale * prev
+        env_reward = float(step.env_reward)
+        return env_reward + shaping, {"distance": dist, "shaping": shaping, "reward_original": env_reward}
 
 
 @dataclass(frozen=True)
@@ -286,6 +312,15 @@ class TTRProgressReward(RewardTransform):
         env_reward = xp.asarray(batch.env_reward, phi.dtype)
         return RewardOutput(env_reward + progress, {"ttr": phi, "progress": progress, "reward_original": env_reward})
 
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        phi = float(step.ttr)
+        prev = float(step.prev_ttr) if step.prev_ttr is not None else phi
+        if self.cap is not None:
+            phi, prev = min(phi, self.cap), min(prev, self.cap)
+        progress = _progress_one(step, self.scale * (prev - phi))
+        env_reward = float(step.env_reward)
+        return env_reward + progress, {"ttr": phi, "progress": progress, "reward_original": env_reward}
+
 
 @dataclass(frozen=True)
 class DistanceProgressReward(DistanceReward):
@@ -309,7 +344,11 @@ class DistanceProgressReward(DistanceReward):
         env_reward = xp.asarray(batch.env_reward, dist.dtype)
         return RewardOutput(env_reward + progress, {"distance": dist, "progress": progress, "reward_original": env_reward})
 
-    single = DistancePotentialShaping.single
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        dist, prev = self._distance_one_pair(step)
+        progress = _progress_one(step, self.scale * (prev - dist))
+        env_reward = float(step.env_reward)
+        return env_reward + progress, {"distance": dist, "progress": progress, "reward_original": env_reward}
 
 
 def _progress(batch: TransitionBatch, progress: Any) -> Any:
@@ -321,3 +360,8 @@ def _progress(batch: TransitionBatch, progress: Any) -> Any:
     if batch.valid_prev is None:
         return progress
     return xp.where(batch.valid_prev, progress, 0.0)
+
+
+def _progress_one(step: Transition, progress: float) -> float:
+    """:func:`_progress` of one transition: 0 on the first step after a reset and on a collision."""
+    return 0.0 if step.collided or step.prev_ttr is None else progress
