@@ -17,8 +17,7 @@ The public API is :data:`__all__` (docs/api.md).
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from ttr_core.lazy import lazy_exports
 
 _LAZY = {
     "TTRReward": "ttr_adapters.gymnasium",
@@ -34,10 +33,4 @@ _LAZY = {
     "TTRLoggerCallback": "ttr_adapters.sb3",
 }
 
-__all__ = sorted(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'ttr_adapters' has no attribute {name!r}")
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _LAZY)

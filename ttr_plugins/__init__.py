@@ -9,8 +9,7 @@ torch, casadi nor pybullet.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from ttr_core.lazy import lazy_exports
 
 _LAZY = {
     # models
@@ -37,14 +36,4 @@ _LAZY = {
     "BatchedCarEnv": "ttr_plugins.envs.batched_car",
 }
 
-__all__ = sorted(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'ttr_plugins' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _LAZY)
