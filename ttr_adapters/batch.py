@@ -46,7 +46,7 @@ def load_reference(reference: str | os.PathLike) -> Any:
             raise ConfigError(f"ttr: no TTR file at {str(path)!r}; save one with `ttr solve CONFIG -o FILE.npz`",
                               field="ttr", value=str(reference))
         return load_ttr(path)
-    found = TTRCache().get(str(reference))
+    found = TTRCache().get(str(reference)) if TTRCache.is_key(str(reference)) else None
     if found is None:
         raise ConfigError(
             f"ttr: {str(reference)!r} is neither a .npz file nor a key in the TTR cache ({TTRCache().directory}); "

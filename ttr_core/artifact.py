@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
+import tempfile
 import zipfile
 from pathlib import Path
 from typing import Any, Literal
@@ -25,6 +27,8 @@ from ttr_core.hashing import canonical_json
 OutsidePolicy = Literal["clamp", "cap", "nan", "raise"]
 OUTSIDE_POLICIES = ("clamp", "cap", "nan", "raise")
 FORMAT_VERSION = 1
+"""The artifact file format; files record it, and a newer one is refused on load."""
+MAX_ARTIFACT_ENV = "TTR_MAX_ARTIFACT_MB"
 
 
 class TTRArtifact:
@@ -130,10 +134,13 @@ def metadata_digest(meta: dict) -> str:
 def atomic_savez(path: Path, arrays: dict[str, np.ndarray], metadata: dict) -> Path:
     """Write an ``.npz`` through a temporary file in the same folder, then rename."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    # a unique temporary name per call: threads and processes writing the same key never share one
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    tmp = Path(name)
     try:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, metadata=np.array(json.dumps(metadata, sort_keys=True)), **arrays)
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, metadata=np.array(json.dumps(metadata, sort_keys=True)),
+                     format_version=np.array(FORMAT_VERSION), **arrays)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -153,16 +160,46 @@ def read_artifact_file(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], 
     path = Path(path)
     try:
         with np.load(path, allow_pickle=False) as data:
+            _check_sizes(path, data)
             arrays = {k: data[k] for k in data.files}
         metadata = json.loads(str(arrays.pop("metadata")))
+        version = int(arrays.pop("format_version", FORMAT_VERSION))
     except FileNotFoundError:
+        raise
+    except CacheError:
         raise
     except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError, json.JSONDecodeError) as exc:
         raise CacheError(
             f"cannot read TTR file {path}: {type(exc).__name__}: {exc}. The file is truncated or "
             "corrupted; delete it (or run `ttr cache clear`) and solve again."
         ) from exc
+    if version > FORMAT_VERSION:
+        raise CacheError(f"TTR file {path} has format version {version}; this ttr-shaping reads up to "
+                         f"{FORMAT_VERSION}. Upgrade ttr-shaping, or solve again.")
     if not isinstance(metadata, dict):
         raise CacheError(f"TTR file {path} has a metadata record of type {type(metadata).__name__}, not a mapping; "
                          "it was not written by ttr-shaping. Delete it and solve again.")
     return arrays, metadata
+
+
+def max_artifact_bytes() -> int:
+    """The largest array an artifact file may hold: ``$TTR_MAX_ARTIFACT_MB`` MiB (default 16384)."""
+    return int(float(os.environ.get(MAX_ARTIFACT_ENV, "16384")) * 2**20)
+
+
+def _check_sizes(path: Path, data: Any) -> None:
+    """Refuse, before reading them, members whose header promises more bytes than the file holds
+    (a forged shape) or more than :func:`max_artifact_bytes` (a deflate bomb)."""
+    limit = max_artifact_bytes()
+    for info in data.zip.infolist():
+        if info.file_size > limit:
+            raise CacheError(f"TTR file {path}: member {info.filename} unpacks to {info.file_size:,} bytes, over the "
+                             f"limit of {limit:,} ({MAX_ARTIFACT_ENV}); delete the file or raise the limit")
+        with data.zip.open(info) as member:
+            version = np.lib.format.read_magic(member)
+            shape, _, dtype = (np.lib.format.read_array_header_1_0(member) if version == (1, 0)
+                               else np.lib.format.read_array_header_2_0(member))
+        nbytes = math.prod(shape) * dtype.itemsize
+        if nbytes > info.file_size:
+            raise CacheError(f"TTR file {path}: member {info.filename} claims shape {shape} ({nbytes:,} bytes) but "
+                             f"holds {info.file_size:,}; the file is corrupted. Delete it and solve again.")

@@ -11,6 +11,7 @@ removed and recomputed, never returned.
 from __future__ import annotations
 
 import os
+import re
 import warnings
 from pathlib import Path
 from typing import Any
@@ -23,10 +24,16 @@ from ttr_core.hashing import stable_hash
 from ttr_core.load import load_ttr
 
 CACHE_DIR_ENV = "TTR_CACHE_DIR"
+KEY_PATTERN = re.compile(r"[0-9a-f]{32}")
+"""Cache keys: :func:`cache_key` gives 32 hex digits."""
 
 
 class CacheCorruptedWarning(UserWarning):
     """A cache entry failed validation and is being recomputed."""
+
+
+class CacheWriteWarning(UserWarning):
+    """A solved TTR could not be written to the cache (read-only folder, full disk); it is returned anyway."""
 
 
 def default_cache_dir() -> Path:
@@ -53,12 +60,25 @@ class TTRCache:
     def __init__(self, directory: str | os.PathLike | None = None) -> None:
         self.directory = Path(directory) if directory is not None else default_cache_dir()
 
+    @staticmethod
+    def is_key(key: str) -> bool:
+        """True for the names the cache writes: 32 lowercase hex digits (no path separators, no dots)."""
+        return isinstance(key, str) and KEY_PATTERN.fullmatch(key) is not None
+
     def path(self, key: str) -> Path:
-        """File path of the entry ``key``."""
+        """File path of the entry ``key``.
+
+        Raises:
+            CacheError: ``key`` is not a cache key (so no path outside the cache is ever built).
+        """
+        if not self.is_key(key):
+            raise CacheError(f"{key!r} is not a TTR cache key (32 hex digits, as `ttr cache list` shows them)")
         return self.directory / f"{key}.npz"
 
     def get(self, key: str, **policies: Any) -> Any | None:
-        """The stored artifact, or None when absent or corrupted (a corrupted file is deleted)."""
+        """The stored artifact, or None when absent, not a key, or corrupted (a corrupted entry is deleted)."""
+        if not self.is_key(key):
+            return None
         path = self.path(key)
         if not path.exists():
             return None
@@ -74,11 +94,13 @@ class TTRCache:
         return artifact.save(self.path(key))
 
     def entries(self) -> list[Path]:
-        """Every stored entry."""
-        return sorted(self.directory.glob("*.npz")) if self.directory.exists() else []
+        """Every stored entry: the ``<key>.npz`` files of the folder; other files are not the cache's."""
+        if not self.directory.exists():
+            return []
+        return sorted(p for p in self.directory.glob("*.npz") if self.is_key(p.stem))
 
     def clear(self) -> int:
-        """Delete every entry; returns how many were removed."""
+        """Delete every entry the cache wrote (never another file in its folder); returns how many."""
         removed = 0
         for path in self.entries():
             path.unlink(missing_ok=True)

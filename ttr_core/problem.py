@@ -16,12 +16,13 @@ Example:
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 from pydantic import BaseModel
 
-from ttr_core.cache import TTRCache, cache_key
+from ttr_core.cache import CACHE_DIR_ENV, CacheWriteWarning, TTRCache, cache_key
 from ttr_core.config import TTRConfig, instantiate, load_config
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.dynamics import Dynamics
@@ -133,5 +134,10 @@ class TTRProblem:
         if found is not None:
             return found, True
         ttr = self.solve(progress)
-        cache.put(self.key, ttr)
+        try:
+            cache.put(self.key, ttr)
+        except OSError as exc:  # the solve is not lost because the cache cannot keep it
+            warnings.warn(f"the solved TTR could not be cached in {cache.directory} ({type(exc).__name__}: {exc}); "
+                          f"it is used without caching. Set ${CACHE_DIR_ENV} or --cache-dir to a writable folder",
+                          CacheWriteWarning, stacklevel=2)
         return (ttr.with_policy(**policies) if policies and hasattr(ttr, "with_policy") else ttr), False

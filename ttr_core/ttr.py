@@ -167,6 +167,9 @@ class TTRFunction(TTRArtifact):
             values = arrays["values"]
         except KeyError as exc:
             raise CacheError(f"TTR file {path} lacks the field {exc}; it was not written by ttr-shaping") from exc
+        except (TypeError, ValueError) as exc:  # extra or malformed grid fields, a one-point grid
+            raise CacheError(f"TTR file {path} has a malformed grid record ({exc}); it was not written by "
+                             "ttr-shaping. Delete it and solve again.") from exc
         if values.shape != grid.shape or values.dtype != np.float64:
             raise CacheError(
                 f"TTR file {path} holds values of shape {values.shape} and dtype {values.dtype}; "
