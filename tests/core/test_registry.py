@@ -148,7 +148,8 @@ def test_invalid_hook_results_are_skipped_naming_the_plugin(site, monkeypatch, b
                       dist="ttr-odd")
     with pytest.warns(PluginWarning, match=module) as record:
         registry = Registry(get_plugin_manager())
-    assert message in str(record[0].message)
+    plugin_warnings = [str(w.message) for w in record if issubclass(w.category, PluginWarning)]
+    assert len(plugin_warnings) == 1 and message in plugin_warnings[0]  # other warnings (GC of files) may interleave
     assert registry.model("dubins") and registry.solver("semi_lagrangian")
     assert main(["plugins"]) == 0
     monkeypatch.setenv("TTR_STRICT_PLUGINS", "1")
