@@ -81,13 +81,18 @@ def corner(c, base, fracs, steps):  # noqa: ANN001, ANN201
 
 
 @numba.njit(cache=True, inline="always")
-def _multilinear_point(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN202
-    """phi and the outside flag of one state ``(n,)``: NaN and True for a NaN (or an infinite periodic) coordinate."""
-    ndim = state.shape[0]
-    fracs = np.empty(ndim)
-    steps = np.empty(ndim, dtype=np.int64)
+def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, fracs, steps):  # noqa: ANN001, ANN202
+    """phi and the outside flag of state ``states[k]`` of ``(N, n)``: NaN and True for a NaN
+    (or an infinite periodic) coordinate.
+
+    ``fracs`` (float64) and ``steps`` (int64), each ``(n,)``, are scratch space, so that a
+    batch allocates them once rather than once per state. The state is read by index, not
+    as a row view: a view per state costs two atomic reference-count updates, which
+    threads contend for.
+    """
+    ndim = states.shape[1]
     for d in range(ndim):
-        x = state[d]
+        x = states[k, d]
         if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
             return np.nan, True  # no cell to read
         fracs[d] = (x - lower[d]) / spacing[d]
@@ -100,25 +105,43 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, state):
     return acc, flag
 
 
+@numba.njit(cache=True, inline="always")
+def _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN202
+    """Interpolate ``states[start:stop]`` into ``out`` and ``outside``, with one scratch allocation."""
+    fracs = np.empty(states.shape[1])
+    steps = np.empty(states.shape[1], dtype=np.int64)
+    for k in range(start, stop):
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, fracs,
+                                                steps)
+
+
+CHUNK = 512
+"""States per task of the parallel kernel (each task allocates its scratch once)."""
+
+
 # Two kernels with their own names, so numba's on-disk cache keeps them apart (one cache entry
 # per function: a serial kernel loaded from a parallel one's entry would start OpenMP).
 @numba.njit(parallel=True, cache=True)
 def _parallel_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
-    for k in numba.prange(states.shape[0]):
-        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states[k])
+    n = states.shape[0]
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
+        _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
+                           min(n, (chunk + 1) * CHUNK))
 
 
 @numba.njit(cache=True)
 def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
-    for k in range(states.shape[0]):
-        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states[k])
+    _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
 
 
 @numba.njit(cache=True)
 def interpolate_one(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one state ``(n,)`` float64, as scalars: the single-env path, with no
     arrays to allocate for the result. ``values`` is flat; the rest as :func:`grid_arrays` gives them."""
-    return _multilinear_point(values, lower, spacing, shape, strides, periodic, state)
+    fracs = np.empty(state.shape[0])
+    steps = np.empty(state.shape[0], dtype=np.int64)
+    return _multilinear_point(values, lower, spacing, shape, strides, periodic, state.reshape((1, state.shape[0])),
+                              0, fracs, steps)
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -34,6 +34,13 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ttr_core.jit import compile_notice
+from ttr_plugins.envs.batched_car_kernels import (
+    observe_kernel,
+    ray_rotations,
+    reset_kernel,
+    step_kernel,
+)
 from ttr_plugins.envs.car_layout import (
     ARENA,
     BODY_RADIUS,
@@ -41,14 +48,12 @@ from ttr_plugins.envs.car_layout import (
     GOAL_UPPER,
     START_LOWER,
     START_UPPER,
-    WALL_HEIGHT,
-    WALL_THICKNESS,
     car_ttr_config,
     layout_obstacles,
 )
-from ttr_plugins.envs.geometry import walls
 
 RAY_COUNT = 8
+_WARM_DTYPES: set[str] = set()
 SPARSE_GOAL, SPARSE_COLLISION = 1000.0, -400.0
 
 
@@ -66,10 +71,17 @@ class BatchedCarEnv(VectorEnv):
         lag: time constant (s) of the first-order response of ``v`` and ``omega``.
         lidar_range: maximum lidar range (m).
         max_episode_steps: steps after which an episode is truncated.
+        dtype: ``"float32"`` (the default, as GPU simulators use) or ``"float64"`` for the
+            state and the geometry.
+        backend: how a step is computed: ``"torch"`` (tensor operations, any device),
+            ``"numba"`` (fused compiled loops, CPU only,
+            :mod:`~ttr_plugins.envs.batched_car_kernels`) or ``"auto"`` (the default:
+            numba on the CPU, torch elsewhere). Both give the same steps.
 
     Attributes:
         state: ``(N, 5)`` tensor ``(x, y, theta, v, omega)``.
-        boxes: ``(B, 4)`` tensor of ``(x_lo, y_lo, x_hi, y_hi)`` of obstacles and walls.
+        boxes: ``(B, 4)`` tensor of ``(x_lo, y_lo, x_hi, y_hi)`` of the layout's obstacles
+            (the arena's walls are tested analytically, as the inside of ``ARENA``).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
@@ -86,17 +98,25 @@ class BatchedCarEnv(VectorEnv):
         lag: float = 0.1,
         lidar_range: float = 5.0,
         max_episode_steps: int = 400,
+        dtype: str = "float32",
+        backend: str = "auto",
     ) -> None:
         import torch
 
-        self.torch, self.device = torch, torch.device(device)
+        if dtype not in ("float32", "float64"):
+            raise ValueError(f"dtype={dtype!r} is not supported; use 'float32' or 'float64'")
+        self.torch, self.device, self.dtype = torch, torch.device(device), getattr(torch, dtype)
+        if backend not in ("auto", "torch", "numba"):
+            raise ValueError(f"backend={backend!r} is not a backend; use 'auto', 'torch' or 'numba'")
+        if backend == "numba" and self.device.type != "cpu":
+            raise ValueError(f"backend='numba' runs on the CPU only, not on device={device!r}; use 'torch' or 'auto'")
+        self.backend = ("numba" if self.device.type == "cpu" else "torch") if backend == "auto" else backend
         self.num_envs, self.layout = int(num_envs), layout
         self.max_speed, self.max_turn_rate, self.dt, self.substeps, self.lag = max_speed, max_turn_rate, dt, substeps, lag
         self.lidar_range, self.max_episode_steps = lidar_range, max_episode_steps
         self.obstacles = layout_obstacles(layout)
-        boxes = list(self.obstacles) + walls(ARENA[0], ARENA[1], WALL_THICKNESS, WALL_HEIGHT)
-        self.boxes = torch.tensor([[*b.bounds((0, 1))[0], *b.bounds((0, 1))[1]] for b in boxes], dtype=torch.float64,
-                                  device=self.device)
+        self.boxes = torch.tensor([[*b.bounds((0, 1))[0], *b.bounds((0, 1))[1]] for b in self.obstacles],
+                                  dtype=self.dtype, device=self.device).reshape(-1, 4)
         self.single_action_space = spaces.Box(
             np.array([0.0, -max_turn_rate], dtype=np.float32), np.array([max_speed, max_turn_rate], dtype=np.float32)
         )
@@ -105,55 +125,96 @@ class BatchedCarEnv(VectorEnv):
         self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self._low = torch.as_tensor(low, dtype=torch.float64, device=self.device)
-        self._high = torch.as_tensor(high, dtype=torch.float64, device=self.device)
-        self._act_low = torch.as_tensor(self.single_action_space.low, dtype=torch.float64, device=self.device)
-        self._act_high = torch.as_tensor(self.single_action_space.high, dtype=torch.float64, device=self.device)
-        self._goal_lower = torch.as_tensor(GOAL_LOWER, dtype=torch.float64, device=self.device)
-        self._goal_upper = torch.as_tensor(GOAL_UPPER, dtype=torch.float64, device=self.device)
-        self._ray_angles = torch.arange(RAY_COUNT, dtype=torch.float64, device=self.device) * (2 * math.pi / RAY_COUNT)
-        self.state = torch.zeros((self.num_envs, 5), dtype=torch.float64, device=self.device)
+        self._low = torch.as_tensor(low, dtype=self.dtype, device=self.device)
+        self._high = torch.as_tensor(high, dtype=self.dtype, device=self.device)
+        self._act_low = torch.as_tensor(self.single_action_space.low, dtype=self.dtype, device=self.device)
+        self._act_high = torch.as_tensor(self.single_action_space.high, dtype=self.dtype, device=self.device)
+        self._goal_lower = torch.as_tensor(GOAL_LOWER, dtype=self.dtype, device=self.device)
+        self._goal_upper = torch.as_tensor(GOAL_UPPER, dtype=self.dtype, device=self.device)
+        self._ray_angles = torch.arange(RAY_COUNT, dtype=self.dtype, device=self.device) * (2 * math.pi / RAY_COUNT)
+        start_lower = [START_LOWER[0], START_LOWER[1], -math.pi]
+        self._start_lower = torch.tensor(start_lower, dtype=self.dtype, device=self.device)
+        self._start_span = torch.tensor([START_UPPER[0], START_UPPER[1], math.pi], dtype=self.dtype,
+                                        device=self.device) - self._start_lower
+        self._arena = np.array([*ARENA[0], *ARENA[1]], dtype=float)
+        self._ray_cos, self._ray_sin = ray_rotations(RAY_COUNT)
+        self.state = torch.zeros((self.num_envs, 5), dtype=self.dtype, device=self.device)
         self.episode_length = torch.zeros(self.num_envs, dtype=torch.long, device=self.device)
         self._generator = torch.Generator(device=self.device)
         self._generator.seed()
+        if self.backend == "numba" and dtype not in _WARM_DTYPES:
+            with compile_notice((), f"the batched car's {dtype} step kernels", delay=2.0):
+                self._warm_kernels()
+            _WARM_DTYPES.add(dtype)
+
+    def _warm_kernels(self) -> None:
+        """Compile (or load from numba's disk cache) the kernels for this dtype, on a scratch copy of one env."""
+        scratch = BatchedCarEnv.__new__(BatchedCarEnv)
+        scratch.__dict__.update(self.__dict__)
+        scratch.num_envs = 1
+        scratch.state = self.torch.zeros((1, 5), dtype=self.dtype)
+        scratch.episode_length = self.torch.full((1,), self.max_episode_steps, dtype=self.torch.long)
+        scratch._observation(scratch.state)
+        scratch.step_tensors(self.torch.zeros((1, 2), dtype=self.dtype))  # truncates: runs the other two kernels
 
     # -- geometry ----------------------------------------------------------------------
     def _collides(self, xy: Any) -> Any:
-        """True where the robot's disk at ``xy`` ``(N, 2)`` overlaps a box, bool ``(N,)``."""
+        """True where the robot's disk at ``xy`` ``(N, 2)`` overlaps a box or leaves the arena, bool ``(N,)``."""
         torch, b = self.torch, self.boxes
-        nearest_x = torch.clamp(xy[:, None, 0], b[None, :, 0], b[None, :, 2])
-        nearest_y = torch.clamp(xy[:, None, 1], b[None, :, 1], b[None, :, 3])
-        gap2 = (xy[:, None, 0] - nearest_x) ** 2 + (xy[:, None, 1] - nearest_y) ** 2
-        return (gap2 < BODY_RADIUS**2).any(1)
+        (x0, y0), (x1, y1) = ARENA
+        r = BODY_RADIUS
+        hit = (xy[:, 0] < x0 + r) | (xy[:, 0] > x1 - r) | (xy[:, 1] < y0 + r) | (xy[:, 1] > y1 - r)
+        if len(b):
+            nearest_x = torch.clamp(xy[:, None, 0], b[None, :, 0], b[None, :, 2])
+            nearest_y = torch.clamp(xy[:, None, 1], b[None, :, 1], b[None, :, 3])
+            gap2 = (xy[:, None, 0] - nearest_x) ** 2 + (xy[:, None, 1] - nearest_y) ** 2
+            hit |= (gap2 < r * r).any(1)
+        return hit
 
     def lidar(self, state: Any) -> Any:
         """Ranges ``(N, 8)`` along rays every 45 degrees from the heading, from the centre,
-        in ``[BODY_RADIUS + 0.02, lidar_range]`` (as ``TTRCar-v0``'s ``rayTestBatch`` lidar)."""
+        in ``[BODY_RADIUS + 0.02, lidar_range]`` (as ``TTRCar-v0``'s ``rayTestBatch`` lidar).
+
+        The arena's inner faces are hit at ``min((wall_x - x) / dx, (wall_y - y) / dy)`` over
+        the walls the ray points at; each box by the slab test on the ray ``(N, 8, B)``.
+        """
         torch, b = self.torch, self.boxes
+        (x0, y0), (x1, y1) = ARENA
         angles = state[:, 2:3] + self._ray_angles[None]  # (N, R)
         dx, dy = torch.cos(angles), torch.sin(angles)
-        dx = torch.where(dx.abs() < 1e-12, torch.full_like(dx, 1e-12), dx)[..., None]  # (N, R, 1)
-        dy = torch.where(dy.abs() < 1e-12, torch.full_like(dy, 1e-12), dy)[..., None]
-        ox, oy = state[:, 0, None, None], state[:, 1, None, None]
-        tx1, tx2 = (b[None, None, :, 0] - ox) / dx, (b[None, None, :, 2] - ox) / dx  # (N, R, B)
-        ty1, ty2 = (b[None, None, :, 1] - oy) / dy, (b[None, None, :, 3] - oy) / dy
-        t_enter = torch.maximum(torch.minimum(tx1, tx2), torch.minimum(ty1, ty2))
-        t_exit = torch.minimum(torch.maximum(tx1, tx2), torch.maximum(ty1, ty2))
-        hit = (t_exit >= t_enter) & (t_exit >= 0)
-        distance = torch.where(hit, t_enter.clamp(min=0.0), torch.full_like(t_enter, math.inf)).amin(-1)
+        tiny = 1e-12
+        inv_dx = 1.0 / torch.where(dx.abs() < tiny, torch.full_like(dx, tiny), dx)  # (N, R)
+        inv_dy = 1.0 / torch.where(dy.abs() < tiny, torch.full_like(dy, tiny), dy)
+        ox, oy = state[:, 0:1], state[:, 1:2]
+        wall_x = torch.where(inv_dx > 0, x1 - ox, x0 - ox) * inv_dx
+        wall_y = torch.where(inv_dy > 0, y1 - oy, y0 - oy) * inv_dy
+        distance = torch.minimum(wall_x, wall_y)
+        if len(b):
+            inv_dx, inv_dy = inv_dx[..., None], inv_dy[..., None]  # (N, R, 1)
+            lo_x, hi_x = (b[None, :, 0] - ox)[:, None], (b[None, :, 2] - ox)[:, None]  # (N, 1, B)
+            lo_y, hi_y = (b[None, :, 1] - oy)[:, None], (b[None, :, 3] - oy)[:, None]
+            tx1, tx2, ty1, ty2 = lo_x * inv_dx, hi_x * inv_dx, lo_y * inv_dy, hi_y * inv_dy  # (N, R, B)
+            t_enter = torch.maximum(torch.minimum(tx1, tx2), torch.minimum(ty1, ty2))
+            t_exit = torch.minimum(torch.maximum(tx1, tx2), torch.maximum(ty1, ty2))
+            hit = (t_exit >= t_enter) & (t_exit >= 0)
+            boxes = torch.where(hit, t_enter, torch.full_like(t_enter, math.inf)).amin(-1)
+            distance = torch.minimum(distance, boxes)
         return distance.clamp(BODY_RADIUS + 0.02, self.lidar_range)
 
     def _observation(self, state: Any) -> Any:
+        if self.backend == "numba":
+            obs = np.empty((len(state), 5 + RAY_COUNT), dtype=np.float32)
+            observe_kernel(state.contiguous().numpy(), *self._sensor()[:2], self.boxes.numpy(), self._arena,
+                           *self._sensor()[2:], obs)
+            return self.torch.from_numpy(obs)
         obs = self.torch.cat([state, self.lidar(state)], dim=1)
-        return self.torch.minimum(self.torch.maximum(obs, self._low), self._high).float()
+        return self.torch.minimum(self.torch.maximum(obs, self._low), self._high).to(self.torch.float32)
 
     def _sample_starts(self, count: int) -> Any:
         torch = self.torch
-        u = torch.rand((count, 3), generator=self._generator, device=self.device, dtype=torch.float64)
-        start = torch.zeros((count, 5), dtype=torch.float64, device=self.device)
-        start[:, 0] = START_LOWER[0] + u[:, 0] * (START_UPPER[0] - START_LOWER[0])
-        start[:, 1] = START_LOWER[1] + u[:, 1] * (START_UPPER[1] - START_LOWER[1])
-        start[:, 2] = -math.pi + u[:, 2] * 2 * math.pi
+        u = torch.rand((count, 3), generator=self._generator, device=self.device, dtype=self.dtype)
+        start = torch.zeros((count, 5), dtype=self.dtype, device=self.device)
+        start[:, :3] = self._start_lower + u * self._start_span  # (x, y) in the start area, theta in [-pi, pi)
         return start
 
     # -- gymnasium VectorEnv API ---------------------------------------------------------------
@@ -182,10 +243,36 @@ class BatchedCarEnv(VectorEnv):
             ``info["terminal_state"]`` the last low-dimensional state ``(x, y, theta)``.
         """
         torch = self.torch
-        command = torch.as_tensor(actions, dtype=torch.float64, device=self.device).reshape(self.num_envs, 2)
+        command = torch.as_tensor(actions, dtype=self.dtype, device=self.device).reshape(self.num_envs, 2)
+        if self.backend == "numba":
+            s, outcome, final_obs, pose = self._step_numba(command.contiguous())
+        else:
+            s, outcome, final_obs, pose = self._step_torch(command)
+        reward, collided, success, terminated, truncated = outcome
+        done = terminated | truncated
+        info = {"is_success": success, "collision": collided, "terminal_state": pose,
+                "final_obs": final_obs, "_final_obs": done}
+        obs = final_obs
+        reset = done.nonzero().squeeze(1)
+        if len(reset):  # only the reset envs need a new observation
+            starts = self._sample_starts(len(reset))
+            if self.backend == "numba":
+                obs = final_obs.clone()
+                reset_kernel(s.numpy(), reset.numpy(), starts.numpy(), self.episode_length.numpy(), self._sensor(),
+                             self.boxes.numpy(), self._arena, obs.numpy())
+            else:
+                s[reset] = starts
+                self.episode_length[reset] = 0
+                obs = final_obs.clone()
+                obs[reset] = self._observation(s[reset])
+        self.state = s
+        return obs, reward, terminated, truncated, info
+
+    def _step_torch(self, command: Any) -> tuple[Any, tuple, Any, Any]:
+        """The step as tensor operations: ``(state, outcome, final_obs, pose)`` (as :func:`step_kernel`)."""
+        torch = self.torch
         command = torch.minimum(torch.maximum(command, self._act_low), self._act_high)
-        h = self.dt / self.substeps
-        blend = min(1.0, h / self.lag) if self.lag > 0 else 1.0
+        h, blend = self._substep()
         s = self.state.clone()
         collided = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
         for _ in range(self.substeps):
@@ -194,23 +281,36 @@ class BatchedCarEnv(VectorEnv):
             s[:, 1] += h * s[:, 3] * torch.sin(s[:, 2])
             s[:, 2] = torch.remainder(s[:, 2] + h * s[:, 4] + math.pi, 2 * math.pi) - math.pi
             collided |= self._collides(s[:, :2])
-        pose = s[:, :3]
-        in_goal = ((pose >= self._goal_lower) & (pose <= self._goal_upper)).all(1)
-        success = in_goal & ~collided
-        reward = torch.where(collided, SPARSE_COLLISION, torch.where(success, SPARSE_GOAL, 0.0))
+        in_goal = ((s[:, :3] >= self._goal_lower) & (s[:, :3] <= self._goal_upper)).all(1)
+        terminated = collided | in_goal
         self.episode_length += 1
-        terminated = collided | success
         truncated = (self.episode_length >= self.max_episode_steps) & ~terminated
-        done = terminated | truncated
-        final_obs = self._observation(s)
-        info = {"is_success": success, "collision": collided, "terminal_state": pose.clone(),
-                "final_obs": final_obs, "_final_obs": done}
-        if bool(done.any()):
-            s[done] = self._sample_starts(int(done.sum()))
-            self.episode_length[done] = 0
-        self.state = s
-        obs = torch.where(done[:, None], self._observation(s), final_obs)
-        return obs, reward, terminated, truncated, info
+        reward = torch.where(collided, SPARSE_COLLISION, torch.where(in_goal, SPARSE_GOAL, 0.0))
+        outcome = (reward, collided, in_goal & ~collided, terminated, truncated)
+        return s, outcome, self._observation(s), s[:, :3].clone()
+
+    def _step_numba(self, command: Any) -> tuple[Any, tuple, Any, Any]:
+        """The same step in one compiled loop (:func:`~ttr_plugins.envs.batched_car_kernels.step_kernel`)."""
+        torch, n = self.torch, self.num_envs
+        s = self.state.clone()
+        outcome = (torch.empty(n, dtype=torch.float32), *(torch.empty(n, dtype=torch.bool) for _ in range(4)))
+        final_obs = torch.empty((n, 5 + RAY_COUNT), dtype=torch.float32)
+        pose = torch.empty((n, 3), dtype=self.dtype)
+        h, blend = self._substep()
+        world = (self.boxes.numpy(), self._arena, BODY_RADIUS, h, blend, self.substeps, self._act_low.numpy(),
+                 self._act_high.numpy(), self._goal_lower.numpy(), self._goal_upper.numpy(), self.max_episode_steps,
+                 SPARSE_GOAL, SPARSE_COLLISION)
+        step_kernel(s.numpy(), command.numpy(), world, self._sensor(), self.episode_length.numpy(),
+                    tuple(t.numpy() for t in outcome), final_obs.numpy(), pose.numpy())
+        return s, outcome, final_obs, pose
+
+    def _substep(self) -> tuple[float, float]:
+        """The substep length ``h`` and the lag's blend factor ``min(1, h / lag)``."""
+        h = self.dt / self.substeps
+        return h, (min(1.0, h / self.lag) if self.lag > 0 else 1.0)
+
+    def _sensor(self) -> tuple:
+        return self._ray_cos, self._ray_sin, BODY_RADIUS + 0.02, self.lidar_range, self._low.numpy(), self._high.numpy()
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         obs, reward, terminated, truncated, info = self.step_tensors(actions)

@@ -110,3 +110,44 @@ def test_greedy_ttr_controller_reaches_the_goal(layout):
 def test_ttr_config_is_the_layouts():
     """The env derives the layout's TTR config (the same as the pybullet car's)."""
     assert BatchedCarEnv(num_envs=1, layout="blocked").ttr_config() == car_ttr_config("blocked")
+
+
+@pytest.mark.parametrize("layout", ["paper", "trap"])
+def test_numba_and_torch_backends_take_the_same_steps(layout):
+    """In float64 the compiled CPU kernels and the tensor code give the same observations, rewards and resets."""
+    torch = pytest.importorskip("torch")
+    envs = [BatchedCarEnv(num_envs=64, layout=layout, dtype="float64", backend=b) for b in ("torch", "numba")]
+    first = [env.reset(seed=7)[0] for env in envs]
+    np.testing.assert_allclose(first[0], first[1], atol=1e-9)
+    generator = torch.Generator().manual_seed(0)
+    ends = 0
+    for _ in range(150):
+        actions = torch.rand((64, 2), generator=generator, dtype=torch.float64) * torch.tensor([1.2, 2.4]) - torch.tensor([0.1, 1.2])
+        torch_step, numba_step = (env.step_tensors(actions) for env in envs)
+        for a, b in zip(torch_step[:4], numba_step[:4]):
+            np.testing.assert_allclose(a.numpy(), b.numpy(), atol=1e-9)
+        for key in ("final_obs", "terminal_state", "is_success", "collision"):
+            np.testing.assert_allclose(torch_step[4][key].numpy(), numba_step[4][key].numpy(), atol=1e-9)
+        ends += int((torch_step[2] | torch_step[3]).sum())
+    assert ends > 10  # episodes ended and restarted on both backends alike
+
+
+def test_float32_default_follows_the_float64_steps():
+    """The float32 default stays within 1 cm of the float64 car over 100 steps without an episode end."""
+    envs = [BatchedCarEnv(num_envs=8, dtype=d) for d in ("float32", "float64")]
+    for env in envs:
+        _place(env, [[-4.0 + 0.5 * i, -4.0, 1.5] for i in range(8)])
+    for _ in range(100):
+        steps = [env.step(np.tile([0.3, 0.05], (8, 1))) for env in envs]
+        assert not steps[1][2].any() and not steps[1][3].any()
+    np.testing.assert_allclose(envs[0].state.numpy(), envs[1].state.numpy(), atol=1e-2)
+
+
+def test_bad_backend_and_dtype_are_refused():
+    """An unknown backend or dtype, or numba on a non-CPU device, raises naming the value."""
+    with pytest.raises(ValueError, match="backend='jax'"):
+        BatchedCarEnv(num_envs=1, backend="jax")
+    with pytest.raises(ValueError, match="dtype='float16'"):
+        BatchedCarEnv(num_envs=1, dtype="float16")
+    with pytest.raises(ValueError, match="CPU only"):
+        BatchedCarEnv(num_envs=1, backend="numba", device="meta")
