@@ -1,64 +1,110 @@
 """Env steps per second of the torch-batched car, bare and with the TTR reward, from the same run.
 
-For 1, 1024 and 4096 envs on the CPU (and on CUDA when available), it prints the bare
-``step_tensors`` rate and the rate through ``VecTTRReward(VectorEnvToSB3(env))`` (numpy
-observations, batched numba lookup), and their ratio. Goals (issue 13): wrapper overhead
-<= 10 % at 4096 envs; >= 1 M env steps/s at 4096 envs for the bare car.
+For 1, 1024 and 4096 envs on the CPU (and on CUDA when available) it prints:
 
-Run: python benchmarks/batched_env.py [--steps 50]
+* ``bare``: ``BatchedCarEnv.step_tensors`` with the default backend (on the CPU the
+  compiled kernels; ``--torch`` adds the tensor-op backend as the baseline);
+* ``rsl-rl``: the same env as an rsl-rl VecEnv (``TensorEnvToRslRl``), and through
+  ``RslRlTTRReward`` (the TTR progress reward of ``examples/car_rsl_rl.yaml``), with the
+  wrapper's overhead over the bare VecEnv;
+* ``sb3``: ``VecTTRReward(VectorEnvToSB3(env))`` (numpy observations and one info dict per
+  env, as SB3 wants them).
+
+Goals (issue 13): wrapper overhead <= 10 % at 4096 envs; >= 1 M env steps/s at 4096 envs
+on the CPU for the bare car. Each rate is the best of ``--repeats`` timings; with
+``--load N`` the whole table is repeated with N CPU-bound processes running.
+
+Run: python benchmarks/batched_env.py [--steps 50] [--torch] [--load 2]
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import time
+from collections.abc import Callable
 
-import numpy as np
 import torch
 import yaml
 
+from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
 from ttr_plugins.envs.batched_car import BatchedCarEnv
 
-
-def bare_rate(n: int, steps: int, device: str) -> float:
-    env = BatchedCarEnv(num_envs=n, device=device)
-    env.reset_tensors(seed=0)
-    actions = torch.tensor([[1.0, 0.3]], device=env.device).repeat(n, 1)
-    env.step_tensors(actions)
-    start = time.perf_counter()
-    for _ in range(steps):
-        env.step_tensors(actions)
-    if device == "cuda":
-        torch.cuda.synchronize()
-    return n * steps / (time.perf_counter() - start)
+CONFIG = "examples/car_rsl_rl.yaml"
 
 
-def wrapped_rate(n: int, steps: int, device: str) -> float:
-    config = yaml.safe_load(open("examples/car_ttr.yaml"))
-    config.pop("env")
-    venv = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device)), config)
-    venv.reset()
-    actions = np.tile(np.array([[1.0, 0.3]], dtype=np.float32), (n, 1))
-    venv.step(actions)
-    start = time.perf_counter()
-    for _ in range(steps):
-        venv.step(actions)
-    return n * steps / (time.perf_counter() - start)
+def best_rate(step: Callable[[], object], n: int, steps: int, repeats: int, device: str) -> float:
+    """Best env steps/s of ``steps`` calls of ``step`` over ``repeats`` timings."""
+    step()
+    best = 0.0
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(steps):
+            step()
+        if device == "cuda":
+            torch.cuda.synchronize()
+        best = max(best, n * steps / (time.perf_counter() - start))
+    return best
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--steps", type=int, default=50)
-    args = parser.parse_args()
+def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> dict[str, float]:
+    actions = torch.tensor([[1.0, 0.3]], device=device).repeat(n, 1)
+    out: dict[str, float] = {}
+    backends = ["auto"] + (["torch"] if with_torch and device == "cpu" else [])
+    for backend in backends:
+        env = BatchedCarEnv(num_envs=n, device=device, backend=backend)
+        env.reset_tensors(seed=0)
+        out[f"bare ({env.backend})"] = best_rate(lambda env=env: env.step_tensors(actions), n, steps, repeats, device)
+    plain = TensorEnvToRslRl(BatchedCarEnv(num_envs=n, device=device), seed=0)
+    out["rsl-rl VecEnv"] = best_rate(lambda: plain.step(actions), n, steps, repeats, device)
+    wrapped = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=n, device=device), seed=0), CONFIG)
+    out["rsl-rl + RslRlTTRReward"] = best_rate(lambda: wrapped.step(actions), n, steps, repeats, device)
+    config = yaml.safe_load(open(CONFIG))
+    config["state"] = {"source": "obs", "indices": [0, 1, 2]}
+    sb3 = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device)), config)
+    sb3.reset()
+    np_actions = actions.cpu().numpy()
+    out["sb3 VecTTRReward"] = best_rate(lambda: sb3.step(np_actions), n, max(2, steps // 4), repeats, device)
+    return out
+
+
+def _spin() -> None:
+    while True:
+        pass
+
+
+def table(args: argparse.Namespace, label: str) -> None:
     devices = ["cpu"] + (["cuda"] if torch.cuda.is_available() else [])
-    print(f"torch {torch.__version__}, threads {torch.get_num_threads()}")
+    print(f"\n{label}: env steps/s (best of {args.repeats})")
     for device in devices:
         for n in (1, 1024, 4096):
             steps = max(args.steps, 2000 // n)
-            bare, wrapped = bare_rate(n, steps, device), wrapped_rate(n, steps, device)
-            print(f"{device:>4} {n:>5} envs: bare {bare:12,.0f} steps/s   with VecTTRReward {wrapped:12,.0f} steps/s   "
-                  f"overhead {100 * (bare / wrapped - 1):6.1f} %")
+            r = rates(n, steps, args.repeats, device, args.torch)
+            overhead = 100 * (r["rsl-rl VecEnv"] / r["rsl-rl + RslRlTTRReward"] - 1)
+            cells = "  ".join(f"{name} {value:11,.0f}" for name, value in r.items())
+            print(f"{device:>4} {n:>5} envs: {cells}  | TTR wrapper overhead {overhead:5.1f} %")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=50)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--torch", action="store_true", help="also time the tensor-op backend on the CPU")
+    parser.add_argument("--load", type=int, default=0, help="CPU-bound background processes for a second table")
+    args = parser.parse_args()
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads; goals at 4096 envs on the CPU: bare "
+          ">= 1,000,000 steps/s, TTR wrapper overhead <= 10 %")
+    table(args, "quiet")
+    if args.load:
+        workers = [mp.Process(target=_spin, daemon=True) for _ in range(args.load)]
+        for worker in workers:
+            worker.start()
+        try:
+            table(args, f"busy ({args.load} CPU-bound processes)")
+        finally:
+            for worker in workers:
+                worker.terminate()
 
 
 if __name__ == "__main__":

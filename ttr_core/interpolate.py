@@ -81,15 +81,17 @@ def corner(c, base, fracs, steps):  # noqa: ANN001, ANN201
 
 
 @numba.njit(cache=True, inline="always")
-def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, fracs, steps):  # noqa: ANN001, ANN202
+def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch):  # noqa: ANN001, ANN202
     """phi and the outside flag of state ``states[k]`` of ``(N, n)``: NaN and True for a NaN
     (or an infinite periodic) coordinate.
 
-    ``fracs`` (float64) and ``steps`` (int64), each ``(n,)``, are scratch space, so that a
-    batch allocates them once rather than once per state. The state is read by index, not
-    as a row view: a view per state costs two atomic reference-count updates, which
-    threads contend for.
+    ``scratch`` is ``(fracs (n,), steps (n,) int64, weights (2**n,), indices (2**n,) int64)``,
+    allocated once per batch. The ``2**n`` corner weights and indices are built one axis at
+    a time (``2**n`` products in all, rather than ``n`` per corner). The state is read by
+    index, not as a row view: a view per state costs two atomic reference-count updates,
+    which threads contend for.
     """
+    fracs, steps, weights, indices = scratch
     ndim = states.shape[1]
     for d in range(ndim):
         x = states[k, d]
@@ -97,22 +99,33 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, states,
             return np.nan, True  # no cell to read
         fracs[d] = (x - lower[d]) / spacing[d]
     base, flag = cell_corners(fracs, shape, strides, periodic, fracs, steps)
+    weights[0], indices[0] = 1.0, base
+    filled = 1
+    for d in range(ndim):  # corner c + filled: the upper neighbour of corner c along axis d
+        f, step = fracs[d], steps[d]
+        for c in range(filled):
+            weights[c + filled] = weights[c] * f
+            indices[c + filled] = indices[c] + step
+            weights[c] *= 1.0 - f
+        filled *= 2
     acc = 0.0
-    for c in range(1 << ndim):
-        idx, w = corner(c, base, fracs, steps)
-        if w != 0.0:
-            acc += w * values[idx]
+    for c in range(filled):
+        if weights[c] != 0.0:
+            acc += weights[c] * values[indices[c]]
     return acc, flag
+
+
+@numba.njit(cache=True, inline="always")
+def _scratch(ndim):  # noqa: ANN001, ANN202
+    return (np.empty(ndim), np.empty(ndim, dtype=np.int64), np.empty(1 << ndim), np.empty(1 << ndim, dtype=np.int64))
 
 
 @numba.njit(cache=True, inline="always")
 def _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN202
     """Interpolate ``states[start:stop]`` into ``out`` and ``outside``, with one scratch allocation."""
-    fracs = np.empty(states.shape[1])
-    steps = np.empty(states.shape[1], dtype=np.int64)
+    scratch = _scratch(states.shape[1])
     for k in range(start, stop):
-        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, fracs,
-                                                steps)
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
 
 
 CHUNK = 512
@@ -138,10 +151,8 @@ def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out
 def interpolate_one(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one state ``(n,)`` float64, as scalars: the single-env path, with no
     arrays to allocate for the result. ``values`` is flat; the rest as :func:`grid_arrays` gives them."""
-    fracs = np.empty(state.shape[0])
-    steps = np.empty(state.shape[0], dtype=np.int64)
     return _multilinear_point(values, lower, spacing, shape, strides, periodic, state.reshape((1, state.shape[0])),
-                              0, fracs, steps)
+                              0, _scratch(state.shape[0]))
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -124,7 +124,7 @@ def test_numba_and_torch_backends_take_the_same_steps(layout):
     for _ in range(150):
         actions = torch.rand((64, 2), generator=generator, dtype=torch.float64) * torch.tensor([1.2, 2.4]) - torch.tensor([0.1, 1.2])
         torch_step, numba_step = (env.step_tensors(actions) for env in envs)
-        for a, b in zip(torch_step[:4], numba_step[:4]):
+        for a, b in zip(torch_step[:4], numba_step[:4], strict=True):
             np.testing.assert_allclose(a.numpy(), b.numpy(), atol=1e-9)
         for key in ("final_obs", "terminal_state", "is_success", "collision"):
             np.testing.assert_allclose(torch_step[4][key].numpy(), numba_step[4][key].numpy(), atol=1e-9)

@@ -1,0 +1,331 @@
+"""rsl-rl adapters: the TTR reward on any rsl-rl ``VecEnv``, and tensor-stepped envs as rsl-rl VecEnvs.
+
+* :class:`RslRlTTRReward`: an ``rsl_rl.env.VecEnv`` around any rsl-rl VecEnv whose reward it
+  replaces (or shapes) with the TTR reward of a config, batched over all envs on the env's
+  device. ``extras["time_outs"]`` passes through untouched; the episode sums of the
+  shaped reward, the original one and every reward part go to ``extras["log"]`` under
+  ``/ttr/...`` (into ``extras["episode"]`` when the env reports there), which
+  ``OnPolicyRunner`` writes to TensorBoard.
+* :class:`TensorEnvToRslRl`: an rsl-rl VecEnv over an env stepped as tensors
+  (``reset_tensors`` / ``step_tensors`` with ``SAME_STEP`` autoreset), such as
+  :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv`.
+
+**The last state of an episode.** rsl-rl's ``step`` returns the observation after the
+reset for an env whose episode ended. The wrapper reads the state that ended it, in order:
+``extras["final_obs"]`` (rsl-rl's own key for the observation before the reset; the state
+is read from it as from the observation), or ``extras["terminal_state"]`` (``(N, n)``, the
+low-dimensional state after the step of every env, before any reset: the convention of
+this project's envs). An env with neither gets a :class:`~ttr_core.errors.ConfigError` at
+the first episode end, unless ``missing_terminal="previous"``: then the state before the
+last step stands in for it (goal and collision flags still come from the config's event
+sources), which underestimates the progress of that one step.
+
+On the CPU the lookup runs the compiled numpy kernel on the tensors' memory (no copy); on
+other devices the torch interpolation runs on the device.
+
+Example:
+    >>> import torch
+    >>> from ttr_plugins.envs.batched_car import BatchedCarEnv
+    >>> env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=4)), "examples/car_rsl_rl.yaml")
+    >>> obs, rewards, dones, extras = env.step(torch.zeros(4, 2))   # standing still: no progress
+    >>> rewards.shape, round(float(rewards.abs().max()), 5), extras["ttr"].shape
+    (torch.Size([4]), 0.0, torch.Size([4]))
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+import torch
+from pydantic import BaseModel
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from ttr_adapters.batch import TTRRewardFunction
+from ttr_core.errors import ConfigError
+from ttr_core.transform import RewardTransform
+
+__all__ = ["RslRlTTRReward", "TensorEnvToRslRl"]
+
+MISSING_TERMINAL = ("error", "previous")
+
+
+class TensorEnvToRslRl(VecEnv):
+    """An rsl-rl VecEnv over an env stepped as tensors, with ``SAME_STEP`` autoreset.
+
+    The env provides ``num_envs``, ``single_action_space``, ``max_episode_steps``,
+    ``device``, ``episode_length`` (a long tensor ``(N,)``), ``reset_tensors(seed=)`` and
+    ``step_tensors(actions)``, which returns ``(obs, reward, terminated, truncated, info)``
+    with ``info["final_obs"]`` (as :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv`).
+
+    Args:
+        env: the tensor-stepped env.
+        obs_group: the name of its observation in the returned ``TensorDict``.
+        cfg: the env config rsl-rl's logger records (a dict).
+        seed: seed of the first reset.
+
+    ``extras`` of each step: ``time_outs`` (truncated), ``final_obs`` (a ``TensorDict``),
+    every tensor of ``info`` (``terminal_state``, ``is_success``, ``collision``...), and
+    ``log["/env/success_rate"]`` over the episodes that ended, where ``info`` has ``is_success``.
+    """
+
+    def __init__(self, env: Any, obs_group: str = "policy", cfg: dict | None = None, seed: int | None = None) -> None:
+        self.env, self.obs_group = env, obs_group
+        self.num_envs = int(env.num_envs)
+        self.num_actions = int(np.prod(env.single_action_space.shape))
+        self.max_episode_length = int(env.max_episode_steps)
+        self.device = env.device
+        self.cfg = cfg if cfg is not None else {"env": type(env).__name__}
+        self._obs = self._group(env.reset_tensors(seed=seed))
+
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        """Steps into the current episode of each env, ``(N,)`` long (rsl-rl sets it for random starts)."""
+        return self.env.episode_length
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:
+        self.env.episode_length.copy_(value.to(self.env.episode_length.dtype).reshape(self.num_envs))
+
+    def _group(self, obs: torch.Tensor) -> TensorDict:
+        return TensorDict({self.obs_group: obs}, batch_size=[self.num_envs], device=obs.device)
+
+    def get_observations(self) -> TensorDict:
+        return self._obs
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        obs, reward, terminated, truncated, info = self.env.step_tensors(actions)
+        dones = terminated | truncated
+        extras: dict[str, Any] = {key: value for key, value in info.items()
+                                  if not key.startswith("_") and key != "final_obs"}
+        extras["time_outs"] = truncated
+        extras["final_obs"] = self._group(info["final_obs"])
+        if "is_success" in info and bool(dones.any()):
+            extras["log"] = {"/env/success_rate": info["is_success"][dones].float()}
+        self._obs = self._group(obs)
+        return self._obs, reward.float(), dones.long(), extras
+
+    def close(self) -> None:
+        close = getattr(self.env, "close", None)
+        if close is not None:
+            close()
+
+
+class RslRlTTRReward(VecEnv):
+    """Replace the reward of an rsl-rl VecEnv with the TTR reward of ``config``, on the env's device.
+
+    Args:
+        env: any ``rsl_rl.env.VecEnv``.
+        config: YAML path, dict or validated config (the ``env`` section is ignored). The
+            state comes from an observation group (``state: {source: obs, key: <group>,
+            indices: [...]}``) or from ``extras[key]`` (``source: info``, such as
+            ``terminal_state``); goal and collision flags from ``extras`` keys
+            (``source: info``), the TTR sets, or termination (``time_outs`` are not).
+        ttr: a TTR artifact, ``.npz`` path or cache key instead of the config's solve.
+        transform: a transform instance instead of the config's ``transform`` section.
+        missing_terminal: ``"error"`` (the default) or ``"previous"``: what to do for an
+            episode end when the env gives neither ``final_obs`` nor ``terminal_state``
+            (module docstring).
+
+    Raises:
+        ConfigError: the state source cannot be read from an rsl-rl env, the observation
+            group or the indices do not fit the observation, or ``missing_terminal`` is unknown.
+    """
+
+    def __init__(self, env: VecEnv, config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None,
+                 transform: RewardTransform | None = None, missing_terminal: str = "error") -> None:
+        if missing_terminal not in MISSING_TERMINAL:
+            raise ConfigError(f"missing_terminal={missing_terminal!r} is not one of {MISSING_TERMINAL}",
+                              field="missing_terminal", value=missing_terminal)
+        self.env, self.missing_terminal = env, missing_terminal
+        self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
+        self.config = self.reward_fn.config
+        self.num_envs, self.num_actions = env.num_envs, env.num_actions
+        self.max_episode_length, self.device, self.cfg = env.max_episode_length, env.device, env.cfg
+        self._state_dim = self.reward_fn.problem.model.state_dim
+        self._index = _state_index(self.config.state)
+        self._prev_states = self._check_source(self.env.get_observations())
+        self._prev_ttr = self._phi(self._prev_states)
+        self._prev_valid = torch.full((self.num_envs,), self.config.state.source == "obs", dtype=torch.bool,
+                                      device=self._prev_states.device)  # no extras before the first step
+        self._sums: torch.Tensor | None = None
+        self._sum_names: list[str] = []
+
+    # -- forwarded attributes -----------------------------------------------------------------
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        return self.env.episode_length_buf
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:
+        self.env.episode_length_buf = value
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_") or name == "env":
+            raise AttributeError(name)
+        return getattr(self.env, name)
+
+    def get_observations(self) -> TensorDict:
+        return self.env.get_observations()
+
+    def close(self) -> None:
+        close = getattr(self.env, "close", None)
+        if close is not None:
+            close()
+
+    # -- states ----------------------------------------------------------------------------------
+    def _check_source(self, obs: TensorDict) -> torch.Tensor:
+        """Check the ``state`` section against the env's first observation; the state ``(N, n)`` where readable."""
+        spec = self.config.state
+        if spec.source == "info":  # no extras before the first step: checked at the first step
+            return torch.zeros((self.num_envs, self._state_dim), device=self.device)
+        if spec.source != "obs":
+            raise ConfigError(
+                f"state.source={spec.source!r} cannot be read from an rsl-rl VecEnv; use 'obs' (an observation "
+                "group: state.key) or 'info' (an extras key, such as terminal_state)",
+                field="state.source", value=spec.source,
+            )  # fmt: skip
+        groups = list(obs.keys())
+        self._group_key = spec.key if spec.key is not None else (groups[0] if len(groups) == 1 else None)
+        if self._group_key not in groups:
+            raise ConfigError(f"state.key: {spec.key!r} is not an observation group of the env (groups: {groups}); "
+                              "name the group that holds the state", field="state.key", value=spec.key)
+        width = obs[self._group_key].shape[-1]
+        columns = list(range(width))[self._index] if isinstance(self._index, slice) else spec.indices
+        if columns is not None and any(not -width <= c < width for c in columns):
+            raise ConfigError(f"state.indices: {spec.indices or spec.slice} do not fit the observation group "
+                              f"{self._group_key!r} of width {width}", field="state.indices",
+                              value=spec.indices or spec.slice)  # fmt: skip
+        if (len(columns) if columns is not None else width) != self._state_dim:
+            raise ConfigError(f"state: the state read from group {self._group_key!r} has width "
+                              f"{len(columns) if columns is not None else width}; the TTR model needs "
+                              f"{self._state_dim}. Fix state.indices / state.slice", field="state.indices",
+                              value=spec.indices or spec.slice)  # fmt: skip
+        return self._read(obs)
+
+    def _read(self, obs: TensorDict) -> torch.Tensor:
+        """The state ``(N, n)`` in an observation ``TensorDict``, as the config's ``state`` section says."""
+        value = obs[self._group_key]
+        return value if self._index is None else value[..., self._index]
+
+    def _states_after(self, obs: TensorDict, extras: dict, done: torch.Tensor) -> torch.Tensor:
+        """The state after the step of every env, before its reset, ``(N, n)``."""
+        spec = self.config.state
+        if spec.source == "info":
+            if spec.key not in extras:
+                raise ConfigError(f"state.key {spec.key!r} is not in the env's extras (keys: {sorted(extras)})",
+                                  field="state.key", value=spec.key)
+            return extras[spec.key].reshape(self.num_envs, self._state_dim)
+        states = self._read(obs)
+        if not bool(done.any()):
+            return states
+        states = states.clone()
+        if "final_obs" in extras:
+            states[done] = self._read(extras["final_obs"])[done].to(states.dtype)
+        elif "terminal_state" in extras:
+            states[done] = extras["terminal_state"][done].to(states.dtype)
+        elif self.missing_terminal == "previous":
+            states[done] = self._prev_states[done].to(states.dtype)
+        else:
+            raise ConfigError(
+                "the env ended an episode but gave neither extras['final_obs'] nor extras['terminal_state'], so the "
+                "state that ended it is unknown; add one of them to the env's step, or wrap with "
+                "missing_terminal='previous' to use the state before the step", field="missing_terminal",
+                value=self.missing_terminal,
+            )  # fmt: skip
+        return states
+
+    def _flags(self, which: str, states: torch.Tensor, extras: dict, terminated: torch.Tensor) -> Any:
+        """Goal or collision flags ``(N,)``; None where :class:`TTRRewardFunction` tests its own set."""
+        spec = getattr(self.config, which)
+        if spec.source == "info":
+            if spec.key not in extras:
+                raise ConfigError(f"{which}.key {spec.key!r} is not in the env's extras (keys: {sorted(extras)})",
+                                  field=f"{which}.key", value=spec.key)
+            return extras[spec.key].reshape(self.num_envs).bool()
+        if spec.source == "terminated":
+            return terminated
+        if spec.source == "none":
+            return torch.zeros(self.num_envs, dtype=torch.bool, device=states.device)
+        if (which, spec.source) in (("goal_detection", "ttr_goal"), ("collision_detection", "obstacles")):
+            return None
+        if spec.source in ("ttr_goal", "obstacles"):
+            return self.reward_fn.in_set("goal" if spec.source == "ttr_goal" else "obstacles", states)
+        raise ConfigError(f"{which}.source={spec.source!r} is not supported on an rsl-rl VecEnv",
+                          field=f"{which}.source", value=spec.source)
+
+    def _phi(self, states: torch.Tensor) -> torch.Tensor:
+        """phi of ``states`` ``(K, n)``, float32 ``(K,)`` on their device."""
+        if states.device.type == "cpu":
+            return torch.from_numpy(self.reward_fn.ttr.evaluate(states.detach().numpy())[0].astype(np.float32))
+        return self.reward_fn.ttr.evaluate(states)[0].float()
+
+    # -- step ------------------------------------------------------------------------------------
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        obs, rewards, dones, extras = self.env.step(actions)
+        done = dones.reshape(self.num_envs).bool()
+        time_outs = extras.get("time_outs")
+        terminated = done & ~time_outs.reshape(self.num_envs).bool() if time_outs is not None else done
+        states = self._states_after(obs, extras, done)
+        collided = self._flags("collision_detection", states, extras, terminated)
+        goal = self._flags("goal_detection", states, extras, terminated)
+        if goal is not None and collided is not None and self.config.goal_detection.source == "terminated":
+            goal = goal & ~collided  # a collision also terminates
+        parts = self._reward(states, rewards, terminated, goal, collided)
+        shaped = parts.pop("shaped")
+        extras["ttr"] = parts["ttr"]
+        extras["reward_original"] = rewards
+        self._log_episodes(extras, done, shaped, rewards, parts)
+        self._prev_states, self._prev_ttr, self._prev_valid = states, parts["ttr"].clone(), torch.ones_like(done)
+        if bool(done.any()):
+            if self.config.state.source == "obs":  # a done env's next step starts from its reset observation
+                self._prev_states = self._read(obs)
+                self._prev_ttr[done] = self._phi(self._prev_states[done])
+            else:  # the reset state of a done env is not in extras: no previous state for its next step
+                self._prev_valid = ~done
+        return obs, shaped, dones, extras
+
+    def _reward(self, states: torch.Tensor, rewards: torch.Tensor, terminated: torch.Tensor, goal: Any,
+                collided: Any) -> dict[str, torch.Tensor]:
+        """The TTR reward and its parts, float32 on the env's device (numpy kernels on CPU memory)."""
+        on_host = states.device.type == "cpu"
+        convert = (lambda t: None if t is None else t.detach().numpy()) if on_host else (lambda t: t)
+        out = self.reward_fn(
+            convert(states), env_reward=convert(rewards.float()), terminated=convert(terminated),
+            reached_goal=convert(goal), collided=convert(collided), prev_states=convert(self._prev_states),
+            prev_ttr=convert(self._prev_ttr), valid_prev=convert(self._prev_valid),
+        )  # fmt: skip
+        back = (lambda a: torch.from_numpy(np.asarray(a, dtype=np.float32))) if on_host else (lambda a: a.float())
+        parts = {name: back(value) for name, value in out.parts.items()}
+        parts["shaped"] = back(out.reward)
+        return parts
+
+    def _log_episodes(self, extras: dict, done: torch.Tensor, shaped: torch.Tensor, original: torch.Tensor,
+                      parts: dict[str, torch.Tensor]) -> None:
+        """Add this step to the episode sums; write the sums of the episodes that ended to the log."""
+        names = ["shaped", "original", *(name for name in parts if name != "reward_original")]
+        step = torch.stack([shaped, original.to(shaped.dtype), *(parts[name] for name in names[2:])])  # (T, N)
+        if self._sums is None or self._sums.shape != step.shape:
+            self._sums, self._sum_names = torch.zeros_like(step), names
+        self._sums += step
+        if not bool(done.any()):
+            return
+        ended = self._sums[:, done]
+        self._sums[:, done] = 0.0
+        target = extras.setdefault("episode" if "episode" in extras else "log", {})
+        for name, total in zip(self._sum_names, ended, strict=True):
+            target[f"/ttr/ep_{name}"] = total
+
+
+def _state_index(spec: Any) -> Any:
+    """The column index of ``state.indices`` / ``state.slice``: a slice where contiguous, else a long tensor."""
+    if spec.indices is not None:
+        indices = list(spec.indices)
+        if indices == list(range(indices[0], indices[0] + len(indices))) and indices[0] >= 0:
+            return slice(indices[0], indices[0] + len(indices))
+        return torch.as_tensor(indices, dtype=torch.long)
+    if spec.slice is not None:
+        return slice(*[int(p) if p.strip() else None for p in spec.slice.split(":")])
+    return None
