@@ -27,10 +27,14 @@ class EpisodeSums:
         self.sums: dict[str, Any] = {}
 
     def add(self, shaped: Any, original: Any, parts: dict[str, Any]) -> None:
-        """Add one step's terms: scalars for one env, ``(N,)`` arrays for a vector."""
+        """Add one step's terms: scalars for one env, ``(N,)`` arrays for a vector.
+
+        A ``reward_original`` part is the same as ``original`` and is not summed twice.
+        """
         sums = self.sums
         for name, value in (("shaped", shaped), ("original", original), *parts.items()):
-            sums[name] = sums.get(name, 0.0) + value
+            if name != "reward_original":
+                sums[name] = sums.get(name, 0.0) + value
 
     def pop(self) -> dict[str, float]:
         """The totals of the episode that just ended (one env), and start a new episode."""

@@ -43,7 +43,7 @@ from pettingzoo.utils.env import AECEnv, ParallelEnv
 from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from ttr_adapters.batch import TTRRewardFunction
-from ttr_adapters.episodes import EPISODE_KEY
+from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.extract import EventDetector, StateExtractor
 from ttr_core.config import read_yaml
 from ttr_core.errors import ConfigError
@@ -99,12 +99,12 @@ class _AgentReward:
                                        "collision_detection", config.strict)
         self.prev_state: np.ndarray | None = None
         self.prev_ttr = 0.0
-        self.sums: dict[str, float] = {}
+        self.sums = EpisodeSums()
 
     def start(self, env: Any, obs: Any, info: dict) -> None:
         self.prev_state = self.extract(env, obs, info)
         self.prev_ttr = float(self.fn.ttr.evaluate(self.prev_state[None])[0][0])
-        self.sums = {}
+        self.sums.reset()
 
     def step(self, env: Any, obs: Any, reward: float, terminated: bool, info: dict) -> float:
         state = self.extract(env, obs, info)
@@ -118,13 +118,12 @@ class _AgentReward:
         info["ttr"], info["reward_original"] = parts["ttr"], float(reward)
         for name, value in parts.items():
             info.setdefault(f"ttr/{name}", value)
-        for name, value in {"shaped": shaped, "original": float(reward), **parts}.items():
-            self.sums[name] = self.sums.get(name, 0.0) + value
+        self.sums.add(shaped, float(reward), parts)
         self.prev_state, self.prev_ttr = state, parts["ttr"]
         return shaped
 
     def end(self, info: dict) -> None:
-        info[EPISODE_KEY] = dict(self.sums)
+        info[EPISODE_KEY] = self.sums.pop()
         self.goal.episode_ended()
         self.collision.episode_ended()
 
