@@ -24,3 +24,15 @@ def test_own_pybullet_robot_gets_ttr_rewards(monkeypatch):
     assert len(rewards) == 60 and np.all(np.isfinite(rewards))
     assert all(-30 < r < 0 for r in rewards)
     assert rewards[-1] > rewards[0] + 1.0
+
+
+def test_pettingzoo_multi_car_example_drives_both_cars_home(monkeypatch):
+    """The PettingZoo example's greedy TTR controller brings both cars to their own goals; the sums add up."""
+    pytest.importorskip("pettingzoo")
+    monkeypatch.chdir(ROOT)
+    totals = load("pettingzoo_multi_car").main(seed=0)
+    assert set(totals) == {"car_0", "car_1"}
+    for sums in totals.values():
+        assert sums["success"] == 1.0 and sums["original"] == 1000.0
+        assert sums["shaped"] == pytest.approx(sums["original"] + sums["progress"])
+        assert 5.0 < sums["progress"] < 12.0  # the TTR from the start, in seconds

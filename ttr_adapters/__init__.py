@@ -9,7 +9,9 @@ nor pybullet:
   numpy arrays or torch tensors (for tensor-stepped simulators).
 * :mod:`ttr_adapters.config`: the env-wrapping config schema.
 * :mod:`ttr_adapters.sb3`: ``VecTTRReward`` (any SB3 VecEnv), ``VectorEnvToSB3`` and
-  ``TTRLoggerCallback``.
+  ``TTRLoggerCallback`` (also usable from rl-zoo3 hyperparameter files).
+* :mod:`ttr_adapters.rsl_rl`: ``RslRlTTRReward`` (any rsl-rl VecEnv) and ``TensorEnvToRslRl``.
+* :mod:`ttr_adapters.pettingzoo`: ``TTRRewardParallel`` and ``ttr_aec``, per-agent rewards.
 * :mod:`ttr_adapters.pybullet`: state, collision and lidar helpers for your own robot.
 
 The public API is :data:`__all__` (docs/api.md).
@@ -31,6 +33,10 @@ _LAZY = {
     "VecTTRReward": "ttr_adapters.sb3",
     "VectorEnvToSB3": "ttr_adapters.sb3",
     "TTRLoggerCallback": "ttr_adapters.sb3",
+    "RslRlTTRReward": "ttr_adapters.rsl_rl",
+    "TensorEnvToRslRl": "ttr_adapters.rsl_rl",
+    "TTRRewardParallel": "ttr_adapters.pettingzoo",
+    "ttr_aec": "ttr_adapters.pettingzoo",
 }
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _LAZY)

@@ -48,7 +48,8 @@ def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:
     if task.env == BATCHED_CAR:
         from ttr_plugins.envs.batched_car import BatchedCarEnv
 
-        venv: VecEnv = VectorEnvToSB3(BatchedCarEnv(num_envs=n_envs, **task.kwargs))
+        # float64, as the runs before 0.4 (the float32 default would change a resumed grid's physics)
+        venv: VecEnv = VectorEnvToSB3(BatchedCarEnv(num_envs=n_envs, **{"dtype": "float64", **task.kwargs}))
     else:
         import ttr_plugins.envs  # noqa: F401  (registers the built-in tasks)
 

@@ -32,7 +32,7 @@ from ttr_plugins.envs.car_layout import ARENA, BODY_RADIUS, PAPER_OBSTACLES
 
 GOALS = ((4.0, 4.0), (-4.0, 4.0), (4.0, -1.5), (-4.0, -1.5))
 """Goal centres of ``car_0`` ... ``car_3``."""
-STARTS = ((-0.6, -4.0), (0.6, -4.0), (-2.0, -3.2), (2.0, -3.2))
+STARTS = ((0.6, -4.0), (-0.6, -4.0), (2.0, -3.2), (-2.0, -3.2))
 """Start centres (each jittered by up to 0.2 m, heading up, jittered by up to 0.5 rad)."""
 GOAL_REWARD, COLLISION_REWARD = 1000.0, -400.0
 
