@@ -34,7 +34,7 @@ _LAZY = {
     "VectorEnvToSB3": "ttr_adapters.sb3",
     "TTRLoggerCallback": "ttr_adapters.sb3",
     "RslRlTTRReward": "ttr_adapters.rsl_rl",
-    "TensorEnvToRslRl": "ttr_adapters.rsl_rl",
+    "TensorEnvToRslRl": "ttr_adapters.rsl_rl_vecenv",
     "TTRRewardParallel": "ttr_adapters.pettingzoo",
     "ttr_aec": "ttr_adapters.pettingzoo",
 }
