@@ -2,7 +2,10 @@
 # the Dubins-car TTR of the paper's layout, the state (x, y, theta) from the observation group
 # "policy" (columns 0-2; for an ended episode from extras["final_obs"]), goal and collision
 # flags from the env's extras, and the TTR progress reward (-Delta phi per step, +1000 / -400
-# at the goal / a collision), the reward that learns behind walls (docs/results.md). Used by examples/rsl_rl_car.py and docs/rsl-rl.md.
+# at the goal / a collision), the reward that learns behind walls (docs/results.md). The scale
+# (100 per second of TTR) makes the progress from the start area (about 9 s) comparable
+# with the +1000 at the goal, as the experiments' scale_to_goal does.
+# Used by examples/rsl_rl_car.py and docs/rsl-rl.md.
 model:
   name: dubins
   params: {speed: 1.0, max_turn_rate: 1.0}
@@ -24,4 +27,4 @@ solver: {name: semi_lagrangian, settings: {tol: 1.0e-4}}
 state: {source: obs, key: policy, indices: [0, 1, 2]}
 goal_detection: {source: info, key: is_success}
 collision_detection: {source: info, key: collision}
-transform: {name: progress}
+transform: {name: progress, params: {scale: 100.0}}

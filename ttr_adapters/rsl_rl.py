@@ -28,7 +28,7 @@ Example:
     >>> from ttr_plugins.envs.batched_car import BatchedCarEnv
     >>> env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=4)), "examples/car_rsl_rl.yaml")
     >>> obs, rewards, dones, extras = env.step(torch.zeros(4, 2))   # standing still: no progress
-    >>> rewards.shape, round(float(rewards.abs().max()), 5), extras["ttr"].shape
+    >>> rewards.shape, round(float(rewards.abs().max()), 3), extras["ttr"].shape
     (torch.Size([4]), 0.0, torch.Size([4]))
 """
 
