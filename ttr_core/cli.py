@@ -1,4 +1,4 @@
-"""The ``ttr`` command line: list plugins, solve a config (cached), plot slices.
+"""The ``ttr`` command line: list plugins, check and solve a config (cached), describe artifacts, plot slices.
 
 Run ``ttr --help`` for usage.
 """
@@ -46,7 +46,7 @@ def _progress_bar(desc: str):  # noqa: ANN202 - returns (callback, closer)
     return callback, close
 
 
-def _solve(config: str, cache_dir: str | None):  # noqa: ANN202
+def _solve(config: str, cache_dir: str | None, force: bool = False):  # noqa: ANN202
     from ttr_core.cache import TTRCache
     from ttr_core.problem import TTRProblem
 
@@ -55,14 +55,18 @@ def _solve(config: str, cache_dir: str | None):  # noqa: ANN202
     callback, close = _progress_bar("solving TTR")
     start = time.perf_counter()
     try:
-        ttr, hit = problem.solve_cached(cache, progress=callback)
+        if force:  # solve again and replace the cached entry
+            ttr, hit = problem.solve(progress=callback), False
+            cache.put(problem.key, ttr)
+        else:
+            ttr, hit = problem.solve_cached(cache, progress=callback)
     finally:
         close()
     return problem, cache, ttr, hit, time.perf_counter() - start
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    problem, cache, ttr, hit, elapsed = _solve(args.config, args.cache_dir)
+    problem, cache, ttr, hit, elapsed = _solve(args.config, args.cache_dir, force=args.force)
     source = "loaded from cache" if hit else "solved"
     values = np.concatenate([t.values.ravel() for _, t in getattr(ttr, "components", [((), ttr)])])
     finite = values[np.isfinite(values)]
@@ -93,38 +97,107 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _describe(metadata: dict) -> str:
+    """``model(params) on grid shape, solver`` from an artifact's metadata."""
+    model = metadata.get("model", {})
+    grid = metadata.get("grid", {})
+    name = str(model.get("class", "?")).rsplit(".", 1)[-1]
+    solver = metadata.get("solver", "?")
+    solver = solver.get("name", "?") if isinstance(solver, dict) else solver
+    return f"{name} {model.get('params', {})} on {grid.get('shape', '?')}, solver {solver}"
+
+
 def _cmd_cache(args: argparse.Namespace) -> int:
+    from ttr_core.artifact import read_artifact_file
     from ttr_core.cache import TTRCache
 
     cache = TTRCache(args.cache_dir)
     if args.action == "clear":
         print(f"removed {cache.clear()} entries from {cache.directory}")
-    else:
-        print(cache.directory)
-        for path in cache.entries():
-            print(f"  {path.name}  {path.stat().st_size / 1e6:.2f} MB")
+        return 0
+    print(cache.directory)
+    for path in cache.entries():
+        try:
+            described = _describe(read_artifact_file(path)[1])
+        except TTRError as exc:  # a damaged entry is listed, not fatal
+            described = f"unreadable ({exc})"
+        print(f"  {path.stem}  {path.stat().st_size / 1e6:7.2f} MB  {described}")
     return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from ttr_core.artifact import read_artifact_file
+
+    arrays, metadata = read_artifact_file(args.file)
+    print(f"{args.file}: {_describe(metadata)}")
+    solver = metadata.get("solver")
+    if isinstance(solver, dict):
+        print(f"  solver settings: {solver.get('settings', {})}")
+    for key in ("goal", "obstacles", "solve_stats", "library_version", "content_hash"):
+        if metadata.get(key) is not None:
+            print(f"  {key}: {metadata[key]}")
+    for name, values in arrays.items():
+        finite = values[np.isfinite(values)] if values.dtype.kind == "f" else values
+        summary = f", min {finite.min():.4g}, max {finite.max():.4g}" if values.dtype.kind == "f" and finite.size else ""
+        print(f"  {name}: {values.dtype} {list(values.shape)}{summary}")
+    return 0
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from ttr_core.cache import TTRCache
+    from ttr_core.problem import TTRProblem
+
+    problem = TTRProblem.from_config(args.config)
+    size = problem.size()
+    cached = TTRCache(args.cache_dir).path(problem.key).exists()
+    print(f"{args.config}: valid")
+    print(f"  model: {type(problem.model).__name__} {problem.model.params()}")
+    print(f"  grid: {list(problem.grid.shape)}, largest solved grid {list(size.shape)} = {size.cells:,} cells, "
+          f"about {size.bytes / 1e6:,.0f} MB to solve")
+    print(f"  solver: {problem.solver} {problem.settings}")
+    print(f"  cached: {'yes' if cached else 'no'} ({problem.key})")
+    return 0
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("ttr-shaping")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``ttr`` command."""
-    parser = argparse.ArgumentParser(prog="ttr", description="Time-to-reach reward shaping.")
-    parser.add_argument("--cache-dir", default=None, help="cache folder (default: $TTR_CACHE_DIR or the user cache)")
+    common = argparse.ArgumentParser(add_help=False)  # options accepted before or after the command
+    common.add_argument("--cache-dir", default=argparse.SUPPRESS,
+                        help="cache folder (default: $TTR_CACHE_DIR or the user cache)")
+    parser = argparse.ArgumentParser(prog="ttr", description="Time-to-reach reward shaping.", parents=[common])
+    parser.add_argument("--version", action="version", version=f"ttr-shaping {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("plugins", help="list registered models, solvers and transforms").set_defaults(func=_cmd_plugins)
-    solve = sub.add_parser("solve", help="solve a TTR config, or load it from the cache")
-    solve.add_argument("config")
+    sub.add_parser("plugins", help="list registered models, solvers and transforms",
+                   parents=[common]).set_defaults(func=_cmd_plugins)
+    solve = sub.add_parser("solve", help="solve a TTR config, or load it from the cache", parents=[common])
+    solve.add_argument("config", help="a TTR config or an env-wrapping config (YAML)")
     solve.add_argument("-o", "--output", default=None, help="also save the TTR artifact to this .npz path")
+    solve.add_argument("--force", action="store_true", help="solve again even if cached, and replace the entry")
     solve.set_defaults(func=_cmd_solve)
-    plot = sub.add_parser("plot", help="write 2-D slices of a TTR function as a PNG")
-    plot.add_argument("config")
+    check = sub.add_parser("check", help="validate a config and estimate its solve, without solving", parents=[common])
+    check.add_argument("config", help="a TTR config or an env-wrapping config (YAML)")
+    check.set_defaults(func=_cmd_check)
+    info = sub.add_parser("info", help="describe a saved TTR artifact (.npz)", parents=[common])
+    info.add_argument("file", help="a .npz file written by `ttr solve -o` or found in the cache")
+    info.set_defaults(func=_cmd_info)
+    plot = sub.add_parser("plot", help="write 2-D slices of a TTR function as a PNG", parents=[common])
+    plot.add_argument("config", help="a TTR config or an env-wrapping config (YAML)")
     plot.add_argument("-o", "--output", default=None, help="PNG path (default: <config name>.png)")
     plot.add_argument("--dims", default="0,1", help="the two plotted state dimensions (default 0,1)")
     plot.add_argument("--slices", default=None, help="comma-separated values of the sliced dimension")
     plot.add_argument("--slice-dim", type=int, default=None, help="the sliced dimension (default: first not plotted)")
     plot.set_defaults(func=_cmd_plot)
-    cache = sub.add_parser("cache", help="list or clear cached TTR functions")
-    cache.add_argument("action", choices=["list", "clear"])
+    cache = sub.add_parser("cache", help="list or clear cached TTR functions", parents=[common])
+    cache.add_argument("action", choices=["list", "clear"], help="list: each entry's key, size, model and grid")
     cache.set_defaults(func=_cmd_cache)
     from ttr_core.registry import get_registry
 
@@ -135,10 +208,15 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttr`` console script; returns the exit code."""
     args = build_parser().parse_args(argv)
+    args.cache_dir = getattr(args, "cache_dir", None)  # --cache-dir before or after the command, or neither
     try:
         return args.func(args)
     except TTRError as exc:
         print(f"ttr: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a missing file, a directory given as a file, an unreadable folder
+        print(f"ttr: error: {exc.strerror or exc}: {exc.filename!r}" if exc.filename else f"ttr: error: {exc}",
+              file=sys.stderr)
         return 2
 
 

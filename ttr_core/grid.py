@@ -89,7 +89,7 @@ class Grid:
     @cached_property
     def size(self) -> int:
         """Total number of grid points."""
-        return int(np.prod(self.shape))
+        return math.prod(self.shape)  # a Python int: no int64 overflow for absurd shapes
 
     @cached_property
     def is_periodic(self) -> tuple[bool, ...]:

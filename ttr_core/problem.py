@@ -27,6 +27,7 @@ from ttr_core.config import TTRConfig, instantiate, load_config
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.dynamics import Dynamics
 from ttr_core.errors import ConfigError, SolverError
+from ttr_core.estimate import SolveSize, check_solve_size
 from ttr_core.grid import Grid
 from ttr_core.registry import Registry, get_registry
 from ttr_core.sets import Set, Union, set_from_dict
@@ -118,12 +119,17 @@ class TTRProblem:
         return cache_key(self.description())
 
     def solve(self, progress: ProgressCallback | None = None, registry: Registry | None = None) -> Any:
-        """Solve without the cache."""
+        """Solve without the cache, after checking that the solve fits in memory (:mod:`ttr_core.estimate`)."""
+        self.size()
         solver = (registry or get_registry()).solver(self.solver)()
         try:
             return solver.solve(self.model, self.grid, self.goal, self.obstacles, progress=progress, **self.settings)
         except SolverError as exc:
             raise ConfigError(f"solver.settings: {exc}", field="solver.settings", value=self.settings) from exc
+
+    def size(self) -> SolveSize:
+        """The estimated size of the solve; a :class:`ConfigError` if it exceeds the memory limit."""
+        return check_solve_size(self.grid, self.model.subsystems if isinstance(self.model, Decomposed) else None)
 
     def solve_cached(
         self, cache: TTRCache | None = None, progress: ProgressCallback | None = None, **policies: Any
