@@ -5,7 +5,7 @@ No rsl-rl code changes: ``TensorEnvToRslRl`` makes the batched car an rsl-rl ``V
 ``examples/car_rsl_rl.yaml``, and ``OnPolicyRunner`` trains as usual; TensorBoard shows
 ``/ttr/ep_shaped``, ``/ttr/ep_original``, ``/ttr/ep_ttr`` and ``/env/success_rate``.
 
-Run: python examples/rsl_rl_car.py [--envs 1024] [--iterations 200] [--log-dir out/rsl_rl_car]
+Run: python examples/rsl_rl_car.py [--envs 1024] [--iterations 200] [--log-dir out/rsl_rl_car] [--config FILE]
 """
 
 from __future__ import annotations
@@ -37,8 +37,8 @@ def train_cfg(steps_per_env: int = 24) -> dict:
 
 
 def main(envs: int = 1024, iterations: int = 200, log_dir: str | None = "out/rsl_rl_car", steps_per_env: int = 24,
-         device: str = "cpu") -> OnPolicyRunner:
-    env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=envs, device=device), seed=0), CONFIG)
+         device: str = "cpu", config: str | Path = CONFIG) -> OnPolicyRunner:
+    env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=envs, device=device), seed=0), config)
     runner = OnPolicyRunner(env, train_cfg(steps_per_env), log_dir=log_dir, device=device)
     runner.learn(num_learning_iterations=iterations, init_at_random_ep_len=True)
     return runner
@@ -50,5 +50,6 @@ if __name__ == "__main__":
     parser.add_argument("--iterations", type=int, default=200)
     parser.add_argument("--log-dir", default="out/rsl_rl_car")
     parser.add_argument("--device", default="cuda" if torch.cuda.is_available() else "cpu")
+    parser.add_argument("--config", default=str(CONFIG), help="the TTR reward config (default: examples/car_rsl_rl.yaml)")
     args = parser.parse_args()
-    main(args.envs, args.iterations, args.log_dir, device=args.device)
+    main(args.envs, args.iterations, args.log_dir, device=args.device, config=args.config)

@@ -58,7 +58,8 @@ def test_off_policy_replay_buffer_holds_the_shaped_reward(algorithm):
 
 @pytest.mark.parametrize("algo, hyperparams, budget", [
     ("ppo", "ppo_ttr_point.yml", []),
-    ("sac", "sac_ttr_point_env_wrapper.yml", ["-params", "learning_starts:200", "train_freq:32", "batch_size:64"]),
+    pytest.param("sac", "sac_ttr_point_env_wrapper.yml", ["-params", "learning_starts:200", "train_freq:32",
+                                                          "batch_size:64"], marks=pytest.mark.slow),
 ])
 def test_rl_zoo3_trains_from_a_hyperparameter_file(tmp_path, algo, hyperparams, budget):
     """python -m rl_zoo3.train with the example hyperparameter file runs and TensorBoard gets ttr/ep_shaped_mean."""
