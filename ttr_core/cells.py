@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ttr_core.dynamics import Dynamics
-from ttr_core.errors import SolverError
+from ttr_core.errors import ProblemError
 from ttr_core.grid import Grid
 from ttr_core.sets import Set
 
@@ -26,13 +26,24 @@ def cell_status(grid: Grid, states: np.ndarray, goal: Set, obstacles: Set | None
     OBSTACLE (obstacles win).
 
     Raises:
-        SolverError: no grid point lies in the goal.
+        ProblemError: no grid point lies in the goal (field ``goal``), or the obstacles
+            cover every one that does (field ``obstacles``).
     """
-    status = np.where(goal.contains(states, grid), GOAL, FREE).astype(np.int8)
+    in_goal = goal.contains(states, grid)
+    if not in_goal.any():
+        raise ProblemError(
+            f"goal: the goal {goal.to_dict()} contains no grid point of the grid from {list(grid.lower)} to "
+            f"{list(grid.upper)} with shape {list(grid.shape)}; move it inside the grid, enlarge it or refine the grid",
+            field="goal", value=goal.to_dict(),
+        )  # fmt: skip
+    status = np.where(in_goal, GOAL, FREE).astype(np.int8)
     if obstacles is not None:
         status[obstacles.contains(states, grid)] = OBSTACLE
     if not (status == GOAL).any():
-        raise SolverError(f"the goal {goal.to_dict()} contains no grid point; enlarge it or refine the grid")
+        raise ProblemError(
+            f"obstacles: the obstacles cover every grid point of the goal {goal.to_dict()}; no state can reach it. "
+            "Move the goal out of the obstacles or shrink them", field="obstacles", value=goal.to_dict(),
+        )  # fmt: skip
     return status
 
 

@@ -45,6 +45,17 @@ from ttr_core.grid import Grid
 _CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau}
 _BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv, ast.Pow: operator.pow}
 _UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
+MAX_EXPRESSION_CHARS = 200
+"""The longest arithmetic string a numeric field accepts."""
+
+
+def _power(base: float, exponent: float) -> float:
+    if base != 0 and abs(exponent) * math.log10(max(abs(base), 1e-300)) > 308:
+        raise OverflowError
+    return operator.pow(base, exponent)
+
+
+_BINOPS[ast.Pow] = _power
 
 
 def parse_number(value: Any) -> Any:
@@ -72,10 +83,20 @@ def parse_number(value: Any) -> Any:
             f"{value!r} is not a number; write a number or arithmetic on pi, e and tau (e.g. '2*pi')"
         )
 
+    if len(value) > MAX_EXPRESSION_CHARS:
+        raise ValueError(f"{value[:40]!r}... is {len(value):,} characters long; a number is at most "
+                         f"{MAX_EXPRESSION_CHARS}")
     try:
-        return walk(ast.parse(value.strip(), mode="eval"))
+        result = walk(ast.parse(value.strip(), mode="eval"))
     except SyntaxError as exc:
         raise ValueError(f"{value!r} is not a number: {exc.msg}") from None
+    except ZeroDivisionError:
+        raise ValueError(f"{value!r} divides by zero") from None
+    except (OverflowError, RecursionError, MemoryError):
+        raise ValueError(f"{value!r} is too large a number") from None
+    if isinstance(result, complex) or not math.isfinite(result):
+        raise ValueError(f"{value!r} is not a finite real number")
+    return result
 
 
 Number = Annotated[float, BeforeValidator(parse_number)]
@@ -181,7 +202,10 @@ def format_validation_error(exc: ValidationError, source: str) -> ConfigError:
     for err in exc.errors():
         loc = ".".join(str(p) for p in err["loc"]) or "(top level)"
         first = first or (loc, err.get("input"))
-        lines.append(f"  {loc}: {err['msg']} (got {err.get('input')!r})")
+        lines.append(f"  {loc}: {err['msg']} (got {_short(err.get('input'))})")
+        if len(lines) == 10:  # the first ten failures are enough to act on
+            lines.append(f"  ... and {len(exc.errors()) - 10} more")
+            break
     message = f"invalid config {source}:\n" + "\n".join(lines)
     return ConfigError(message, field=first[0] if first else None, value=first[1] if first else None)
 
@@ -220,17 +244,48 @@ def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) ->
                               f"its parameters are {names}", field=f"{field_path}.{unknown[0]}",
                               value=params[unknown[0]])
         try:
-            return TypeAdapter(cls).validate_python(params)
+            params = {name: _numbers(value) for name, value in params.items()}
+        except ValueError as exc:
+            raise ConfigError(f"{field_path}: {exc} for {what}", field=field_path, value=params) from None
+        try:
+            built = TypeAdapter(cls).validate_python(params)
         except ValidationError as exc:
             err = exc.errors()[0]
             loc = ".".join(str(p) for p in err["loc"])
             value = err.get("input")
             raise ConfigError(f"{field_path}.{loc}: {err['msg']} (got {_short(value)}) for {what}",
                               field=f"{field_path}.{loc}", value=value) from None
+        for name in params:
+            value = getattr(built, name, None)
+            if any(isinstance(v, float) and not math.isfinite(v) for v in _flat(value)):
+                raise ConfigError(f"{field_path}.{name}: {value!r} is not finite; write a finite number for {what}",
+                                  field=f"{field_path}.{name}", value=value)
+        return built
     try:
         return cls(**params)
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{field_path}: {exc} ({what})", field=field_path, value=params) from exc
+
+
+_ARITHMETIC = re.compile(r"^[\s\d.+\-*/()eE]*(?:(?:pi|tau)[\s\d.+\-*/()eE]*)*$")
+
+
+def _numbers(value: Any) -> Any:
+    """``value`` with arithmetic strings (``"-pi/4"``, ``"2*pi"``, ``"1e-3"``) read as numbers, in lists too."""
+    if isinstance(value, str) and any(c.isdigit() for c in value) and _ARITHMETIC.match(value):
+        return parse_number(value)
+    if isinstance(value, str) and value.strip() in ("pi", "tau", "-pi", "-tau"):
+        return parse_number(value)
+    if isinstance(value, (list, tuple)):
+        return type(value)(_numbers(v) for v in value)
+    return value
+
+
+def _flat(value: Any) -> list:
+    """The scalars of a scalar, a list or a tuple (nested)."""
+    if isinstance(value, (list, tuple)):
+        return [x for v in value for x in _flat(v)]
+    return [value]
 
 
 def _short(value: Any, limit: int = 200) -> str:

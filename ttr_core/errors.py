@@ -93,3 +93,13 @@ class PluginWarning(UserWarning):
 
 class ConfigWarning(UserWarning):
     """A config that validates but looks wrong at run time (an ``info`` key that never appears)."""
+
+
+class ProblemError(ConfigError, SolverError):
+    """The problem's parts do not fit together (a goal with no grid point, obstacles that
+    cover it, a model that is not finite on the grid); ``field`` names the config section."""
+
+
+class SettingsError(ConfigError, SolverError):
+    """A solver setting is of the wrong type or value; ``field`` is ``solver.settings.<name>``."""
+

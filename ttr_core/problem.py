@@ -20,13 +20,14 @@ import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 from pydantic import BaseModel
 
 from ttr_core.cache import CACHE_DIR_ENV, CacheWriteWarning, TTRCache, cache_key
 from ttr_core.config import TTRConfig, instantiate, load_config
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.dynamics import Dynamics
-from ttr_core.errors import ConfigError, SolverError
+from ttr_core.errors import ConfigError, ProblemError, SolverError, StateShapeError
 from ttr_core.estimate import SolveSize, check_solve_size
 from ttr_core.grid import Grid
 from ttr_core.registry import Registry, get_registry
@@ -44,6 +45,38 @@ def load_problem_config(source: str | os.PathLike | dict | BaseModel, registry: 
     """Validate a TTR config against :class:`TTRConfig` as the plugins extend it
     (``ttr_config_schema``: the adapters add their env sections, which a TTR problem ignores)."""
     return load_config(source, (registry or get_registry()).config_schema())
+
+
+def _checked_set(region: Set, grid: Grid, field: str) -> Set:
+    """``region``, after testing it on one grid point: dimensions beyond the grid's are named."""
+    try:
+        region.contains(np.asarray(grid.lower, dtype=float)[None], grid)
+    except (StateShapeError, IndexError, ValueError) as exc:
+        raise ConfigError(f"{field}: {exc}; a set's dims must lie in 0..{grid.ndim - 1} for this "
+                          f"{grid.ndim}-dimensional grid", field=f"{field}.dims", value=region.to_dict()) from None
+    return region
+
+
+def _check_finite_model(model: Dynamics, grid: Grid, name: str, samples: int = 64) -> None:
+    """Refuse a model whose ``f`` or ``|f_i|`` bounds are not finite at some grid states
+    (a NaN parameter, ``1e999*cos(theta)``, ``sqrt`` of a negative state...)."""
+    rng = np.random.default_rng(0)
+    lower, upper = np.asarray(grid.lower, dtype=float), np.asarray(grid.upper, dtype=float)
+    states = np.vstack([lower, upper, (lower + upper) / 2, rng.uniform(lower, upper, (samples, grid.ndim))])
+    low, high = (np.asarray(b, dtype=float) for b in model.control_bounds)
+    for controls in (low, high, (low + high) / 2):
+        with np.errstate(all="ignore"):
+            derivative = np.asarray(model.f(states, np.broadcast_to(controls, (len(states), len(controls)))))
+            bounds = np.asarray(model.partial_max_magnitudes(states))
+        for what, values in (("f(s, a)", derivative), ("the bound max_a |f_i(s, a)|", bounds)):
+            bad = ~np.isfinite(values).all(axis=-1)
+            if bad.any():
+                state = states[np.flatnonzero(bad)[0]]
+                raise ProblemError(
+                    f"model: {what} of model {name!r} is not finite at the state {state.round(4).tolist()} (controls "
+                    f"{controls.round(4).tolist()}); check its parameters and expressions", field="model",
+                    value=model.params(),
+                )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -94,10 +127,12 @@ class TTRProblem:
                 field="grid.shape",
                 value=list(grid.shape),
             )
-        goal = set_from_dict(cfg.goal.model_dump())
+        goal = _checked_set(set_from_dict(cfg.goal.model_dump()), grid, "goal")
         obstacles = None
         if cfg.obstacles:
-            obstacles = Union(tuple(set_from_dict(o.model_dump()) for o in cfg.obstacles))
+            obstacles = Union(tuple(_checked_set(set_from_dict(o.model_dump()), grid, f"obstacles.{i}")
+                                    for i, o in enumerate(cfg.obstacles)))
+        _check_finite_model(model.model if isinstance(model, Decomposed) else model, grid, cfg.model.name)
         return cls(model, grid, goal, obstacles, cfg.solver.name, dict(cfg.solver.settings))
 
     def description(self) -> dict:
@@ -125,6 +160,8 @@ class TTRProblem:
         try:
             return solver.solve(self.model, self.grid, self.goal, self.obstacles, progress=progress, **self.settings)
         except SolverError as exc:
+            if isinstance(exc, ConfigError):  # already names its field (goal, obstacles, model)
+                raise
             raise ConfigError(f"solver.settings: {exc}", field="solver.settings", value=self.settings) from exc
 
     def size(self) -> SolveSize:

@@ -23,10 +23,11 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ttr_core.cells import cell_status, final_values
+from ttr_core.config import instantiate
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.decomposed_solve import solve_decomposed
 from ttr_core.dynamics import Dynamics
-from ttr_core.errors import NotConvergedWarning, SolverError
+from ttr_core.errors import ConfigError, NotConvergedWarning, SettingsError, SolverError
 from ttr_core.grid import Grid
 from ttr_core.progress import ProgressCallback, SolveProgress
 from ttr_core.sets import Set
@@ -76,6 +77,8 @@ class Solver(ABC):
 
         Raises:
             SolverError: an unknown setting name, naming the valid ones.
+            SettingsError: a setting of the wrong type or value (``solver.settings.<name>``;
+                both a ``ConfigError`` and a ``SolverError``).
         """
         valid = {f.name for f in dataclasses.fields(self.Settings)}
         unknown = sorted(set(settings) - valid)
@@ -83,7 +86,10 @@ class Solver(ABC):
             raise SolverError(
                 f"solver {self.name!r} has no setting {unknown[0]!r}; valid settings: {sorted(valid)}"
             )
-        return self.Settings(**settings)
+        try:  # by type: max_sweeps: 2.5 or tol: "small" are refused, naming the setting
+            return instantiate(self.Settings, settings, "solver.settings", f"solver {self.name!r}")
+        except ConfigError as exc:
+            raise SettingsError(str(exc), field=exc.field, value=exc.value) from None
 
     def solve(
         self,
