@@ -72,7 +72,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     finite = values[np.isfinite(values)]
     print(f"{source} in {elapsed:.3f} s: {cache.path(problem.key)}")
     print(f"  model: {type(problem.model).__name__} {problem.model.params()}")
-    print(f"  grid: {problem.grid.shape} points, solver: {problem.solver} {problem.settings}")
+    print(f"  grid: {problem.grid.shape} points, solver: {problem.solver} {problem.settings}{_default_note(args.config)}")
     stats = ttr.metadata.get("solve_stats")
     if stats:
         print(f"  solver stats: {stats}")
@@ -85,14 +85,54 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _plot_arguments(args: argparse.Namespace, ndim: int) -> tuple[tuple[int, int], int | None, list[float] | None]:
+    """``(dims, slice_dim, slices)`` of ``ttr plot``, checked against the grid's ``ndim``.
+
+    Raises:
+        ConfigError: naming the option, the value and what it must be.
+    """
+    from ttr_core.config import parse_number
+    from ttr_core.errors import ConfigError
+
+    try:
+        dims = tuple(int(d) for d in args.dims.split(","))
+    except ValueError:
+        dims = ()
+    if len(dims) != 2 or len(set(dims)) != 2 or not all(0 <= d < ndim for d in dims):
+        raise ConfigError(f"--dims {args.dims!r}: give two different state dimensions in 0..{ndim - 1}, e.g. 0,1",
+                          field="--dims", value=args.dims)
+    if args.slice_dim is not None and (not 0 <= args.slice_dim < ndim or args.slice_dim in dims):
+        raise ConfigError(f"--slice-dim {args.slice_dim}: give a dimension in 0..{ndim - 1} other than --dims {dims}",
+                          field="--slice-dim", value=args.slice_dim)
+    slices = None
+    if args.slices:
+        try:
+            slices = [float(parse_number(v.strip())) for v in args.slices.split(",")]
+        except ValueError as exc:
+            raise ConfigError(f"--slices {args.slices!r}: {exc}", field="--slices", value=args.slices) from None
+    return dims, args.slice_dim, slices
+
+
+def _default_note(config: str) -> str:
+    """`` (the default ...)`` when the config names no solver."""
+    from ttr_core.config import read_yaml
+
+    if "solver" in read_yaml(config):
+        return ""
+    return " (the default, as the config has no solver section: the fastest and most accurate built-in)"
+
+
 def _cmd_plot(args: argparse.Namespace) -> int:
     from ttr_core.plotting import plot_slices
+    from ttr_core.problem import TTRProblem
 
+    dims, slice_dim, slices = _plot_arguments(args, TTRProblem.from_config(args.config).grid.ndim)
     problem, _, ttr, hit, elapsed = _solve(args.config, args.cache_dir)
     out = Path(args.output or Path(args.config).with_suffix(".png").name)
-    angles = [float(a) for a in args.slices.split(",")] if args.slices else [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4]
-    plot_slices(ttr, problem, out, slice_values=angles, dims=tuple(int(d) for d in args.dims.split(",")),
-                slice_dim=args.slice_dim)
+    if out.suffix == "":  # matplotlib would add .png: say the name it writes
+        out = out.with_suffix(".png")
+    angles = slices if slices is not None else [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4]
+    plot_slices(ttr, problem, out, slice_values=angles, dims=dims, slice_dim=slice_dim)
     print(f"{'loaded' if hit else 'solved'} in {elapsed:.3f} s; wrote {out}")
     return 0
 

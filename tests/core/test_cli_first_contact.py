@@ -101,3 +101,35 @@ def test_a_decomposition_counts_its_largest_subsystem():
 def test_env_var_name_is_documented():
     """docs/cli.md names the memory-limit setting."""
     assert MAX_SOLVE_GB_ENV in open(os.path.join("docs", "cli.md")).read()
+
+
+@pytest.mark.parametrize("option, match", [
+    (["--dims", "0,9"], "--dims '0,9': give two different state dimensions in 0..1"),
+    (["--dims", "x"], "--dims 'x'"),
+    (["--dims", "0"], "--dims '0'"),
+    (["--slice-dim", "7"], "--slice-dim 7: give a dimension in 0..1"),
+    (["--slices", "a,b"], "--slices 'a,b'"),
+])
+def test_plot_options_are_checked_before_solving(tmp_path, capsys, option, match):
+    """Bad --dims, --slice-dim or --slices give one 'ttr: error:' line naming the option, and status 2."""
+    assert main(["plot", CONFIG, "-o", str(tmp_path / "p.png"), "--cache-dir", str(tmp_path), *option]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("ttr: error: ") and match in err and not list(tmp_path.glob("*.npz"))
+
+
+def test_plot_without_extension_reports_the_file_it_writes(tmp_path, capsys):
+    """-o out/noext writes out/noext.png and says so."""
+    pytest.importorskip("matplotlib")
+    assert main(["plot", CONFIG, "-o", str(tmp_path / "noext"), "--cache-dir", str(tmp_path)]) == 0
+    assert str(tmp_path / "noext.png") in capsys.readouterr().out and (tmp_path / "noext.png").exists()
+
+
+def test_solve_says_when_the_solver_is_the_default(tmp_path, capsys):
+    """A config without a solver section is solved by semi_lagrangian, and `ttr solve` says it is the default."""
+    config = tmp_path / "nosolver.yaml"
+    config.write_text("model: {name: isotropic}\ngrid: {lower: [-1, -1], upper: [1, 1], shape: [21, 21]}\n"
+                      "goal: {type: ball, center: [0.5, 0.5], radius: 0.2}\n")
+    main(["solve", str(config), "--cache-dir", str(tmp_path)])
+    assert "semi_lagrangian" in capsys.readouterr().out.split("(the default")[0].splitlines()[-1]
+    main(["solve", CONFIG, "--cache-dir", str(tmp_path)])
+    assert "(the default" not in capsys.readouterr().out
