@@ -25,6 +25,8 @@ def _cmd_plugins(args: argparse.Namespace) -> int:
         print(f"{kind}s:")
         for name, entry in sorted(table.items()):
             print(f"  {name:<20} {entry.cls.__module__}.{entry.cls.__qualname__}  [{entry.distribution}]")
+        for name, hint in sorted(registry.unavailable.get(kind, {}).items()):
+            print(f"  {name:<20} unavailable: {hint}")
     return 0
 
 
@@ -253,6 +255,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return args.func(args)
     except TTRError as exc:
         print(f"ttr: error: {exc}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as exc:  # an optional package that a command needs
+        from ttr_core.extras import install_hint
+
+        print(f"ttr: error: the optional package {exc.name!r} is not installed: {install_hint(exc.name or '')}",
+              file=sys.stderr)
         return 2
     except OSError as exc:  # a missing file, a directory given as a file, an unreadable folder
         print(f"ttr: error: {exc.strerror or exc}: {exc.filename!r}" if exc.filename else f"ttr: error: {exc}",

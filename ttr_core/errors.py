@@ -58,6 +58,15 @@ class UnknownPluginError(PluginError, KeyError):
         return str(self.args[0])
 
 
+class UnavailablePluginError(UnknownPluginError):
+    """A known plugin that cannot load here (a missing optional dependency); the message says what to install."""
+
+    def __init__(self, kind: str, name: str, hint: str) -> None:
+        self.kind, self.name, self.hint, self.available = kind, name, hint, []
+        KeyError.__init__(self, f"{kind} {name!r} needs an optional dependency that is not installed: {hint}. "
+                                "`ttr plugins` lists what is available.")
+
+
 class DuplicatePluginError(PluginError, ValueError):
     """Two plugins register the same name for the same kind."""
 

@@ -90,6 +90,18 @@ def ttr_config_schema() -> type:
     """
 
 
+@hookspec
+def ttr_unavailable_plugins() -> dict[str, dict[str, str]]:
+    """Name the plugins a distribution provides but cannot load here, and how to get them.
+
+    Called once when the registry is built. ``ttr plugins`` lists them, and looking one up
+    (a config's ``model.name``) says what to install instead of "unknown model".
+
+    :returns: ``{kind: {name: hint}}``, ``kind`` one of ``"model"``, ``"solver"``,
+        ``"transform"``; e.g. ``{"model": {"casadi": 'pip install "ttr-shaping[casadi]"'}}``.
+    """
+
+
 HOOK_KINDS = {
     "ttr_register_models": "model",
     "ttr_register_solvers": "solver",

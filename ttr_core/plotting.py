@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from ttr_core.extras import require
+
 
 def plot_slices(
     ttr: Any,
@@ -34,8 +36,7 @@ def plot_slices(
         regions: extra rectangles ``(lower, upper, label)`` on ``dims`` to outline in every
             panel (a start area, say).
     """
-    import matplotlib
-
+    matplotlib = require("matplotlib", "plotting a TTR")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

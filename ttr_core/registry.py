@@ -41,6 +41,7 @@ from ttr_core.errors import (
     PluginError,
     PluginLoadError,
     PluginWarning,
+    UnavailablePluginError,
     UnknownPluginError,
 )
 from ttr_core.solver import Solver
@@ -162,6 +163,8 @@ class Registry:
         self.distributions = plugin_distributions(pm)
         self.entries: dict[str, dict[str, PluginEntry]] = {kind: {} for kind in hookspecs.HOOK_KINDS.values()}
         self.config_schemas: list[type] = []
+        self.unavailable: dict[str, dict[str, str]] = {kind: {} for kind in self.entries}
+        """Plugins that cannot load here: ``{kind: {name: what to install}}`` (``ttr_unavailable_plugins``)."""
         for plugin_name, plugin in self._plugins_builtins_first():
             self._read_plugin(plugin_name, plugin)
 
@@ -198,6 +201,10 @@ class Registry:
                                 f"({other.distribution}) and by plugin {plugin_name!r} ({dist}). Rename one of "
                                 "them or uninstall one distribution.")
                         found[kind][name] = PluginEntry(name, cls, plugin_name, dist)
+            unavailable: dict[str, dict[str, str]] = {}
+            for provided in self._call("ttr_unavailable_plugins", plugin):
+                for kind, names in dict(provided).items():
+                    unavailable.setdefault(kind, {}).update({str(n): str(h) for n, h in dict(names).items()})
             for schema in self._call("ttr_config_schema", plugin):
                 if not (isinstance(schema, type) and issubclass(schema, TTRConfig)):
                     raise PluginLoadError(f"plugin {plugin_name!r} ({dist}): ttr_config_schema() must return a "
@@ -212,12 +219,18 @@ class Registry:
             return
         for kind, table in found.items():
             self.entries[kind].update(table)
+        for kind, names in unavailable.items():
+            if kind in self.unavailable:
+                self.unavailable[kind].update({n: h for n, h in names.items() if n not in self.entries[kind]})
         self.config_schemas.extend(schemas)
 
     def get(self, kind: str, name: str) -> Any:
         """The class registered as ``name`` for ``kind`` (model, solver, transform)."""
         table = self.entries[kind]
         if name not in table:
+            hint = self.unavailable.get(kind, {}).get(name)
+            if hint is not None:
+                raise UnavailablePluginError(kind, name, hint)
             raise UnknownPluginError(kind, name, table)
         return table[name].cls
 

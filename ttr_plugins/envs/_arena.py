@@ -9,6 +9,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
+from ttr_core.extras import require
 from ttr_plugins.envs.geometry import BoxObstacle, walls
 
 __all__ = ["Arena", "ArenaTask", "BoxObstacle", "walls"]
@@ -33,7 +34,7 @@ class Arena:
         goal_box: tuple[Sequence[float], Sequence[float]] | None,
         ground: bool = True,
     ) -> None:
-        import pybullet
+        pybullet = require("pybullet", "the pybullet tasks (TTRCar-v0, TTRPlanarQuad-v0)")
         from pybullet_utils.bullet_client import BulletClient
 
         self.p = pybullet

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 from typing import Any
 
 from ttr_core.hookspecs import hookimpl
@@ -23,9 +24,16 @@ def ttr_register_models() -> dict[str, Any]:
         "isotropic": Isotropic,
         "double_integrator": DoubleIntegrator,
     }
-    try:  # the casadi extra is optional
-        from ttr_plugins.models.casadi_model import CasadiDynamics
-    except ImportError:
+    if importlib.util.find_spec("casadi") is None:  # the casadi extra is optional: ttr_unavailable_plugins
         return models
+    from ttr_plugins.models.casadi_model import CasadiDynamics
+
     models["casadi"] = CasadiDynamics.from_expressions
     return models
+
+
+@hookimpl
+def ttr_unavailable_plugins() -> dict[str, dict[str, str]]:
+    if importlib.util.find_spec("casadi") is None:
+        return {"model": {"casadi": 'pip install "ttr-shaping[casadi]" (CasADi-declared dynamics)'}}
+    return {}

@@ -19,3 +19,11 @@ def ttr_register_solvers() -> dict[str, type]:
 
     solvers["value_iteration"] = ValueIterationSolver
     return solvers
+
+
+@hookimpl
+def ttr_unavailable_plugins() -> dict[str, dict[str, str]]:
+    if importlib.util.find_spec("torch") is None:
+        return {"solver": {"value_iteration": 'pip install "ttr-shaping[torch]" (value iteration runs on torch)'}}
+    return {}
+
