@@ -6,6 +6,8 @@ module (``ttr_core.solver.SolveProgress``, ``ttr_core.registry.get_plugin_manage
 may change between minor versions.
 """
 
+import logging
+
 from ttr_core._version import __version__
 from ttr_core.artifact import TTRArtifact
 from ttr_core.cache import TTRCache
@@ -36,3 +38,5 @@ __all__ = [
     "Registry", "get_registry", "hookimpl", "TTRError", "ConfigError",
     "__version__",
 ]
+
+logging.getLogger("ttr_core").addHandler(logging.NullHandler())  # silent unless the application configures logging

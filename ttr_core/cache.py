@@ -10,6 +10,7 @@ removed and recomputed, never returned.
 
 from __future__ import annotations
 
+import logging
 import os
 import re
 import warnings
@@ -22,6 +23,8 @@ from ttr_core._version import __version__
 from ttr_core.errors import CacheError
 from ttr_core.hashing import stable_hash
 from ttr_core.load import load_ttr
+
+logger = logging.getLogger(__name__)
 
 CACHE_DIR_ENV = "TTR_CACHE_DIR"
 KEY_PATTERN = re.compile(r"[0-9a-f]{32}")
@@ -91,7 +94,9 @@ class TTRCache:
 
     def put(self, key: str, artifact: Any) -> Path:
         """Store ``artifact`` atomically under ``key``; returns its path."""
-        return artifact.save(self.path(key))
+        path = artifact.save(self.path(key))
+        logger.info("cached %s", path)
+        return path
 
     def entries(self) -> list[Path]:
         """Every stored entry: the ``<key>.npz`` files of the folder; other files are not the cache's."""

@@ -6,6 +6,7 @@ Run ``ttr --help`` for usage.
 from __future__ import annotations
 
 import argparse
+import logging
 import math
 import sys
 import time
@@ -215,6 +216,8 @@ def build_parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)  # options accepted before or after the command
     common.add_argument("--cache-dir", default=argparse.SUPPRESS,
                         help="cache folder (default: $TTR_CACHE_DIR or the user cache)")
+    common.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
+                        help="log what the library does (solves, cache hits and writes, plugins) to stderr")
     parser = argparse.ArgumentParser(prog="ttr", description="Time-to-reach reward shaping.", parents=[common])
     parser.add_argument("--version", action="version", version=f"ttr-shaping {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -247,10 +250,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _log_to_stderr() -> None:
+    """Show the library's INFO records on stderr (``-v``), once per process."""
+    handler = logging.StreamHandler()  # the current sys.stderr
+    handler.setFormatter(logging.Formatter("ttr: %(name)s: %(message)s"))
+    for name in ("ttr_core", "ttr_plugins", "ttr_adapters", "ttr_experiments"):
+        log = logging.getLogger(name)
+        log.handlers = [h for h in log.handlers if not getattr(h, "_ttr_cli", False)]
+        handler._ttr_cli = True  # type: ignore[attr-defined]
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttr`` console script; returns the exit code."""
     args = build_parser().parse_args(argv)
     args.cache_dir = getattr(args, "cache_dir", None)  # --cache-dir before or after the command, or neither
+    if getattr(args, "verbose", False):
+        _log_to_stderr()
     try:
         return args.func(args)
     except TTRError as exc:

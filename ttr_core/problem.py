@@ -15,7 +15,9 @@ Example:
 
 from __future__ import annotations
 
+import logging
 import os
+import time
 import warnings
 from dataclasses import dataclass, field
 from typing import Any
@@ -33,6 +35,8 @@ from ttr_core.grid import Grid
 from ttr_core.registry import Registry, get_registry
 from ttr_core.sets import Set, Union, set_from_dict
 from ttr_core.solver import ProgressCallback
+
+logger = logging.getLogger(__name__)
 
 
 def build_model(name: str, params: dict[str, Any], registry: Registry | None = None, field_path: str = "model") -> Dynamics:
@@ -155,10 +159,15 @@ class TTRProblem:
 
     def solve(self, progress: ProgressCallback | None = None, registry: Registry | None = None) -> Any:
         """Solve without the cache, after checking that the solve fits in memory (:mod:`ttr_core.estimate`)."""
-        self.size()
+        size = self.size()
         solver = (registry or get_registry()).solver(self.solver)()
+        logger.info("solving %s on %s (%s cells, about %.0f MB) with %s %s", type(self.model).__name__,
+                    list(self.grid.shape), f"{size.cells:,}", size.bytes / 1e6, self.solver, self.settings)
+        start = time.perf_counter()
         try:
-            return solver.solve(self.model, self.grid, self.goal, self.obstacles, progress=progress, **self.settings)
+            ttr = solver.solve(self.model, self.grid, self.goal, self.obstacles, progress=progress, **self.settings)
+            logger.info("solved in %.2f s: %s", time.perf_counter() - start, ttr.metadata.get("solve_stats"))
+            return ttr
         except SolverError as exc:
             if isinstance(exc, ConfigError):  # already names its field (goal, obstacles, model)
                 raise
@@ -175,6 +184,7 @@ class TTRProblem:
         cache = cache or TTRCache()
         found = cache.get(self.key, **policies)
         if found is not None:
+            logger.info("TTR %s loaded from the cache %s", self.key, cache.directory)
             return found, True
         ttr = self.solve(progress)
         try:

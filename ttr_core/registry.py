@@ -22,6 +22,7 @@ Nothing happens at import time: call :func:`get_plugin_manager` or :func:`get_re
 from __future__ import annotations
 
 import inspect
+import logging
 import os
 import warnings
 from dataclasses import dataclass
@@ -46,6 +47,8 @@ from ttr_core.errors import (
 )
 from ttr_core.solver import Solver
 from ttr_core.transform import RewardTransform
+
+logger = logging.getLogger(__name__)
 
 BUILTIN_PLUGINS: tuple[str, ...] = (
     "ttr_plugins.models", "ttr_plugins.solvers", "ttr_plugins.transforms",
@@ -167,6 +170,7 @@ class Registry:
         """Plugins that cannot load here: ``{kind: {name: what to install}}`` (``ttr_unavailable_plugins``)."""
         for plugin_name, plugin in self._plugins_builtins_first():
             self._read_plugin(plugin_name, plugin)
+        logger.info("plugins: %s", {kind: sorted(table) for kind, table in self.entries.items()})
 
     def _plugins_builtins_first(self) -> list[tuple[str, object]]:
         plugins = self.pm.list_name_plugin()

@@ -133,3 +133,24 @@ def test_solve_says_when_the_solver_is_the_default(tmp_path, capsys):
     assert "semi_lagrangian" in capsys.readouterr().out.split("(the default")[0].splitlines()[-1]
     main(["solve", CONFIG, "--cache-dir", str(tmp_path)])
     assert "(the default" not in capsys.readouterr().out
+
+
+def test_verbose_logs_solves_and_cache_use_and_is_silent_by_default(tmp_path, capsys):
+    """-v shows the solve, its time and the cache write, then the cache hit; without -v none of it."""
+    import logging
+
+    main(["solve", CONFIG, "--cache-dir", str(tmp_path / "quiet")])
+    assert "ttr_core.problem" not in capsys.readouterr().err
+    try:
+        main(["solve", CONFIG, "--cache-dir", str(tmp_path), "-v"])
+        first = capsys.readouterr().err
+        main(["-v", "solve", CONFIG, "--cache-dir", str(tmp_path)])
+        second = capsys.readouterr().err
+    finally:
+        for name in ("ttr_core", "ttr_plugins", "ttr_adapters", "ttr_experiments"):
+            logging.getLogger(name).handlers = [h for h in logging.getLogger(name).handlers
+                                                if not getattr(h, "_ttr_cli", False)]
+            logging.getLogger(name).setLevel(logging.NOTSET)
+    assert "ttr: ttr_core.problem: solving Isotropic on [41, 41]" in first and "solved in" in first
+    assert "ttr: ttr_core.cache: cached" in first
+    assert "loaded from the cache" in second and "solving" not in second
