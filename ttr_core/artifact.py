@@ -52,9 +52,13 @@ class TTRArtifact:
             )
 
     def _prepare(self, states: Any) -> tuple[Any, bool]:
-        single = states.ndim == 1 if hasattr(states, "ndim") else np.ndim(states) == 1
         if not _is_tensor(states):
-            states = np.asarray(states, dtype=np.float64)
+            try:
+                states = np.asarray(states, dtype=np.float64)
+            except (TypeError, ValueError) as exc:  # ragged lists, strings, None
+                raise StateShapeError(f"states must be an array of numbers of shape (N, {self.state_dim}) or "
+                                      f"({self.state_dim},); got {type(states).__name__}: {exc}") from None
+        single = states.ndim == 1
         if single:
             states = states[None, :]
         if states.ndim != 2 or states.shape[1] != self.state_dim:
