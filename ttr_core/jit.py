@@ -1,17 +1,18 @@
 """A one-line notice while numba compiles: the first run of a kernel says why it waits.
 
 numba compiles a kernel at its first call and keeps the machine code on disk
-(``cache=True``), so only a fresh install waits, for seconds. :func:`compile_notice`
-prints one line to stderr if the call it wraps takes longer than ``delay`` seconds and
-the kernels had not been compiled in this process yet; a cache hit or a warm call prints
-nothing and costs one attribute check.
+(``cache=True``), so only a fresh install (or a changed kernel) waits, for seconds.
+:func:`compile_notice` listens for numba's ``"numba:compile"`` event, which fires only
+when a kernel is really compiled (not when it is loaded from the disk cache), and prints
+one line to stderr the first time it fires inside the block. A warm call costs the
+listener's registration, about a microsecond.
 
 Example:
     >>> import numba
     >>> @numba.njit
     ... def double(x):
     ...     return 2 * x
-    >>> with compile_notice([double], "the doubling kernel"):
+    >>> with compile_notice("the doubling kernel"):   # prints "ttr: compiling ..." to stderr
     ...     double(21)
     42
 """
@@ -19,38 +20,34 @@ Example:
 from __future__ import annotations
 
 import sys
-import threading
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
 
-NOTICE_DELAY_S = 1.0
-"""A call that takes longer than this prints the notice."""
+from numba.core import event
 
 
-def compiled(kernels: Sequence[Any]) -> bool:
-    """Whether ``kernels`` is not empty and every numba dispatcher in it has a compiled signature."""
-    return bool(kernels) and all(getattr(kernel, "signatures", None) for kernel in kernels)
+class _FirstCompile(event.Listener):
+    """Prints the notice at the first compilation it hears of."""
+
+    def __init__(self, what: str) -> None:
+        self.what, self.told = what, False
+
+    def on_start(self, ev: event.Event) -> None:
+        if not self.told:
+            self.told = True
+            print(f"ttr: compiling {self.what} with numba (first run only; cached on disk afterwards) ...",
+                  file=sys.stderr, flush=True)
+
+    def on_end(self, ev: event.Event) -> None:
+        pass
 
 
 @contextmanager
-def compile_notice(kernels: Sequence[Any], what: str, delay: float = NOTICE_DELAY_S) -> Iterator[None]:
-    """Print ``ttr: compiling <what> ...`` to stderr if the wrapped call is slow and ``kernels`` were cold.
+def compile_notice(what: str) -> Iterator[None]:
+    """Print ``ttr: compiling <what> ...`` to stderr once if numba compiles a kernel inside the block.
 
     Args:
-        kernels: the numba dispatchers the call compiles; empty: the caller knows they are cold.
-        what: what they compute, for the notice.
-        delay: seconds before the notice appears.
+        what: what the kernels compute, for the notice.
     """
-    if compiled(kernels):
+    with event.install_listener("numba:compile", _FirstCompile(what)):
         yield
-        return
-    timer = threading.Timer(delay, lambda: print(
-        f"ttr: compiling {what} with numba (first run only; cached on disk afterwards) ...",
-        file=sys.stderr, flush=True))  # fmt: skip
-    timer.daemon = True
-    timer.start()
-    try:
-        yield
-    finally:
-        timer.cancel()

@@ -29,6 +29,7 @@ from ttr_core.decomposed_solve import solve_decomposed
 from ttr_core.dynamics import Dynamics
 from ttr_core.errors import ConfigError, NotConvergedWarning, SettingsError, SolverError
 from ttr_core.grid import Grid
+from ttr_core.jit import compile_notice
 from ttr_core.progress import ProgressCallback, SolveProgress
 from ttr_core.sets import Set
 from ttr_core.ttr import TTRFunction
@@ -120,10 +121,11 @@ class Solver(ABC):
                 f"{model.state_names} but the grid has {grid.ndim} dimensions"
             )
         config = self.settings(**settings)
-        if isinstance(model, Decomposed):
-            ttr = solve_decomposed(self, model, grid, goal, obstacles, progress, **settings)
-        else:
-            ttr = self._solve(model, grid, goal, obstacles, config, progress)
+        with compile_notice(f"the {self.name} solver's kernels"):
+            if isinstance(model, Decomposed):
+                ttr = solve_decomposed(self, model, grid, goal, obstacles, progress, **settings)
+            else:
+                ttr = self._solve(model, grid, goal, obstacles, config, progress)
         ttr.metadata.update(
             {
                 "model": {"class": f"{type(model).__module__}.{type(model).__qualname__}", "params": model.params()},

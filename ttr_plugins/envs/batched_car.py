@@ -143,7 +143,7 @@ class BatchedCarEnv(VectorEnv):
         self._generator = torch.Generator(device=self.device)
         self._generator.seed()
         if self.backend == "numba" and dtype not in _WARM_DTYPES:
-            with compile_notice((), f"the batched car's {dtype} step kernels", delay=2.0):
+            with compile_notice(f"the batched car's {dtype} step kernels"):
                 self._warm_kernels()
             _WARM_DTYPES.add(dtype)
 

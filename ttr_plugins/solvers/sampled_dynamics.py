@@ -7,7 +7,6 @@ and the semi-Lagrangian solver builds its landing points from it.
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -18,9 +17,6 @@ from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivativ
 AFFINE_BOX, AFFINE_BALL, SAMPLED = 0, 1, 2
 """``DynamicsSamples.mode``: ``f0 + G a`` with box or ball controls, or ``f(s, a_k)`` per sampled control."""
 
-PARALLEL_KERNELS = threading.Lock()
-"""Serializes the numba ``parallel=True`` kernels across threads: decomposed models solve
-their subsystems in parallel, and numba's threading layers are not all safe for concurrent launches."""
 
 
 @dataclass(frozen=True)

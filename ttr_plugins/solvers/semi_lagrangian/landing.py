@@ -17,7 +17,7 @@ from ttr_core.dynamics import (
 )
 from ttr_core.grid import Grid
 from ttr_core.interpolate import cell_corners, corner
-from ttr_plugins.solvers.sampled_dynamics import PARALLEL_KERNELS, SAMPLED, DynamicsSamples
+from ttr_plugins.solvers.sampled_dynamics import SAMPLED, DynamicsSamples
 from ttr_plugins.solvers.semi_lagrangian.classes import (
     Slab,
     StencilClasses,
@@ -53,12 +53,11 @@ def landing_offsets(
     """
     delta = np.empty((len(slab.rep_cells), len(controls), len(spacing)))
     step = np.empty((len(slab.rep_cells), len(controls)))
-    with PARALLEL_KERNELS:
-        build_landing(
-            slab.rep_cells, slab.shape, slab.strides, slab.periodic, np.asarray(spacing, dtype=float), samples.mode,
-            samples.f0, samples.G, np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl),
-            integrator == "rk2", delta, step,
-        )  # fmt: skip
+    build_landing(
+        slab.rep_cells, slab.shape, slab.strides, slab.periodic, np.asarray(spacing, dtype=float), samples.mode,
+        samples.f0, samples.G, np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl),
+        integrator == "rk2", delta, step,
+    )  # fmt: skip
     return delta, step
 
 
@@ -103,7 +102,7 @@ def _velocity_at(point, shape, strides, periodic, mode, f0, G, control, F, c, ou
             out[i] += w * v
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)  # serial: parallel=True took 2x the compile time for no gain
 def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, cfl, midpoint, delta, step):
     """Landing offsets ``delta`` ``(len(cells), K, d)`` (index units) and steps ``(len(cells), K)``.
 
@@ -117,7 +116,7 @@ def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, 
     d = shape.shape[0]
     n_controls = delta.shape[1]
     chunk = 256
-    for block in numba.prange((cells.shape[0] + chunk - 1) // chunk):
+    for block in range((cells.shape[0] + chunk - 1) // chunk):
         cur = np.empty(d, dtype=np.int64)
         v = np.empty(d)
         mid = np.empty(d)

@@ -90,9 +90,8 @@ class SemiLagrangianSettings:
 class SemiLagrangianSolver(Solver):
     """Gauss-Seidel semi-Lagrangian sweeping for ``max_a {-grad(phi) . f - 1} = 0`` (numba).
 
-    The sweeps release the GIL, so the subsystems of a decomposed model are solved in
-    parallel threads (``parallel_subsystems``); the multi-threaded setup kernels run one
-    at a time, since numba's threading layers are not all safe for concurrent launches.
+    The setup kernels and the sweeps are serial and release the GIL, so the subsystems of
+    a decomposed model are solved in parallel threads (``parallel_subsystems``).
     """
 
     name: ClassVar[str] = "semi_lagrangian"

@@ -16,7 +16,6 @@ import numpy as np
 
 from ttr_core.cells import FREE, OBSTACLE
 from ttr_core.grid import Grid
-from ttr_plugins.solvers.sampled_dynamics import PARALLEL_KERNELS
 from ttr_plugins.solvers.semi_lagrangian import readers as readers_of
 from ttr_plugins.solvers.semi_lagrangian.classes import (
     StencilClasses,
@@ -102,17 +101,15 @@ class StencilTables(NamedTuple):
         dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
         reader_start, readers = np.zeros(grid.size + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
         if precomputed:
-            with PARALLEL_KERNELS:
-                build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step, *class_tables)
+            build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step, *class_tables)
             class_tables = class_tables.trimmed()
             regular = regular_cells(grid, status == OBSTACLE, invariant, margin=radius, radius=radius)
             cell_row[regular] = CLASS
             own = np.flatnonzero(~regular & (status == FREE))
             if (classes.count + len(own)) * entry_bytes <= budget:
                 cell_tables = StencilSet.empty(len(own), n_controls, n, offset_dtype)
-                with PARALLEL_KERNELS:
-                    build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
-                                                 step, *cell_tables)  # fmt: skip
+                build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
+                                             step, *cell_tables)  # fmt: skip
                 cell_tables = cell_tables.trimmed()
                 cell_row[own] = np.arange(len(own), dtype=np.int32)
                 reader_start, readers = readers_of.build_cell_readers(own, cell_tables.index, cell_tables.count,
@@ -197,7 +194,7 @@ def cell_stencils(flat, cur, delta, step, shape, strides, periodic, status, chec
         tau_out[c] = step[c] / stay
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)  # serial: parallel=True took 2x the compile time for no gain
 def build_class_stencils(rep_cells, shape, strides, periodic, delta, step, corner_off, corner_w, nnz, tau):
     """Stencils of each class's representative cell, as flat offsets from it.
 
@@ -208,7 +205,7 @@ def build_class_stencils(rep_cells, shape, strides, periodic, delta, step, corne
     d = shape.shape[0]
     n_controls = step.shape[1]
     no_status = np.zeros(1, dtype=np.int8)
-    for c in numba.prange(rep_cells.shape[0]):
+    for c in range(rep_cells.shape[0]):
         cur = np.empty(d, dtype=np.int64)
         lo_idx = np.empty(d, dtype=np.int64)
         hi_idx = np.empty(d, dtype=np.int64)
@@ -223,7 +220,7 @@ def build_class_stencils(rep_cells, shape, strides, periodic, delta, step, corne
                 corner_off[c, k, j] = idx[k, j] - flat
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)  # serial: parallel=True took 2x the compile time for no gain
 def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, delta, step, corner_idx, corner_w,
                         nnz, tau):
     """Stencils of individual ``cells`` (flat indices, ``(M,)``), from their classes' offsets.
@@ -236,7 +233,7 @@ def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, 
     d = shape.shape[0]
     n_controls = step.shape[1]
     chunk = 256
-    for block in numba.prange((cells.shape[0] + chunk - 1) // chunk):
+    for block in range((cells.shape[0] + chunk - 1) // chunk):
         cur = np.empty(d, dtype=np.int64)
         lo_idx = np.empty(d, dtype=np.int64)
         hi_idx = np.empty(d, dtype=np.int64)
