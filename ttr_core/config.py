@@ -300,7 +300,8 @@ def read_yaml(source: str | os.PathLike) -> dict:
     if not path.exists():
         raise ConfigError(f"config file {str(path)!r} does not exist", field="path", value=str(path))
     try:
-        data = yaml.load(path.read_text(), Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+        with path.open() as stream:  # a stream, so that YAML's marks name the file
+            data = yaml.load(stream, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as exc:
         raise ConfigError(f"config file {path} is not valid YAML: {exc}", field="path", value=str(path)) from exc
     if not isinstance(data, dict):

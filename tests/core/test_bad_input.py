@@ -136,3 +136,13 @@ def test_cli_reports_each_bad_config_in_one_line_with_status_2(tmp_path, capsys)
     err = capsys.readouterr().err
     assert err.startswith("ttr: error: solver.settings.max_sweeps") and "Traceback" not in err
     assert not list(tmp_path.glob("*.npz"))  # nothing half-written into the cache
+
+
+def test_yaml_syntax_errors_name_the_file_and_line(tmp_path, capsys):
+    """A YAML syntax error is one 'ttr: error:' message with the file's name and the line, status 2."""
+    path = tmp_path / "broken.yaml"
+    path.write_text("model: {name: dubins\ngrid: [1, 2\n")
+    assert main(["solve", str(path), "--cache-dir", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"ttr: error: config file {path} is not valid YAML")
+    assert f'in "{path}", line 1' in err and "Traceback" not in err
