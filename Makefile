@@ -11,7 +11,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[all]"
 	touch $(STAMP)
 
-.PHONY: setup demo test test-all experiment bench clean
+.PHONY: setup demo test test-all docs experiment bench clean
 setup: $(STAMP)
 
 # the main job, short: solve the car's TTR, train PPO with the TTR and the sparse reward, compare
@@ -23,10 +23,16 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -m "not slow" -n 2
 	$(VENV)/bin/lint-imports
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
+
+# the documentation site, offline, strict (warnings are errors): out/site/index.html
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict
 
 test-all: $(STAMP)
 	$(PY) -m pytest -n 2
 	$(VENV)/bin/lint-imports
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 
 # the paper's experiments (hours; resumable: run it again to continue)
 experiment: $(STAMP)

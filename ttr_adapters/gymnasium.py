@@ -275,7 +275,8 @@ def make(config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, trans
 
     Args:
         config: the env-wrapping config.
-        ttr, transform: passed to :class:`TTRReward` (a pinned TTR, a transform object).
+        ttr: a pinned TTR for :class:`TTRReward` (an artifact, ``.npz`` path or cache key).
+        transform: a transform object for :class:`TTRReward` instead of the config's.
         **env_kwargs: passed to the env's constructor, over ``env.kwargs`` of the config.
     """
     cfg = load_env_config(config)
