@@ -36,3 +36,50 @@ def test_pettingzoo_multi_car_example_drives_both_cars_home(monkeypatch):
         assert sums["success"] == 1.0 and sums["original"] == 1000.0
         assert sums["shaped"] == pytest.approx(sums["original"] + sums["progress"])
         assert 5.0 < sums["progress"] < 12.0  # the TTR from the start, in seconds
+
+
+def test_wrap_by_config_example_rewards_match_phi(monkeypatch):
+    """Tutorial 2: three envs wrapped by YAML alone report info['ttr'] equal to phi of the extracted state."""
+    pytest.importorskip("casadi")
+    monkeypatch.chdir(ROOT)
+    gaps = load("wrap_by_config").main()
+    assert len(gaps) >= 2 and all(gap < 1e-9 for gap in gaps.values())
+
+
+def test_casadi_from_python_matches_the_builtin_dubins():
+    """Tutorial 4: the CasADi-declared Dubins car's TTR equals the built-in DubinsCar's on the grid."""
+    pytest.importorskip("casadi")
+    assert load("casadi_from_python").main(shape=(21, 21, 12)) < 1e-9
+
+
+def test_decomposition_example_is_a_lower_bound_with_the_closed_forms():
+    """Tutorial 5: the split TTR is the Chebyshev distance, below the full (Euclidean) TTR, ~1/sqrt 2 on a diagonal."""
+    result = load("decomposition_lower_bound").main()
+    assert result["full vs Euclidean (mean abs error, s)"] < 0.02
+    assert result["decomposed vs Chebyshev (mean abs error, s)"] < 0.01
+    assert result["decomposed - full (max, s; <= 0 is a lower bound)"] < 0.02
+    assert abs(result["decomposed / full on the diagonal"] - 2**-0.5) < 0.03
+
+
+def test_choose_solver_example_reports_every_solver_and_the_errors_shrink():
+    """Tutorial 6: each solver's error against |s| - 0.2 is small and shrinks from the coarse to the fine grid."""
+    rows = load("choose_solver").main(shapes=(21, 41))
+    by_solver = {}
+    for solver, shape, _, mean, _ in rows:
+        by_solver.setdefault(solver, {})[shape] = mean
+    assert {"semi_lagrangian", "lax_friedrichs"} <= set(by_solver)
+    for errors in by_solver.values():
+        assert errors[41] < errors[21] < 0.1
+
+
+def test_sb3_script_example_trains_and_logs_ttr_terms(monkeypatch):
+    """Tutorial 3: the plain SB3 script trains PPO through VecNormalize(VecTTRReward(...)) for a rollout."""
+    pytest.importorskip("stable_baselines3")
+    monkeypatch.chdir(ROOT)
+    from ttr_adapters.sb3 import VecTTRReward
+
+    model = load("sb3_ppo_car").main(steps=2048, envs=8)
+    assert model.num_timesteps >= 2048
+    assert isinstance(model.get_env().venv, VecTTRReward)  # VecNormalize outside the reward, as it must be
+    rewards = model.rollout_buffer.rewards  # normalized shaped rewards: not the sparse reward's zeros
+    assert np.count_nonzero(rewards) > 0.5 * rewards.size
