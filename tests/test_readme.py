@@ -22,3 +22,13 @@ def test_readme_transcript_is_the_real_output(tmp_path, capsys, monkeypatch):
     for expected in runs:
         assert main(["solve", "examples/dubins.yaml", "--cache-dir", str(tmp_path)]) == 0
         assert _normalize(capsys.readouterr().out) == _normalize(expected)
+
+
+def test_changelog_uses_the_four_sections_in_order():
+    """Every release in CHANGELOG.md has Breaking changes, New features, Bug fixes, Deprecations, in that order."""
+    text = (ROOT / "CHANGELOG.md").read_text()
+    releases = re.split(r"^## ", text, flags=re.M)[1:]
+    assert releases
+    for release in releases:
+        sections = re.findall(r"^### (.+)$", release, flags=re.M)
+        assert sections == ["Breaking changes", "New features", "Bug fixes", "Deprecations"], release.splitlines()[0]
