@@ -90,6 +90,7 @@ nav:
   - Results:
       - Experiments: experiments.md
       - Does the TTR reward help?: results.md
+      - Gallery of wrapped envs: gallery.md
   - API reference:
       - Overview: api.md
       - ttr_core: reference/ttr_core.md
