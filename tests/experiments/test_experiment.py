@@ -45,9 +45,6 @@ def test_smoke_experiment_writes_a_tidy_csv_resumes_and_plots(smoke_config):
         assert all(0.0 <= float(r["success_rate"]) <= 1.0 for r in rows)
     again = _ttr("experiment", str(path), "--workers", "1")
     assert again.returncode == 0 and "0 to run now" in again.stderr
-    (out / "runs" / "car__sparse__PPO__s0.done").unlink()
-    rerun = _ttr("experiment", str(path), "--workers", "1")
-    assert "1 to run now" in rerun.stderr
     plot = _ttr("experiment", "plot", str(path))
     assert plot.returncode == 0, plot.stderr
     for name in ("learning_curves.png", "ttr_car.png", "visits_car_PPO.png"):
@@ -55,6 +52,16 @@ def test_smoke_experiment_writes_a_tidy_csv_resumes_and_plots(smoke_config):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
     summary = (out / "summary.md").read_text()
     assert summary.count("| car | PPO |") == 2 and "steps to 90 %" in summary
+
+
+@pytest.mark.slow
+def test_an_unfinished_run_is_run_again(smoke_config):
+    """After a run's .done marker is removed, `ttr experiment` runs exactly that one again."""
+    path, out = smoke_config
+    assert _ttr("experiment", str(path), "--workers", "1").returncode == 0
+    (out / "runs" / "car__sparse__PPO__s0.done").unlink()
+    rerun = _ttr("experiment", str(path), "--workers", "1")
+    assert rerun.returncode == 0 and "1 to run now" in rerun.stderr
 
 
 def test_grid_runs_are_the_union_of_sub_grids_without_duplicates():

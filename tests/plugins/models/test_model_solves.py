@@ -61,6 +61,7 @@ def test_car5d_solves_and_slows_with_weaker_acceleration():
     assert np.median(fast.values.ravel()[far]) > np.median(dubins(s[far][:, :3]))
 
 
+@pytest.mark.slow  # the default suite's smoke of the bound: tests/test_examples.py (2-D, closed forms)
 def test_quadrotor_split_is_a_lower_bound_of_the_full_6d_ttr():
     """The default (x, v_x, psi, omega) + (z, v_z, psi, omega) split, combined by max, is a lower bound
     of the full 6-D TTR on a coarse grid, 0 on the goal and within a factor ~2 near it."""
