@@ -83,6 +83,21 @@ def _check_finite_model(model: Dynamics, grid: Grid, name: str, samples: int = 6
                 )  # fmt: skip
 
 
+def _check_reachable(ttr: Any, model: Any) -> None:
+    """Refuse a TTR under which no state outside the goal reaches it: every reward would be the cap
+    (for a single grid, the cap would even be 0, the goal's value)."""
+    for _, part in getattr(ttr, "components", [((), ttr)]):
+        values = np.asarray(part.values)
+        outside_goal = values != 0.0
+        if outside_goal.any() and not (np.isfinite(values) & outside_goal).any():
+            raise ProblemError(
+                f"model: no state outside the goal can reach it under model {type(model).__name__} "
+                f"{model.params()} (every such cell is unreachable); check the model's controls and parameters, "
+                "the obstacles, and the control sample (control_points_per_dim, solver.settings.control_samples)",
+                field="model", value=model.params(),
+            )  # fmt: skip
+
+
 @dataclass(frozen=True)
 class TTRProblem:
     """Everything that determines a TTR function.
@@ -167,6 +182,7 @@ class TTRProblem:
         try:
             ttr = solver.solve(self.model, self.grid, self.goal, self.obstacles, progress=progress, **self.settings)
             logger.info("solved in %.2f s: %s", time.perf_counter() - start, ttr.metadata.get("solve_stats"))
+            _check_reachable(ttr, self.model)
             return ttr
         except SolverError as exc:
             if isinstance(exc, ConfigError):  # already names its field (goal, obstacles, model)

@@ -63,10 +63,24 @@ class DynamicsSamples:
         return DynamicsSamples(self.mode, cut(self.f0), cut(self.G), self.F, self.uc, self.ur)
 
 
+def control_points(model: Dynamics, points: int | None) -> int:
+    """Points per control dimension: the solver's ``control_samples`` if set, else the model's own.
+
+    The one knob of docs/solvers.md: a model that is not control-affine samples its controls
+    with its ``control_points_per_dim`` (default 11), and every solver uses that unless its
+    ``control_samples`` setting overrides it. A box-constrained control-affine model needs
+    only the box's corners and centre (3), where the minimum of a linear function lies.
+    """
+    if points is not None:
+        return int(points)
+    if isinstance(model, ControlAffineDynamics) and model.control_set == "box":
+        return 3
+    return int(getattr(model, "control_points_per_dim", 11))
+
+
 def control_set_samples(model: Dynamics, points: int | None) -> np.ndarray:
     """The finite control set of the minimum, shape ``(K, m)``; ball controls are mapped onto the sphere."""
-    affine_box = isinstance(model, ControlAffineDynamics) and model.control_set == "box"
-    samples = model.control_samples(points or (3 if affine_box else 11))
+    samples = model.control_samples(control_points(model, points))
     if isinstance(model, ControlAffineDynamics) and model.control_set == "ball":
         lo, hi = (np.asarray(b, dtype=float) for b in model.control_bounds)
         centre, radius = (hi + lo) / 2, (hi - lo)[0] / 2

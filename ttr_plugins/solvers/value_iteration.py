@@ -54,8 +54,9 @@ class ValueIterationSettings:
         dt: explicit time step; overrides ``cfl`` when set.
         tol: stop when the max change of phi in an iteration falls below this.
         max_iterations: cap; hitting it warns with :class:`~ttr_core.errors.NotConvergedWarning`.
-        control_samples: points per control dimension; default 3 (corners and
-            centre) for box-constrained control-affine models, else 11.
+        control_samples: points per control dimension; None (the default): 3 (corners and
+            centre) for box-constrained control-affine models, else the model's
+            ``control_points_per_dim`` (11 unless the model says otherwise).
         boundary: ``"clamp"`` (outflow) or ``"constraint"`` (paths may not leave the grid).
         device: torch device, e.g. ``"cpu"`` or ``"cuda"``.
         dtype: ``"float64"`` or ``"float32"`` (half the memory, fine on GPUs).

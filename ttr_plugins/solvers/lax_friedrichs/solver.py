@@ -21,7 +21,7 @@ from ttr_core.grid import Grid
 from ttr_core.sets import Set
 from ttr_core.solver import Solver, SolverRun, check_setting
 from ttr_plugins.solvers.lax_friedrichs import sweep as kernels
-from ttr_plugins.solvers.sampled_dynamics import DynamicsSamples
+from ttr_plugins.solvers.sampled_dynamics import DynamicsSamples, control_points
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,8 @@ class LaxFriedrichsSettings:
         max_sweeps: cap on sweeps per stage; hitting it warns with
             :class:`~ttr_core.errors.NotConvergedWarning`.
         dissipation: ``"local"`` (alpha at each cell) or ``"global"`` (max over the grid).
-        control_samples: points per control dimension for models that are not control-affine.
+        control_samples: points per control dimension for models that are not control-affine;
+            None (the default): the model's ``control_points_per_dim``.
         goal_boundary: ``"subcell"`` (default) gives goal cells next to the goal's
             edge the signed arrival time ``sd / max_a(-grad(sd) . f)`` (<= 0) as
             stencil values, which removes the staircase error of the goal's edge;
@@ -46,7 +47,7 @@ class LaxFriedrichsSettings:
     tol: float = 1e-6
     max_sweeps: int = 1000
     dissipation: str = "local"
-    control_samples: int = 11
+    control_samples: int | None = None
     goal_boundary: str = "subcell"
 
     def __post_init__(self) -> None:
@@ -55,6 +56,8 @@ class LaxFriedrichsSettings:
         check_setting("max_sweeps", self.max_sweeps, self.max_sweeps >= 1, "at least 1")
         check_setting("dissipation", self.dissipation, ("local", "global"))
         check_setting("goal_boundary", self.goal_boundary, ("subcell", "staircase"))
+        samples = self.control_samples
+        check_setting("control_samples", samples, samples is None or samples >= 2, "at least 2 (or None)")
 
 
 class LaxFriedrichsSolver(Solver):
@@ -75,7 +78,8 @@ class LaxFriedrichsSolver(Solver):
     def _start(self, model: Dynamics, grid: Grid, goal: Set, states: np.ndarray, status: np.ndarray,
                settings: LaxFriedrichsSettings) -> LaxFriedrichsRun:
         sampled = not isinstance(model, ControlAffineDynamics)  # affine: min over the control set in closed form
-        controls = model.control_samples(settings.control_samples) if sampled else np.zeros((1, model.control_dim))
+        controls = (model.control_samples(control_points(model, settings.control_samples)) if sampled
+                    else np.zeros((1, model.control_dim)))
         samples = DynamicsSamples.of(model, states, controls)
         alpha = np.ascontiguousarray(model.partial_max_magnitudes(states), dtype=float)
         if settings.dissipation == "global":

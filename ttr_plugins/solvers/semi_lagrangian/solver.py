@@ -50,8 +50,9 @@ class SemiLagrangianSettings:
             3^d block (required by locking and the obstacle rule).
         tol: convergence tolerance on the max change in a sweep; also the lock threshold.
         max_sweeps: cap; hitting it warns with :class:`~ttr_core.errors.NotConvergedWarning`.
-        control_samples: points per control dimension; default 3 (corners and
-            centre) for box-constrained control-affine models, else 11.
+        control_samples: points per control dimension; None (the default): 3 (corners and
+            centre) for box-constrained control-affine models, else the model's
+            ``control_points_per_dim`` (11 unless the model says otherwise).
         goal_boundary: ``"subcell"`` (signed arrival times in goal cells at the
             goal's edge) or ``"staircase"``.
         locking: after a cell changes, unlock exactly the cells whose stencils read it
