@@ -20,12 +20,12 @@ Run: python benchmarks/batched_env.py [--steps 50] [--torch] [--load 2]
 from __future__ import annotations
 
 import argparse
-import multiprocessing as mp
 import time
 from collections.abc import Callable
 
 import torch
 import yaml
+from wrapper_overhead import Load
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
@@ -69,11 +69,6 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> di
     return out
 
 
-def _spin() -> None:
-    while True:
-        pass
-
-
 def table(args: argparse.Namespace, label: str) -> None:
     devices = ["cpu"] + (["cuda"] if torch.cuda.is_available() else [])
     print(f"\n{label}: env steps/s (best of {args.repeats})")
@@ -97,14 +92,8 @@ def main() -> None:
           ">= 1,000,000 steps/s, TTR wrapper overhead <= 10 %")
     table(args, "quiet")
     if args.load:
-        workers = [mp.Process(target=_spin, daemon=True) for _ in range(args.load)]
-        for worker in workers:
-            worker.start()
-        try:
+        with Load(args.load):  # the same background load as benchmarks/wrapper_overhead.py
             table(args, f"busy ({args.load} CPU-bound processes)")
-        finally:
-            for worker in workers:
-                worker.terminate()
 
 
 if __name__ == "__main__":
