@@ -50,8 +50,8 @@ class _CompileReport(event.Listener):
         """The closing line, if anything was compiled."""
         if self.started is not None:
             plural = "" if self.kernels == 1 else "s"
-            print(f"ttr: compiled {self.kernels} kernel{plural} for {self.what} in "
-                  f"{time.perf_counter() - self.started:.1f} s", file=sys.stderr, flush=True)
+            print(f"ttr: compiled {self.kernels} kernel{plural} in {time.perf_counter() - self.started:.1f} s",
+                  file=sys.stderr, flush=True)
 
 
 @contextmanager

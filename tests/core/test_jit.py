@@ -16,7 +16,7 @@ def test_notice_and_count_on_a_real_compile_and_silence_when_warm(capsys):
         assert triple(2) == 6
     err = capsys.readouterr().err.splitlines()
     assert err[0].startswith("ttr: compiling the tripling kernel with numba")
-    assert err[1].startswith("ttr: compiled 1 kernel for the tripling kernel in ")
+    assert err[1].startswith("ttr: compiled 1 kernel in ")
     with compile_notice("the tripling kernel"):
         assert triple(3) == 9
     assert capsys.readouterr().err == ""
@@ -40,4 +40,4 @@ def test_two_kernels_are_counted(capsys):
     with compile_notice("two kernels"):
         outer(1)
         other(1)
-    assert "compiled 2 kernels for two kernels" in capsys.readouterr().err
+    assert "compiled 2 kernels in" in capsys.readouterr().err

@@ -17,6 +17,7 @@ from ttr_core.dynamics import (
 )
 from ttr_core.grid import Grid
 from ttr_core.interpolate import cell_corners, corner
+from ttr_plugins.solvers.row_threads import run_rows
 from ttr_plugins.solvers.sampled_dynamics import SAMPLED, DynamicsSamples
 from ttr_plugins.solvers.semi_lagrangian.classes import (
     Slab,
@@ -53,11 +54,12 @@ def landing_offsets(
     """
     delta = np.empty((len(slab.rep_cells), len(controls), len(spacing)))
     step = np.empty((len(slab.rep_cells), len(controls)))
-    build_landing(
-        slab.rep_cells, slab.shape, slab.strides, slab.periodic, np.asarray(spacing, dtype=float), samples.mode,
-        samples.f0, samples.G, np.ascontiguousarray(controls, dtype=float), samples.F, float(cfl),
-        integrator == "rk2", delta, step,
-    )  # fmt: skip
+    rep_cells, h = slab.rep_cells, np.asarray(spacing, dtype=float)
+    controls = np.ascontiguousarray(controls, dtype=float)
+    run_rows(len(rep_cells), lambda a, b: build_landing(
+        rep_cells[a:b], slab.shape, slab.strides, slab.periodic, h, samples.mode, samples.f0, samples.G, controls,
+        samples.F, float(cfl), integrator == "rk2", delta[a:b], step[a:b],
+    ))  # fmt: skip  # fmt: skip
     return delta, step
 
 
@@ -102,7 +104,7 @@ def _velocity_at(point, shape, strides, periodic, mode, f0, G, control, F, c, ou
             out[i] += w * v
 
 
-@numba.njit(cache=True, nogil=True)  # serial: parallel=True took 2x the compile time for no gain
+@numba.njit(cache=True, nogil=True)  # serial; run_rows splits the rows over threads
 def build_landing(cells, shape, strides, periodic, h, mode, f0, G, controls, F, cfl, midpoint, delta, step):
     """Landing offsets ``delta`` ``(len(cells), K, d)`` (index units) and steps ``(len(cells), K)``.
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from ttr_core.cells import FREE, OBSTACLE
 from ttr_core.grid import Grid
+from ttr_plugins.solvers.row_threads import run_rows
 from ttr_plugins.solvers.semi_lagrangian import readers as readers_of
 from ttr_plugins.solvers.semi_lagrangian.classes import (
     StencilClasses,
@@ -101,15 +102,19 @@ class StencilTables(NamedTuple):
         dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
         reader_start, readers = np.zeros(grid.size + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
         if precomputed:
-            build_class_stencils(classes.rep_cells, shape, strides, periodic, delta, step, *class_tables)
+            tables = tuple(class_tables)
+            run_rows(len(classes.rep_cells), lambda a, b: build_class_stencils(
+                classes.rep_cells[a:b], shape, strides, periodic, delta[a:b], step[a:b], *(t[a:b] for t in tables)))
             class_tables = class_tables.trimmed()
             regular = regular_cells(grid, status == OBSTACLE, invariant, margin=radius, radius=radius)
             cell_row[regular] = CLASS
             own = np.flatnonzero(~regular & (status == FREE))
             if (classes.count + len(own)) * entry_bytes <= budget:
                 cell_tables = StencilSet.empty(len(own), n_controls, n, offset_dtype)
-                build_cell_stencils(own, shape, strides, periodic, classes.class_strides, status, delta,
-                                             step, *cell_tables)  # fmt: skip
+                tables = tuple(cell_tables)
+                run_rows(len(own), lambda a, b: build_cell_stencils(
+                    own[a:b], shape, strides, periodic, classes.class_strides, status, delta, step,
+                    *(t[a:b] for t in tables)))  # fmt: skip
                 cell_tables = cell_tables.trimmed()
                 cell_row[own] = np.arange(len(own), dtype=np.int32)
                 reader_start, readers = readers_of.build_cell_readers(own, cell_tables.index, cell_tables.count,
@@ -194,7 +199,7 @@ def cell_stencils(flat, cur, delta, step, shape, strides, periodic, status, chec
         tau_out[c] = step[c] / stay
 
 
-@numba.njit(cache=True, nogil=True)  # serial: parallel=True took 2x the compile time for no gain
+@numba.njit(cache=True, nogil=True)  # serial; run_rows splits the rows over threads
 def build_class_stencils(rep_cells, shape, strides, periodic, delta, step, corner_off, corner_w, nnz, tau):
     """Stencils of each class's representative cell, as flat offsets from it.
 
@@ -220,7 +225,7 @@ def build_class_stencils(rep_cells, shape, strides, periodic, delta, step, corne
                 corner_off[c, k, j] = idx[k, j] - flat
 
 
-@numba.njit(cache=True, nogil=True)  # serial: parallel=True took 2x the compile time for no gain
+@numba.njit(cache=True, nogil=True)  # serial; run_rows splits the rows over threads
 def build_cell_stencils(cells, shape, strides, periodic, class_strides, status, delta, step, corner_idx, corner_w,
                         nnz, tau):
     """Stencils of individual ``cells`` (flat indices, ``(M,)``), from their classes' offsets.
