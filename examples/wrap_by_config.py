@@ -52,7 +52,7 @@ def pettingzoo_env(steps: int = 10) -> float:
 def main() -> dict[str, float]:
     gaps = {
         "TTRPoint-v0 (built-in), examples/point_ttr.yaml": single_env("point_ttr.yaml", [0, 1]),
-        "MountainCarContinuous-v0 (gymnasium, CasADi model)": single_env("mountain_car_casadi.yaml", [0, 1]),
+        "MountainCarContinuous-v0 (gymnasium, CasADi model)": single_env("gallery/mountain_car_ttr.yaml", [0, 1]),
     }
     try:
         gaps["mpe2 simple_v3 (PettingZoo, third-party)"] = pettingzoo_env()

@@ -23,6 +23,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, load_env_config
+from ttr_adapters.goals import PerGoalRegion, PerGoalTTR, check_goal_frame
 from ttr_core.arrays import is_tensor, namespace
 from ttr_core.cache import TTRCache
 from ttr_core.config import instantiate
@@ -97,9 +98,14 @@ class TTRRewardFunction:
             cache key (the file name in ``ttr cache list``). Paths and keys are serialisable.
         transform: a transform instance instead of the config's ``transform`` section.
 
+    With ``goal_conditioned: {mode: per_goal}`` the states carry their goals, ``(N, n + k)``
+    (what :class:`~ttr_adapters.extract.StateExtractor` returns), and each goal gets its own
+    TTR (:class:`~ttr_adapters.goals.PerGoalTTR`); ``goal_frame`` states are relative to the goal.
+
     Attributes:
         problem: the :class:`~ttr_core.problem.TTRProblem` of the config.
         ttr: the TTR function (solved on first use, then loaded from the cache).
+        goal_set: the goal set, or per goal the goal set of each row's goal.
         transform: the reward transform.
         gamma: discount factor passed to the transform.
     """
@@ -113,7 +119,17 @@ class TTRRewardFunction:
     ) -> None:
         self.config: EnvTTRConfig = load_env_config(config)
         self.problem = TTRProblem.from_config(self.config)
-        if ttr is None:
+        self.goal_set = self.problem.goal
+        conditioning = self.config.goal_conditioned
+        if conditioning is not None and conditioning.mode == "goal_frame":
+            check_goal_frame(self.problem, conditioning)
+        if conditioning is not None and conditioning.mode == "per_goal":
+            if ttr is not None:
+                raise ConfigError("ttr: a pinned TTR serves one goal; goal_conditioned.mode: per_goal solves one per "
+                                  "goal (drop ttr=, or use mode: goal_frame)", field="ttr", value=str(ttr)[:80])
+            ttr = PerGoalTTR(self.config, conditioning)
+            self.goal_set = PerGoalRegion(ttr)
+        elif ttr is None:
             ttr = self.problem.solve_cached()[0]
         else:
             if isinstance(ttr, (str, os.PathLike)):
@@ -132,11 +148,13 @@ class TTRRewardFunction:
 
         Tensors are tested on the CPU and the flags returned on their device.
         """
-        target = self.problem.goal if which == "goal" else self.problem.obstacles
+        target = self.goal_set if which == "goal" else self.problem.obstacles
         xp = namespace(states)
         if target is None:
             return xp.asarray(np.zeros(len(states), dtype=bool), xp.bool)
         host = states.detach().cpu().numpy() if is_tensor(states) else np.asarray(states, dtype=float)
+        if which == "obstacles":  # per goal, the goal's columns follow the state's
+            host = host[:, : self.problem.model.state_dim]
         grid = self.problem.grid
         return xp.asarray(target.contains(grid.wrap(host), grid), xp.bool)
 

@@ -9,7 +9,9 @@ from typing import Any
 
 import numpy as np
 
-from ttr_adapters.config import EventSpec, StateSpec
+from ttr_adapters.config import EventSpec, GoalConditionSpec, StateSpec
+from ttr_adapters.expressions import STEP_NAMES, compile_expression, names_in, step_scope
+from ttr_adapters.goals import to_goal_frame
 from ttr_core.errors import ConfigError, ConfigWarning, StateShapeError
 
 
@@ -32,10 +34,20 @@ def _follow(target: Any, path: list[str]) -> Any:
 
 
 class StateExtractor:
-    """Turns ``(env, obs, info)`` into s~ of shape ``(n,)`` (or ``(N, n)`` when batched)."""
+    """Turns ``(env, obs, info)`` into s~ of shape ``(n,)`` (or ``(N, n)`` when batched).
 
-    def __init__(self, spec: StateSpec, state_dim: int) -> None:
-        self.spec, self.state_dim = spec, state_dim
+    With a ``goal_conditioned`` section the goal ``g`` ``(k,)`` is read too: the state is
+    returned in the goal's frame (``goal_frame``) or with the goal appended, ``(n + k,)``
+    (``per_goal``), see :mod:`ttr_adapters.goals`.
+    """
+
+    def __init__(self, spec: StateSpec, state_dim: int, goal: GoalConditionSpec | None = None) -> None:
+        self.spec, self.state_dim, self.goal = spec, state_dim, goal
+        self._define = [(name, compile_expression(text, f"state.define.{name}")) for name, text in spec.define.items()]
+        self._components = [compile_expression(text, f"state.components[{i}]")
+                            for i, text in enumerate(spec.components or [])]
+        self._goal = [compile_expression(text, f"goal_conditioned.goal[{i}]") for i, text in enumerate(goal.goal)] \
+            if goal is not None else []
         self._index: Any = None
         if spec.indices is not None:
             indices = list(spec.indices)
@@ -48,8 +60,28 @@ class StateExtractor:
         self._fn = import_callable(spec.fn, "state.fn") if spec.source == "callable" else None
 
     def __call__(self, env: Any, obs: Any, info: dict, batched: bool = False) -> np.ndarray:
+        if self.goal is None:
+            return self.state(env, obs, info, batched)
+        scope = self._scope(env, obs, info, batched)
+        state = self.state(env, obs, info, batched, scope)
+        goal = _stack([fn(scope) for fn in self._goal], batched, "goal_conditioned.goal")
+        if self.goal.mode == "goal_frame":
+            return to_goal_frame(state, goal, self.goal)
+        return np.concatenate([state, np.broadcast_to(goal, state.shape[:-1] + goal.shape[-1:])], axis=-1)
+
+    def _scope(self, env: Any, obs: Any, info: dict, batched: bool) -> dict:
+        scope = step_scope(env, obs, info, batched)
+        for name, fn in self._define:
+            scope[name] = fn(scope)
+        return scope
+
+    def state(self, env: Any, obs: Any, info: dict, batched: bool = False, scope: dict | None = None) -> np.ndarray:
+        """The model's state s~ ``(n,)`` or ``(N, n)``, before any goal conditioning."""
         spec = self.spec
-        if spec.source == "obs":
+        if spec.source == "expression":
+            scope = scope if scope is not None else self._scope(env, obs, info, batched)
+            value = _stack([fn(scope) for fn in self._components], batched, "state.components")
+        elif spec.source == "obs":
             value = obs[spec.key] if spec.key is not None else obs
             if self._index is not None:
                 value = np.asarray(value)[..., self._index]
@@ -74,6 +106,43 @@ class StateExtractor:
                 "Fix state.indices / state.slice."
             )
         return value
+
+
+def _stack(values: list, batched: bool, field: str) -> np.ndarray:
+    """Scalar (or ``(N,)``) expression values stacked into ``(n,)`` (or ``(N, n)``)."""
+    try:
+        return np.stack(np.broadcast_arrays(*values), axis=-1).astype(float, copy=False)
+    except ValueError as exc:
+        shapes = [np.shape(v) for v in values]
+        raise StateShapeError(f"{field}: the values have shapes {shapes}; each component must be one number per "
+                              f"env{' (N,)' if batched else ''}: index a vector with [i] ({exc})") from exc
+
+
+def check_expression_names(spec: StateSpec, goal: GoalConditionSpec | None, space: Any,
+                           step_names: tuple[str, ...] = STEP_NAMES) -> None:
+    """Check that state and goal expressions use only names that exist for this env.
+
+    ``step_names``: the step's names the adapter can provide (an SB3 VecEnv: only ``obs``).
+
+    Raises:
+        ConfigError: naming the field, the unknown name and the names there are.
+    """
+    spaces = getattr(space, "spaces", None)
+    known = set(step_names) | (set(spaces) if isinstance(spaces, dict) else set())
+    fields = {f"state.define.{name}": text for name, text in spec.define.items()}
+    fields.update({f"state.components[{i}]": text for i, text in enumerate(spec.components or [])})
+    if goal is not None:
+        fields.update({f"goal_conditioned.goal[{i}]": text for i, text in enumerate(goal.goal)})
+    defined = set()
+    for field, text in fields.items():
+        unknown = names_in(text, field) - known - defined
+        if unknown:
+            name = sorted(unknown)[0]
+            raise ConfigError(f"{field}: unknown name {name!r} in {text!r}; the names are "
+                              f"{', '.join(sorted(known | defined))} (a Dict observation's keys are names; "
+                              "define: adds more)", field=field, value=text)
+        if field.startswith("state.define."):
+            defined.add(field.removeprefix("state.define."))
 
 
 def check_observation_indices(spec: StateSpec, space: Any) -> None:

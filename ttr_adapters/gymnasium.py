@@ -34,7 +34,12 @@ from pydantic import BaseModel
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
-from ttr_adapters.extract import EventDetector, StateExtractor, check_observation_indices
+from ttr_adapters.extract import (
+    EventDetector,
+    StateExtractor,
+    check_expression_names,
+    check_observation_indices,
+)
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform, Transition
 
@@ -50,9 +55,10 @@ class _TTRLogic:
         self.gamma = self.reward_fn.gamma
         problem, strict = self.problem, self.config.strict
         check_observation_indices(self.config.state, observation_space)
-        self.extract = StateExtractor(self.config.state, problem.model.state_dim)
-        self.detect_goal = EventDetector(self.config.goal_detection, problem.goal, problem.grid, "goal_detection",
-                                         strict)
+        check_expression_names(self.config.state, self.config.goal_conditioned, observation_space)
+        self.extract = StateExtractor(self.config.state, problem.model.state_dim, self.config.goal_conditioned)
+        self.detect_goal = EventDetector(self.config.goal_detection, self.reward_fn.goal_set, problem.grid,
+                                         "goal_detection", strict)
         self.detect_collision = EventDetector(
             self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection", strict
         )

@@ -33,7 +33,12 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
-from ttr_adapters.extract import EventDetector, StateExtractor, check_observation_indices
+from ttr_adapters.extract import (
+    EventDetector,
+    StateExtractor,
+    check_expression_names,
+    check_observation_indices,
+)
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform
 
@@ -75,18 +80,22 @@ class VecTTRReward(VecEnvWrapper):
         super().__init__(venv)
         self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
         self.config = self.reward_fn.config
-        if self.config.state.source not in ("obs", "info"):
+        if self.config.state.source not in ("obs", "info", "expression"):
             raise ConfigError(
-                f"state.source={self.config.state.source!r} cannot be read from an SB3 VecEnv; use 'obs' or 'info' "
+                f"state.source={self.config.state.source!r} cannot be read from an SB3 VecEnv; use 'obs', 'info' or "
+                "'expression' "
                 "(or the gymnasium wrapper ttr_adapters.TTRReward inside each env)",
                 field="state.source", value=self.config.state.source,
             )  # fmt: skip
         check_observation_indices(self.config.state, venv.observation_space)
+        check_expression_names(self.config.state, self.config.goal_conditioned, venv.observation_space,
+                               step_names=("obs",))
         problem = self.reward_fn.problem
-        self.extract = StateExtractor(self.config.state, problem.model.state_dim)
+        self.extract = StateExtractor(self.config.state, problem.model.state_dim, self.config.goal_conditioned)
         self.detectors = {
             which: EventDetector(getattr(self.config, which), region, problem.grid, which, self.config.strict)
-            for which, region in (("goal_detection", problem.goal), ("collision_detection", problem.obstacles))
+            for which, region in (("goal_detection", self.reward_fn.goal_set),
+                                  ("collision_detection", problem.obstacles))
         }
         self._prev_states: np.ndarray | None = None
         self._prev_ttr: np.ndarray | None = None

@@ -21,6 +21,7 @@ from __future__ import annotations
 import ast
 import dataclasses
 import difflib
+import inspect
 import math
 import operator
 import os
@@ -124,6 +125,18 @@ class BallSpec(_Strict):
     dims: list[int] = []
 
 
+class OccupancySpec(_Strict):
+    """``{type: occupancy, map: [[1, 1, 1], [1, 0, 1], ...], cell_size: 1, center: [0, 0]}``: the cells
+    holding 1 as walls (gymnasium-robotics' maze maps), see :func:`~ttr_core.sets.occupancy_boxes`."""
+
+    type: Literal["occupancy"]
+    map: list[list[int | str]]
+    cell_size: Annotated[Number, Field(gt=0)] = 1.0
+    center: Annotated[list[Number], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+    dims: Annotated[list[int], Field(min_length=2, max_length=2)] = [0, 1]
+    inflate: Annotated[Number, Field(ge=0)] = 0.0
+
+
 class UnionSpec(_Strict):
     """``{type: union, sets: [...]}``."""
 
@@ -145,7 +158,7 @@ class ComplementSpec(_Strict):
     set: SetSpec
 
 
-SetSpec = Annotated[BoxSpec | BallSpec | UnionSpec | IntersectionSpec | ComplementSpec, Field(discriminator="type")]
+SetSpec = Annotated[BoxSpec | BallSpec | OccupancySpec | UnionSpec | IntersectionSpec | ComplementSpec, Field(discriminator="type")]
 for _spec in (UnionSpec, IntersectionSpec, ComplementSpec):
     _spec.model_rebuild()
 
@@ -262,12 +275,25 @@ def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) ->
                                   field=f"{field_path}.{name}", value=value)
         return built
     try:
+        params = {name: _numbers(value) if name in _numeric_parameters(cls) else value for name, value in params.items()}
+    except ValueError as exc:
+        raise ConfigError(f"{field_path}: {exc} for {what}", field=field_path, value=params) from None
+    try:
         return cls(**params)
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{field_path}: {exc} ({what})", field=field_path, value=params) from exc
 
 
 _ARITHMETIC = re.compile(r"^[\s\d.+\-*/()eE]*(?:(?:pi|tau)[\s\d.+\-*/()eE]*)*$")
+
+
+def _numeric_parameters(fn: Any) -> set[str]:
+    """The parameters of a callable whose annotation names ``float`` or ``int`` (read as numbers)."""
+    try:
+        parameters = inspect.signature(fn).parameters.values()
+    except (TypeError, ValueError):
+        return set()
+    return {p.name for p in parameters if re.search(r"\b(float|int)\b", str(p.annotation))}
 
 
 def _numbers(value: Any) -> Any:
@@ -278,6 +304,8 @@ def _numbers(value: Any) -> Any:
         return parse_number(value)
     if isinstance(value, (list, tuple)):
         return type(value)(_numbers(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _numbers(v) for k, v in value.items()}
     return value
 
 

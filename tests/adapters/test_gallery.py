@@ -21,3 +21,76 @@ def test_pendulum_wraps_from_its_yaml_and_rewards_the_progress():
         assert info["ttr"] == pytest.approx(phi(after))
     upright, hanging = phi(np.array([0.0, 0.0])), phi(np.array([np.pi, 0.0]))
     assert upright == 0.0 and hanging > 1.0  # hanging down is the farthest from the goal
+
+
+def potential_reward(env_reward: float, phi_before: float, phi_after: float, terminated: bool, scale: float,
+                     gamma: float = 0.99) -> float:
+    """r_env + gamma Phi(s') - Phi(s) with Phi = -scale phi, Phi(s') = 0 at termination (Ng et al.)."""
+    return env_reward + gamma * (0.0 if terminated else -scale * phi_after) + scale * phi_before
+
+
+def lunar_lander_state(obs: np.ndarray) -> np.ndarray:
+    """(x, vx, y, vy) in metres and m/s from the normalised observation (gymnasium's lunar_lander.py)."""
+    obs = obs.astype(np.float64)
+    return np.array([obs[0] * 10.0, obs[2] * 5.0, obs[1] * 20.0 / 3.0, obs[3] * 7.5])
+
+
+def parking_pose_in_goal_frame(obs: dict) -> np.ndarray:
+    """The car's (x, y, heading) in the parking spot's frame, from positions scaled by 1/100 and (cos, sin) pairs."""
+    car, spot = obs["observation"], obs["desired_goal"]
+    dx, dy = 100 * (car[0] - spot[0]), 100 * (car[1] - spot[1])
+    spot_heading = np.arctan2(spot[5], spot[4])
+    c, s = np.cos(spot_heading), np.sin(spot_heading)
+    return np.array([c * dx + s * dy, -s * dx + c * dy, np.arctan2(car[5], car[4]) - spot_heading])
+
+
+def check_potential_rewards(env, state_of, phi_of, scale: float, steps: int = 15) -> None:
+    """Step ``env`` with random actions: info['ttr'] is phi at the hand-extracted state, the reward the potential form."""
+    env.action_space.seed(0)
+    obs, info = env.reset(seed=0)
+    before = phi_of(obs)
+    assert info["ttr"] == pytest.approx(before, abs=1e-9)
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        after = phi_of(obs)
+        assert info["ttr"] == pytest.approx(after, abs=1e-9)
+        assert reward == pytest.approx(potential_reward(info["reward_original"], before, after, terminated, scale))
+        if terminated or truncated:
+            break
+        before = after
+    assert np.isfinite(before)
+
+
+def test_lunar_lander_wraps_from_its_yaml_with_metres_from_the_normalised_observation():
+    """LunarLanderContinuous-v3: phi at (x, vx, y, vy) in metres, env reward plus potential TTR shaping."""
+    pytest.importorskip("Box2D", reason="LunarLander needs box2d (dev extra)")
+    env = ttr_adapters.make("examples/gallery/lunar_lander_ttr.yaml")
+    phi = env.get_wrapper_attr("ttr")
+    check_potential_rewards(env, None, lambda obs: phi(lunar_lander_state(obs)), scale=10.0)
+    on_pad, high_up = phi(np.zeros(4)), phi(np.array([0.0, 0.0, 9.0, 0.0]))
+    assert on_pad == 0.0 and 1.0 < high_up < 3.0  # free fall 9 m, then brake at 7 m/s^2: about 1.7 s
+
+
+def test_parking_wraps_from_its_yaml_in_the_spots_frame():
+    """highway-env parking-v0: phi at the car's pose in the spot's frame (goal_frame, rotation), one TTR for every spot."""
+    pytest.importorskip("highway_env", reason="parking-v0 needs highway-env (dev extra)")
+    pytest.importorskip("casadi")
+    env = ttr_adapters.make("examples/gallery/parking_ttr.yaml")
+    phi = env.get_wrapper_attr("ttr")
+    check_potential_rewards(env, None, lambda obs: phi(parking_pose_in_goal_frame(obs)), scale=0.1)
+    spots = {tuple(np.round(env.reset(seed=seed)[0]["desired_goal"][:2], 3)) for seed in range(4)}
+    assert len(spots) > 1  # the spot changes between episodes and the same TTR serves them all
+
+
+def test_point_maze_wraps_from_its_yaml_with_one_ttr_per_goal_cell():
+    """PointMaze_UMaze-v3: per_goal TTRs around the maze's walls; phi at the ball's position for its goal cell."""
+    pytest.importorskip("gymnasium_robotics", reason="PointMaze needs gymnasium-robotics (dev extra)")
+    env = ttr_adapters.make("examples/gallery/point_maze_ttr.yaml")
+    ttrs = env.get_wrapper_attr("ttr")
+    check_potential_rewards(env, None, lambda obs: ttrs.for_goal(np.round(obs["desired_goal"]))[0](
+        obs["observation"][:2]), scale=1.0)
+    phi = ttrs.for_goal(np.array([-1.0, -1.0]))[0]
+    # from the top-left cell the ball goes round the U, past both corners of the inflated wall's tip (0.6, +-0.6)
+    top, bottom = np.array([0.6, 0.6]), np.array([0.6, -0.6])
+    around = (np.linalg.norm(top - [-1, 1]) + 1.2 + np.linalg.norm(bottom - [-1, -1]) - 0.45) / 2.0
+    assert phi(np.array([-1.0, 1.0])) == pytest.approx(around, rel=0.02)  # 2.02 s; through the wall: 0.78 s

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-CONFIG = "examples/mountain_car_casadi.yaml"
+CONFIG = "examples/gallery/mountain_car_ttr.yaml"
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,186 @@
+"""State expressions: s~ written as arithmetic on the observation, never passed to ``eval``.
+
+A config can compute each TTR state component from the env's step::
+
+    state:
+      source: expression
+      define: {heading: "atan2(observation[5], observation[4])"}
+      components: ["100*observation[0]", "100*observation[1]", "heading"]
+
+The text is parsed with :mod:`ast` and compiled node by node into closures over numpy,
+after checking every node against a whitelist (the approach of the CasADi model's
+:mod:`ttr_plugins.models.expressions`). The names an expression may use:
+
+* ``obs``: the whole observation; for a ``Dict`` observation each key is also a name
+  (``observation``, ``achieved_goal``, ``desired_goal``);
+* ``info``: the step's info dict, read by key (``info["is_success"]``);
+* ``env``: attributes of ``env.unwrapped`` (``env.state[0]``);
+* the names in ``define`` (evaluated in order, each may use the earlier ones);
+* the constants ``pi``, ``e``, ``tau`` and the functions in :data:`FUNCTIONS`.
+
+An integer subscript indexes the last axis, so one expression serves one env (an
+observation ``(k,)``) and a vector of envs (``(N, k)``) alike; values are read as float64.
+
+Example:
+    >>> import numpy as np
+    >>> fn = compile_expression("100 * (observation[0] - desired_goal[0])", "state.components[0]")
+    >>> float(fn({"observation": np.array([0.5, 0.0]), "desired_goal": np.array([0.25, 0.0])}))
+    25.0
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ttr_core.errors import ConfigError
+
+
+def wrap_angle(angle: Any) -> Any:
+    """``angle`` wrapped into ``[-pi, pi)``."""
+    return np.mod(np.add(angle, math.pi), 2 * math.pi) - math.pi
+
+
+#: Functions an expression may call, by name (elementwise over numpy arrays).
+FUNCTIONS: dict[str, Callable[..., Any]] = {
+    "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos, "atan": np.arctan,
+    "atan2": np.arctan2, "hypot": np.hypot, "sqrt": np.sqrt, "exp": np.exp, "log": np.log, "abs": np.abs,
+    "sign": np.sign, "floor": np.floor, "ceil": np.ceil, "min": np.minimum, "max": np.maximum, "clip": np.clip,
+    "wrap_angle": wrap_angle,
+}  # fmt: skip
+
+#: Named constants an expression may use.
+CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e, "tau": math.tau}
+
+#: Names that always exist in an expression's scope.
+STEP_NAMES = ("obs", "info", "env")
+
+_BINARY = {ast.Add: np.add, ast.Sub: np.subtract, ast.Mult: np.multiply, ast.Div: np.true_divide, ast.Pow: np.power}
+_UNARY = {ast.USub: np.negative, ast.UAdd: lambda a: a}
+
+Scope = dict[str, Any]
+Compiled = Callable[[Scope], Any]
+
+
+def names_in(text: str, field: str) -> set[str]:
+    """The free names (not functions or constants) that ``text`` uses."""
+    tree = _parse(text, field)
+    return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and n.id not in CONSTANTS and n.id not in FUNCTIONS}
+
+
+def compile_expression(text: str, field: str) -> Compiled:
+    """Check ``text`` against the whitelist and compile it into ``fn(scope) -> value``.
+
+    Args:
+        text: the expression, Python syntax, e.g. ``"atan2(observation[5], observation[4])"``.
+        field: the config field named in errors, e.g. ``"state.components[2]"``.
+
+    Raises:
+        ConfigError: on a syntax error or any construct outside the whitelist, naming ``field``.
+    """
+    return _compile(_parse(text, field).body, text, field)
+
+
+def _parse(text: Any, field: str) -> ast.Expression:
+    if isinstance(text, bool) or not isinstance(text, (str, int, float)):
+        raise ConfigError(f"{field}: expected an expression string, got {text!r}", field=field, value=text)
+    try:
+        return ast.parse(str(text).strip(), mode="eval")
+    except SyntaxError as exc:
+        raise ConfigError(f"{field}: {text!r} is not a valid expression ({exc.msg})", field=field, value=text) from exc
+
+
+def _compile(node: ast.AST, text: str, field: str) -> Compiled:
+    def refuse(what: str) -> ConfigError:
+        return ConfigError(
+            f"{field}: {what} is not allowed in {text!r}; expressions use numbers, names, [index] or ['key'], "
+            f".attribute on env, + - * / ** and the functions {', '.join(sorted(FUNCTIONS))}",
+            field=field, value=text,
+        )  # fmt: skip
+
+    def sub(child: ast.AST) -> Compiled:
+        return _compile(child, text, field)
+
+    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
+        value = float(node.value)
+        return lambda scope: value
+    if isinstance(node, ast.Name):
+        name = node.id
+        if name in CONSTANTS:
+            value = CONSTANTS[name]
+            return lambda scope: value
+        if name in FUNCTIONS:
+            raise refuse(f"the function {name!r} without a call")
+        return lambda scope: scope[name]
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+        op, left, right = _BINARY[type(node.op)], sub(node.left), sub(node.right)
+        return lambda scope: op(left(scope), right(scope))
+    if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+        op, operand = _UNARY[type(node.op)], sub(node.operand)
+        return lambda scope: op(operand(scope))
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and not node.keywords:
+        if node.func.id not in FUNCTIONS:
+            raise refuse(f"the function {node.func.id!r}")
+        fn, args = FUNCTIONS[node.func.id], [sub(a) for a in node.args]
+        return lambda scope: fn(*(a(scope) for a in args))
+    if isinstance(node, ast.Subscript):
+        return _subscript(node, sub(node.value), refuse)
+    if isinstance(node, ast.Attribute) and not node.attr.startswith("_") and _rooted_at_env(node):
+        base, attr = sub(node.value), node.attr
+        return lambda scope: _attribute(base(scope), attr)
+    raise refuse(f"{type(node).__name__} ({ast.unparse(node)!r})")
+
+
+def _subscript(node: ast.Subscript, base: Compiled, refuse: Callable[[str], ConfigError]) -> Compiled:
+    index = node.slice
+    negative = isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub) and isinstance(index.operand, ast.Constant)
+    if negative:
+        index = ast.Constant(-index.operand.value)
+    if isinstance(index, ast.Constant) and isinstance(index.value, str):
+        key = index.value
+        return lambda scope: base(scope)[key]
+    if isinstance(index, ast.Constant) and isinstance(index.value, int) and not isinstance(index.value, bool):
+        position = index.value
+        # the last axis (one env or N envs), in float64 whatever the env's dtype
+        return lambda scope: np.asarray(base(scope), dtype=np.float64)[..., position]
+    raise refuse(f"the subscript [{ast.unparse(node.slice)}] (use an integer or a 'key')")
+
+
+def _rooted_at_env(node: ast.AST) -> bool:
+    while isinstance(node, ast.Attribute):
+        node = node.value
+    return isinstance(node, ast.Name) and node.id == "env"
+
+
+def _attribute(target: Any, name: str) -> Any:
+    """``target.name``, on each sub-env of a vector env (stacked), calling methods."""
+    if isinstance(target, _EnvView):
+        return target.get(name)
+    value = getattr(target, name)
+    return value() if callable(value) else value
+
+
+class _EnvView:
+    """``env`` in an expression: attributes of ``env.unwrapped``, or of each sub-env of a vector env."""
+
+    __slots__ = ("env", "batched")
+
+    def __init__(self, env: Any, batched: bool) -> None:
+        self.env, self.batched = env, batched
+
+    def get(self, name: str) -> Any:
+        if self.batched and hasattr(self.env, "get_attr"):
+            return np.stack([np.asarray(v() if callable(v) else v, dtype=float) for v in self.env.get_attr(name)])
+        value = getattr(self.env.unwrapped, name)
+        return value() if callable(value) else value
+
+
+def step_scope(env: Any, obs: Any, info: dict, batched: bool) -> Scope:
+    """The names of one step: ``obs``, ``info``, ``env`` and a Dict observation's keys."""
+    scope: Scope = dict(obs) if isinstance(obs, dict) else {}
+    scope.update(obs=obs, info=info, env=_EnvView(env, batched))
+    return scope
