@@ -137,11 +137,7 @@ class VecTTRReward(VecEnvWrapper):
     def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict]]:
         obs, rewards, dones, infos = self.venv.step_wait()
         done_index = np.flatnonzero(dones)
-        last_obs = obs
-        if len(done_index):
-            last_obs = np.array(obs, copy=True)
-            for i in done_index:
-                last_obs[i] = infos[i]["terminal_observation"]
+        last_obs = _with_terminal_observations(obs, infos, done_index) if len(done_index) else obs
         states = self._states(last_obs, infos)
         truncated = np.array([bool(info.get("TimeLimit.truncated", False)) for info in infos])
         terminated = np.asarray(dones, dtype=bool) & ~truncated
@@ -279,3 +275,18 @@ class TTRLoggerCallback(BaseCallback):
         for name in self._episodes[0]:
             self.logger.record(f"ttr/ep_{name.replace('/', '_')}_mean", float(np.mean([e[name] for e in self._episodes])))
         self._episodes = []
+
+
+def _with_terminal_observations(obs: Any, infos: list[dict], done_index: np.ndarray) -> Any:
+    """The step's observations with each finished env's real last one (``terminal_observation``);
+    a Dict observation key by key."""
+    if isinstance(obs, dict):
+        last = {key: np.array(value, copy=True) for key, value in obs.items()}
+        for i in done_index:
+            for key in last:
+                last[key][i] = infos[i]["terminal_observation"][key]
+        return last
+    last = np.array(obs, copy=True)
+    for i in done_index:
+        last[i] = infos[i]["terminal_observation"]
+    return last

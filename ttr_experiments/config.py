@@ -46,7 +46,8 @@ class TaskSpec(_Strict):
     """One task: an env, how many copies train in parallel, and its TTR config.
 
     ``env`` is ``batched_car`` (the torch-batched car, :mod:`ttr_plugins.envs.batched_car`)
-    or a gymnasium id (``"ttr_plugins.envs:TTRCar-v0"``). ``ttr_config`` is an env-wrapping
+    or a gymnasium id (``"ttr_plugins.envs:TTRCar-v0"``); a ``Dict`` observation trains
+    with SB3's ``MultiInputPolicy``. ``ttr_config`` is an env-wrapping
     config (state, events, model, grid, goal, obstacles) whose ``env`` section is ignored.
     """
 
@@ -55,6 +56,9 @@ class TaskSpec(_Strict):
     ttr_config: str
     n_envs: PositiveInt = 16
     rescale_actions: bool = True
+    success: str = "is_success"
+    """How an evaluation episode counts as a success: the ``info`` key the env sets (gymnasium
+    robotics: ``success``), or ``terminated`` for envs that end only at their goal (MountainCar)."""
 
 
 class RewardSpec(_Strict):

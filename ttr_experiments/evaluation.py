@@ -26,7 +26,8 @@ class Evaluation:
     mean_return: float
 
 
-def evaluate(model: Any, venv: VecEnv, seed: int, normalizer: VecNormalize | None = None) -> Evaluation:
+def evaluate(model: Any, venv: VecEnv, seed: int, normalizer: VecNormalize | None = None,
+             success_key: str = "is_success") -> Evaluation:
     """Run the first episode of every env of ``venv`` (seeded with ``seed``) to its end.
 
     Args:
@@ -34,6 +35,7 @@ def evaluate(model: Any, venv: VecEnv, seed: int, normalizer: VecNormalize | Non
         venv: evaluation envs without reward wrapper or normalization; one episode each.
         seed: the evaluation seed (the same at every evaluation, so the episodes are the same).
         normalizer: the training ``VecNormalize`` whose observation statistics the policy expects.
+        success_key: the ``info`` key of a success, or ``"terminated"``: an episode end that is no time-out.
     """
     n = venv.num_envs
     venv.seed(seed)
@@ -49,7 +51,10 @@ def evaluate(model: Any, venv: VecEnv, seed: int, normalizer: VecNormalize | Non
         length[active] += 1
         returns[active] += rewards[active]
         for i in np.flatnonzero(dones & active):
-            success[i] = bool(infos[i].get("is_success", False))
+            if success_key == "terminated":
+                success[i] = not infos[i].get("TimeLimit.truncated", False)
+            else:
+                success[i] = bool(infos[i].get(success_key, False))
             collision[i] = bool(infos[i].get("collision", False))
         finished |= dones
     return Evaluation(float(success.mean()), float(collision.mean()), float(length.mean()), float(returns.mean()))

@@ -14,6 +14,7 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
@@ -46,8 +47,10 @@ class EvalAndLog(BaseCallback):
         states: blocks of rows ``(step, s~...)``, float32, one block every ``log_every`` calls.
     """
 
-    def __init__(self, evaluate: Callable[[int], None], every: int, state_indices: list[int], log_every: int) -> None:
+    def __init__(self, evaluate: Callable[[int], None], every: int, state_indices: list[int], log_every: int,
+                 state_key: str | None = None) -> None:
         super().__init__()
+        self.state_key = state_key
         self.evaluate_now, self.every, self.next_eval = evaluate, every, every
         self.state_indices, self.log_every = state_indices, log_every
         self.states: list[np.ndarray] = []
@@ -58,6 +61,8 @@ class EvalAndLog(BaseCallback):
         if self.log_every and self._calls % self.log_every == 0:
             env = self.training_env
             obs = env.get_original_obs() if hasattr(env, "get_original_obs") else self.locals["new_obs"]
+            if isinstance(obs, dict):  # a Dict observation: the state's key
+                obs = obs[self.state_key]
             rows = np.asarray(obs)[:, self.state_indices]
             self.states.append(np.column_stack([np.full(len(rows), self.num_timesteps), rows]).astype(np.float32))
         if self.num_timesteps >= self.next_eval:
@@ -91,7 +96,8 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
         goal_reward = float(reward.params.get("goal_reward", 1000.0))
         scale = goal_reward / start_potential(task, reward, config.gamma)
     venv = training_vec_env(task, reward, n_envs, spec.seed, config.gamma, scale)
-    state_indices = list(venv.config.state.indices or range(venv.reward_fn.problem.model.state_dim))
+    venv_config = venv.config
+    state_indices = list(venv_config.state.indices or range(venv.reward_fn.problem.model.state_dim))
     normalizer = None
     if config.normalize:
         venv = normalizer = VecNormalize(venv, gamma=config.gamma)
@@ -102,7 +108,7 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
     started = time.perf_counter()
 
     def evaluate_at(step: int) -> None:
-        result = evaluate(model, eval_env, config.eval_seed, normalizer)
+        result = evaluate(model, eval_env, config.eval_seed, normalizer, task.success)
         elapsed = time.perf_counter() - started
         writer.row(step, result, elapsed)
         print(f"  {spec.run_id}: step {step:,}/{spec.total_steps:,}, success {result.success_rate:.2f}, "
@@ -110,8 +116,9 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
 
     cls = algorithm_class(spec.algorithm, algo.cls)
     kwargs = _policy_kwargs(spec.algorithm, algo.kwargs, venv.action_space.shape[0])
-    model = cls("MlpPolicy", venv, gamma=config.gamma, seed=spec.seed, device="cpu", verbose=0, **kwargs)
-    callback = EvalAndLog(evaluate_at, config.eval_every, state_indices, config.log_states_every)
+    policy = "MultiInputPolicy" if isinstance(venv.observation_space, gym.spaces.Dict) else "MlpPolicy"
+    model = cls(policy, venv, gamma=config.gamma, seed=spec.seed, device="cpu", verbose=0, **kwargs)
+    callback = EvalAndLog(evaluate_at, config.eval_every, state_indices, config.log_states_every, venv_config.state.key)
     evaluate_at(0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -40,6 +40,7 @@ STATES = {
     "info": {"source": "info", "key": "state"},
     "attr": {"source": "attr", "path": "state"},
     "callable": {"source": "callable", "fn": f"{__name__}:point_state"},
+    "expression": {"source": "expression", "components": ["obs[0]", "2 * obs[1] / 2"]},
 }
 EVENTS = {
     "info": ({"source": "info", "key": "is_success"}, {"source": "info", "key": "collision"}),

@@ -11,6 +11,7 @@ def ttr_register_transforms() -> dict[str, type]:
         DistancePotentialShaping,
         DistanceProgressReward,
         DistanceReward,
+        EnvReward,
         PotentialShaping,
         SparseReward,
         TTRProgressReward,
@@ -19,4 +20,4 @@ def ttr_register_transforms() -> dict[str, type]:
 
     return {"ttr": TTRShapedReward, "distance": DistanceReward, "sparse": SparseReward, "potential": PotentialShaping,
             "distance_potential": DistancePotentialShaping, "progress": TTRProgressReward,
-            "distance_progress": DistanceProgressReward}
+            "distance_progress": DistanceProgressReward, "env": EnvReward}

@@ -6,6 +6,7 @@
 | ``distance`` | -sqrt(sum_i w_i (s_i - g_i)^2) | +1000 | -400 |
 | ``ttr`` | -phi(s~), Eq. (approx_r) | +1000 | -400 |
 | ``potential`` | r_env + gamma Phi(s') - Phi(s), Phi = -phi | r_env + ... | r_env + ... |
+| ``env`` | r_env (phi is still computed and logged) | r_env | r_env |
 
 Every transform works on numpy arrays and, unchanged, on torch tensors on their
 device (:mod:`ttr_core.arrays`).
@@ -63,6 +64,27 @@ class SparseReward(_EventRewards):
 
     def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
         return self._single_with_events(step, 0.0, {})
+
+
+@dataclass(frozen=True)
+class EnvReward(RewardTransform):
+    """The env's own reward, unchanged: the baseline of a comparison, with phi still logged.
+
+    Example:
+        >>> b = TransitionBatch(np.zeros((2, 1)), np.array([3.0, 1.0]), np.zeros(2, bool), np.zeros(2, bool),
+        ...                     np.array([-1.0, 5.0]))
+        >>> EnvReward()(b).reward.tolist()
+        [-1.0, 5.0]
+    """
+
+    name: ClassVar[str] = "env"
+
+    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
+        reward = namespace(batch.ttr).asarray(batch.env_reward, batch.ttr.dtype)
+        return RewardOutput(reward, {"reward_original": reward})
+
+    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        return float(step.env_reward), {"reward_original": float(step.env_reward)}
 
 
 @dataclass(frozen=True)
