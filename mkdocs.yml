@@ -65,7 +65,7 @@ nav:
       - Goal and obstacle sets: sets.md
       - Solvers: solvers.md
       - The TTR artifact: ttr-artifact.md
-      - Config and cache: config.md
+      - Config reference: config.md
       - Command line: cli.md
       - Reward transforms: transforms.md
       - Registry and hooks: registry.md

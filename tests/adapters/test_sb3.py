@@ -142,3 +142,24 @@ def test_ppo_trains_on_the_batched_car_and_logs_ttr_terms(tmp_path):
     original, shaped = float(logged[0]["ttr/ep_original_mean"]), float(logged[0]["ttr/ep_shaped_mean"])
     assert -400.0 <= original <= 1000.0
     assert shaped < original  # -phi < 0 on every intermediate step adds to the sparse outcome
+
+
+def test_dict_observations_and_their_goals_reach_the_reward_at_episode_ends():
+    """A goal-conditioned Dict-obs env in DummyVecEnv: at each time-out phi is read at the real last
+    observation (terminal_observation, key by key) for that episode's goal, not at the reset one."""
+    from tests.adapters.goal_envs import GoalPoint
+    from tests.adapters.test_goals import per_goal_config
+
+    venv = VecTTRReward(DummyVecEnv([lambda: gym.wrappers.TimeLimit(GoalPoint(goals=[[-1, 0], [1, 0]]), 3)] * 2),
+                        per_goal_config(resolution=1.0))
+    venv.seed(0)
+    venv.reset()
+    ttrs, ends = venv.reward_fn.ttr, 0
+    for _ in range(7):
+        _, _, dones, infos = venv.step(np.full((2, 2), 0.5))
+        for i in np.flatnonzero(dones):
+            last = infos[i]["terminal_observation"]
+            phi = ttrs.for_goal(np.round(last["desired_goal"]))[0](last["observation"])
+            assert infos[i]["ttr"] == pytest.approx(phi, abs=1e-12)
+            ends += 1
+    assert ends == 4
