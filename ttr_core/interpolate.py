@@ -1,8 +1,9 @@
 """Vectorized multilinear interpolation on a :class:`~ttr_core.grid.Grid`.
 
 One implementation per array backend. numpy: a compiled numba kernel over the batch
-(serial for small batches, parallel for large ones) built on :func:`cell_corners` and
-:func:`corner`, which the semi-Lagrangian solver's kernels call too. torch:
+(serial for small batches, parallel for large ones): unrolled for 2 to 4 dimensions
+(:mod:`ttr_core.multilinear`), otherwise built on :func:`cell_corners` and :func:`corner`,
+which the semi-Lagrangian solver's kernels call too. torch:
 :func:`stencil_torch`, tensor operations only, so it runs on the tensor's device;
 :func:`interpolate_torch` applies its stencils.
 Both wrap periodic dimensions and clamp other dimensions to the grid, reporting
@@ -18,6 +19,7 @@ import numba
 import numpy as np
 
 from ttr_core.grid import Grid
+from ttr_core.multilinear import range2, range3, range4
 
 PARALLEL_MIN_STATES = 4096
 """Batches smaller than this run the serial kernel: threads cost more than they save on a
@@ -122,10 +124,20 @@ def _scratch(ndim):  # noqa: ANN001, ANN202
 
 @numba.njit(cache=True, inline="always")
 def _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN202
-    """Interpolate ``states[start:stop]`` into ``out`` and ``outside``, with one scratch allocation."""
-    scratch = _scratch(states.shape[1])
-    for k in range(start, stop):
-        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
+    """Interpolate ``states[start:stop]`` into ``out`` and ``outside``: the unrolled kernels of
+    :mod:`ttr_core.multilinear` for 2 to 4 dimensions, else the general one (one scratch allocation)."""
+    ndim = states.shape[1]
+    if ndim == 3:
+        range3(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop)
+    elif ndim == 2:
+        range2(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop)
+    elif ndim == 4:
+        range4(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop)
+    else:
+        scratch = _scratch(ndim)
+        for k in range(start, stop):
+            out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k,
+                                                    scratch)
 
 
 CHUNK = 512
@@ -151,8 +163,13 @@ def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out
 def interpolate_one(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one state ``(n,)`` float64, as scalars: the single-env path, with no
     arrays to allocate for the result. ``values`` is flat; the rest as :func:`grid_arrays` gives them."""
-    return _multilinear_point(values, lower, spacing, shape, strides, periodic, state.reshape((1, state.shape[0])),
-                              0, _scratch(state.shape[0]))
+    ndim = state.shape[0]
+    states = state.reshape((1, ndim))
+    if 2 <= ndim <= 4:
+        out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
+        _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, 1)
+        return out[0], outside[0]
+    return _multilinear_point(values, lower, spacing, shape, strides, periodic, states, 0, _scratch(ndim))
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,119 @@
+"""Multilinear interpolation kernels unrolled for 2, 3 and 4 dimensions (compiled, numba).
+
+The general kernel of :mod:`ttr_core.interpolate` builds the ``2**n`` corner weights in
+scratch arrays, which costs memory traffic and loops whose trip count the compiler does
+not know. Most TTR grids have 2 to 4 dimensions (a 6-D model is solved as 4-D subsystems),
+so these kernels spell the cell out instead: one :func:`axis` call per dimension, the
+``2**n`` corner values read at once, and a tree of linear interpolations along the last
+axis first. ``benchmarks/wrapper_overhead.py`` measures them against the general kernel.
+
+Each ``rangeN`` interpolates ``states[start:stop]`` into ``out`` and ``outside`` with the
+general kernel's conventions: periodic axes wrap, other axes clamp (``outside`` True), and
+a NaN (or an infinite periodic) coordinate gives ``(nan, True)``; such a state reads the
+grid's first cell and discards the value. The loop bodies are written out, not calls of an
+inlined per-state function taking the arrays: measured, that form runs at half the speed.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, inline="always")
+def axis(x, lower, spacing, m, stride, periodic):  # noqa: ANN001, ANN201
+    """The cell along one axis: ``(offset of the lower corner, fraction, offset to the upper
+    neighbour, clamped)`` for coordinate ``x`` on an axis of ``m`` points."""
+    t = (x - lower) / spacing
+    clamped = False
+    if periodic:
+        t = t - np.floor(t / m) * m
+        i0 = int(t)
+        if i0 >= m:
+            i0 = m - 1
+        step = stride if i0 + 1 < m else -(m - 1) * stride
+    else:
+        if t < 0.0:
+            t, clamped = 0.0, True
+        elif t > m - 1:
+            t, clamped = float(m - 1), True
+        i0 = int(t)
+        if i0 > m - 2:
+            i0 = m - 2
+        step = stride
+    return i0 * stride, t - i0, step, clamped
+
+
+@numba.njit(cache=True, inline="always")
+def unreadable(x, periodic):  # noqa: ANN001, ANN201
+    """Whether coordinate ``x`` has no cell: NaN, or infinite on a periodic axis. Bitwise, not
+    short-circuit, operators: one branch per state instead of several (twice as fast)."""
+    return (x != x) | (periodic & (abs(x) == np.inf))
+
+
+@numba.njit(cache=True, inline="always")
+def lerp(a, b, f):  # noqa: ANN001, ANN201
+    return a + f * (b - a)
+
+
+
+@numba.njit(cache=True)
+def range2(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
+    """Interpolate 2-D ``states[start:stop]`` into ``out`` and ``outside``."""
+    for k in range(start, stop):
+        x0, x1 = states[k, 0], states[k, 1]
+        bad = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1])
+        if bad:  # read the first cell instead; the result is NaN
+            x0, x1 = lower[0], lower[1]
+        b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+        b1, f1, s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+        i = b0 + b1
+        value = lerp(lerp(values[i], values[i + s1], f1), lerp(values[i + s0], values[i + s0 + s1], f1), f0)
+        out[k] = np.nan if bad else value
+        outside[k] = bad | c0 | c1
+
+
+@numba.njit(cache=True, inline="always")
+def _square(values, i, s1, s2, f1, f2):  # noqa: ANN001, ANN202
+    """Bilinear value on the last two axes of the face with lower corner ``i``."""
+    low = lerp(values[i], values[i + s2], f2)
+    high = lerp(values[i + s1], values[i + s1 + s2], f2)
+    return lerp(low, high, f1)
+
+
+@numba.njit(cache=True)
+def range3(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
+    """Interpolate 3-D ``states[start:stop]`` into ``out`` and ``outside``."""
+    for k in range(start, stop):
+        x0, x1, x2 = states[k, 0], states[k, 1], states[k, 2]
+        bad = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
+        if bad:
+            x0, x1, x2 = lower[0], lower[1], lower[2]
+        b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+        b1, f1, s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+        b2, f2, s2, c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
+        i = b0 + b1 + b2
+        value = lerp(_square(values, i, s1, s2, f1, f2), _square(values, i + s0, s1, s2, f1, f2), f0)
+        out[k] = np.nan if bad else value
+        outside[k] = bad | c0 | c1 | c2
+
+
+@numba.njit(cache=True)
+def range4(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
+    """Interpolate 4-D ``states[start:stop]`` into ``out`` and ``outside``."""
+    for k in range(start, stop):
+        x0, x1, x2, x3 = states[k, 0], states[k, 1], states[k, 2], states[k, 3]
+        bad = (unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
+               | unreadable(x3, periodic[3]))
+        if bad:
+            x0, x1, x2, x3 = lower[0], lower[1], lower[2], lower[3]
+        b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+        b1, f1, s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+        b2, f2, s2, c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
+        b3, f3, s3, c3 = axis(x3, lower[3], spacing[3], shape[3], strides[3], periodic[3])
+        i = b0 + b1 + b2 + b3
+        j = i + s0
+        low = lerp(_square(values, i, s2, s3, f2, f3), _square(values, i + s1, s2, s3, f2, f3), f1)
+        high = lerp(_square(values, j, s2, s3, f2, f3), _square(values, j + s1, s2, s3, f2, f3), f1)
+        out[k] = np.nan if bad else lerp(low, high, f0)
+        outside[k] = bad | c0 | c1 | c2 | c3
