@@ -7,7 +7,13 @@ import numpy as np
 import pytest
 
 from ttr_core.grid import Grid
-from ttr_core.interpolate import _multilinear_point, _scratch, grid_arrays, interpolate_numpy, interpolate_one
+from ttr_core.interpolate import (
+    _multilinear_point,
+    _scratch,
+    grid_arrays,
+    interpolate_numpy,
+    interpolate_one,
+)
 
 
 @numba.njit
