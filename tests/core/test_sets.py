@@ -83,3 +83,17 @@ def test_contains_one_agrees_with_contains_on_random_states():
     for s in sets:
         batched = s.contains(states, grid)
         assert [s.contains_one(x, grid) for x in states] == batched.tolist(), s
+
+
+def test_occupancy_map_walls_are_the_cells_holding_one():
+    """An occupancy map's walls: row 0 on top, centred on `center`, inflated; free cells ('g', 0) stay free."""
+    from ttr_core.sets import occupancy_boxes, set_from_dict
+
+    walls = occupancy_boxes([[1, 0, "g"], [0, 1, 1]], cell_size=2.0, center=(10.0, 0.0), inflate=0.1)
+    # 3 x 2 cells of side 2 around (10, 0): x in [7, 13], y in [-2, 2]; row 0 is y in [0, 2]
+    points = np.array([[8.0, 1.0], [10.0, 1.0], [12.0, 1.0], [8.0, -1.0], [10.0, -1.0], [12.0, -1.0], [9.05, 1.0]])
+    assert walls.contains(points).tolist() == [True, False, False, False, True, True, True]
+    assert set_from_dict({"type": "occupancy", "map": [[1, 0]], "cell_size": 2.0, "center": [10.0, 0.0],
+                          "inflate": 0.1}).contains(np.array([[8.5, 0.5], [11.0, 0.5]])).tolist() == [True, False]
+    with pytest.raises(ConfigError, match="no wall"):
+        occupancy_boxes([[0, 0], [0, "r"]])
