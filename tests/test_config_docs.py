@@ -1,7 +1,7 @@
 """docs/config.md names every field of the config schema (TTR problem and env wrapping)."""
 
 from pathlib import Path
-from typing import Union, get_args, get_origin
+from typing import get_args
 
 from pydantic import BaseModel
 
@@ -14,8 +14,7 @@ def models_in(annotation) -> list[type[BaseModel]]:
     """The pydantic models inside an annotation (unions, lists, dicts, Annotated)."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return [annotation]
-    return [m for arg in get_args(annotation) for m in models_in(arg)] if get_origin(annotation) or isinstance(
-        annotation, type(Union[int, str])) else []
+    return [m for arg in get_args(annotation) for m in models_in(arg)]
 
 
 def field_names(model: type[BaseModel], seen: set) -> set[str]:
