@@ -142,13 +142,16 @@ def _ttr_only(config_path: str) -> dict:
     return {k: data[k] for k in ("model", "grid", "goal", "obstacles", "solver") if k in data}
 
 
-def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path:
-    """Fig. 1: TTR slices at four angles, with the goal and (for the car) the start area."""
+def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:
+    """Fig. 1: TTR slices at four angles, with the goal and (for the car) the start area;
+    None for a TTR of fewer than three dimensions (no angle to slice along)."""
     from ttr_core.plotting import plot_slices
     from ttr_core.problem import TTRProblem
 
     spec = config.tasks[task]
     problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
+    if problem.grid.ndim < 3:
+        return None
     ttr, _ = problem.solve_cached()
     px, py, angle, _ = _plot_dims(spec.ttr_config)
     regions = []
@@ -234,7 +237,10 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
     (out_dir / "summary.md").write_text(summary_markdown(summary))
     written.append(out_dir / "summary.md")
     for task in sorted({r["task"] for r in rows}):
-        written.append(plot_ttr(config, task, out_dir / f"ttr_{task}.png"))
+        ttr_figure = plot_ttr(config, task, out_dir / f"ttr_{task}.png")
+        if ttr_figure is None:
+            continue  # the slice and visit figures need a position pair and an angle
+        written.append(ttr_figure)
         for algorithm in sorted({r["algorithm"] for r in rows if r["task"] == task}):
             rewards = sorted({r["reward"] for r in rows if r["task"] == task and r["algorithm"] == algorithm})
             path = plot_visits(out_dir, config, task, algorithm, rewards, out_dir / f"visits_{task}_{algorithm}.png")

@@ -135,3 +135,49 @@ def test_missing_ttr_config_names_the_task():
         load_experiment({"name": "x", "total_steps": 10, "eval_every": 5,
                          "tasks": {"car": {"env": "batched_car", "ttr_config": "nope.yaml"}},
                          "rewards": {"ttr": {"transform": "ttr"}}, "algorithms": {"PPO": {}}})
+
+
+def test_a_gymnasium_task_with_a_2d_ttr_trains_evaluates_by_termination_and_plots(tmp_path):
+    """MountainCar from its gallery config with the env's own reward: success means termination, and plot
+    writes the learning curves without the slice figures a 2-D TTR cannot have."""
+    pytest.importorskip("casadi")
+    config = {
+        "name": "tiny", "output": str(tmp_path / "out"), "total_steps": 256, "eval_every": 256, "eval_episodes": 1,
+        "log_states_every": 0,
+        "tasks": {"car": {"env": "MountainCarContinuous-v0", "ttr_config": "examples/gallery/mountain_car_ttr.yaml",
+                          "n_envs": 2, "success": "terminated"}},
+        "rewards": {"env": {"transform": "env"}},
+        "algorithms": {"PPO": {"kwargs": {"n_steps": 128, "batch_size": 64}}},
+    }  # fmt: skip
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(config))
+    assert _ttr("experiment", str(path), "--workers", "1").returncode == 0
+    rows = list(csv.DictReader(open(tmp_path / "out" / "results.csv")))
+    # an untrained policy does not reach the flag: each evaluation episode is a 999-step time-out
+    assert [float(r["success_rate"]) for r in rows] == [0.0] * len(rows)
+    assert all(float(r["mean_length"]) == 999 for r in rows)
+    plot = _ttr("experiment", "plot", str(path))
+    assert plot.returncode == 0, plot.stderr
+    assert (tmp_path / "out" / "learning_curves.png").exists() and not (tmp_path / "out" / "ttr_car.png").exists()
+
+
+class BangBang:
+    """A scripted MountainCar policy: push along the velocity (reaches the flag in about 100 steps)."""
+
+    def predict(self, obs, deterministic=True):
+        import numpy as np
+
+        return np.where(obs[:, 1:2] >= 0, 1.0, -1.0), None
+
+
+def test_evaluation_counts_success_by_termination_or_by_info_key():
+    """success: terminated counts reaching MountainCar's flag; an info key the env never sets counts nothing."""
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from ttr_experiments.evaluation import evaluate
+
+    venv = DummyVecEnv([lambda: gym.make("MountainCarContinuous-v0")] * 3)
+    by_termination = evaluate(BangBang(), venv, seed=0, success_key="terminated")
+    assert by_termination.success_rate == 1.0 and by_termination.mean_length < 200
+    assert evaluate(BangBang(), venv, seed=0, success_key="is_success").success_rate == 0.0
