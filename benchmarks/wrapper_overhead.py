@@ -20,7 +20,9 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
+import numba
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -31,6 +33,7 @@ import torch  # noqa: E402,F401  (imported as in a training script: its thread p
 import ttr_plugins.envs  # noqa: E402,F401
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector  # noqa: E402
 from ttr_core import Grid, TTRFunction  # noqa: E402
+from ttr_core.interpolate import _multilinear_point, _scratch, _serial_kernel, grid_arrays  # noqa: E402
 from ttr_core.registry import get_registry  # noqa: E402
 from ttr_plugins.envs.point import PointGoalEnv  # noqa: E402
 
@@ -149,21 +152,42 @@ def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float]]:
     return rows
 
 
-def lookup_rate(n_states: int) -> tuple[float, float]:
-    """M states/s of a batched 3-D lookup: ``n_states`` at once, and one state per call (us)."""
+@numba.njit
+def general_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    """The baseline: the general-dimension kernel (corner weights in scratch arrays), serial."""
+    scratch = _scratch(states.shape[1])
+    for k in range(states.shape[0]):
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
+
+
+def lookup_rate(n_states: int) -> dict[str, float]:
+    """M states/s of a batched 3-D lookup of ``n_states`` at once (``TTRFunction``, default: parallel),
+    of the serial kernel (one thread), of the general kernel (the baseline), and us per one-state call."""
     grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (101, 101, 64), periodic=(2,))
     ttr = TTRFunction(np.random.default_rng(0).random(grid.shape), grid)
     states = np.random.default_rng(1).uniform(grid.lower, grid.upper, size=(n_states, 3))
+    flat, arrays = ttr._capped.reshape(-1), grid_arrays(grid)
+    out, outside = np.empty(n_states), np.empty(n_states, dtype=bool)
     ttr(states[:1000])
     ttr(states[:10_000])  # warm both kernels: batches under 4,096 states run the serial one
-    start = time.perf_counter()
-    ttr(states)
-    rate = n_states / (time.perf_counter() - start) / 1e6
+    general_kernel(flat, *arrays, states[:10], out, outside)
+
+    def rate(run: Any) -> float:
+        start = time.perf_counter()
+        run()
+        return n_states / (time.perf_counter() - start) / 1e6
+
+    rates = {
+        "batched": rate(lambda: ttr(states)),
+        "serial": rate(lambda: _serial_kernel(flat, *arrays, states, out, outside)),
+        "general": rate(lambda: general_kernel(flat, *arrays, states, out, outside)),
+    }
     one = states[:2000]
     start = time.perf_counter()
     for s in one:
         ttr.evaluate_one(s)
-    return rate, 1e6 * (time.perf_counter() - start) / len(one)
+    rates["one_us"] = 1e6 * (time.perf_counter() - start) / len(one)
+    return rates
 
 
 def main() -> None:
@@ -207,12 +231,15 @@ def main() -> None:
     print(f"TTRRewardVector, 64 envs: raw {timings['raw']:.1f} us per env step, overhead "
           f"{timings['wrapped'] - timings['raw']:.1f} us per env step")
 
-    quiet_rate, quiet_one = lookup_rate(args.lookup_states)
+    quiet = lookup_rate(args.lookup_states)
     with Load(args.load):
-        busy_rate, busy_one = lookup_rate(args.lookup_states)
-    print(f"batched numpy lookup (3-D, {args.lookup_states:,} states): quiet {quiet_rate:.1f} M states/s, "
-          f"busy {busy_rate:.1f} M states/s (goal >= 20 quiet); one state per call: quiet {quiet_one:.1f} us, "
-          f"busy {busy_one:.1f} us")
+        busy = lookup_rate(args.lookup_states)
+    print(f"batched numpy lookup (3-D 101x101x64, {args.lookup_states:,} random states), M states/s "
+          "(goal >= 20 quiet, and never below one thread under load):")
+    for name, label in (("batched", "TTRFunction (default kernel)"), ("serial", "serial kernel (one thread)"),
+                        ("general", "general kernel, serial (the baseline)")):
+        print(f"  {label:>38}: quiet {quiet[name]:5.1f}, busy {busy[name]:5.1f}")
+    print(f"one state per call (evaluate_one): quiet {quiet['one_us']:.1f} us, busy {busy['one_us']:.1f} us")
 
 
 if __name__ == "__main__":
