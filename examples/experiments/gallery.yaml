@@ -24,8 +24,10 @@ rewards:
   maze_potential: {transform: potential, params: {scale: 1.0}}
 algorithms:
   PPO: {kwargs: {n_steps: 512, batch_size: 256, learning_rate: 3.0e-4}}
-  SAC: {kwargs: {learning_starts: 1000, buffer_size: 100000}}
+  SAC: {kwargs: {learning_starts: 1000, buffer_size: 100000}}          # 4 envs: one gradient step per 4 env steps
+  SAC_1env: {class: "stable_baselines3:SAC", n_envs: 1, kwargs: {learning_starts: 1000, buffer_size: 100000}}
 seeds: [0, 1, 2]
 grid:
   - {tasks: [mountain_car], rewards: [env, car_ttr, car_potential], algorithms: [PPO]}
-  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC], total_steps: 30000}
+  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC], seeds: [0], total_steps: 30000}
+  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC_1env], total_steps: 30000}
