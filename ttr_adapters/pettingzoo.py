@@ -89,12 +89,13 @@ class _AgentReward:
     def __init__(self, reward_fn: TTRRewardFunction, name: str) -> None:
         self.fn, self.name = reward_fn, name
         config, problem = reward_fn.config, reward_fn.problem
-        if config.state.source not in ("obs", "info", "callable"):
+        if config.state.source not in ("obs", "info", "callable", "expression"):
             raise ConfigError(f"agents.{name}.state.source={config.state.source!r} cannot be read per agent; use "
-                              "'obs', 'info' or 'callable'", field=f"agents.{name}.state.source",
+                              "'obs', 'info', 'callable' or 'expression'", field=f"agents.{name}.state.source",
                               value=config.state.source)  # fmt: skip
-        self.extract = StateExtractor(config.state, problem.model.state_dim)
-        self.goal = EventDetector(config.goal_detection, problem.goal, problem.grid, "goal_detection", config.strict)
+        self.extract = StateExtractor(config.state, problem.model.state_dim, config.goal_conditioned)
+        self.goal = EventDetector(config.goal_detection, reward_fn.goal_set, problem.grid, "goal_detection",
+                                  config.strict)
         self.collision = EventDetector(config.collision_detection, problem.obstacles, problem.grid,
                                        "collision_detection", config.strict)
         self.prev_state: np.ndarray | None = None

@@ -44,6 +44,7 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from ttr_adapters.batch import TTRRewardFunction
+from ttr_adapters.config import load_env_config
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform
@@ -80,6 +81,10 @@ class RslRlTTRReward(VecEnv):
             raise ConfigError(f"missing_terminal={missing_terminal!r} is not one of {MISSING_TERMINAL}",
                               field="missing_terminal", value=missing_terminal)
         self.env, self.missing_terminal = env, missing_terminal
+        if load_env_config(config).goal_conditioned is not None:  # before anything is solved
+            raise ConfigError("goal_conditioned is not read by RslRlTTRReward: put the state relative to the goal in "
+                              "an observation group (or in extras) and point state.key at it",
+                              field="goal_conditioned", value="set")
         self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
         self.config = self.reward_fn.config
         self.num_envs, self.num_actions = env.num_envs, env.num_actions

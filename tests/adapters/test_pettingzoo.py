@@ -129,3 +129,20 @@ def test_third_party_mpe2_env_wraps_from_a_config_file():
     assert after == pytest.approx(max(0.0, np.linalg.norm(obs["agent_0"][2:4]) - 0.05) / 1.0, abs=0.03)
     parallel_api_test(TTRRewardParallel(simple_v3.parallel_env(continuous_actions=True, max_cycles=25),
                                         "examples/mpe_simple_ttr.yaml"), num_cycles=30)
+
+
+def test_state_expressions_serve_each_agent():
+    """mpe2's simple_v3 with the state written as expressions gives each step the same phi as obs indices."""
+    import yaml
+
+    simple_v3 = pytest.importorskip("mpe2.simple_v3", reason="mpe2 is not installed (dev extra)")
+    config = yaml.safe_load(open("examples/mpe_simple_ttr.yaml"))
+    by_index = TTRRewardParallel(simple_v3.parallel_env(continuous_actions=True, max_cycles=25), config)
+    config["state"] = {"source": "expression", "define": {"dx": "obs[2]"}, "components": ["dx", "1.0 * obs[3]"]}
+    by_expression = TTRRewardParallel(simple_v3.parallel_env(continuous_actions=True, max_cycles=25), config)
+    for env in (by_index, by_expression):
+        env.reset(seed=0)
+    for _ in range(3):
+        action = {"agent_0": np.array([0, 1, 0, 1, 0], np.float32)}
+        (_, r1, _, _, i1), (_, r2, _, _, i2) = by_index.step(action), by_expression.step(action)
+        assert i1["agent_0"]["ttr"] == i2["agent_0"]["ttr"] and r1 == r2

@@ -117,12 +117,15 @@ def test_missing_terminal_state_is_an_error_unless_previous_is_chosen():
     ({"source": "obs", "key": "camera", "indices": [0, 1, 2]}, "not an observation group"),
     ({"source": "obs", "key": "policy", "indices": [0, 1, 20]}, "do not fit"),
     ({"source": "attr", "path": "state"}, "cannot be read from an rsl-rl VecEnv"),
+    ({"source": "obs", "key": "policy", "indices": [0, 1, 2], "goal": True}, "goal_conditioned is not read"),
 ])
 def test_a_state_the_env_cannot_give_is_refused_at_construction(state, match):
     """A wrong observation group, out-of-range indices or an attr source raise a ConfigError naming the field."""
     import yaml
 
     config = yaml.safe_load(open(CONFIG))
+    if state.pop("goal", False):
+        config["goal_conditioned"] = {"goal": ["0", "0"]}
     config["state"] = state
     with pytest.raises(ConfigError, match=match):
         RslRlTTRReward(_car(2), config)
