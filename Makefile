@@ -11,7 +11,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[all]"
 	touch $(STAMP)
 
-.PHONY: setup demo test test-all docs experiment bench clean
+.PHONY: setup demo test test-all docs experiment bench clean clean-jit
 setup: $(STAMP)
 
 # the main job, short: solve the car's TTR, train PPO with the TTR and the sparse reward, compare
@@ -45,3 +45,8 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) out
+
+# numba's on-disk kernels of this checkout: a kernel that inlines code from another module
+# (interpolate.py from multilinear.py) is not recompiled when only that module changes
+clean-jit:
+	find ttr_core ttr_plugins ttr_adapters ttr_experiments \( -name '*.nbi' -o -name '*.nbc' \) -delete

@@ -12,6 +12,10 @@ general kernel's conventions: periodic axes wrap, other axes clamp (``outside`` 
 a NaN (or an infinite periodic) coordinate gives ``(nan, True)``; such a state reads the
 grid's first cell and discards the value. The loop bodies are written out, not calls of an
 inlined per-state function taking the arrays: measured, that form runs at half the speed.
+
+numba caches the kernels of :mod:`ttr_core.interpolate` on disk per file, with this
+module's code compiled into them: after editing this file in a checkout, run
+``make clean-jit`` (an installed release changes both files together).
 """
 
 from __future__ import annotations
