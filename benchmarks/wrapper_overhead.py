@@ -64,6 +64,7 @@ STATE_SOURCES = {
     "info": {"source": "info", "key": "state"},
     "attr": {"source": "attr", "path": "state"},
     "callable": {"source": "callable", "fn": "__main__:point_state"},
+    "expression": {"source": "expression", "components": ["obs[0]", "obs[1]"]},
 }
 EVENT_SOURCES = {
     "info": ({"source": "info", "key": "is_success"}, {"source": "info", "key": "collision"}),
