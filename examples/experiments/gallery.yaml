@@ -29,6 +29,6 @@ algorithms:
 seeds: [0, 1, 2]
 grid:
   - {tasks: [mountain_car], rewards: [env, car_ttr, car_potential], algorithms: [PPO]}
-  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC], seeds: [0], total_steps: 30000}
+  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC], seeds: [0, 1], total_steps: 30000}
   - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC_1env], seeds: [0],
      total_steps: 30000}                                                # about 30 min per run here
