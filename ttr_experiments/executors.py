@@ -25,6 +25,22 @@ def _worker_init() -> None:
     os.environ.update(SINGLE_THREAD)
 
 
+def _pool_worker_init(parent: int) -> None:
+    """A pool worker's setup: one thread, and on Linux it ends when the ``ttr experiment``
+    process does (``PR_SET_PDEATHSIG``), so a killed experiment leaves no orphan still training."""
+    _worker_init()
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # 1: PR_SET_PDEATHSIG
+        except (OSError, AttributeError):  # no prctl: the worker may outlive a killed parent
+            return
+        if os.getppid() != parent:  # the parent died before prctl took effect
+            os._exit(1)
+
+
 def _run(config_data: dict, spec: RunSpec, out_dir: str) -> str:
     from ttr_experiments.config import ExperimentConfig
     from ttr_experiments.training import train_run
@@ -89,7 +105,7 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
             os.environ.update(SINGLE_THREAD)  # read by the BLAS and numba of the spawned workers at import
             context = multiprocessing.get_context("spawn")
             with futures.ProcessPoolExecutor(workers or os.cpu_count(), mp_context=context,
-                                             initializer=_worker_init) as pool:
+                                             initializer=_pool_worker_init, initargs=(os.getpid(),)) as pool:
                 jobs = {pool.submit(_run, data, spec, str(out)): spec for spec in todo}
                 for job in futures.as_completed(jobs):
                     finished(jobs[job], job.exception())

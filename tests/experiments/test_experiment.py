@@ -181,3 +181,45 @@ def test_evaluation_counts_success_by_termination_or_by_info_key():
     by_termination = evaluate(BangBang(), venv, seed=0, success_key="terminated")
     assert by_termination.success_rate == 1.0 and by_termination.mean_length < 200
     assert evaluate(BangBang(), venv, seed=0, success_key="is_success").success_rate == 0.0
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_killing_the_experiment_ends_its_workers(smoke_config):
+    """SIGTERM to `ttr experiment --workers 2` ends the pool's workers too: no orphan keeps training."""
+    import os
+    import signal
+    import time
+    from pathlib import Path
+
+    path, _ = smoke_config
+    parent = subprocess.Popen([sys.executable, "-m", "ttr_core.cli", "experiment", str(path), "--workers", "2"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def children() -> list[int]:
+        found = []
+        for task in Path(f"/proc/{parent.pid}/task").glob("*"):
+            found += [int(p) for p in (task / "children").read_text().split()]
+        return found
+
+    deadline = time.time() + 120
+    while len(children()) < 2 and time.time() < deadline:  # the two spawned workers (and the resource tracker)
+        time.sleep(0.5)
+    workers = children()
+    assert len(workers) >= 2
+    time.sleep(3)  # past the workers' initializer
+    parent.send_signal(signal.SIGTERM)
+    parent.wait(timeout=30)
+
+    def alive(pid: int) -> bool:
+        try:
+            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+        except FileNotFoundError:
+            return False
+
+    deadline = time.time() + 30
+    while any(alive(pid) for pid in workers) and time.time() < deadline:
+        time.sleep(0.5)
+    left = [pid for pid in workers if alive(pid)]
+    for pid in left:
+        os.kill(pid, signal.SIGKILL)
+    assert not left, f"workers {left} outlived the killed experiment"
