@@ -25,12 +25,18 @@ class EpisodeSums:
     def __init__(self, num_envs: int | None = None) -> None:
         self.num_envs = num_envs
         self.sums: dict[str, Any] = {}
+        self._steps: list[tuple[float, float, dict]] = []  # one env: the steps, summed when the episode ends
 
     def add(self, shaped: Any, original: Any, parts: dict[str, Any]) -> None:
         """Add one step's terms: scalars for one env, ``(N,)`` arrays for a vector.
 
-        A ``reward_original`` part is the same as ``original`` and is not summed twice.
+        One env's steps are kept and summed at the episode's end (:meth:`pop`): an append per
+        step instead of a dict update per term. A ``reward_original`` part is the same as
+        ``original`` and is not summed twice.
         """
+        if self.num_envs is None:
+            self._steps.append((shaped, original, parts))
+            return
         sums = self.sums
         for name, value in (("shaped", shaped), ("original", original), *parts.items()):
             if name != "reward_original":
@@ -38,9 +44,15 @@ class EpisodeSums:
 
     def pop(self) -> dict[str, float]:
         """The totals of the episode that just ended (one env), and start a new episode."""
-        totals = {name: float(value) for name, value in self.sums.items()}
-        self.sums = {}
-        return totals
+        steps, self._steps = self._steps, []
+        totals = {"shaped": 0.0, "original": 0.0}
+        for shaped, original, parts in steps:  # in step order, as the running sums added them
+            totals["shaped"] += shaped
+            totals["original"] += original
+            for name, value in parts.items():
+                if name != "reward_original":
+                    totals[name] = totals.get(name, 0.0) + value
+        return {name: float(value) for name, value in totals.items()}
 
     def pop_done(self, done: np.ndarray) -> dict[str, np.ndarray]:
         """The totals of the envs where ``done`` ``(N,)`` (0 elsewhere), and restart those envs' sums."""
@@ -55,3 +67,4 @@ class EpisodeSums:
     def reset(self) -> None:
         """Forget the running sums (at a full reset)."""
         self.sums = {}
+        self._steps = []

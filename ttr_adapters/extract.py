@@ -58,8 +58,19 @@ class StateExtractor:
             parts = [int(p) if p.strip() else None for p in spec.slice.split(":")]
             self._index = slice(*parts)
         self._fn = import_callable(spec.fn, "state.fn") if spec.source == "callable" else None
+        self._plain_obs = spec.source == "obs" and goal is None  # the single-env fast path applies
 
     def __call__(self, env: Any, obs: Any, info: dict, batched: bool = False) -> np.ndarray:
+        if self._plain_obs and not batched:
+            # the single-env fast path of `state`: one array, its index, float64; anything else goes the long way
+            value = obs if self.spec.key is None else obs[self.spec.key]
+            if type(value) is np.ndarray and value.ndim == 1:
+                if self._index is not None:
+                    value = value[self._index]
+                if value.dtype != np.float64:
+                    value = value.astype(np.float64)
+                if value.shape[0] == self.state_dim:
+                    return value
         if self.goal is None:
             return self.state(env, obs, info, batched)
         scope = self._scope(env, obs, info, batched)

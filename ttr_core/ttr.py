@@ -103,6 +103,7 @@ class TTRFunction(TTRArtifact):
         self.cap = cap
         self._capped = np.where(np.isfinite(self.values), self.values, cap)
         self._one_args = (self._capped.reshape(-1), *grid_arrays(self.grid))  # the single-state kernel's
+        self._one_shape = (self.grid.ndim,)
         self._torch_cache: dict[tuple, Any] = {}
 
     def _raw(self, states: Any) -> tuple[Any, Any]:
@@ -117,8 +118,9 @@ class TTRFunction(TTRArtifact):
 
     def evaluate_one(self, state: np.ndarray) -> tuple[float, bool]:
         """``(phi, outside)`` of one numpy state ``(n,)`` as Python scalars, without batch overhead."""
-        point = np.asarray(state, dtype=np.float64)
-        if point.shape != (self.state_dim,):
+        plain = type(state) is np.ndarray and state.dtype == np.float64 and state.flags.c_contiguous
+        point = state if plain else np.ascontiguousarray(state, dtype=np.float64)  # the kernel reads it as (1, n)
+        if point.shape != self._one_shape:
             return super().evaluate_one(state)  # the general path raises the shape error
         value, outside = interpolate_one(*self._one_args, point)
         if outside and self.outside != "clamp":

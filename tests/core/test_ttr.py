@@ -132,3 +132,14 @@ def test_non_float64_values_rejected():
     grid = Grid((0.0,), (1.0,), (3,))
     with pytest.raises(CacheError, match="float64"):
         TTRFunction(np.zeros(3, dtype=np.float32), grid)
+
+
+def test_one_state_may_be_any_view_or_sequence():
+    """evaluate_one takes a strided view, a float32 array or a list, and gives the batched value."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (11, 11))
+    phi = TTRFunction(np.random.default_rng(0).random(grid.shape), grid)
+    expected = phi(np.array([[0.1, 0.2]]))[0]
+    for state in (np.array([0.1, 9.0, 0.2, 9.0])[::2], np.array([0.1, 0.2], np.float32), [0.1, 0.2]):
+        value, outside = phi.evaluate_one(state)
+        assert value == pytest.approx(expected, abs=1e-7)
+        assert not outside
