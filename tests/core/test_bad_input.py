@@ -67,6 +67,19 @@ def test_numeric_strings_in_settings_and_params_are_numbers():
     assert problem.solve().metadata["solver"]["settings"]["tol"] == 1e-3
 
 
+def test_arithmetic_reaches_the_numeric_parameters_of_expression_models():
+    """The CasADi model (a classmethod, not a dataclass) reads control bounds and constants such as '-pi/4' as numbers,
+    and leaves its expression strings alone ('2*pi' stays an expression of f)."""
+    pytest.importorskip("casadi")
+    problem = TTRProblem.from_config(_config(model={"name": "casadi", "params": {
+        "states": ["x", "y", "h"], "controls": ["u"], "f": ["cos(u)", "2*pi*sin(u)/k", "0"], "constants": {"k": "2*pi"},
+        "control_lower": ["-pi/4"], "control_upper": ["pi/4"]}}))
+    lower, upper = problem.model.control_bounds
+    assert lower.tolist() == pytest.approx([-np.pi / 4]) and upper.tolist() == pytest.approx([np.pi / 4])
+    f = problem.model.f(np.zeros((1, 3)), np.array([[np.pi / 4]]))
+    assert f.ravel() == pytest.approx([np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0])  # 2 pi sin(u) / (2 pi)
+
+
 def test_a_goal_outside_the_grid_is_blamed_on_the_goal():
     """A goal with no grid point raises a ProblemError for field goal, giving the grid's extent."""
     problem = TTRProblem.from_config(_config(goal={"type": "ball", "center": [10, 10], "radius": 0.5, "dims": [0, 1]}))
