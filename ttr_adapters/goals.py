@@ -176,7 +176,8 @@ class PerGoalTTR:
         return spec.model_copy(update={"lower": list(np.asarray(spec.lower) + offsets),
                                        "upper": list(np.asarray(spec.upper) + offsets)})
 
-    def _groups(self, states: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, tuple[Any, Any]]]:
+    def groups(self, states: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, tuple[Any, Any]]]:
+        """The rows of states with goals ``(N, n + k)`` by goal: ``(row indices, states (m, n), (ttr, goal set))``."""
         states = np.atleast_2d(np.asarray(states, dtype=float))
         n = self.state_dim
         goals = states[:, n:]
@@ -190,7 +191,7 @@ class PerGoalTTR:
         """phi and the outside flags of states with goals ``(N, n + k)``, each ``(N,)``."""
         states = np.atleast_2d(np.asarray(states, dtype=float))
         phi, outside = np.empty(len(states)), np.zeros(len(states), dtype=bool)
-        for rows, part, (ttr, _) in self._groups(states):
+        for rows, part, (ttr, _) in self.groups(states):
             phi[rows], outside[rows] = ttr.evaluate(part)
         return phi, outside
 
@@ -209,7 +210,7 @@ class PerGoalRegion:
     def contains(self, states: np.ndarray, grid: Any = None) -> np.ndarray:
         states = np.atleast_2d(np.asarray(states, dtype=float))
         flags = np.zeros(len(states), dtype=bool)
-        for rows, part, (_, goal_set) in self.ttrs._groups(states):
+        for rows, part, (_, goal_set) in self.ttrs.groups(states):
             flags[rows] = goal_set.contains(part, self.ttrs.grid)
         return flags
 
