@@ -140,11 +140,14 @@ class PerGoalTTR:
             raise ConfigError(f"goal_conditioned.mode: per_goal moves a box or ball goal onto each goal; the goal is "
                               f"a {config.goal.type}", field="goal.type", value=config.goal.type)
 
+    def rounded(self, goals: np.ndarray) -> np.ndarray:
+        """Goals ``(k,)`` or ``(N, k)`` rounded to the resolution (exact where it is 0)."""
+        res, goals = self._resolution, np.asarray(goals, dtype=float)
+        return np.where(res > 0, np.round(goals / np.where(res > 0, res, 1)) * res, goals)
+
     def key(self, goal: np.ndarray) -> tuple:
         """The cache key of ``goal`` ``(k,)``: rounded to the resolution."""
-        res = self._resolution
-        rounded = np.where(res > 0, np.round(np.asarray(goal, float) / np.where(res > 0, res, 1)) * res, goal)
-        return tuple(float(v) for v in rounded)
+        return tuple(float(v) for v in self.rounded(goal))
 
     def for_goal(self, goal: np.ndarray) -> tuple[Any, Any]:
         """``(ttr, goal_set)`` of ``goal`` ``(k,)``, solving (or loading) it the first time."""
@@ -180,7 +183,7 @@ class PerGoalTTR:
         """The rows of states with goals ``(N, n + k)`` by goal: ``(row indices, states (m, n), (ttr, goal set))``."""
         states = np.atleast_2d(np.asarray(states, dtype=float))
         n = self.state_dim
-        goals = states[:, n:]
+        goals = self.rounded(states[:, n:])  # one group per TTR, not per raw goal
         if not len(goals):
             return []
         unique, inverse = np.unique(goals, axis=0, return_inverse=True)
