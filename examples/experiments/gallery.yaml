@@ -20,11 +20,9 @@ rewards:
   env: {transform: env}
   car_ttr: {transform: ttr, params: {scale: 0.01, goal_reward: 100.0}}      # -phi/100 per step, +100 at the flag
   car_potential: {transform: potential, params: {scale: 0.1}}              # env + 0.1 (phi(s) - gamma phi(s'))
-  maze_ttr: {transform: ttr, params: {scale: 0.1, goal_reward: 10.0}}      # -phi/10 per step, +10 at the goal
-  maze_potential: {transform: potential, params: {scale: 1.0}}
-  # the same two with the TTR weighing more against the goal's reward (phi changes by ~0.02 s a step)
-  maze_ttr_x10: {transform: ttr, params: {scale: 1.0, goal_reward: 10.0}}  # -phi per step, +10 at the goal
-  maze_potential_x10: {transform: potential, params: {scale: 10.0}}
+  # phi is in seconds and changes by about 0.02 a step: scales that make it count against the goal's reward
+  maze_ttr: {transform: ttr, params: {scale: 1.0, goal_reward: 10.0}}       # -phi per step, +10 at the goal
+  maze_potential: {transform: potential, params: {scale: 10.0}}            # env + 10 (phi(s) - gamma phi(s'))
 algorithms:
   PPO: {kwargs: {n_steps: 512, batch_size: 256, learning_rate: 3.0e-4}}
   SAC: {kwargs: {learning_starts: 1000, buffer_size: 100000}}          # 4 envs: one gradient step per 4 env steps
@@ -32,6 +30,6 @@ algorithms:
 seeds: [0, 1, 2]
 grid:
   - {tasks: [mountain_car], rewards: [env, car_ttr, car_potential], algorithms: [PPO]}
-  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC], seeds: [0, 1], total_steps: 30000}
-  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential, maze_ttr_x10, maze_potential_x10],
-     algorithms: [SAC_1env], seeds: [0], total_steps: 30000}           # about 25 min per run here
+  - {tasks: [point_maze], rewards: [env], algorithms: [SAC], seeds: [0, 1], total_steps: 30000}
+  - {tasks: [point_maze], rewards: [env, maze_ttr, maze_potential], algorithms: [SAC_1env], seeds: [0],
+     total_steps: 30000}                                               # about 25 min per run here

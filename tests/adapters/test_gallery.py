@@ -87,10 +87,10 @@ def test_point_maze_wraps_from_its_yaml_with_one_ttr_per_goal_cell():
     pytest.importorskip("gymnasium_robotics", reason="PointMaze needs gymnasium-robotics (dev extra)")
     env = ttr_adapters.make("examples/gallery/point_maze_ttr.yaml")
     ttrs = env.get_wrapper_attr("ttr")
-    check_potential_rewards(env, None, lambda obs: ttrs.for_goal(np.round(obs["desired_goal"]))[0](
+    check_potential_rewards(env, None, lambda obs: ttrs.for_goal(np.round(obs["desired_goal"] * 4) / 4)[0](
         obs["observation"][:2]), scale=1.0)
     phi = ttrs.for_goal(np.array([-1.0, -1.0]))[0]
     # from the top-left cell the ball goes round the U, past both corners of the inflated wall's tip (0.6, +-0.6)
     top, bottom = np.array([0.6, 0.6]), np.array([0.6, -0.6])
-    around = (np.linalg.norm(top - [-1, 1]) + 1.2 + np.linalg.norm(bottom - [-1, -1]) - 0.45) / 2.0
-    assert phi(np.array([-1.0, 1.0])) == pytest.approx(around, rel=0.02)  # 2.02 s; through the wall: 0.78 s
+    around = (np.linalg.norm(top - [-1, 1]) + 1.2 + np.linalg.norm(bottom - [-1, -1]) - 0.25) / 2.0
+    assert phi(np.array([-1.0, 1.0])) == pytest.approx(around, rel=0.02)  # 2.12 s; through the wall: 0.88 s
