@@ -94,3 +94,22 @@ def test_point_maze_wraps_from_its_yaml_with_one_ttr_per_goal_cell():
     top, bottom = np.array([0.6, 0.6]), np.array([0.6, -0.6])
     around = (np.linalg.norm(top - [-1, 1]) + 1.2 + np.linalg.norm(bottom - [-1, -1]) - 0.25) / 2.0
     assert phi(np.array([-1.0, 1.0])) == pytest.approx(around, rel=0.02)  # 2.12 s; through the wall: 0.88 s
+
+
+def test_stepping_down_the_point_maze_ttr_reaches_the_goal():
+    """A controller that only follows phi downhill (16 directions, damped) reaches PointMaze's goal: the TTR guides round walls."""
+    pytest.importorskip("gymnasium_robotics", reason="PointMaze needs gymnasium-robotics (dev extra)")
+    env = ttr_adapters.make("examples/gallery/point_maze_ttr.yaml")
+    ttrs = env.get_wrapper_attr("ttr")
+    angles = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    directions = np.column_stack([np.cos(angles), np.sin(angles)])
+    for seed in range(5):
+        obs, info = env.reset(seed=seed)
+        phi = ttrs.for_goal(np.round(obs["desired_goal"] * 4) / 4)[0]
+        for _ in range(150):
+            position, velocity = obs["observation"][:2], obs["observation"][2:]
+            best = directions[np.argmin(phi(position + 0.15 * directions))]
+            obs, _, terminated, truncated, info = env.step(np.clip(2.0 * best - 0.3 * velocity, -1, 1))
+            if terminated or truncated:
+                break
+        assert info["success"], f"seed {seed}: not at the goal after following phi"
