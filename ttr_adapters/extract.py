@@ -65,10 +65,8 @@ class StateExtractor:
             # the single-env fast path of `state`: one array, its index, float64; anything else goes the long way
             value = obs if self.spec.key is None else obs[self.spec.key]
             if type(value) is np.ndarray and value.ndim == 1:
-                if self._index is not None:
-                    value = value[self._index]
-                if value.dtype != np.float64:
-                    value = value.astype(np.float64)
+                # a copy: an env that reuses its observation buffer must not change the previous state
+                value = np.array(value if self._index is None else value[self._index], dtype=np.float64)
                 if value.shape[0] == self.state_dim:
                     return value
         if self.goal is None:
@@ -96,7 +94,7 @@ class StateExtractor:
             value = obs[spec.key] if spec.key is not None else obs
             if self._index is not None:
                 value = np.asarray(value)[..., self._index]
-            value = np.asarray(value, dtype=float)
+            value = np.array(value, dtype=float)  # a copy, not a view of a buffer the env may reuse
         elif spec.source == "info":
             if spec.key not in info:
                 raise StateShapeError(f"state.key {spec.key!r} is not in info (keys: {sorted(info)})")

@@ -196,3 +196,43 @@ def test_import_is_lazy():
     code = "import sys, ttr_core, ttr_adapters; print(any(m in sys.modules for m in ('torch', 'pybullet', 'casadi')))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+class ReusedBuffer(gym.Wrapper):
+    """An env that writes every observation into the same array (as some simulators do)."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        self.buffer = None
+
+    def _into_buffer(self, obs):
+        if self.buffer is None:
+            self.buffer = np.array(obs, dtype=np.float64)  # float64: no conversion copy would hide a view
+        self.buffer[...] = obs
+        return self.buffer
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        return self._into_buffer(obs), info
+
+    def step(self, action):
+        obs, *rest = self.env.step(action)
+        return (self._into_buffer(obs), *rest)
+
+
+def test_a_reused_observation_buffer_does_not_change_the_previous_state():
+    """distance_progress reads the previous state a step later: it is a copy, not a view of the env's buffer."""
+    import ttr_plugins.envs  # noqa: F401
+
+    config = {"state": {"source": "obs", "indices": [0, 1]}, "goal_detection": {"source": "ttr_goal"},
+              "transform": {"name": "distance_progress", "params": {"target": [0.6, 0.6]}},
+              "model": {"name": "isotropic", "params": {"dim": 2, "max_speed": 1.0}},
+              "grid": {"lower": [-1, -1], "upper": [1, 1], "shape": [21, 21]},
+              "goal": {"type": "ball", "center": [0.6, 0.6], "radius": 0.15}}  # fmt: skip
+    env = TTRReward(ReusedBuffer(gym.make("ttr_plugins.envs:TTRPoint-v0")), config)
+    obs, _ = env.reset(seed=0)
+    before = np.array(obs[:2], dtype=float)
+    obs, _, _, _, info = env.step(np.array([1.0, 1.0], dtype=np.float32))
+    after = np.array(obs[:2], dtype=float)
+    expected = np.linalg.norm(before - 0.6) - np.linalg.norm(after - 0.6)
+    assert info["ttr/progress"] == pytest.approx(expected) and expected != 0.0
