@@ -222,7 +222,6 @@ class ReusedBuffer(gym.Wrapper):
 
 def test_a_reused_observation_buffer_does_not_change_the_previous_state():
     """distance_progress reads the previous state a step later: it is a copy, not a view of the env's buffer."""
-    import ttr_plugins.envs  # noqa: F401
 
     config = {"state": {"source": "obs", "indices": [0, 1]}, "goal_detection": {"source": "ttr_goal"},
               "transform": {"name": "distance_progress", "params": {"target": [0.6, 0.6]}},
