@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import ast
 import math
+import operator
 from collections.abc import Callable
 from typing import Any
 
@@ -59,8 +60,10 @@ CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e, "tau": math.tau}
 #: Names that always exist in an expression's scope.
 STEP_NAMES = ("obs", "info", "env")
 
-_BINARY = {ast.Add: np.add, ast.Sub: np.subtract, ast.Mult: np.multiply, ast.Div: np.true_divide, ast.Pow: np.power}
-_UNARY = {ast.USub: np.negative, ast.UAdd: lambda a: a}
+# Python's operators serve numbers and numpy arrays alike, and cost far less than ufunc calls on scalars
+_BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
+           ast.Pow: operator.pow}  # fmt: skip
+_UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
 
 Scope = dict[str, Any]
 Compiled = Callable[[Scope], Any]
@@ -145,8 +148,14 @@ def _subscript(node: ast.Subscript, base: Compiled, refuse: Callable[[str], Conf
         return lambda scope: base(scope)[key]
     if isinstance(index, ast.Constant) and isinstance(index.value, int) and not isinstance(index.value, bool):
         position = index.value
-        # the last axis (one env or N envs), in float64 whatever the env's dtype
-        return lambda scope: np.asarray(base(scope), dtype=np.float64)[..., position]
+
+        def element(scope: Scope) -> Any:  # the last axis (one env or N envs), in float64 whatever the env's dtype
+            value = base(scope)
+            if type(value) is not np.ndarray or value.dtype != np.float64:
+                value = np.asarray(value, dtype=np.float64)
+            return value[..., position]
+
+        return element
     raise refuse(f"the subscript [{ast.unparse(node.slice)}] (use an integer or a 'key')")
 
 
@@ -180,7 +189,12 @@ class _EnvView:
 
 
 def step_scope(env: Any, obs: Any, info: dict, batched: bool) -> Scope:
-    """The names of one step: ``obs``, ``info``, ``env`` and a Dict observation's keys."""
-    scope: Scope = dict(obs) if isinstance(obs, dict) else {}
-    scope.update(obs=obs, info=info, env=_EnvView(env, batched))
+    """The names of one step: ``obs``, ``info``, ``env`` and a Dict observation's keys (arrays
+    read as float64 once here, not at every subscript)."""
+    scope: Scope = {key: _float64(value) for key, value in obs.items()} if isinstance(obs, dict) else {}
+    scope.update(obs=obs if isinstance(obs, dict) else _float64(obs), info=info, env=_EnvView(env, batched))
     return scope
+
+
+def _float64(value: Any) -> Any:
+    return value.astype(np.float64) if type(value) is np.ndarray and value.dtype != np.float64 else value

@@ -119,6 +119,13 @@ class StateExtractor:
 
 def _stack(values: list, batched: bool, field: str) -> np.ndarray:
     """Scalar (or ``(N,)``) expression values stacked into ``(n,)`` (or ``(N, n)``)."""
+    if not batched:
+        try:  # one env: numbers, the fast way
+            value = np.array(values, dtype=np.float64)
+        except (TypeError, ValueError):
+            value = None
+        if value is not None and value.ndim == 1:
+            return value
     try:
         return np.stack(np.broadcast_arrays(*values), axis=-1).astype(float, copy=False)
     except ValueError as exc:
