@@ -33,7 +33,8 @@ import torch  # noqa: E402,F401  (imported as in a training script: its thread p
 import ttr_plugins.envs  # noqa: E402,F401
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector  # noqa: E402
 from ttr_core import Grid, TTRFunction  # noqa: E402
-from ttr_core.interpolate import _multilinear_point, _scratch, _serial_kernel, grid_arrays  # noqa: E402
+from ttr_core.interpolate import _multilinear_point, _scratch, grid_arrays  # noqa: E402
+from ttr_core.multilinear import serial3  # noqa: E402
 from ttr_core.registry import get_registry  # noqa: E402
 from ttr_plugins.envs.point import PointGoalEnv  # noqa: E402
 
@@ -180,7 +181,7 @@ def lookup_rate(n_states: int) -> dict[str, float]:
 
     rates = {
         "batched": rate(lambda: ttr(states)),
-        "serial": rate(lambda: _serial_kernel(flat, *arrays, states, out, outside)),
+        "serial": rate(lambda: serial3(flat, *arrays, states, out, outside)),
         "general": rate(lambda: general_kernel(flat, *arrays, states, out, outside)),
     }
     one = states[:2000]

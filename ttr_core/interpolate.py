@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from ttr_core.grid import Grid
-from ttr_core.multilinear import range2, range3, range4
+from ttr_core.multilinear import CHUNK, KERNELS
 
 PARALLEL_MIN_STATES = 4096
 """Batches smaller than this run the serial kernel: threads cost more than they save on a
@@ -124,24 +124,12 @@ def _scratch(ndim):  # noqa: ANN001, ANN202
 
 @numba.njit(cache=True, inline="always")
 def _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN202
-    """Interpolate ``states[start:stop]`` into ``out`` and ``outside``: the unrolled kernels of
-    :mod:`ttr_core.multilinear` for 2 to 4 dimensions, else the general one (one scratch allocation)."""
-    ndim = states.shape[1]
-    if ndim == 3:
-        range3(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop)
-    elif ndim == 2:
-        range2(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop)
-    elif ndim == 4:
-        range4(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop)
-    else:
-        scratch = _scratch(ndim)
-        for k in range(start, stop):
-            out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k,
-                                                    scratch)
+    """Interpolate ``states[start:stop]`` into ``out`` and ``outside``, with one scratch allocation."""
+    scratch = _scratch(states.shape[1])
+    for k in range(start, stop):
+        out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
 
 
-CHUNK = 512
-"""States per task of the parallel kernel (each task allocates its scratch once)."""
 
 
 # Two kernels with their own names, so numba's on-disk cache keeps them apart (one cache entry
@@ -163,13 +151,13 @@ def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out
 def interpolate_one(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one state ``(n,)`` float64, as scalars: the single-env path, with no
     arrays to allocate for the result. ``values`` is flat; the rest as :func:`grid_arrays` gives them."""
-    ndim = state.shape[0]
-    states = state.reshape((1, ndim))
-    if 2 <= ndim <= 4:
-        out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-        _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, 1)
-        return out[0], outside[0]
-    return _multilinear_point(values, lower, spacing, shape, strides, periodic, states, 0, _scratch(ndim))
+    return _multilinear_point(values, lower, spacing, shape, strides, periodic, state.reshape((1, state.shape[0])),
+                              0, _scratch(state.shape[0]))
+
+
+def one_state_kernel(ndim: int) -> Any:
+    """The single-state kernel for ``ndim`` dimensions: unrolled for 2 to 4, else :func:`interpolate_one`."""
+    return KERNELS[ndim][2] if ndim in KERNELS else interpolate_one
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -185,7 +173,8 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
     states = np.ascontiguousarray(states, dtype=np.float64)
     out = np.empty(states.shape[0])
     outside = np.empty(states.shape[0], dtype=np.bool_)
-    kernel = _serial_kernel if states.shape[0] < PARALLEL_MIN_STATES else _parallel_kernel
+    serial, parallel = KERNELS[grid.ndim][:2] if grid.ndim in KERNELS else (_serial_kernel, _parallel_kernel)
+    kernel = serial if states.shape[0] < PARALLEL_MIN_STATES else parallel
     kernel(flat, *grid_arrays(grid), states, out, outside)
     return out, outside
 

@@ -13,9 +13,11 @@ a NaN (or an infinite periodic) coordinate gives ``(nan, True)``; such a state r
 grid's first cell and discards the value. The loop bodies are written out, not calls of an
 inlined per-state function taking the arrays: measured, that form runs at half the speed.
 
-numba caches the kernels of :mod:`ttr_core.interpolate` on disk per file, with this
-module's code compiled into them: after editing this file in a checkout, run
-``make clean-jit`` (an installed release changes both files together).
+Each dimension has its own serial, parallel and single-state kernel (:data:`KERNELS`), so a
+fresh install compiles only the dimension it uses: about 10 s for a 3-D grid's three
+kernels here, against 14 s for the general kernel's before and 35 s when one kernel held
+every dimension. numba caches kernels on disk per file: after editing a module whose code
+another module's kernel inlines, run ``make clean-jit``.
 """
 
 from __future__ import annotations
@@ -121,3 +123,74 @@ def range4(values, lower, spacing, shape, strides, periodic, states, out, outsid
         high = lerp(_square(values, j, s2, s3, f2, f3), _square(values, j + s1, s2, s3, f2, f3), f1)
         out[k] = np.nan if bad else lerp(low, high, f0)
         outside[k] = bad | c0 | c1 | c2 | c3
+
+
+CHUNK = 512
+"""States per task of the parallel kernels (and of :mod:`ttr_core.interpolate`'s)."""
+
+
+# One serial, one parallel and one single-state kernel per dimension, each with its own name:
+# a grid compiles only its own dimension's (the first call after a fresh install pays for one
+# dimension, not for all), and numba's disk cache keeps them apart.
+@numba.njit(cache=True)
+def serial2(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    range2(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
+
+
+@numba.njit(cache=True)
+def serial3(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    range3(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
+
+
+@numba.njit(cache=True)
+def serial4(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    range4(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
+
+
+@numba.njit(parallel=True, cache=True)
+def parallel2(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    n = states.shape[0]
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
+        range2(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
+               min(n, (chunk + 1) * CHUNK))
+
+
+@numba.njit(parallel=True, cache=True)
+def parallel3(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    n = states.shape[0]
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
+        range3(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
+               min(n, (chunk + 1) * CHUNK))
+
+
+@numba.njit(parallel=True, cache=True)
+def parallel4(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
+    n = states.shape[0]
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
+        range4(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
+               min(n, (chunk + 1) * CHUNK))
+
+
+@numba.njit(cache=True)
+def one2(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+    out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
+    range2(values, lower, spacing, shape, strides, periodic, state.reshape((1, 2)), out, outside, 0, 1)
+    return out[0], outside[0]
+
+
+@numba.njit(cache=True)
+def one3(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+    out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
+    range3(values, lower, spacing, shape, strides, periodic, state.reshape((1, 3)), out, outside, 0, 1)
+    return out[0], outside[0]
+
+
+@numba.njit(cache=True)
+def one4(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+    out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
+    range4(values, lower, spacing, shape, strides, periodic, state.reshape((1, 4)), out, outside, 0, 1)
+    return out[0], outside[0]
+
+
+#: ``ndim -> (serial kernel, parallel kernel, one-state kernel)``.
+KERNELS = {2: (serial2, parallel2, one2), 3: (serial3, parallel3, one3), 4: (serial4, parallel4, one4)}

@@ -38,7 +38,7 @@ from ttr_core.artifact import (
 from ttr_core.errors import CacheError, StateShapeError
 from ttr_core.grid import Grid
 from ttr_core.hashing import array_hash
-from ttr_core.interpolate import grid_arrays, interpolate_numpy, interpolate_one, interpolate_torch
+from ttr_core.interpolate import grid_arrays, interpolate_numpy, interpolate_torch, one_state_kernel
 
 
 class TTRFunction(TTRArtifact):
@@ -104,6 +104,7 @@ class TTRFunction(TTRArtifact):
         self._capped = np.where(np.isfinite(self.values), self.values, cap)
         self._one_args = (self._capped.reshape(-1), *grid_arrays(self.grid))  # the single-state kernel's
         self._one_shape = (self.grid.ndim,)
+        self._one_kernel = one_state_kernel(self.grid.ndim)
         self._torch_cache: dict[tuple, Any] = {}
 
     def _raw(self, states: Any) -> tuple[Any, Any]:
@@ -122,7 +123,7 @@ class TTRFunction(TTRArtifact):
         point = state if plain else np.ascontiguousarray(state, dtype=np.float64)  # the kernel reads it as (1, n)
         if point.shape != self._one_shape:
             return super().evaluate_one(state)  # the general path raises the shape error
-        value, outside = interpolate_one(*self._one_args, point)
+        value, outside = self._one_kernel(*self._one_args, point)
         if outside and self.outside != "clamp":
             return super().evaluate_one(state)  # raise / cap / nan through the general path
         return value, outside

@@ -18,6 +18,7 @@ from ttr_core.interpolate import (
     grid_arrays,
     interpolate_numpy,
 )
+from ttr_core.multilinear import KERNELS
 
 SCRIPT = textwrap.dedent("""
     import numpy as np, json, sys
@@ -53,15 +54,21 @@ def test_nan_and_inf_states_do_not_crash(shape):
     assert data["big_nan"] and data["big_outside"]
 
 
-def test_serial_and_parallel_kernels_agree_bit_for_bit():
-    """The serial kernel (small batches) and the parallel one give identical values and flags."""
-    grid = Grid(lower=(-1.0, -2.0, -np.pi), upper=(1.0, 2.0, np.pi), shape=(11, 13, 8), periodic=(2,))
+@pytest.mark.parametrize("ndim", [3, 5])
+def test_serial_and_parallel_kernels_agree_bit_for_bit(ndim):
+    """The serial kernel (small batches) and the parallel one give identical values and flags: the unrolled
+    3-D pair and the general pair (5-D)."""
+    extra = ndim - 3
+    grid = Grid(lower=(-1.0, -2.0, -np.pi) + (-1.0,) * extra, upper=(1.0, 2.0, np.pi) + (1.0,) * extra,
+                shape=(11, 13, 8) + (5,) * extra, periodic=(2,))
     values = np.random.default_rng(0).random(grid.shape).reshape(-1)
-    states = np.random.default_rng(1).uniform([-1.5, -2.5, -7], [1.5, 2.5, 7], (500, 3))
+    states = np.random.default_rng(1).uniform([-1.5, -2.5, -7] + [-1.5] * extra, [1.5, 2.5, 7] + [1.5] * extra,
+                                              (500, ndim))
     a, b = np.empty(500), np.empty(500)
     fa, fb = np.empty(500, bool), np.empty(500, bool)
-    _serial_kernel(values, *grid_arrays(grid), states, a, fa)
-    _parallel_kernel(values, *grid_arrays(grid), states, b, fb)
+    serial, parallel = KERNELS[ndim][:2] if ndim in KERNELS else (_serial_kernel, _parallel_kernel)
+    serial(values, *grid_arrays(grid), states, a, fa)
+    parallel(values, *grid_arrays(grid), states, b, fb)
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(fa, fb)
     small, _ = interpolate_numpy(values, grid, states[:3])
