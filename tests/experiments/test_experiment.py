@@ -137,6 +137,7 @@ def test_missing_ttr_config_names_the_task():
                          "rewards": {"ttr": {"transform": "ttr"}}, "algorithms": {"PPO": {}}})
 
 
+@pytest.mark.slow
 def test_a_gymnasium_task_with_a_2d_ttr_trains_evaluates_by_termination_and_plots(tmp_path):
     """MountainCar from its gallery config with the env's own reward: success means termination, and plot
     writes the learning curves without the slice figures a 2-D TTR cannot have."""
@@ -223,3 +224,18 @@ def test_killing_the_experiment_ends_its_workers(smoke_config):
     for pid in left:
         os.kill(pid, signal.SIGKILL)
     assert not left, f"workers {left} outlived the killed experiment"
+
+
+def test_a_2d_ttr_has_no_slice_figure(tmp_path):
+    """plot_ttr draws slices along an angle; for a 2-D TTR (MountainCar) it returns None instead of failing."""
+    pytest.importorskip("casadi")
+    from ttr_experiments.config import ExperimentConfig
+    from ttr_experiments.figures import plot_ttr
+
+    config = ExperimentConfig.model_validate({
+        "name": "tiny", "total_steps": 1, "eval_every": 1,
+        "tasks": {"car": {"env": "MountainCarContinuous-v0", "ttr_config": "examples/gallery/mountain_car_ttr.yaml"}},
+        "rewards": {"env": {"transform": "env"}}, "algorithms": {"PPO": {}},
+    })  # fmt: skip
+    assert plot_ttr(config, "car", tmp_path / "ttr_car.png") is None
+    assert not (tmp_path / "ttr_car.png").exists()
