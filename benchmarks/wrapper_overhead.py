@@ -100,12 +100,14 @@ def time_steps(env: gym.Env, n: int) -> float:
     return (time.perf_counter() - start) / n
 
 
-def overhead(raw: gym.Env, wrapped: gym.Env, n: int, repeats: int = 3) -> tuple[float, float]:
-    """Median raw step time and median overhead (us), raw and wrapped interleaved."""
+def overhead(raw: gym.Env, wrapped: gym.Env, n: int, pairs: int = 15) -> tuple[float, float]:
+    """Median raw step time and median overhead (us) over ``pairs`` short blocks of ``n // 5`` steps,
+    raw and wrapped alternating, so that the machine's drifting speed cancels in each pair."""
+    block = max(200, n // 5)
     raws, overheads = [], []
-    for _ in range(repeats):
-        r = time_steps(raw, n)
-        w = time_steps(wrapped, n)
+    for _ in range(pairs):
+        r = time_steps(raw, block)
+        w = time_steps(wrapped, block)
         raws.append(r)
         overheads.append(w - r)
     return 1e6 * statistics.median(raws), 1e6 * statistics.median(overheads)
@@ -195,7 +197,7 @@ def lookup_rate(n_states: int) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--load", type=int, default=2, help="CPU-bound background processes for the busy run")
-    parser.add_argument("--steps", type=int, default=3000, help="steps per timing (median of 3)")
+    parser.add_argument("--steps", type=int, default=3000, help="steps per cell and env: 15 alternating blocks of steps/5")
     parser.add_argument("--lookup-states", type=int, default=5_000_000)
     parser.add_argument("--quick", action="store_true", help="three cells only (a smoke run)")
     args = parser.parse_args()
@@ -203,8 +205,8 @@ def main() -> None:
     results = {"quiet": matrix(args.steps, args.quick)}
     with Load(args.load):
         results[f"load {args.load}"] = matrix(args.steps, args.quick)
-    print(f"TTRReward overhead per step (us; goal <= {GOAL_US:g}), TTRPoint-v0, torch imported, median of 3 x "
-          f"{args.steps} steps; raw = the unwrapped env's step time in the same run")
+    print(f"TTRReward overhead per step (us; goal <= {GOAL_US:g}), TTRPoint-v0, torch imported, median of 15 alternating blocks of "
+          f"{max(200, args.steps // 5)} steps; raw = the unwrapped env's step time in the same run")
     print(f"{'state':>9} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>9} | "
           f"{'busy raw':>9} {'overhead':>9}")
     worst = {}

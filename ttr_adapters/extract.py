@@ -78,6 +78,57 @@ class StateExtractor:
             return to_goal_frame(state, goal, self.goal)
         return np.concatenate([state, np.broadcast_to(goal, state.shape[:-1] + goal.shape[-1:])], axis=-1)
 
+    def reader(self) -> Callable[[Any, Any, dict], np.ndarray]:
+        """``(env, obs, info) -> s~`` for one env: a function picked once for this config, so a
+        step pays for no dispatch on the source.
+
+        It returns a new C-contiguous float64 array ``(n,)`` (an env may reuse or mutate its
+        buffers, and the previous state must not change), equal to :meth:`__call__`'s.
+        A state of the wrong shape goes the long way, which raises the clear error.
+        """
+        spec, shape, f64 = self.spec, (self.state_dim,), np.float64
+        if self.goal is not None or spec.source == "expression":
+            return lambda env, obs, info: np.ascontiguousarray(self(env, obs, info), dtype=f64)
+        if spec.source == "obs":
+            key, index = spec.key, self._index
+
+            def read_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
+                value = obs if key is None else obs[key]
+                if type(value) is np.ndarray and value.ndim == 1:
+                    state = np.array(value if index is None else value[index], dtype=f64)
+                    if state.shape == shape:
+                        return state
+                return self.state(env, obs, info)
+
+            return read_obs
+        if spec.source == "info":
+            key = spec.key
+
+            def read_info(env: Any, obs: Any, info: dict) -> np.ndarray:
+                value = info.get(key)
+                state = np.array(value, dtype=f64) if value is not None else None
+                return state if state is not None and state.shape == shape else self.state(env, obs, info)
+
+            return read_info
+        if spec.source == "attr":
+            first, *rest = spec.path.split(".")
+            base: list = [None, None]  # the env last seen and its unwrapped env
+
+            def read_attr(env: Any, obs: Any, info: dict) -> np.ndarray:
+                if base[0] is not env:
+                    base[:] = env, env.unwrapped
+                state = np.array(_follow(getattr(base[1], first), rest), dtype=f64)
+                return state if state.shape == shape else self.state(env, obs, info)
+
+            return read_attr
+        fn = self._fn
+
+        def read_callable(env: Any, obs: Any, info: dict) -> np.ndarray:
+            state = np.array(fn(env, obs, info), dtype=f64)
+            return state if state.shape == shape else self.state(env, obs, info)
+
+        return read_callable
+
     def _scope(self, env: Any, obs: Any, info: dict, batched: bool) -> dict:
         scope = step_scope(env, obs, info, batched)
         for name, fn in self._define:
@@ -206,6 +257,34 @@ class EventDetector:
                 field=f"{field}.source",
                 value=spec.source,
             )
+
+    def single(self) -> Callable[[Any, Any, dict, np.ndarray, bool], bool]:
+        """``(env, obs, info, state, terminated) -> flag`` for one env, picked once for the source.
+
+        The same flag as :meth:`one` with ``other=False`` (the wrappers only ask for the goal
+        when there was no collision).
+        """
+        src = self.spec.source
+        if src == "info":
+            key = self.spec.key
+
+            def from_info(env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool) -> bool:
+                if self.watching:
+                    self.watch(info)
+                return bool(info.get(key, False))
+
+            return from_info
+        if src == "terminated":
+            return lambda env, obs, info, state, terminated: bool(terminated)
+        if src == "none":
+            return lambda env, obs, info, state, terminated: False
+        if src in ("ttr_goal", "obstacles"):
+            region, grid = self.region, self.grid
+            contains_one = region.contains_one
+            if not grid.periodic:  # wrapping changes nothing: skip its copy
+                return lambda env, obs, info, state, terminated: contains_one(state, grid)
+            return lambda env, obs, info, state, terminated: contains_one(grid.wrap(state), grid)
+        return lambda env, obs, info, state, terminated: self.one(env, obs, info, state, terminated)
 
     def one(self, env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool, other: bool = False) -> bool:
         """The flag of one env's step, state ``(n,)``: the single-env fast path of :meth:`__call__`."""

@@ -203,6 +203,11 @@ class PerGoalTTR:
         ttr, _ = self.for_goal(np.asarray(state[self.state_dim:]))
         return ttr.evaluate_one(np.asarray(state[: self.state_dim], dtype=float))
 
+    def one_state_function(self) -> Any:
+        """``state -> (phi, outside)`` for one state with its goal: :meth:`evaluate_one` (each goal
+        has its own TTR, so there is no single compiled lookup to hand out)."""
+        return self.evaluate_one
+
 
 class PerGoalRegion:
     """The goal set of each row's own goal, for states with goals ``(N, n + k)`` (a ``Set``'s membership API)."""

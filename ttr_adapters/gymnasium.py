@@ -120,37 +120,57 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         self._prev_state: np.ndarray | None = None
         self._episode = EpisodeSums()
         self._part_keys: dict[str, str] = {}
+        self._bind_step()
+
+    _STEP_FUNCTIONS = ("_read_state", "_phi", "_collided", "_reached_goal", "_reward_one")
+
+    def _bind_step(self) -> None:
+        """The step's functions, picked once for this config (each is tested against the batched path)."""
+        self._read_state = self.extract.reader()
+        self._phi = self.ttr.one_state_function()
+        self._collided = self.detect_collision.single()
+        self._reached_goal = self.detect_goal.single()
+        self._reward_one = self.transform.single
+
+    def __getstate__(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k not in self._STEP_FUNCTIONS}  # closures: rebuilt
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_step()
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         obs, info = self.env.reset(seed=seed, options=options)
-        self._prev_state = self.extract(self.env, obs, info)
-        self._prev_ttr = self.ttr.evaluate_one(self._prev_state)[0]
+        self._prev_state = self._read_state(self.env, obs, info)
+        self._prev_ttr = self._phi(self._prev_state)[0]
         self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr
         return obs, info
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict]:
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        state = self.extract(self.env, obs, info)
-        phi, outside = self.ttr.evaluate_one(state)
-        collided = self.detect_collision.one(self.env, obs, info, state, terminated)
-        goal = not collided and self.detect_goal.one(self.env, obs, info, state, terminated, other=collided)
-        step = Transition(state, phi, goal, collided, float(reward), self._prev_ttr, outside, bool(terminated),
-                          self._prev_state)
-        shaped, parts = self.transform.single(step, self.gamma)
+        env = self.env
+        obs, reward, terminated, truncated, info = env.step(action)
+        state = self._read_state(env, obs, info)
+        phi, outside = self._phi(state)
+        collided = self._collided(env, obs, info, state, terminated)
+        goal = False if collided else self._reached_goal(env, obs, info, state, terminated)
+        env_reward = float(reward)
+        shaped, parts = self._reward_one(
+            Transition(state, phi, goal, collided, env_reward, self._prev_ttr, outside, bool(terminated),
+                       self._prev_state), self.gamma)  # fmt: skip
         parts.setdefault("ttr", phi)  # as TTRRewardFunction does for the batched path
         self._prev_ttr, self._prev_state = phi, state
         info = dict(info)
         info["ttr"] = phi
-        info["reward_original"] = step.env_reward
+        info["reward_original"] = env_reward
         info["reward_shaped"] = shaped
         keys = self._part_keys
         for name, value in parts.items():
             key = keys.get(name) or keys.setdefault(name, f"ttr/{name}")
             if key not in info:
                 info[key] = value
-        self._episode.add(shaped, step.env_reward, parts)
+        self._episode.add(shaped, env_reward, parts)
         if terminated or truncated:
             info[EPISODE_KEY] = self._episode.pop()
             self._episode_ended()

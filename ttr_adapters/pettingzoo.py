@@ -98,17 +98,18 @@ class _AgentReward:
                                   config.strict)
         self.collision = EventDetector(config.collision_detection, problem.obstacles, problem.grid,
                                        "collision_detection", config.strict)
+        self.read_state = self.extract.reader()  # a copy: prev_state never aliases the env's buffers
         self.prev_state: np.ndarray | None = None
         self.prev_ttr = 0.0
         self.sums = EpisodeSums()
 
     def start(self, env: Any, obs: Any, info: dict) -> None:
-        self.prev_state = self.extract(env, obs, info)
+        self.prev_state = self.read_state(env, obs, info)
         self.prev_ttr = float(self.fn.ttr.evaluate(self.prev_state[None])[0][0])
         self.sums.reset()
 
     def step(self, env: Any, obs: Any, reward: float, terminated: bool, info: dict) -> float:
-        state = self.extract(env, obs, info)
+        state = self.read_state(env, obs, info)
         collided = self.collision.one(env, obs, info, state, terminated)
         goal = self.goal.one(env, obs, info, state, terminated, collided)
         out = self.fn(state[None], env_reward=np.array([reward], dtype=float), terminated=np.array([terminated]),

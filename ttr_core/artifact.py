@@ -15,6 +15,7 @@ import math
 import os
 import tempfile
 import zipfile
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Literal
 
@@ -83,6 +84,16 @@ class TTRArtifact:
         """``(phi, outside)`` of one numpy state ``(n,)`` as Python scalars (the single-env fast path)."""
         value, outside = self._evaluate(state, with_flags=True)
         return float(value), bool(outside)
+
+    def one_state_function(self) -> Callable[[np.ndarray], tuple[float, bool]]:
+        """A function ``point -> (phi, outside)`` for one state ``(n,)``, for callers that look
+        up one state per step (the single-env wrapper).
+
+        The caller promises a C-contiguous float64 array of shape ``(n,)``, so the function
+        can skip the checks of :meth:`evaluate_one`; it gives the same result. The default is
+        :meth:`evaluate_one` itself.
+        """
+        return self.evaluate_one
 
     def _evaluate(self, states: Any, with_flags: bool) -> Any:
         states, single = self._prepare(states)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -105,6 +106,7 @@ class TTRFunction(TTRArtifact):
         self._one_args = (self._capped.reshape(-1), *grid_arrays(self.grid))  # the single-state kernel's
         self._one_shape = (self.grid.ndim,)
         self._one_kernel = one_state_kernel(self.grid.ndim)
+        self._one = self._one_state()
         self._torch_cache: dict[tuple, Any] = {}
 
     def _raw(self, states: Any) -> tuple[Any, Any]:
@@ -123,10 +125,32 @@ class TTRFunction(TTRArtifact):
         point = state if plain else np.ascontiguousarray(state, dtype=np.float64)  # the kernel reads it as (1, n)
         if point.shape != self._one_shape:
             return super().evaluate_one(state)  # the general path raises the shape error
-        value, outside = self._one_kernel(*self._one_args, point)
-        if outside and self.outside != "clamp":
-            return super().evaluate_one(state)  # raise / cap / nan through the general path
-        return value, outside
+        return self._one(point)
+
+    def one_state_function(self) -> Callable[[np.ndarray], tuple[float, bool]]:
+        """``point -> (phi, outside)`` for a C-contiguous float64 ``(n,)`` state: the compiled
+        one-state kernel with no checks in front (see :meth:`TTRArtifact.one_state_function`)."""
+        return self._one
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        del state["_one"]  # a closure: rebuilt on unpickling
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._one = self._one_state()
+
+    def _one_state(self) -> Callable[[np.ndarray], tuple[float, bool]]:
+        kernel, args, general = self._one_kernel, self._one_args, super().evaluate_one
+
+        def one(point: np.ndarray) -> tuple[float, bool]:
+            value, outside = kernel(*args, point)
+            if outside and self.outside != "clamp":
+                return general(point)  # raise / cap / nan through the general path
+            return value, outside
+
+        return one
 
     def with_policy(self, outside: OutsidePolicy | None = None, unreachable_value: float | None = None) -> TTRFunction:
         """A copy sharing the values (and their hash), with other policies."""
@@ -139,6 +163,7 @@ class TTRFunction(TTRArtifact):
             clone._set_cap(float(unreachable_value))
         else:
             clone._torch_cache = {}
+            clone._one = clone._one_state()
         return clone
 
     def save(self, path: str | os.PathLike) -> Path:

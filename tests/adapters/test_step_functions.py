@@ -1,0 +1,176 @@
+"""The single-env step's functions, picked once per config, agree with the general path they replace."""
+
+import pickle
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import ttr_plugins.envs  # noqa: F401
+from ttr_adapters.config import EventSpec, StateSpec
+from ttr_adapters.extract import EventDetector, StateExtractor
+from ttr_adapters.gymnasium import TTRReward
+from ttr_core import Grid, TTRFunction
+from ttr_core.errors import StateShapeError
+from ttr_core.sets import Ball, Box
+
+
+class Robot:
+    """An env-like object whose state is a buffer it changes in place."""
+
+    def __init__(self) -> None:
+        self.state = np.array([0.25, -0.5])
+        self.unwrapped = self
+
+    def pose(self) -> np.ndarray:
+        return self.state
+
+
+def robot_pose(env, obs, info):
+    return env.state
+
+
+SPECS = {
+    "obs indices": {"source": "obs", "indices": [2, 0]},
+    "obs slice": {"source": "obs", "slice": "1:3"},
+    "obs contiguous": {"source": "obs", "indices": [0, 1]},
+    "obs key": {"source": "obs", "key": "observation", "indices": [0, 1]},
+    "info": {"source": "info", "key": "state"},
+    "attr": {"source": "attr", "path": "state"},
+    "attr method": {"source": "attr", "path": "pose"},
+    "callable": {"source": "callable", "fn": f"{__name__}:robot_pose"},
+    "expression": {"source": "expression", "components": ["obs[0] + 1", "info['state'][1]"]},
+}
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_reader_equals_the_general_path_and_returns_a_fresh_float64_copy(name):
+    """reader() gives the general extractor's state as a new C-contiguous float64 array sharing no buffer."""
+    robot = Robot()
+    obs = np.array([0.1, 0.2, 0.3], dtype=np.float32)
+    if name == "obs key":
+        obs = {"observation": obs.astype(np.float64)}
+    info = {"state": robot.state}
+    extractor = StateExtractor(StateSpec(**SPECS[name]), 2)
+    read = extractor.reader()
+    expected = extractor(robot, obs, info)
+    state = read(robot, obs, info)
+    np.testing.assert_array_equal(state, expected)
+    assert state.dtype == np.float64 and state.flags.c_contiguous and state.shape == (2,)
+    for buffer in (robot.state, obs["observation"] if name == "obs key" else obs):
+        assert not np.shares_memory(state, buffer)
+    before = state.copy()
+    robot.state += 1.0  # the env changes its buffers in place: the state read earlier must not change
+    np.testing.assert_array_equal(state, before)
+
+
+@pytest.mark.parametrize("name", ["obs slice", "info", "attr", "callable"])
+def test_reader_of_a_wrong_shape_raises_the_clear_error(name):
+    """A state of the wrong width raises StateShapeError naming the shape, as the general path does."""
+    robot = Robot()
+    robot.state = np.zeros(3)
+    obs = np.zeros(2, dtype=np.float32)  # slice 1:3 of it has one component
+    read = StateExtractor(StateSpec(**SPECS[name]), 2).reader()
+    with pytest.raises(StateShapeError, match=r"shape \((1|3),\)"):
+        read(robot, obs, {"state": robot.state})
+
+
+def test_reader_of_a_missing_info_key_names_the_keys():
+    """A state key missing from info raises StateShapeError listing info's keys."""
+    read = StateExtractor(StateSpec(source="info", key="state"), 2).reader()
+    with pytest.raises(StateShapeError, match="'pos'"):
+        read(None, None, {"pos": [0.0, 0.0]})
+
+
+PERIODIC = Grid((-1.0, -1.0, -np.pi), (1.0, 1.0, np.pi), (11, 11, 16), periodic=(2,))
+FLAT = Grid((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0), (11, 11, 11))
+
+
+@pytest.mark.parametrize("grid", [PERIODIC, FLAT], ids=["periodic", "flat"])
+@pytest.mark.parametrize("region", [Box(lower=(0.0, -0.5, 2.5), upper=(0.5, 0.5, 3.5)),
+                                    Ball(center=(0.0, 0.0, 3.0), radius=0.6)], ids=["box", "ball"])
+def test_region_detector_equals_the_batched_detector(grid, region):
+    """single() of a ttr_goal detector equals the batched membership of the wrapped states, periodic or not."""
+    states = np.random.default_rng(0).uniform(-1.0, 1.0, size=(400, 3)) * [1.2, 1.2, 12.0]
+    detector = EventDetector(EventSpec(source="ttr_goal"), region, grid)
+    flag = detector.single()
+    expected = detector(None, None, {}, states, np.zeros(len(states), bool))
+    got = np.array([flag(None, None, {}, s, False) for s in states])
+    np.testing.assert_array_equal(got, expected)
+    assert 0 < got.sum() < len(got)
+
+
+def robot_collided(env, obs, info):
+    return info["hits"] > 0
+
+
+@pytest.mark.parametrize(("spec", "info", "terminated", "expected"), [
+    ({"source": "info", "key": "is_success"}, {"is_success": np.True_}, False, True),
+    ({"source": "info", "key": "is_success"}, {}, True, False),
+    ({"source": "terminated"}, {}, np.True_, True),
+    ({"source": "terminated"}, {}, False, False),
+    ({"source": "none"}, {"is_success": True}, True, False),
+    ({"source": "callable", "fn": f"{__name__}:robot_collided"}, {"hits": 2}, False, True),
+    ({"source": "callable", "fn": f"{__name__}:robot_collided"}, {"hits": 0}, False, False),
+])
+def test_event_detector_single_equals_one(spec, info, terminated, expected):
+    """single() gives one()'s flag, a Python bool, for every non-set source."""
+    detector = EventDetector(EventSpec(**spec))
+    flag = detector.single()(None, None, info, np.zeros(2), terminated)
+    assert flag is expected
+    assert detector.one(None, None, info, np.zeros(2), terminated) == expected
+
+
+def test_info_detector_still_reports_a_key_that_never_appeared():
+    """The single-env info detector watches its key: a misspelt key warns at the first episode's end."""
+    detector = EventDetector(EventSpec(source="info", key="is_sucess"))
+    flag = detector.single()
+    flag(None, None, {"is_success": True}, np.zeros(2), False)
+    with pytest.warns(UserWarning, match="is_sucess.*is_success"):
+        detector.episode_ended()
+
+
+def _ttr(outside="clamp"):
+    grid = Grid((-1.0, -1.0, -np.pi), (1.0, 1.0, np.pi), (9, 9, 8), periodic=(2,))
+    values = np.random.default_rng(3).random(grid.shape)
+    return TTRFunction(values, grid, outside=outside)
+
+
+@pytest.mark.parametrize("policy", ["clamp", "cap", "nan"])
+def test_one_state_function_equals_evaluate_one_for_each_outside_policy(policy):
+    """one_state_function() gives evaluate_one's (phi, outside), inside and outside the grid."""
+    ttr = _ttr(policy)
+    phi = ttr.one_state_function()
+    states = np.random.default_rng(4).uniform(-1.5, 1.5, size=(300, 3)) * [1, 1, 5]
+    states[:3] = [[np.nan, 0, 0], [np.inf, 0, 0], [0, 0, -np.inf]]
+    for state in states:
+        got, expected = phi(state), ttr.evaluate_one(state)
+        np.testing.assert_array_equal(np.array(got, dtype=float), np.array(expected, dtype=float))
+        assert type(got[1]) is type(expected[1])
+
+
+def test_one_state_function_of_a_copy_follows_the_copy_policy():
+    """with_policy() gives a copy whose one-state function applies the copy's policy, not the original's."""
+    ttr = _ttr("clamp")
+    outside = np.array([5.0, 0.0, 0.0])
+    capped = ttr.with_policy("cap", unreachable_value=77.0)
+    raising = ttr.with_policy("raise")
+    assert ttr.one_state_function()(outside)[0] != 77.0
+    assert capped.one_state_function()(outside) == (77.0, True)
+    with pytest.raises(StateShapeError, match="outside the TTR grid"):
+        raising.one_state_function()(outside)
+
+
+def test_ttr_and_wrapped_env_survive_pickling():
+    """A pickled TTRFunction and a pickled wrapped env give the same values and rewards as the originals."""
+    ttr = _ttr("cap")
+    clone = pickle.loads(pickle.dumps(ttr))
+    state = np.array([0.3, -0.2, 1.0])
+    assert clone.one_state_function()(state) == ttr.evaluate_one(state)
+    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), "examples/point_ttr.yaml")
+    env.reset(seed=0)
+    copy = pickle.loads(pickle.dumps(env))
+    action = np.array([0.3, 0.2], dtype=np.float32)
+    for _ in range(5):
+        a, b = env.step(action), copy.step(action)
+        assert a[1] == b[1] and a[4]["ttr"] == b[4]["ttr"]
