@@ -139,17 +139,38 @@ class Load:
             p.join()
 
 
+class FloorWrapper(gym.Wrapper):
+    """The reference: the least any TTR wrapper does per step, written by hand for this one config
+    (a float64 copy of the state, one compiled lookup, two info flags, the reward, a copied info
+    dict with three keys). Its overhead is this machine's floor for the matrix's cells."""
+
+    def __init__(self, env: gym.Env, ttr: TTRFunction) -> None:
+        super().__init__(env)
+        self.kernel, self.args = ttr._one_kernel, ttr._one_args
+
+    def step(self, action):  # noqa: ANN001, ANN201
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        phi, _ = self.kernel(*self.args, np.array(obs, dtype=np.float64))
+        reward = 1000.0 if info.get("is_success", False) else -400.0 if info.get("collision", False) else -phi
+        info = dict(info)
+        info["ttr"], info["reward_original"], info["reward_shaped"] = phi, 0.0, reward
+        return obs, reward, terminated, truncated, info
+
+
 def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float]]:
-    cells = [(s, e, "ttr") for s in STATE_SOURCES for e in EVENT_SOURCES]
+    cells = [("floor", "info", "ttr")]  # the reference row: FloorWrapper
+    cells += [(s, e, "ttr") for s in STATE_SOURCES for e in EVENT_SOURCES]
     transforms = sorted(get_registry().entries["transform"])
     cells += [("obs", "info", t) for t in transforms if t != "ttr"]
     if quick:
-        cells = cells[:2] + [("obs", "info", "potential")]
+        cells = cells[:3] + [("obs", "info", "potential")]
     rows = []
     for state, events, transform in cells:
         raw = gym.wrappers.TimeLimit(PointWithInfo(), 60)
         wrapped = TTRReward(gym.wrappers.TimeLimit(PointWithInfo(), 60),
-                            config(STATE_SOURCES[state], EVENT_SOURCES[events], transform))
+                            config(STATE_SOURCES.get(state, STATE_SOURCES["obs"]), EVENT_SOURCES[events], transform))
+        if state == "floor":
+            wrapped = FloorWrapper(gym.wrappers.TimeLimit(PointWithInfo(), 60), wrapped.ttr)
         time_steps(wrapped, 200)  # compile and warm
         raw_us, over_us = overhead(raw, wrapped, n)
         rows.append((state, events, transform, raw_us, over_us))
@@ -207,15 +228,19 @@ def main() -> None:
         results[f"load {args.load}"] = matrix(args.steps, args.quick)
     print(f"TTRReward overhead per step (us; goal <= {GOAL_US:g}), TTRPoint-v0, torch imported, median of 15 alternating blocks of "
           f"{max(200, args.steps // 5)} steps; raw = the unwrapped env's step time in the same run")
-    print(f"{'state':>9} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>9} | "
-          f"{'busy raw':>9} {'overhead':>9}")
+    print("(the floor row is a hand-written wrapper doing the least work any TTR wrapper must; % = overhead "
+          "relative to the raw step, which drifts with this machine's speed)")
+    print(f"{'state':>10} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>9} {'%':>5} | "
+          f"{'busy raw':>9} {'overhead':>9} {'%':>5}")
     worst = {}
     for quiet, loaded in zip(results["quiet"], results[f"load {args.load}"], strict=True):
         state, events, transform, raw_q, over_q = quiet
         raw_l, over_l = loaded[3], loaded[4]
-        worst["quiet"] = max(worst.get("quiet", 0.0), over_q)
-        worst["busy"] = max(worst.get("busy", 0.0), over_l)
-        print(f"{state:>9} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:9.1f} | {raw_l:9.1f} {over_l:9.1f}")
+        if state != "floor":
+            worst["quiet"] = max(worst.get("quiet", 0.0), over_q)
+            worst["busy"] = max(worst.get("busy", 0.0), over_l)
+        print(f"{state:>10} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:9.1f} {100 * over_q / raw_q:4.0f}% | "
+              f"{raw_l:9.1f} {over_l:9.1f} {100 * over_l / raw_l:4.0f}%")
     print(f"worst overhead: quiet {worst['quiet']:.1f} us, busy {worst['busy']:.1f} us "
           f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell)")
 

@@ -153,7 +153,8 @@ def _subscript(node: ast.Subscript, base: Compiled, refuse: Callable[[str], Conf
             value = base(scope)
             if type(value) is not np.ndarray or value.dtype != np.float64:
                 value = np.asarray(value, dtype=np.float64)
-            return value[..., position]
+            # one env: a numpy scalar, whose arithmetic is ten times cheaper than a 0-d array's (same bits)
+            return value[position] if value.ndim == 1 else value[..., position]
 
         return element
     raise refuse(f"the subscript [{ast.unparse(node.slice)}] (use an integer or a 'key')")

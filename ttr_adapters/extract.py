@@ -78,19 +78,43 @@ class StateExtractor:
             return to_goal_frame(state, goal, self.goal)
         return np.concatenate([state, np.broadcast_to(goal, state.shape[:-1] + goal.shape[-1:])], axis=-1)
 
-    def reader(self) -> Callable[[Any, Any, dict], np.ndarray]:
+    def reader(self, observation_space: Any = None) -> Callable[[Any, Any, dict], np.ndarray]:
         """``(env, obs, info) -> s~`` for one env: a function picked once for this config, so a
         step pays for no dispatch on the source.
 
         It returns a new C-contiguous float64 array ``(n,)`` (an env may reuse or mutate its
         buffers, and the previous state must not change), equal to :meth:`__call__`'s.
         A state of the wrong shape goes the long way, which raises the clear error.
+
+        Args:
+            observation_space: the env's; where ``state.indices`` or ``state.slice`` select the
+                whole of a 1-D observation, the reader skips the selection.
         """
         spec, shape, f64 = self.spec, (self.state_dim,), np.float64
-        if self.goal is not None or spec.source == "expression":
+        if self.goal is not None:
             return lambda env, obs, info: np.ascontiguousarray(self(env, obs, info), dtype=f64)
+        if spec.source == "expression":
+            define, components = self._define, self._components
+
+            def read_expression(env: Any, obs: Any, info: dict) -> np.ndarray:
+                scope = step_scope(env, obs, info, False)
+                for name, fn in define:
+                    scope[name] = fn(scope)
+                try:
+                    state = np.array([fn(scope) for fn in components], dtype=f64)
+                except (TypeError, ValueError):
+                    state = None  # not one number per component: the long way names the shapes
+                return state if state is not None and state.shape == shape else self.state(env, obs, info)
+
+            return read_expression
         if spec.source == "obs":
             key, index = spec.key, self._index
+            spaces = getattr(observation_space, "spaces", None)
+            space = observation_space if key is None else spaces.get(key) if isinstance(spaces, dict) else None
+            width = getattr(space, "shape", None)
+            if isinstance(index, slice) and width is not None and len(width) == 1 and \
+                    index.indices(width[0]) == (0, width[0], 1):
+                index = None  # the whole observation: no view to make
 
             def read_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
                 value = obs if key is None else obs[key]

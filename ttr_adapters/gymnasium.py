@@ -126,7 +126,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
 
     def _bind_step(self) -> None:
         """The step's functions, picked once for this config (each is tested against the batched path)."""
-        self._read_state = self.extract.reader()
+        self._read_state = self.extract.reader(self.env.observation_space)
         self._phi = self.ttr.one_state_function()
         self._collided = self.detect_collision.single()
         self._reached_goal = self.detect_goal.single()

@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from ttr_core.grid import Grid
-from ttr_core.multilinear import CHUNK, KERNELS
+from ttr_core.multilinear import CHUNK, KERNELS, one_state_layout, unpack_layout
 
 PARALLEL_MIN_STATES = 4096
 """Batches smaller than this run the serial kernel: threads cost more than they save on a
@@ -148,16 +148,28 @@ def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out
 
 
 @numba.njit(cache=True)
-def interpolate_one(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+def interpolate_one(values, layout, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one state ``(n,)`` float64, as scalars: the single-env path, with no
-    arrays to allocate for the result. ``values`` is flat; the rest as :func:`grid_arrays` gives them."""
+    arrays to allocate for the result. ``values`` is flat; ``layout`` as :func:`one_state_args` gives it."""
+    lower, spacing, shape, strides, periodic = unpack_layout(layout)
     return _multilinear_point(values, lower, spacing, shape, strides, periodic, state.reshape((1, state.shape[0])),
                               0, _scratch(state.shape[0]))
 
 
 def one_state_kernel(ndim: int) -> Any:
-    """The single-state kernel for ``ndim`` dimensions: unrolled for 2 to 4, else :func:`interpolate_one`."""
+    """The single-state kernel for ``ndim`` dimensions, ``kernel(*one_state_args(values, grid), state)``:
+    unrolled for 2 to 4, else :func:`interpolate_one`."""
     return KERNELS[ndim][2] if ndim in KERNELS else interpolate_one
+
+
+def one_state_args(values: np.ndarray, grid: Grid) -> tuple[np.ndarray, np.ndarray]:
+    """The single-state kernels' first two arguments: the flat values and the grid's layout ``(5, n)``."""
+    return np.ascontiguousarray(values, dtype=np.float64).reshape(-1), _one_state_layout(grid)
+
+
+@lru_cache(maxsize=64)
+def _one_state_layout(grid: Grid) -> np.ndarray:
+    return one_state_layout(*grid_arrays(grid))
 
 
 def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -171,24 +171,46 @@ def parallel4(values, lower, spacing, shape, strides, periodic, states, out, out
                min(n, (chunk + 1) * CHUNK))
 
 
+@numba.njit(cache=True, inline="always")
+def unpack_layout(layout):  # noqa: ANN001, ANN201
+    """``(lower, spacing, shape, strides, periodic)`` from a one-state layout ``(5, n)`` float64
+    (:func:`one_state_layout`): the single-state kernels take three arguments instead of seven,
+    which makes each call about 1.5 us cheaper in a training loop (numba types every argument)."""
+    n = layout.shape[1]
+    shape, strides, periodic = np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.bool_)
+    for d in range(n):
+        shape[d], strides[d], periodic[d] = int(layout[2, d]), int(layout[3, d]), layout[4, d] != 0.0
+    return layout[0], layout[1], shape, strides, periodic
+
+
+def one_state_layout(lower: np.ndarray, spacing: np.ndarray, shape: np.ndarray, strides: np.ndarray,
+                     periodic: np.ndarray) -> np.ndarray:
+    """The grid arrays stacked as one float64 array ``(5, n)`` for the single-state kernels
+    (sizes and strides are integers below 2**53, so float64 holds them exactly)."""
+    return np.ascontiguousarray(np.stack([lower, spacing, shape, strides, periodic]).astype(np.float64))
+
+
 @numba.njit(cache=True)
-def one2(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+def one2(values, layout, state):  # noqa: ANN001, ANN201
+    """``(phi, outside)`` of one 2-D state ``(2,)``; ``layout`` from :func:`one_state_layout`."""
     out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-    range2(values, lower, spacing, shape, strides, periodic, state.reshape((1, 2)), out, outside, 0, 1)
+    range2(values, *unpack_layout(layout), state.reshape((1, 2)), out, outside, 0, 1)
     return out[0], outside[0]
 
 
 @numba.njit(cache=True)
-def one3(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+def one3(values, layout, state):  # noqa: ANN001, ANN201
+    """``(phi, outside)`` of one 3-D state ``(3,)``; ``layout`` from :func:`one_state_layout`."""
     out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-    range3(values, lower, spacing, shape, strides, periodic, state.reshape((1, 3)), out, outside, 0, 1)
+    range3(values, *unpack_layout(layout), state.reshape((1, 3)), out, outside, 0, 1)
     return out[0], outside[0]
 
 
 @numba.njit(cache=True)
-def one4(values, lower, spacing, shape, strides, periodic, state):  # noqa: ANN001, ANN201
+def one4(values, layout, state):  # noqa: ANN001, ANN201
+    """``(phi, outside)`` of one 4-D state ``(4,)``; ``layout`` from :func:`one_state_layout`."""
     out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-    range4(values, lower, spacing, shape, strides, periodic, state.reshape((1, 4)), out, outside, 0, 1)
+    range4(values, *unpack_layout(layout), state.reshape((1, 4)), out, outside, 0, 1)
     return out[0], outside[0]
 
 

@@ -155,8 +155,9 @@ class Box(Set):
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
         centre, half = self._centre_half(grid)
         periods = grid.periods if grid is not None else None
+        values = state.tolist() if type(state) is np.ndarray else [float(v) for v in state]  # floats, read once
         for j, d in enumerate(self.dims):
-            diff = float(state[d]) - centre[j]
+            diff = values[d] - centre[j]
             period = periods[d] if periods is not None else None
             if period is not None:
                 diff = (diff + period / 2) % period - period / 2
@@ -222,9 +223,10 @@ class Ball(Set):
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
         periods = grid.periods if grid is not None else None
+        values = state.tolist() if type(state) is np.ndarray else [float(v) for v in state]  # floats, read once
         total = 0.0
         for j, d in enumerate(self.dims):
-            diff = float(state[d]) - self.center[j]
+            diff = values[d] - self.center[j]
             period = periods[d] if periods is not None else None
             if period is not None:
                 diff = (diff + period / 2) % period - period / 2

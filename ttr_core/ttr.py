@@ -39,7 +39,7 @@ from ttr_core.artifact import (
 from ttr_core.errors import CacheError, StateShapeError
 from ttr_core.grid import Grid
 from ttr_core.hashing import array_hash
-from ttr_core.interpolate import grid_arrays, interpolate_numpy, interpolate_torch, one_state_kernel
+from ttr_core.interpolate import interpolate_numpy, interpolate_torch, one_state_args, one_state_kernel
 
 
 class TTRFunction(TTRArtifact):
@@ -103,7 +103,7 @@ class TTRFunction(TTRArtifact):
     def _set_cap(self, cap: float) -> None:
         self.cap = cap
         self._capped = np.where(np.isfinite(self.values), self.values, cap)
-        self._one_args = (self._capped.reshape(-1), *grid_arrays(self.grid))  # the single-state kernel's
+        self._one_args = one_state_args(self._capped, self.grid)  # the single-state kernel's
         self._one_shape = (self.grid.ndim,)
         self._one_kernel = one_state_kernel(self.grid.ndim)
         self._one = self._one_state()

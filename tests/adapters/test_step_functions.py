@@ -174,3 +174,18 @@ def test_ttr_and_wrapped_env_survive_pickling():
     for _ in range(5):
         a, b = env.step(action), copy.step(action)
         assert a[1] == b[1] and a[4]["ttr"] == b[4]["ttr"]
+
+
+def test_reader_of_the_whole_observation_skips_the_selection_but_stays_correct():
+    """indices covering the whole observation space give the same state, and still the right one if the
+    env's observation is wider than its space says."""
+    space = gym.spaces.Box(-1.0, 1.0, shape=(2,))
+    extractor = StateExtractor(StateSpec(source="obs", indices=[0, 1]), 2)
+    read = extractor.reader(space)
+    obs = np.array([0.5, -0.25], dtype=np.float32)
+    np.testing.assert_array_equal(read(None, obs, {}), [0.5, -0.25])
+    assert not np.shares_memory(read(None, obs, {}), obs)
+    np.testing.assert_array_equal(read(None, np.array([0.5, -0.25, 9.0]), {}), [0.5, -0.25])
+    dict_space = gym.spaces.Dict({"observation": space})
+    keyed = StateExtractor(StateSpec(source="obs", key="observation", slice="0:2"), 2).reader(dict_space)
+    np.testing.assert_array_equal(keyed(None, {"observation": obs}, {}), [0.5, -0.25])

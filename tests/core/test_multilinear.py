@@ -12,6 +12,7 @@ from ttr_core.interpolate import (
     _scratch,
     grid_arrays,
     interpolate_numpy,
+    one_state_args,
     one_state_kernel,
 )
 
@@ -55,7 +56,7 @@ def test_unrolled_kernels_match_the_general_kernel(ndim, periodic):
     small, small_outside = interpolate_numpy(values, grid, states[:100])  # the serial kernel
     assert np.array_equal(small, result[:100], equal_nan=True) and np.array_equal(small_outside, outside[:100])
     for k in range(0, 100, 7):
-        one, one_outside = one_state_kernel(ndim)(values.reshape(-1), *grid_arrays(grid), states[k])
+        one, one_outside = one_state_kernel(ndim)(*one_state_args(values, grid), states[k])
         assert (one == result[k] or (np.isnan(one) and np.isnan(result[k]))) and one_outside == outside[k]
 
 

@@ -143,3 +143,16 @@ def test_one_state_may_be_any_view_or_sequence():
         value, outside = phi.evaluate_one(state)
         assert value == pytest.approx(expected, abs=1e-7)
         assert not outside
+
+
+@pytest.mark.parametrize("ndim", [1, 2, 3, 4, 5])
+def test_one_state_equals_the_batch_in_every_dimension(ndim):
+    """evaluate_one (unrolled kernels for 2-4 dimensions, the general one otherwise) gives the batch's bits."""
+    grid = Grid((-1.0,) * ndim, (1.0,) * ndim, (6,) * ndim, periodic=(ndim - 1,))
+    phi = TTRFunction(np.random.default_rng(ndim).random(grid.shape), grid)
+    states = np.random.default_rng(9).uniform(-1.3, 1.3, size=(40, ndim))
+    states[0, 0] = np.nan
+    batch, batch_outside = phi.evaluate(states)
+    one = [phi.evaluate_one(state) for state in states]
+    np.testing.assert_array_equal([value for value, _ in one], batch)
+    np.testing.assert_array_equal([flag for _, flag in one], batch_outside)

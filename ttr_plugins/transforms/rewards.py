@@ -161,6 +161,10 @@ class DistanceReward(_EventRewards):
                 value={"target": self.target, "dims": dims, "weights": self.weights},
             )
         object.__setattr__(self, "dims", dims)
+        weights = self.weights or (1.0,) * len(dims)
+        # (dimension, target, weight, is an angle) per term, as Python floats: the scalar path's loop
+        terms = tuple((d, float(self.target[j]), float(weights[j]), j in self.angle_dims) for j, d in enumerate(dims))
+        object.__setattr__(self, "_terms", terms)
 
     def distance(self, states: Any) -> Any:
         """``d(s)`` of states ``(N, n)``, shape ``(N,)`` (numpy or torch)."""
@@ -175,13 +179,13 @@ class DistanceReward(_EventRewards):
     def distance_one(self, state: np.ndarray) -> float:
         """``d(s)`` of one state ``(n,)`` in scalar arithmetic (the single-env path; the same
         operations in the same order as :meth:`distance`, so the same bits)."""
-        weights = self.weights or (1.0,) * len(self.dims)
+        values = state.tolist() if type(state) is np.ndarray else [float(v) for v in state]
         total = 0.0
-        for j, d in enumerate(self.dims):
-            diff = float(state[d]) - float(self.target[j])
-            if j in self.angle_dims:
-                diff = (diff + np.pi) % (2 * np.pi) - np.pi
-            total += float(weights[j]) * (diff * diff)
+        for d, target, weight, angle in self._terms:
+            diff = values[d] - target
+            if angle:
+                diff = (diff + math.pi) % (2 * math.pi) - math.pi
+            total += weight * (diff * diff)
         return math.sqrt(total)
 
     def _distance_one_pair(self, step: Transition) -> tuple[float, float]:
