@@ -39,7 +39,12 @@ from ttr_core.artifact import (
 from ttr_core.errors import CacheError, StateShapeError
 from ttr_core.grid import Grid
 from ttr_core.hashing import array_hash
-from ttr_core.interpolate import interpolate_numpy, interpolate_torch, one_state_args, one_state_kernel
+from ttr_core.interpolate import (
+    interpolate_numpy,
+    interpolate_torch,
+    one_state_args,
+    one_state_kernel,
+)
 
 
 class TTRFunction(TTRArtifact):
