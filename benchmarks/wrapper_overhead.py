@@ -195,6 +195,7 @@ def lookup_rate(n_states: int) -> dict[str, float]:
     out, outside = np.empty(n_states), np.empty(n_states, dtype=bool)
     ttr(states[:1000])
     ttr(states[:10_000])  # warm both kernels: batches under 4,096 states run the serial one
+    ttr.evaluate_one(states[0])  # and the one-state kernel
     general_kernel(flat, *arrays, states[:10], out, outside)
 
     def rate(run: Any) -> float:

@@ -116,15 +116,24 @@ class StateExtractor:
                     index.indices(width[0]) == (0, width[0], 1):
                 index = None  # the whole observation: no view to make
 
-            def read_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
-                value = obs if key is None else obs[key]
-                if type(value) is np.ndarray and value.ndim == 1:
-                    state = np.array(value if index is None else value[index], dtype=f64)
-                    if state.shape == shape:
+            n = self.state_dim
+
+            def read_whole_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
+                if type(obs) is np.ndarray and obs.ndim == 1:
+                    state = obs.astype(f64)  # astype copies, and is cheaper than np.array(obs, dtype=...)
+                    if len(state) == n:
                         return state
                 return self.state(env, obs, info)
 
-            return read_obs
+            def read_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
+                value = obs if key is None else obs[key]
+                if type(value) is np.ndarray and value.ndim == 1:
+                    state = (value if index is None else value[index]).astype(f64)
+                    if len(state) == n:
+                        return state
+                return self.state(env, obs, info)
+
+            return read_whole_obs if key is None and index is None else read_obs
         if spec.source == "info":
             key = spec.key
 
