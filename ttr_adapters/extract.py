@@ -95,9 +95,14 @@ class StateExtractor:
             return lambda env, obs, info: np.ascontiguousarray(self(env, obs, info), dtype=f64)
         if spec.source == "expression":
             define, components = self._define, self._components
+            texts = [*spec.define.values(), *(spec.components or [])]
+            only_obs = set().union(*(names_in(t, "state") for t in texts)) <= {"obs", *spec.define}
 
             def read_expression(env: Any, obs: Any, info: dict) -> np.ndarray:
-                scope = step_scope(env, obs, info, False)
+                if only_obs and type(obs) is np.ndarray:  # the scope the expressions read, and no more
+                    scope = {"obs": obs if obs.dtype == f64 else obs.astype(f64)}
+                else:
+                    scope = step_scope(env, obs, info, False)
                 for name, fn in define:
                     scope[name] = fn(scope)
                 try:

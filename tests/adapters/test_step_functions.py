@@ -189,3 +189,12 @@ def test_reader_of_the_whole_observation_skips_the_selection_but_stays_correct()
     dict_space = gym.spaces.Dict({"observation": space})
     keyed = StateExtractor(StateSpec(source="obs", key="observation", slice="0:2"), 2).reader(dict_space)
     np.testing.assert_array_equal(keyed(None, {"observation": obs}, {}), [0.5, -0.25])
+
+
+def test_expression_reader_reads_info_and_env_when_the_expressions_use_them():
+    """An expression state that uses info or env gets them in its scope; one that uses only obs still works."""
+    robot = Robot()
+    both = StateExtractor(StateSpec(source="expression", components=["env.state[0]", "info['speed'] * obs[1]"]), 2)
+    np.testing.assert_array_equal(both.reader()(robot, np.array([1.0, 2.0]), {"speed": 3.0}), [0.25, 6.0])
+    only_obs = StateExtractor(StateSpec(source="expression", define={"k": "obs[0] * 2"}, components=["k", "obs[1]"]), 2)
+    np.testing.assert_array_equal(only_obs.reader()(None, np.array([1.0, 2.0], np.float32), {}), [2.0, 2.0])
