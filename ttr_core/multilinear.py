@@ -12,6 +12,8 @@ general kernel's conventions: periodic axes wrap, other axes clamp (``outside`` 
 a NaN (or an infinite periodic) coordinate gives ``(nan, True)``; such a state reads the
 grid's first cell and discards the value. The loop bodies are written out, not calls of an
 inlined per-state function taking the arrays: measured, that form runs at half the speed.
+The 3- and 4-D loops take two passes over blocks of states (:func:`range3`); the 2-D loop,
+whose grids are small and whose work is arithmetic, takes one.
 
 Each dimension has its own serial, parallel and single-state kernel (:data:`KERNELS`), so a
 fresh install compiles only the dimension it uses: about 10 s for a 3-D grid's three
@@ -87,42 +89,76 @@ def _square(values, i, s1, s2, f1, f2):  # noqa: ANN001, ANN202
     return lerp(low, high, f1)
 
 
+GATHER = 64
+"""States per block of the two-phase loops of :func:`range3` and :func:`range4`."""
+
+
 @numba.njit(cache=True)
 def range3(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
-    """Interpolate 3-D ``states[start:stop]`` into ``out`` and ``outside``."""
-    for k in range(start, stop):
-        x0, x1, x2 = states[k, 0], states[k, 1], states[k, 2]
-        bad = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
-        if bad:
-            x0, x1, x2 = lower[0], lower[1], lower[2]
-        b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-        b1, f1, s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
-        b2, f2, s2, c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
-        i = b0 + b1 + b2
-        value = lerp(_square(values, i, s1, s2, f1, f2), _square(values, i + s0, s1, s2, f1, f2), f0)
-        out[k] = np.nan if bad else value
-        outside[k] = bad | c0 | c1 | c2
+    """Interpolate 3-D ``states[start:stop]`` into ``out`` and ``outside``.
+
+    In blocks of :data:`GATHER` states, two passes: each state's cell (corner index, steps,
+    fractions) into scratch, then the corner reads and the lerps. The second pass's loop is
+    short and its loads independent, so the CPU keeps more of them in flight: 1.05-1.35x the
+    one-pass loop (parallel, median 1.15x) on random states of a 5 MB grid, which is
+    memory-bound (an L1-resident grid runs 3.4x faster), with the same bits.
+    """
+    m = min(GATHER, stop - start)
+    corner, step0, step1, step2 = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
+    frac0, frac1, frac2 = np.empty(m), np.empty(m), np.empty(m)
+    bad = np.empty(m, np.bool_)
+    for begin in range(start, stop, GATHER):
+        end = min(stop, begin + GATHER)
+        for k in range(begin, end):
+            j = k - begin
+            x0, x1, x2 = states[k, 0], states[k, 1], states[k, 2]
+            b = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
+            if b:
+                x0, x1, x2 = lower[0], lower[1], lower[2]
+            b0, frac0[j], step0[j], c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+            b1, frac1[j], step1[j], c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+            b2, frac2[j], step2[j], c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
+            corner[j] = b0 + b1 + b2
+            bad[j] = b
+            outside[k] = b | c0 | c1 | c2
+        for k in range(begin, end):
+            j = k - begin
+            i, s1, s2, f1, f2 = corner[j], step1[j], step2[j], frac1[j], frac2[j]
+            value = lerp(_square(values, i, s1, s2, f1, f2), _square(values, i + step0[j], s1, s2, f1, f2), frac0[j])
+            out[k] = np.nan if bad[j] else value
 
 
 @numba.njit(cache=True)
 def range4(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
-    """Interpolate 4-D ``states[start:stop]`` into ``out`` and ``outside``."""
-    for k in range(start, stop):
-        x0, x1, x2, x3 = states[k, 0], states[k, 1], states[k, 2], states[k, 3]
-        bad = (unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
-               | unreadable(x3, periodic[3]))
-        if bad:
-            x0, x1, x2, x3 = lower[0], lower[1], lower[2], lower[3]
-        b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-        b1, f1, s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
-        b2, f2, s2, c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
-        b3, f3, s3, c3 = axis(x3, lower[3], spacing[3], shape[3], strides[3], periodic[3])
-        i = b0 + b1 + b2 + b3
-        j = i + s0
-        low = lerp(_square(values, i, s2, s3, f2, f3), _square(values, i + s1, s2, s3, f2, f3), f1)
-        high = lerp(_square(values, j, s2, s3, f2, f3), _square(values, j + s1, s2, s3, f2, f3), f1)
-        out[k] = np.nan if bad else lerp(low, high, f0)
-        outside[k] = bad | c0 | c1 | c2 | c3
+    """Interpolate 4-D ``states[start:stop]`` into ``out`` and ``outside``, in two passes as :func:`range3`."""
+    m = min(GATHER, stop - start)
+    corner, step0, step1 = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
+    step2, step3 = np.empty(m, np.int64), np.empty(m, np.int64)
+    frac0, frac1, frac2, frac3 = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    bad = np.empty(m, np.bool_)
+    for begin in range(start, stop, GATHER):
+        end = min(stop, begin + GATHER)
+        for k in range(begin, end):
+            j = k - begin
+            x0, x1, x2, x3 = states[k, 0], states[k, 1], states[k, 2], states[k, 3]
+            b = (unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
+                 | unreadable(x3, periodic[3]))
+            if b:
+                x0, x1, x2, x3 = lower[0], lower[1], lower[2], lower[3]
+            b0, frac0[j], step0[j], c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+            b1, frac1[j], step1[j], c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+            b2, frac2[j], step2[j], c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
+            b3, frac3[j], step3[j], c3 = axis(x3, lower[3], spacing[3], shape[3], strides[3], periodic[3])
+            corner[j] = b0 + b1 + b2 + b3
+            bad[j] = b
+            outside[k] = b | c0 | c1 | c2 | c3
+        for k in range(begin, end):
+            j = k - begin
+            i, s1, s2, s3, f1, f2, f3 = corner[j], step1[j], step2[j], step3[j], frac1[j], frac2[j], frac3[j]
+            h = i + step0[j]
+            low = lerp(_square(values, i, s2, s3, f2, f3), _square(values, i + s1, s2, s3, f2, f3), f1)
+            high = lerp(_square(values, h, s2, s3, f2, f3), _square(values, h + s1, s2, s3, f2, f3), f1)
+            out[k] = np.nan if bad[j] else lerp(low, high, frac0[j])
 
 
 CHUNK = 512
