@@ -16,9 +16,10 @@ The 3- and 4-D loops take two passes over blocks of states (:func:`range3`); the
 whose grids are small and whose work is arithmetic, takes one.
 
 Each dimension has its own serial, parallel and single-state kernel (:data:`KERNELS`), so a
-fresh install compiles only the dimension it uses: about 10 s for a 3-D grid's three
-kernels here, against 14 s for the general kernel's before and 35 s when one kernel held
-every dimension. numba caches kernels on disk per file: after editing a module whose code
+fresh install compiles only the dimension it uses: 6.6-10.4 s for a 3-D grid's three
+kernels here (the single-state kernel calls the compiled range function), against 8.6-12.5 s
+for the one-pass loops in the same runs, 14 s for the general kernel's and 35 s when one
+kernel held every dimension. numba caches kernels on disk per file: after editing a module whose code
 another module's kernel inlines, run ``make clean-jit``.
 """
 
@@ -26,6 +27,10 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 
 @numba.njit(cache=True, inline="always")
@@ -64,6 +69,27 @@ def lerp(a, b, f):  # noqa: ANN001, ANN201
     return a + f * (b - a)
 
 
+@intrinsic
+def prefetch(typingctx, array, index):  # noqa: ANN001, ANN201
+    """``prefetch(array, i)``: ask the CPU to bring the cache line of ``array[i]`` (1-D) into the
+    caches (LLVM's ``llvm.prefetch``, a hint: it never faults and changes no value)."""
+    signature = types.void(array, index)
+
+    def codegen(context, builder, sig, args):  # noqa: ANN001, ANN202
+        array_type = sig.args[0]
+        data = context.make_array(array_type)(context, builder, args[0])
+        pointer = cgutils.get_item_pointer(context, builder, array_type, data, [args[1]], wraparound=False,
+                                           boundscheck=False)
+        byte_pointer = builder.bitcast(pointer, ir.IntType(8).as_pointer())
+        i32 = ir.IntType(32)
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.VoidType(), [byte_pointer.type, i32, i32, i32]),
+                                            "llvm.prefetch.p0i8")
+        builder.call(fn, [byte_pointer, ir.Constant(i32, 0), ir.Constant(i32, 3), ir.Constant(i32, 1)])  # read, keep, data
+        return context.get_dummy_value()
+
+    return signature, codegen
+
+
 
 @numba.njit(cache=True)
 def range2(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
@@ -98,10 +124,10 @@ def range3(values, lower, spacing, shape, strides, periodic, states, out, outsid
     """Interpolate 3-D ``states[start:stop]`` into ``out`` and ``outside``.
 
     In blocks of :data:`GATHER` states, two passes: each state's cell (corner index, steps,
-    fractions) into scratch, then the corner reads and the lerps. The second pass's loop is
-    short and its loads independent, so the CPU keeps more of them in flight: 1.05-1.35x the
-    one-pass loop (parallel, median 1.15x) on random states of a 5 MB grid, which is
-    memory-bound (an L1-resident grid runs 3.4x faster), with the same bits.
+    fractions) into scratch, with a :func:`prefetch` of its corners' cache lines, then the
+    corner reads and the lerps. The lookup of random states in a 5 MB grid is memory-bound
+    (an L1-resident grid runs 3.4x faster); the two passes alone gave a median 1.15x over the
+    one-pass loop, the prefetches another 1.45x (5M random 3-D states; the same bits).
     """
     m = min(GATHER, stop - start)
     corner, step0, step1, step2 = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
@@ -115,10 +141,17 @@ def range3(values, lower, spacing, shape, strides, periodic, states, out, outsid
             b = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
             if b:
                 x0, x1, x2 = lower[0], lower[1], lower[2]
-            b0, frac0[j], step0[j], c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-            b1, frac1[j], step1[j], c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+            b0, frac0[j], s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+            b1, frac1[j], s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
             b2, frac2[j], step2[j], c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
-            corner[j] = b0 + b1 + b2
+            i = b0 + b1 + b2
+            corner[j], step0[j], step1[j] = i, s0, s1
+            # the corners' cache lines (the last axis's neighbours usually share one), fetched while
+            # the block's other cells are computed
+            prefetch(values, i)
+            prefetch(values, i + s1)
+            prefetch(values, i + s0)
+            prefetch(values, i + s0 + s1)
             bad[j] = b
             outside[k] = b | c0 | c1 | c2
         for k in range(begin, end):
@@ -145,11 +178,16 @@ def range4(values, lower, spacing, shape, strides, periodic, states, out, outsid
                  | unreadable(x3, periodic[3]))
             if b:
                 x0, x1, x2, x3 = lower[0], lower[1], lower[2], lower[3]
-            b0, frac0[j], step0[j], c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-            b1, frac1[j], step1[j], c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
-            b2, frac2[j], step2[j], c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
+            b0, frac0[j], s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
+            b1, frac1[j], s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+            b2, frac2[j], s2, c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
             b3, frac3[j], step3[j], c3 = axis(x3, lower[3], spacing[3], shape[3], strides[3], periodic[3])
-            corner[j] = b0 + b1 + b2 + b3
+            i = b0 + b1 + b2 + b3
+            corner[j], step0[j], step1[j], step2[j] = i, s0, s1, s2
+            for o0 in (0, s0):  # as in range3: one line per corner pair along the last axis
+                for o1 in (0, s1):
+                    prefetch(values, i + o0 + o1)
+                    prefetch(values, i + o0 + o1 + s2)
             bad[j] = b
             outside[k] = b | c0 | c1 | c2 | c3
         for k in range(begin, end):
