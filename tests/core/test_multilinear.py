@@ -76,3 +76,19 @@ def test_multilinear_functions_are_reproduced_exactly(ndim):
     result, outside = interpolate_numpy(values, grid, inside)
     np.testing.assert_allclose(result, f(inside), rtol=1e-10, atol=1e-10)
     assert not outside.any()
+
+
+def test_prefetch_is_a_hint_that_changes_nothing():
+    """prefetch compiles for float64 arrays, never faults at the ends of the array, and leaves it unchanged."""
+    from ttr_core.multilinear import prefetch
+
+    @numba.njit
+    def touch(values):
+        for i in (0, values.shape[0] // 2, values.shape[0] - 1):
+            prefetch(values, i)
+        return values.sum()
+
+    values = np.random.default_rng(0).random(1000)
+    before = values.copy()
+    assert touch(values) == before.sum()
+    np.testing.assert_array_equal(values, before)
