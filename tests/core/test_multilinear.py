@@ -90,5 +90,5 @@ def test_prefetch_is_a_hint_that_changes_nothing():
 
     values = np.random.default_rng(0).random(1000)
     before = values.copy()
-    assert touch(values) == before.sum()
+    assert touch(values) == pytest.approx(before.sum(), rel=1e-12)
     np.testing.assert_array_equal(values, before)
