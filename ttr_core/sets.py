@@ -42,6 +42,21 @@ def _wrapped_difference(states: np.ndarray, ref: np.ndarray, dims: tuple[int, ..
     return diff
 
 
+def _floats(state: Any) -> list[float]:
+    """One state ``(n,)`` as Python floats, read once (the scalar membership tests' input)."""
+    return state.tolist() if type(state) is np.ndarray else [float(v) for v in state]
+
+
+def _terms_one(shape: Set, grid: Grid | None, make: Any) -> tuple:
+    """``make(periods)``: a set's per-dimension terms as Python floats, built once per grid's periods."""
+    periods = grid.periods if grid is not None else None
+    cache = shape.__dict__.setdefault("_terms_one_cache", {})
+    terms = cache.get(periods)
+    if terms is None:
+        terms = cache[periods] = make(periods)
+    return terms
+
+
 class Set(ABC):
     """A subset of the state space, described by a signed distance."""
 
@@ -127,9 +142,9 @@ class Box(Set):
                 value=list(dims),
             )
 
-    def _centre_half(self, grid: Grid | None) -> tuple[np.ndarray, np.ndarray]:
-        """The box's centre and half-widths on ``dims``, each ``(len(dims),)``, computed once per grid."""
-        periods = grid.periods if grid is not None else None
+    def _centre_half(self, periods: tuple | None) -> tuple[np.ndarray, np.ndarray]:
+        """The box's centre and half-widths on ``dims``, each ``(len(dims),)``, computed once per
+        grid's ``periods`` (None: no grid)."""
         cache = self.__dict__.setdefault("_centre_half_cache", {})
         if periods not in cache:
             lower, upper = np.asarray(self.lower), np.asarray(self.upper)
@@ -145,7 +160,7 @@ class Box(Set):
     def _excess(self, states: np.ndarray, grid: Grid | None) -> np.ndarray:
         """Per constrained dimension, how far each state lies beyond the box's half-width, ``(N, len(dims))``."""
         states = self._states(states, self.dims)
-        centre, half = self._centre_half(grid)
+        centre, half = self._centre_half(grid.periods if grid is not None else None)
         return np.abs(_wrapped_difference(states, centre, self.dims, grid)) - half
 
     def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
@@ -153,17 +168,19 @@ class Box(Set):
         return (self._excess(states, grid) <= 0.0).all(axis=1)
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
-        centre, half = self._centre_half(grid)
-        periods = grid.periods if grid is not None else None
-        values = state.tolist() if type(state) is np.ndarray else [float(v) for v in state]  # floats, read once
-        for j, d in enumerate(self.dims):
-            diff = values[d] - centre[j]
-            period = periods[d] if periods is not None else None
+        values = _floats(state)
+        for d, centre, half, period in _terms_one(self, grid, self._terms):
+            diff = values[d] - centre
             if period is not None:
                 diff = (diff + period / 2) % period - period / 2
-            if not abs(diff) - half[j] <= 0.0:
+            if not abs(diff) - half <= 0.0:
                 return False
         return True
+
+    def _terms(self, periods: tuple | None) -> tuple:
+        centre, half = self._centre_half(periods)
+        return tuple((d, float(centre[j]), float(half[j]), periods[d] if periods is not None else None)
+                     for j, d in enumerate(self.dims))
 
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         excess = self._excess(states, grid)
@@ -222,16 +239,17 @@ class Ball(Set):
         return np.sqrt(np.einsum("ij,ij->i", diff, diff)) - self.radius
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
-        periods = grid.periods if grid is not None else None
-        values = state.tolist() if type(state) is np.ndarray else [float(v) for v in state]  # floats, read once
+        values = _floats(state)
         total = 0.0
-        for j, d in enumerate(self.dims):
-            diff = values[d] - self.center[j]
-            period = periods[d] if periods is not None else None
+        for d, centre, period in _terms_one(self, grid, self._terms):
+            diff = values[d] - centre
             if period is not None:
                 diff = (diff + period / 2) % period - period / 2
             total += diff * diff
         return math.sqrt(total) - self.radius <= 0.0
+
+    def _terms(self, periods: tuple | None) -> tuple:
+        return tuple((d, self.center[j], periods[d] if periods is not None else None) for j, d in enumerate(self.dims))
 
     def project(self, dims: tuple[int, ...]) -> Set:
         if not set(self.dims) <= set(dims):
