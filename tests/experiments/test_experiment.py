@@ -120,6 +120,7 @@ def test_a_failing_run_is_reported_and_the_others_still_run(tmp_path):
     config["output"] = str(tmp_path / "out")
     config["algorithms"]["Broken"] = {"class": "stable_baselines3:PPO", "kwargs": {"no_such_argument": 1}}
     config["grid"] = [{"algorithms": ["Broken"], "rewards": ["sparse"]}, {"algorithms": ["PPO"], "rewards": ["ttr"]}]
+    config.update(total_steps=512, eval_every=512, eval_episodes=1)  # the good run only has to finish
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(config))
     result = _ttr("experiment", str(path), "--workers", "1")
