@@ -321,7 +321,16 @@ class EventDetector:
             contains_one = region.contains_one
             if not grid.periodic:  # wrapping changes nothing: skip its copy
                 return lambda env, obs, info, state, terminated: contains_one(state, grid)
-            return lambda env, obs, info, state, terminated: contains_one(grid.wrap(state), grid)
+            # Grid.wrap in Python floats: float % is numpy's mod (floor semantics, the same bits)
+            wraps = [(d, grid.lower[d], grid.upper[d] - grid.lower[d]) for d in grid.periodic]
+
+            def in_region(env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool) -> bool:
+                values = state.tolist()
+                for d, lo, period in wraps:
+                    values[d] = lo + (values[d] - lo) % period
+                return contains_one(values, grid)
+
+            return in_region
         return lambda env, obs, info, state, terminated: self.one(env, obs, info, state, terminated)
 
     def one(self, env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool, other: bool = False) -> bool:

@@ -92,6 +92,8 @@ FLAT = Grid((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0), (11, 11, 11))
 def test_region_detector_equals_the_batched_detector(grid, region):
     """single() of a ttr_goal detector equals the batched membership of the wrapped states, periodic or not."""
     states = np.random.default_rng(0).uniform(-1.0, 1.0, size=(400, 3)) * [1.2, 1.2, 12.0]
+    edges = [-np.pi, np.pi, 3 * np.pi, -3 * np.pi, 0.0, -0.0, 2.5, 3.5, 2.5 - 2 * np.pi, 3.5 + 4 * np.pi]
+    states = np.vstack([states, [[0.0, 0.0, a] for a in edges], [[0.25, 0.5, a] for a in edges]])
     detector = EventDetector(EventSpec(source="ttr_goal"), region, grid)
     flag = detector.single()
     expected = detector(None, None, {}, states, np.zeros(len(states), bool))
