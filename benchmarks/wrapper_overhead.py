@@ -4,7 +4,9 @@ The matrix: each state source (obs, info, attr, callable) x each event source (i
 ttr_goal, none) with the ``ttr`` transform, and each registered transform with the obs
 state and info events, on ``TTRPoint-v0`` (a numpy env of about 10-50 us per step). Every
 cell reports the wrapped env's step time minus the raw env's, both measured in the same
-run, interleaved. It runs twice: on a quiet machine, and with ``--load`` CPU-bound
+run, in 15 alternating short blocks, and that overhead relative to the raw step. The first
+row is a floor: a hand-written wrapper (:class:`FloorWrapper`) doing only the work any TTR
+wrapper must. It runs twice: on a quiet machine, and with ``--load`` CPU-bound
 processes that the benchmark starts itself (a learner keeps the cores busy during
 training). torch is imported first, as in a training script. Then the batched numpy lookup
 on a 3-D grid, quiet and under load.
