@@ -34,8 +34,8 @@ from pydantic import BaseModel
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import (
-    EventDetector,
     StateExtractor,
     check_expression_names,
     check_observation_indices,

@@ -44,7 +44,8 @@ from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
-from ttr_adapters.extract import EventDetector, StateExtractor
+from ttr_adapters.events import EventDetector
+from ttr_adapters.extract import StateExtractor
 from ttr_core.config import read_yaml
 from ttr_core.errors import ConfigError
 

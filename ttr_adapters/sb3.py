@@ -33,8 +33,8 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import (
-    EventDetector,
     StateExtractor,
     check_expression_names,
     check_observation_indices,

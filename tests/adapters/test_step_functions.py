@@ -8,7 +8,8 @@ import pytest
 
 import ttr_plugins.envs  # noqa: F401
 from ttr_adapters.config import EventSpec, StateSpec
-from ttr_adapters.extract import EventDetector, StateExtractor
+from ttr_adapters.events import EventDetector
+from ttr_adapters.extract import StateExtractor
 from ttr_adapters.gymnasium import TTRReward
 from ttr_core import Grid, TTRFunction
 from ttr_core.errors import StateShapeError
