@@ -35,16 +35,22 @@ class EpisodeSums:
         ``original`` and is not summed twice.
         """
         if self.num_envs is None:
-            self._steps.append((shaped, original, parts))
+            self._steps.append((shaped, original, parts))  # what recorder() returns does the same
             return
         sums = self.sums
         for name, value in (("shaped", shaped), ("original", original), *parts.items()):
             if name != "reward_original":
                 sums[name] = sums.get(name, 0.0) + value
 
+    def recorder(self) -> Any:
+        """One env: ``record((shaped, original, parts))``, the same as :meth:`add` without its call
+        (the list's own ``append``; it stays valid across episodes)."""
+        return self._steps.append
+
     def pop(self) -> dict[str, float]:
         """The totals of the episode that just ended (one env), and start a new episode."""
-        steps, self._steps = self._steps, []
+        steps = self._steps.copy()
+        self._steps.clear()  # the same list: a recorder() stays bound to it
         totals = {"shaped": 0.0, "original": 0.0}
         for shaped, original, parts in steps:  # in step order, as the running sums added them
             totals["shaped"] += shaped
@@ -67,4 +73,4 @@ class EpisodeSums:
     def reset(self) -> None:
         """Forget the running sums (at a full reset)."""
         self.sums = {}
-        self._steps = []
+        self._steps.clear()

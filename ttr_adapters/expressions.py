@@ -75,6 +75,39 @@ def names_in(text: str, field: str) -> set[str]:
     return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and n.id not in CONSTANTS and n.id not in FUNCTIONS}
 
 
+def positions_in(text: str, field: str) -> list[tuple[str, int]]:
+    """Every ``name[i]`` with an integer ``i`` (negative too) in ``text``: ``[(name, i), ...]``."""
+    found = []
+    for node in ast.walk(_parse(text, field)):
+        if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name):
+            index, sign = node.slice, 1
+            if isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub):
+                index, sign = index.operand, -1
+            if isinstance(index, ast.Constant) and type(index.value) is int:
+                found.append((node.value.id, sign * index.value))
+    return found
+
+
+def obs_positions(texts: list[str]) -> list[int] | None:
+    """The positions ``[i, j, ...]`` when every text is a plain ``obs[i]`` (negative ``i`` too), else None:
+    such a state is an index of the observation, read without evaluating expressions."""
+    positions = []
+    for text in texts:
+        try:
+            node = ast.parse(str(text).strip(), mode="eval").body
+        except SyntaxError:
+            return None
+        if not (isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id == "obs"):
+            return None
+        index, sign = node.slice, 1
+        if isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub):
+            index, sign = index.operand, -1
+        if not (isinstance(index, ast.Constant) and type(index.value) is int):
+            return None
+        positions.append(sign * index.value)
+    return positions or None
+
+
 def compile_expression(text: str, field: str) -> Compiled:
     """Check ``text`` against the whitelist and compile it into ``fn(scope) -> value``.
 

@@ -9,7 +9,14 @@ from typing import Any
 import numpy as np
 
 from ttr_adapters.config import GoalConditionSpec, StateSpec
-from ttr_adapters.expressions import STEP_NAMES, compile_expression, names_in, step_scope
+from ttr_adapters.expressions import (
+    STEP_NAMES,
+    compile_expression,
+    names_in,
+    obs_positions,
+    positions_in,
+    step_scope,
+)
 from ttr_adapters.goals import to_goal_frame
 from ttr_core.errors import ConfigError, StateShapeError
 
@@ -92,7 +99,8 @@ class StateExtractor:
         spec, shape, f64 = self.spec, (self.state_dim,), np.float64
         if self.goal is not None:
             return lambda env, obs, info: np.ascontiguousarray(self(env, obs, info), dtype=f64)
-        if spec.source == "expression":
+        positions = obs_positions(spec.components or []) if spec.source == "expression" and not spec.define else None
+        if spec.source == "expression" and positions is None:
             define, components = self._define, self._components
             texts = [*spec.define.values(), *(spec.components or [])]
             only_obs = set().union(*(names_in(t, "state") for t in texts)) <= {"obs", *spec.define}
@@ -111,8 +119,8 @@ class StateExtractor:
                 return state if state is not None and state.shape == shape else self.state(env, obs, info)
 
             return read_expression
-        if spec.source == "obs":
-            key, index = spec.key, self._index
+        if spec.source == "obs" or positions is not None:  # components all obs[i]: the same as state.indices
+            key, index = (spec.key, self._index) if positions is None else (None, np.asarray(positions))
             spaces = getattr(observation_space, "spaces", None)
             space = observation_space if key is None else spaces.get(key) if isinstance(spaces, dict) else None
             width = getattr(space, "shape", None)
@@ -255,6 +263,8 @@ def check_observation_indices(spec: StateSpec, space: Any) -> None:
     Raises:
         ConfigError: naming the field, the bad index or key and the observation's shape or keys.
     """
+    if spec.source == "expression" and space is not None:
+        _check_expression_positions(spec, space)
     if spec.source != "obs" or space is None:
         return
     if spec.key is not None:
@@ -272,3 +282,19 @@ def check_observation_indices(spec: StateSpec, space: Any) -> None:
     if bad:
         raise ConfigError(f"state.indices: index {bad[0]} is beyond the observation of shape {tuple(shape)} "
                           f"(valid: 0 to {width - 1})", field="state.indices", value=list(spec.indices))
+
+
+def _check_expression_positions(spec: StateSpec, space: Any) -> None:
+    """Each ``obs[i]`` (or a Dict observation's ``key[i]``) of the state's expressions against the space."""
+    spaces = getattr(space, "spaces", None)
+    widths = {"obs": space.shape[-1]} if getattr(space, "shape", None) and len(space.shape) == 1 else {}
+    if isinstance(spaces, dict):
+        widths.update({key: sub.shape[-1] for key, sub in spaces.items() if getattr(sub, "shape", None)})
+    texts = [(f"state.define.{name}", text) for name, text in spec.define.items()]
+    texts += [(f"state.components[{i}]", text) for i, text in enumerate(spec.components or [])]
+    for field, text in texts:
+        for name, position in positions_in(text, field):
+            width = widths.get(name) if name not in spec.define else None
+            if width is not None and not -width <= position < width:
+                raise ConfigError(f"{field}: {name}[{position}] in {text!r} is beyond {name!r}, which has {width} "
+                                  f"elements (valid: 0 to {width - 1})", field=field, value=text)

@@ -122,15 +122,19 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         self._part_keys: dict[str, str] = {}
         self._bind_step()
 
-    _STEP_FUNCTIONS = ("_read_state", "_phi", "_collided", "_reached_goal", "_reward_one")
+    _STEP_FUNCTIONS = ("_read_state", "_phi", "_collided", "_reached_goal", "_reward_one", "_record")
 
     def _bind_step(self) -> None:
-        """The step's functions, picked once for this config (each is tested against the batched path)."""
+        """The step's functions, picked once for this config (each is tested against the batched path).
+
+        An event source ``none`` gets no function: its flag is always False.
+        """
         self._read_state = self.extract.reader(self.env.observation_space)
         self._phi = self.ttr.one_state_function()
-        self._collided = self.detect_collision.single()
-        self._reached_goal = self.detect_goal.single()
+        self._collided = None if self.config.collision_detection.source == "none" else self.detect_collision.single()
+        self._reached_goal = None if self.config.goal_detection.source == "none" else self.detect_goal.single()
         self._reward_one = self.transform.single
+        self._record = self._episode.recorder()
 
     def __getstate__(self) -> dict:
         return {k: v for k, v in self.__dict__.items() if k not in self._STEP_FUNCTIONS}  # closures: rebuilt
@@ -153,24 +157,21 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         obs, reward, terminated, truncated, info = env.step(action)
         state = self._read_state(env, obs, info)
         phi, outside = self._phi(state)
-        collided = self._collided(env, obs, info, state, terminated)
-        goal = False if collided else self._reached_goal(env, obs, info, state, terminated)
+        collided = self._collided is not None and self._collided(env, obs, info, state, terminated)
+        goal = not collided and self._reached_goal is not None and self._reached_goal(env, obs, info, state, terminated)
         env_reward = float(reward)
         shaped, parts = self._reward_one(
             Transition(state, phi, goal, collided, env_reward, self._prev_ttr, outside, bool(terminated),
                        self._prev_state), self.gamma)  # fmt: skip
         parts.setdefault("ttr", phi)  # as TTRRewardFunction does for the batched path
         self._prev_ttr, self._prev_state = phi, state
-        info = dict(info)
-        info["ttr"] = phi
-        info["reward_original"] = env_reward
-        info["reward_shaped"] = shaped
+        info = {**info, "ttr": phi, "reward_original": env_reward, "reward_shaped": shaped}
         keys = self._part_keys
         for name, value in parts.items():
             key = keys.get(name) or keys.setdefault(name, f"ttr/{name}")
             if key not in info:
                 info[key] = value
-        self._episode.add(shaped, env_reward, parts)
+        self._record((shaped, env_reward, parts))
         if terminated or truncated:
             info[EPISODE_KEY] = self._episode.pop()
             self._episode_ended()

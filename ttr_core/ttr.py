@@ -20,6 +20,7 @@ Policies:
 from __future__ import annotations
 
 import copy
+import functools
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -81,10 +82,9 @@ class TTRFunction(TTRArtifact):
             raise StateShapeError(f"values must have the grid's shape {grid.shape}; got {values.shape}")
         if values.dtype != np.float64:
             raise CacheError(f"TTR values must be float64; got dtype {values.dtype}")
-        self._check_policy(outside)
         self.values = values
         self.grid = grid
-        self.outside = outside
+        self.outside = outside  # validated by the property
         finite = values[np.isfinite(values)]
         if unreachable_value is None:
             unreachable_value = float(finite.max()) if finite.size else 0.0
@@ -146,12 +146,27 @@ class TTRFunction(TTRArtifact):
         self.__dict__.update(state)
         self._one = self._one_state()
 
+    @property
+    def outside(self) -> OutsidePolicy:
+        """The out-of-grid policy (see the module docstring); setting it re-picks the one-state function."""
+        return self._outside
+
+    @outside.setter
+    def outside(self, policy: OutsidePolicy) -> None:
+        self._check_policy(policy)
+        self._outside = policy
+        if "_one_kernel" in self.__dict__:
+            self._one = self._one_state()
+
     def _one_state(self) -> Callable[[np.ndarray], tuple[float, bool]]:
-        kernel, args, general = self._one_kernel, self._one_args, super().evaluate_one
+        kernel, args = self._one_kernel, self._one_args
+        if self._outside == "clamp":  # the kernel's own answer: a partial puts no Python frame in front of it
+            return functools.partial(kernel, *args)
+        general = super().evaluate_one
 
         def one(point: np.ndarray) -> tuple[float, bool]:
             value, outside = kernel(*args, point)
-            if outside and self.outside != "clamp":
+            if outside:
                 return general(point)  # raise / cap / nan through the general path
             return value, outside
 
@@ -162,13 +177,12 @@ class TTRFunction(TTRArtifact):
         clone = copy.copy(self)
         clone.metadata = dict(self.metadata)
         if outside is not None:
-            self._check_policy(outside)
-            clone.outside = outside
+            clone.outside = outside  # validated; re-picks the clone's one-state function
         if unreachable_value is not None:
             clone._set_cap(float(unreachable_value))
         else:
             clone._torch_cache = {}
-            clone._one = clone._one_state()
+            clone._one = clone._one_state()  # bound to the clone, not to this function
         return clone
 
     def save(self, path: str | os.PathLike) -> Path:

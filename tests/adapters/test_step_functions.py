@@ -201,3 +201,65 @@ def test_expression_reader_reads_info_and_env_when_the_expressions_use_them():
     np.testing.assert_array_equal(both.reader()(robot, np.array([1.0, 2.0]), {"speed": 3.0}), [0.25, 6.0])
     only_obs = StateExtractor(StateSpec(source="expression", define={"k": "obs[0] * 2"}, components=["k", "obs[1]"]), 2)
     np.testing.assert_array_equal(only_obs.reader()(None, np.array([1.0, 2.0], np.float32), {}), [2.0, 2.0])
+
+
+@pytest.mark.parametrize("components", [["obs[2]", "obs[0]"], ["obs[-1]", "obs[1]"], ["obs[1]", "obs[1]"]])
+def test_expression_of_plain_obs_elements_reads_like_indices(components):
+    """Components that are all obs[i] give the expression's state, as a fresh float64 array."""
+    obs = np.array([0.1, 0.2, 0.3], dtype=np.float32)
+    extractor = StateExtractor(StateSpec(source="expression", components=components), 2)
+    state = extractor.reader(gym.spaces.Box(-1.0, 1.0, shape=(3,)))(None, obs, {})
+    np.testing.assert_array_equal(state, extractor(None, obs, {}))
+    np.testing.assert_array_equal(state, [float(obs[int(c[4:-1])]) for c in components])
+    assert state.dtype == np.float64 and not np.shares_memory(state, obs)
+
+
+def test_expression_beyond_the_observation_is_a_config_error_at_wrap_time():
+    """obs[5] of a 2-element observation is refused when the env is wrapped, naming the field and the width."""
+    from ttr_core.errors import ConfigError
+
+    cfg = {"state": {"source": "expression", "components": ["obs[0]", "2 * obs[5]"]},
+           "model": {"name": "isotropic", "params": {"dim": 2, "max_speed": 1.0}},
+           "grid": {"lower": [-1, -1], "upper": [1, 1], "shape": [11, 11]},
+           "goal": {"type": "ball", "center": [0.6, 0.6], "radius": 0.15}}
+    with pytest.raises(ConfigError, match=r"state.components\[1\]: obs\[5\] .* has 2 elements"):
+        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), cfg)
+    cfg["state"] = {"source": "expression", "define": {"k": "obs[-3]"}, "components": ["k", "obs[1]"]}
+    with pytest.raises(ConfigError, match=r"state.define.k: obs\[-3\]"):
+        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), cfg)
+
+
+def test_setting_the_outside_policy_re_picks_the_one_state_function():
+    """Assigning ttr.outside changes what one_state_function() gives outside the grid; a bad policy is refused."""
+    from ttr_core.errors import ConfigError
+
+    ttr = _ttr("clamp")
+    outside, inside = np.array([5.0, 0.0, 0.0]), np.array([0.2, 0.1, 0.5])
+    clamped = ttr.one_state_function()(outside)
+    assert clamped[1] is True and np.isfinite(clamped[0])
+    ttr.outside = "nan"
+    value, flag = ttr.one_state_function()(outside)
+    assert np.isnan(value) and flag is True
+    assert ttr.one_state_function()(inside) == ttr.evaluate_one(inside)
+    with pytest.raises(ConfigError, match="outside policy"):
+        ttr.outside = "wrap"
+    assert ttr.outside == "nan"
+
+
+def test_episode_recorder_gives_the_same_totals_as_add():
+    """EpisodeSums.recorder() records steps as add() does, over several episodes and a reset."""
+    from ttr_adapters.episodes import EpisodeSums
+
+    by_add, by_record = EpisodeSums(), EpisodeSums()
+    record = by_record.recorder()
+    rng = np.random.default_rng(0)
+    for episode in range(3):
+        for _ in range(5 + episode):
+            step = (float(rng.normal()), float(rng.normal()), {"ttr": float(rng.random()), "reward_original": 1.0})
+            by_add.add(*step)
+            record(step)
+        assert by_record.pop() == by_add.pop()
+        if episode == 1:
+            by_add.reset(), by_record.reset()
+    record((1.0, 2.0, {}))
+    assert by_record.pop() == {"shaped": 1.0, "original": 2.0}
