@@ -60,10 +60,10 @@ class EventDetector:
         if src == "none":
             return lambda env, obs, info, state, terminated: False
         if src in ("ttr_goal", "obstacles"):
-            region, grid = self.region, self.grid
-            contains_one = region.contains_one
+            grid = self.grid
+            member = self.region.membership(grid)
             if not grid.periodic:  # wrapping changes nothing: skip its copy
-                return lambda env, obs, info, state, terminated: contains_one(state, grid)
+                return lambda env, obs, info, state, terminated: member(state)
             # Grid.wrap in Python floats: float % is numpy's mod (floor semantics, the same bits)
             wraps = [(d, grid.lower[d], grid.upper[d] - grid.lower[d]) for d in grid.periodic]
 
@@ -71,7 +71,7 @@ class EventDetector:
                 values = state.tolist()
                 for d, lo, period in wraps:
                     values[d] = lo + (values[d] - lo) % period
-                return contains_one(values, grid)
+                return member(values)
 
             return in_region
         return lambda env, obs, info, state, terminated: self.one(env, obs, info, state, terminated)

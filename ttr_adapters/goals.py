@@ -224,3 +224,7 @@ class PerGoalRegion:
 
     def contains_one(self, state: np.ndarray, grid: Any = None) -> bool:
         return bool(self.contains(np.asarray(state)[None])[0])
+
+    def membership(self, grid: Any = None) -> Any:
+        """``state (n,) -> bool`` (as :meth:`ttr_core.sets.Set.membership`)."""
+        return lambda state: self.contains_one(state, grid)

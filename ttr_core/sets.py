@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any, ClassVar
 
 import numpy as np
@@ -43,18 +44,20 @@ def _wrapped_difference(states: np.ndarray, ref: np.ndarray, dims: tuple[int, ..
 
 
 def _floats(state: Any) -> list[float]:
-    """One state ``(n,)`` as Python floats, read once (the scalar membership tests' input)."""
+    """One state ``(n,)`` as Python numbers, read once (the scalar membership tests' input; a list is one already)."""
+    if type(state) is list:
+        return state
     return state.tolist() if type(state) is np.ndarray else [float(v) for v in state]
 
 
-def _terms_one(shape: Set, grid: Grid | None, make: Any) -> tuple:
-    """``make(periods)``: a set's per-dimension terms as Python floats, built once per grid's periods."""
+def _cached_membership(shape: Set, grid: Grid | None, make: Callable[[tuple | None], Callable]) -> Callable:
+    """``make(periods)``: a set's one-state membership test, built once per grid's periods."""
     periods = grid.periods if grid is not None else None
-    cache = shape.__dict__.setdefault("_terms_one_cache", {})
-    terms = cache.get(periods)
-    if terms is None:
-        terms = cache[periods] = make(periods)
-    return terms
+    cache = shape.__dict__.setdefault("_membership_cache", {})
+    member = cache.get(periods)
+    if member is None:
+        member = cache[periods] = make(periods)
+    return member
 
 
 class Set(ABC):
@@ -82,6 +85,11 @@ class Set(ABC):
         """Membership of one state ``(n,)`` as a bool: the single-env path. Box and Ball compute it
         in scalar arithmetic (several times faster than a batch of one); others use :meth:`contains`."""
         return bool(self.contains(np.asarray(state, dtype=float)[None], grid)[0])
+
+    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
+        """``state (n,) -> bool``, :meth:`contains_one` with ``grid`` bound: built once for a step loop
+        (Box and Ball precompute their terms in Python floats)."""
+        return lambda state: self.contains_one(state, grid)
 
     def on_grid(self, grid: Grid) -> np.ndarray:
         """Membership of every grid point, boolean array of shape ``grid.shape``."""
@@ -168,19 +176,27 @@ class Box(Set):
         return (self._excess(states, grid) <= 0.0).all(axis=1)
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
-        values = _floats(state)
-        for d, centre, half, period in _terms_one(self, grid, self._terms):
-            diff = values[d] - centre
-            if period is not None:
-                diff = (diff + period / 2) % period - period / 2
-            if not abs(diff) - half <= 0.0:
-                return False
-        return True
+        return _cached_membership(self, grid, self._member)(state)
 
-    def _terms(self, periods: tuple | None) -> tuple:
+    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
+        return _cached_membership(self, grid, self._member)
+
+    def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
         centre, half = self._centre_half(periods)
-        return tuple((d, float(centre[j]), float(half[j]), periods[d] if periods is not None else None)
-                     for j, d in enumerate(self.dims))
+        terms = tuple((d, float(centre[j]), float(half[j]), periods[d] if periods is not None else None)
+                      for j, d in enumerate(self.dims))
+
+        def member(state: np.ndarray) -> bool:  # _excess <= 0 on every dimension, in Python floats
+            values = _floats(state)
+            for d, centre, half, period in terms:
+                diff = values[d] - centre
+                if period is not None:
+                    diff = (diff + period / 2) % period - period / 2
+                if not abs(diff) - half <= 0.0:
+                    return False
+            return True
+
+        return member
 
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         excess = self._excess(states, grid)
@@ -239,17 +255,26 @@ class Ball(Set):
         return np.sqrt(np.einsum("ij,ij->i", diff, diff)) - self.radius
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
-        values = _floats(state)
-        total = 0.0
-        for d, centre, period in _terms_one(self, grid, self._terms):
-            diff = values[d] - centre
-            if period is not None:
-                diff = (diff + period / 2) % period - period / 2
-            total += diff * diff
-        return math.sqrt(total) - self.radius <= 0.0
+        return _cached_membership(self, grid, self._member)(state)
 
-    def _terms(self, periods: tuple | None) -> tuple:
-        return tuple((d, self.center[j], periods[d] if periods is not None else None) for j, d in enumerate(self.dims))
+    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
+        return _cached_membership(self, grid, self._member)
+
+    def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
+        terms = tuple((d, self.center[j], periods[d] if periods is not None else None) for j, d in enumerate(self.dims))
+        radius = self.radius
+
+        def member(state: np.ndarray) -> bool:  # signed_distance <= 0, in Python floats
+            values = _floats(state)
+            total = 0.0
+            for d, centre, period in terms:
+                diff = values[d] - centre
+                if period is not None:
+                    diff = (diff + period / 2) % period - period / 2
+                total += diff * diff
+            return math.sqrt(total) - radius <= 0.0
+
+        return member
 
     def project(self, dims: tuple[int, ...]) -> Set:
         if not set(self.dims) <= set(dims):
@@ -296,6 +321,10 @@ class Union(_Combination):
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
         return any(s.contains_one(state, grid) for s in self.sets)
 
+    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
+        members = tuple(s.membership(grid) for s in self.sets)
+        return lambda state: any(member(state) for member in members)
+
 
 @dataclass(frozen=True)
 class Intersection(_Combination):
@@ -306,6 +335,10 @@ class Intersection(_Combination):
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
         return all(s.contains_one(state, grid) for s in self.sets)
+
+    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
+        members = tuple(s.membership(grid) for s in self.sets)
+        return lambda state: all(member(state) for member in members)
 
 
 @dataclass(frozen=True)

@@ -69,7 +69,8 @@ def test_box_contains_agrees_with_its_signed_distance():
 
 
 def test_contains_one_agrees_with_contains_on_random_states():
-    """The scalar single-state membership equals the batched one for boxes, balls, wrapping boxes and combinations."""
+    """The scalar single-state membership (contains_one, membership) equals the batched one for boxes, balls,
+    wrapping boxes and combinations."""
     import numpy as np
 
     from ttr_core.grid import Grid
@@ -83,6 +84,9 @@ def test_contains_one_agrees_with_contains_on_random_states():
     for s in sets:
         batched = s.contains(states, grid)
         assert [s.contains_one(x, grid) for x in states] == batched.tolist(), s
+        member = s.membership(grid)
+        assert [member(x) for x in states] == batched.tolist(), s
+        assert [member(x.tolist()) for x in states] == batched.tolist(), s  # a list of floats is read as is
 
 
 def test_occupancy_map_walls_are_the_cells_holding_one():
