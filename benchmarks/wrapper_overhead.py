@@ -6,7 +6,9 @@ state and info events, on ``TTRPoint-v0`` (a numpy env of about 10-50 us per ste
 cell reports the wrapped env's step time minus the raw env's, both measured in the same
 run, in 15 alternating short blocks, and that overhead relative to the raw step. The first
 row is a floor: a hand-written wrapper (:class:`FloorWrapper`) doing only the work any TTR
-wrapper must. It runs twice: on a quiet machine, and with ``--load`` CPU-bound
+wrapper must. Each cell also gives the overhead in this thread's CPU time: under load it
+leaves out the time the scheduler gives the background processes, so it shows the work a
+step does apart from its share of the cores. It runs twice: on a quiet machine, and with ``--load`` CPU-bound
 processes that the benchmark starts itself (a learner keeps the cores busy during
 training). torch is imported first, as in a training script. Then the batched numpy lookup
 on a 3-D grid, quiet and under load.
@@ -90,29 +92,33 @@ def config(state: dict, events: tuple[dict, dict], transform: str) -> dict:
     }
 
 
-def time_steps(env: gym.Env, n: int) -> float:
-    """Seconds per step over ``n`` steps of a fixed action (resets included, as in training)."""
+def time_steps(env: gym.Env, n: int) -> tuple[float, float]:
+    """Wall-clock and CPU seconds per step over ``n`` steps of a fixed action (resets included, as in
+    training). CPU time is this thread's (``time.thread_time``): it leaves out the time the scheduler
+    gives other processes, so under load it shows the work a step does, apart from its share of the cores."""
     env.reset(seed=0)
     action = np.array([0.3, 0.2], dtype=np.float32)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.thread_time()
     for _ in range(n):
         _, _, term, trunc, _ = env.step(action)
         if term or trunc:
             env.reset()
-    return (time.perf_counter() - start) / n
+    return (time.perf_counter() - start) / n, (time.thread_time() - cpu) / n
 
 
-def overhead(raw: gym.Env, wrapped: gym.Env, n: int, pairs: int = 15) -> tuple[float, float]:
-    """Median raw step time and median overhead (us) over ``pairs`` short blocks of ``n // 5`` steps,
-    raw and wrapped alternating, so that the machine's drifting speed cancels in each pair."""
+def overhead(raw: gym.Env, wrapped: gym.Env, n: int, pairs: int = 15) -> tuple[float, float, float]:
+    """Median raw step time, median wall-clock overhead and median CPU overhead (us) over ``pairs``
+    short blocks of ``n // 5`` steps, raw and wrapped alternating, so that the machine's drifting
+    speed cancels in each pair."""
     block = max(200, n // 5)
-    raws, overheads = [], []
+    raws, walls, cpus = [], [], []
     for _ in range(pairs):
-        r = time_steps(raw, block)
-        w = time_steps(wrapped, block)
+        r, r_cpu = time_steps(raw, block)
+        w, w_cpu = time_steps(wrapped, block)
         raws.append(r)
-        overheads.append(w - r)
-    return 1e6 * statistics.median(raws), 1e6 * statistics.median(overheads)
+        walls.append(w - r)
+        cpus.append(w_cpu - r_cpu)
+    return 1e6 * statistics.median(raws), 1e6 * statistics.median(walls), 1e6 * statistics.median(cpus)
 
 
 def busy(stop: mp.Event) -> None:
@@ -159,7 +165,7 @@ class FloorWrapper(gym.Wrapper):
         return obs, reward, terminated, truncated, info
 
 
-def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float]]:
+def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float, float]]:
     cells = [("floor", "info", "ttr")]  # the reference row: FloorWrapper
     cells += [(s, e, "ttr") for s in STATE_SOURCES for e in EVENT_SOURCES]
     transforms = sorted(get_registry().entries["transform"])
@@ -174,8 +180,7 @@ def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float]]:
         if state == "floor":
             wrapped = FloorWrapper(gym.wrappers.TimeLimit(PointWithInfo(), 60), wrapped.ttr)
         time_steps(wrapped, 200)  # compile and warm
-        raw_us, over_us = overhead(raw, wrapped, n)
-        rows.append((state, events, transform, raw_us, over_us))
+        rows.append((state, events, transform, *overhead(raw, wrapped, n)))
     return rows
 
 
@@ -232,20 +237,24 @@ def main() -> None:
     print(f"TTRReward overhead per step (us; goal <= {GOAL_US:g}), TTRPoint-v0, torch imported, median of 15 alternating blocks of "
           f"{max(200, args.steps // 5)} steps; raw = the unwrapped env's step time in the same run")
     print("(the floor row is a hand-written wrapper doing the least work any TTR wrapper must; % = overhead "
-          "relative to the raw step, which drifts with this machine's speed)")
-    print(f"{'state':>10} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>9} {'%':>5} | "
-          f"{'busy raw':>9} {'overhead':>9} {'%':>5}")
-    worst = {}
+          "relative to the raw step, which drifts with this machine's speed; cpu = the overhead in this "
+          "thread's CPU time, without the time the scheduler gave the background processes)")
+    print(f"{'state':>10} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>8} {'%':>4} {'cpu':>5} | "
+          f"{'busy raw':>8} {'overhead':>8} {'%':>4} {'cpu':>5}")
+    worst, floor = {}, {}
     for quiet, loaded in zip(results["quiet"], results[f"load {args.load}"], strict=True):
-        state, events, transform, raw_q, over_q = quiet
-        raw_l, over_l = loaded[3], loaded[4]
-        if state != "floor":
+        state, events, transform, raw_q, over_q, cpu_q = quiet
+        raw_l, over_l, cpu_l = loaded[3:]
+        if state == "floor":
+            floor = {"quiet": over_q, "busy": over_l}
+        else:
             worst["quiet"] = max(worst.get("quiet", 0.0), over_q)
             worst["busy"] = max(worst.get("busy", 0.0), over_l)
-        print(f"{state:>10} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:9.1f} {100 * over_q / raw_q:4.0f}% | "
-              f"{raw_l:9.1f} {over_l:9.1f} {100 * over_l / raw_l:4.0f}%")
+        print(f"{state:>10} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:8.1f} {100 * over_q / raw_q:3.0f}% "
+              f"{cpu_q:5.1f} | {raw_l:8.1f} {over_l:8.1f} {100 * over_l / raw_l:3.0f}% {cpu_l:5.1f}")
     print(f"worst overhead: quiet {worst['quiet']:.1f} us, busy {worst['busy']:.1f} us "
-          f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell)")
+          f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell); "
+          f"the floor: quiet {floor['quiet']:.1f} us, busy {floor['busy']:.1f} us")
 
     vec = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
     raw_vec = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
@@ -253,15 +262,20 @@ def main() -> None:
     for env in (raw_vec, wrapped_vec):
         env.reset(seed=0)
     actions = np.tile(np.array([0.3, 0.2], dtype=np.float32), (64, 1))
-    timings = {}
-    for name, env in (("raw", raw_vec), ("wrapped", wrapped_vec)):
+    raws, overheads = [], []
+    for env in (raw_vec, wrapped_vec):
         env.step(actions)
-        start = time.perf_counter()
-        for _ in range(300):
-            env.step(actions)
-        timings[name] = 1e6 * (time.perf_counter() - start) / 300 / 64
-    print(f"TTRRewardVector, 64 envs: raw {timings['raw']:.1f} us per env step, overhead "
-          f"{timings['wrapped'] - timings['raw']:.1f} us per env step")
+    for _ in range(9):  # alternating blocks, as for the single env
+        block = {}
+        for name, env in (("raw", raw_vec), ("wrapped", wrapped_vec)):
+            start = time.perf_counter()
+            for _ in range(40):
+                env.step(actions)
+            block[name] = 1e6 * (time.perf_counter() - start) / 40 / 64
+        raws.append(block["raw"])
+        overheads.append(block["wrapped"] - block["raw"])
+    print(f"TTRRewardVector, 64 envs: raw {statistics.median(raws):.1f} us per env step, overhead "
+          f"{statistics.median(overheads):.1f} us per env step (median of 9 alternating blocks)")
 
     quiet = lookup_rate(args.lookup_states)
     with Load(args.load):
