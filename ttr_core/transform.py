@@ -41,9 +41,10 @@ class TransitionBatch:
     extras: dict[str, Any] = field(default_factory=dict)
 
 
-@dataclass
+@dataclass(slots=True)
 class Transition:
-    """One step of one environment, as plain scalars (the single-env fast path).
+    """One step of one environment, as plain scalars (the single-env fast path; slotted, as one is
+    built per step).
 
     Attributes:
         state: low-dimensional state s~' after the step, shape ``(n,)``.
