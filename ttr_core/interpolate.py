@@ -1,7 +1,7 @@
 """Vectorized multilinear interpolation on a :class:`~ttr_core.grid.Grid`.
 
 One implementation per array backend. numpy: a compiled numba kernel over the batch
-(serial for small batches, parallel for large ones): unrolled for 2 to 4 dimensions
+(serial for small batches, on slices in threads for large ones): unrolled for 2 to 4 dimensions
 (:mod:`ttr_core.multilinear`), otherwise built on :func:`cell_corners` and :func:`corner`,
 which the semi-Lagrangian solver's kernels call too. torch:
 :func:`stencil_torch`, tensor operations only, so it runs on the tensor's device;
@@ -19,11 +19,12 @@ import numba
 import numpy as np
 
 from ttr_core.grid import Grid
-from ttr_core.multilinear import CHUNK, KERNELS, one_state_layout, unpack_layout
+from ttr_core.multilinear import KERNELS, one_state_layout, unpack_layout
+from ttr_core.threads import run_rows
 
 PARALLEL_MIN_STATES = 4096
-"""Batches smaller than this run the serial kernel: threads cost more than they save on a
-few states, and on a busy machine waiting for them costs 100x more."""
+"""Batches smaller than this run in the calling thread; larger ones are split over threads
+(:func:`ttr_core.threads.run_rows`), at least half this many states per thread."""
 
 
 @numba.njit(cache=True, inline="always")
@@ -132,18 +133,9 @@ def _interpolate_range(values, lower, spacing, shape, strides, periodic, states,
 
 
 
-# Two kernels with their own names, so numba's on-disk cache keeps them apart (one cache entry
-# per function: a serial kernel loaded from a parallel one's entry would start OpenMP).
-@numba.njit(parallel=True, cache=True)
-def _parallel_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
-    n = states.shape[0]
-    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
-        _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
-                           min(n, (chunk + 1) * CHUNK))
-
-
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _serial_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN202
+    """The general-dimension kernel (5-D and up); it releases the GIL, for :func:`ttr_core.threads.run_rows`."""
     _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
 
 
@@ -159,7 +151,7 @@ def interpolate_one(values, layout, state):  # noqa: ANN001, ANN201
 def one_state_kernel(ndim: int) -> Any:
     """The single-state kernel for ``ndim`` dimensions, ``kernel(*one_state_args(values, grid), state)``:
     unrolled for 2 to 4, else :func:`interpolate_one`."""
-    return KERNELS[ndim][2] if ndim in KERNELS else interpolate_one
+    return KERNELS[ndim][1] if ndim in KERNELS else interpolate_one
 
 
 def one_state_args(values: np.ndarray, grid: Grid) -> tuple[np.ndarray, np.ndarray]:
@@ -185,9 +177,10 @@ def interpolate_numpy(values: np.ndarray, grid: Grid, states: np.ndarray) -> tup
     states = np.ascontiguousarray(states, dtype=np.float64)
     out = np.empty(states.shape[0])
     outside = np.empty(states.shape[0], dtype=np.bool_)
-    serial, parallel = KERNELS[grid.ndim][:2] if grid.ndim in KERNELS else (_serial_kernel, _parallel_kernel)
-    kernel = serial if states.shape[0] < PARALLEL_MIN_STATES else parallel
-    kernel(flat, *grid_arrays(grid), states, out, outside)
+    kernel = KERNELS[grid.ndim][0] if grid.ndim in KERNELS else _serial_kernel
+    arrays = grid_arrays(grid)
+    run_rows(states.shape[0], lambda a, b: kernel(flat, *arrays, states[a:b], out[a:b], outside[a:b]),
+             min_rows=PARALLEL_MIN_STATES // 2)
     return out, outside
 
 

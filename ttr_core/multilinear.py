@@ -15,11 +15,11 @@ inlined per-state function taking the arrays: measured, that form runs at half t
 The 3- and 4-D loops take two passes over blocks of states (:func:`range3`); the 2-D loop,
 whose grids are small and whose work is arithmetic, takes one.
 
-Each dimension has its own serial, parallel and single-state kernel (:data:`KERNELS`), so a
-fresh install compiles only the dimension it uses: 6.6-10.4 s for a 3-D grid's three
-kernels here (the single-state kernel calls the compiled range function), against 8.6-12.5 s
-for the one-pass loops in the same runs, 14 s for the general kernel's and 35 s when one
-kernel held every dimension. numba caches kernels on disk per file: after editing a module whose code
+Each dimension has its own serial and single-state kernel (:data:`KERNELS`), so a fresh
+install compiles only the dimension it uses (the single-state kernel calls the compiled
+range function). A large batch runs the serial kernel on slices in threads
+(:mod:`ttr_core.threads`), not in a numba ``parallel=True`` kernel, which cost as much
+compile time again and is not fork-safe. numba caches kernels on disk per file: after editing a module whose code
 another module's kernel inlines, run ``make clean-jit``.
 """
 
@@ -199,50 +199,28 @@ def range4(values, lower, spacing, shape, strides, periodic, states, out, outsid
             out[k] = np.nan if bad[j] else lerp(low, high, frac0[j])
 
 
-CHUNK = 512
-"""States per task of the parallel kernels (and of :mod:`ttr_core.interpolate`'s)."""
+ZERO = np.int64(0)
+"""The first row of the serial and one-state kernels' calls: a typed int64 (a literal 0 would compile
+each range function a second time, for ``Literal[int](0)``)."""
 
 
-# One serial, one parallel and one single-state kernel per dimension, each with its own name:
-# a grid compiles only its own dimension's (the first call after a fresh install pays for one
-# dimension, not for all), and numba's disk cache keeps them apart.
-@numba.njit(cache=True)
+# One serial and one single-state kernel per dimension, each with its own name: a grid compiles
+# only its own dimension's (the first call after a fresh install pays for one dimension, not for
+# all), and numba's disk cache keeps them apart. The serial kernels release the GIL:
+# ttr_core.threads runs them on slices of a large batch in threads.
+@numba.njit(cache=True, nogil=True)
 def serial2(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
-    range2(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
+    range2(values, lower, spacing, shape, strides, periodic, states, out, outside, ZERO, np.int64(states.shape[0]))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def serial3(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
-    range3(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
+    range3(values, lower, spacing, shape, strides, periodic, states, out, outside, ZERO, np.int64(states.shape[0]))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def serial4(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
-    range4(values, lower, spacing, shape, strides, periodic, states, out, outside, 0, states.shape[0])
-
-
-@numba.njit(parallel=True, cache=True)
-def parallel2(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
-    n = states.shape[0]
-    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
-        range2(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
-               min(n, (chunk + 1) * CHUNK))
-
-
-@numba.njit(parallel=True, cache=True)
-def parallel3(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
-    n = states.shape[0]
-    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
-        range3(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
-               min(n, (chunk + 1) * CHUNK))
-
-
-@numba.njit(parallel=True, cache=True)
-def parallel4(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
-    n = states.shape[0]
-    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
-        range4(values, lower, spacing, shape, strides, periodic, states, out, outside, chunk * CHUNK,
-               min(n, (chunk + 1) * CHUNK))
+    range4(values, lower, spacing, shape, strides, periodic, states, out, outside, ZERO, np.int64(states.shape[0]))
 
 
 @numba.njit(cache=True, inline="always")
@@ -268,7 +246,7 @@ def one_state_layout(lower: np.ndarray, spacing: np.ndarray, shape: np.ndarray, 
 def one2(values, layout, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one 2-D state ``(2,)``; ``layout`` from :func:`one_state_layout`."""
     out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-    range2(values, *unpack_layout(layout), state.reshape((1, 2)), out, outside, 0, 1)
+    range2(values, *unpack_layout(layout), state.reshape((1, 2)), out, outside, ZERO, np.int64(1))
     return out[0], outside[0]
 
 
@@ -276,7 +254,7 @@ def one2(values, layout, state):  # noqa: ANN001, ANN201
 def one3(values, layout, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one 3-D state ``(3,)``; ``layout`` from :func:`one_state_layout`."""
     out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-    range3(values, *unpack_layout(layout), state.reshape((1, 3)), out, outside, 0, 1)
+    range3(values, *unpack_layout(layout), state.reshape((1, 3)), out, outside, ZERO, np.int64(1))
     return out[0], outside[0]
 
 
@@ -284,9 +262,9 @@ def one3(values, layout, state):  # noqa: ANN001, ANN201
 def one4(values, layout, state):  # noqa: ANN001, ANN201
     """``(phi, outside)`` of one 4-D state ``(4,)``; ``layout`` from :func:`one_state_layout`."""
     out, outside = np.empty(1), np.empty(1, dtype=np.bool_)
-    range4(values, *unpack_layout(layout), state.reshape((1, 4)), out, outside, 0, 1)
+    range4(values, *unpack_layout(layout), state.reshape((1, 4)), out, outside, ZERO, np.int64(1))
     return out[0], outside[0]
 
 
-#: ``ndim -> (serial kernel, parallel kernel, one-state kernel)``.
-KERNELS = {2: (serial2, parallel2, one2), 3: (serial3, parallel3, one3), 4: (serial4, parallel4, one4)}
+#: ``ndim -> (serial kernel, one-state kernel)``; :mod:`ttr_core.threads` runs a large batch's slices in threads.
+KERNELS = {2: (serial2, one2), 3: (serial3, one3), 4: (serial4, one4)}

@@ -13,7 +13,6 @@ import pytest
 from ttr_core.grid import Grid
 from ttr_core.interpolate import (
     PARALLEL_MIN_STATES,
-    _parallel_kernel,
     _serial_kernel,
     grid_arrays,
     interpolate_numpy,
@@ -54,25 +53,25 @@ def test_nan_and_inf_states_do_not_crash(shape):
     assert data["big_nan"] and data["big_outside"]
 
 
-@pytest.mark.parametrize("ndim", [3, 5])
-def test_serial_and_parallel_kernels_agree_bit_for_bit(ndim):
-    """The serial kernel (small batches) and the parallel one give identical values and flags: the unrolled
-    3-D pair and the general pair (5-D)."""
-    extra = ndim - 3
-    grid = Grid(lower=(-1.0, -2.0, -np.pi) + (-1.0,) * extra, upper=(1.0, 2.0, np.pi) + (1.0,) * extra,
-                shape=(11, 13, 8) + (5,) * extra, periodic=(2,))
-    values = np.random.default_rng(0).random(grid.shape).reshape(-1)
-    states = np.random.default_rng(1).uniform([-1.5, -2.5, -7] + [-1.5] * extra, [1.5, 2.5, 7] + [1.5] * extra,
-                                              (500, ndim))
-    a, b = np.empty(500), np.empty(500)
-    fa, fb = np.empty(500, bool), np.empty(500, bool)
-    serial, parallel = KERNELS[ndim][:2] if ndim in KERNELS else (_serial_kernel, _parallel_kernel)
-    serial(values, *grid_arrays(grid), states, a, fa)
-    parallel(values, *grid_arrays(grid), states, b, fb)
-    np.testing.assert_array_equal(a, b)
-    np.testing.assert_array_equal(fa, fb)
+@pytest.mark.parametrize("ndim", [2, 3, 4, 5])
+def test_threaded_batches_equal_one_serial_call_bit_for_bit(ndim):
+    """A batch large enough for threads (split into slices) gives one serial call's values and flags exactly:
+    the unrolled kernels (2-4 D) and the general one (5-D); a small batch too."""
+    extra = ndim - 2
+    grid = Grid(lower=(-1.0, -np.pi) + (-1.0,) * extra, upper=(1.0, np.pi) + (1.0,) * extra,
+                shape=(11, 8) + (5,) * extra, periodic=(1,))
+    values = np.random.default_rng(0).random(grid.shape)
+    n = 3 * PARALLEL_MIN_STATES + 17  # several slices, of unequal length
+    states = np.random.default_rng(1).uniform([-1.5, -7] + [-1.5] * extra, [1.5, 7] + [1.5] * extra, (n, ndim))
+    states[::97, 0] = np.nan
+    expected, flags = np.empty(n), np.empty(n, bool)
+    serial = KERNELS[ndim][0] if ndim in KERNELS else _serial_kernel
+    serial(values.reshape(-1), *grid_arrays(grid), states, expected, flags)
+    got, got_flags = interpolate_numpy(values, grid, states)
+    np.testing.assert_array_equal(got, expected)
+    np.testing.assert_array_equal(got_flags, flags)
     small, _ = interpolate_numpy(values, grid, states[:3])
-    np.testing.assert_array_equal(small, a[:3])
+    np.testing.assert_array_equal(small, expected[:3])
 
 
 def test_torch_flags_nan_in_periodic_dimensions():

@@ -17,7 +17,7 @@ from ttr_core.dynamics import (
 )
 from ttr_core.grid import Grid
 from ttr_core.interpolate import cell_corners, corner
-from ttr_plugins.solvers.row_threads import run_rows
+from ttr_core.threads import run_rows
 from ttr_plugins.solvers.sampled_dynamics import SAMPLED, DynamicsSamples
 from ttr_plugins.solvers.semi_lagrangian.classes import (
     Slab,
