@@ -11,7 +11,8 @@ threads gives the speed of numba's ``parallel=True`` without its costs:
   (gymnasium's ``AsyncVectorEnv``, SB3's ``SubprocVecEnv`` with ``fork``) that runs one
   is killed ("fork() called from a process already using GNU OpenMP").
 
-Every thread writes only its own rows, so the result is bit-identical to one call. The
+Every thread writes only its own rows, so the result is bit-identical to one call. There
+are as many slices as CPUs, at most ``NUMBA_NUM_THREADS`` (as for numba's own threads). The
 threads live in one pool per process, made at first use and made afresh in a forked child
 (a child inherits the pool object but not its threads).
 
@@ -31,6 +32,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
+import numba
 import numpy as np
 
 MIN_ROWS_PER_THREAD = 2048
@@ -41,11 +43,12 @@ _pool_lock = threading.Lock()
 
 
 def worker_count() -> int:
-    """The CPUs this process may run on."""
+    """The CPUs this process may run on, at most ``NUMBA_NUM_THREADS`` (set it to 1 for no threads)."""
     try:
-        return len(os.sched_getaffinity(0))
+        cpus = len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
-        return os.cpu_count() or 1
+        cpus = os.cpu_count() or 1
+    return max(1, min(cpus, int(numba.config.NUMBA_NUM_THREADS)))
 
 
 def _shared_pool() -> ThreadPoolExecutor:

@@ -58,3 +58,14 @@ def test_a_forked_child_runs_a_large_batch_after_the_parent_did():
     result = subprocess.run([sys.executable, "-c", FORK], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-1500:]
     assert result.stdout.strip().splitlines()[-1] == "child 0", result.stdout + result.stderr[-1500:]
+
+
+def test_numba_num_threads_caps_the_slices(monkeypatch):
+    """NUMBA_NUM_THREADS=1 (numba.config) runs every batch in the calling thread, as one slice."""
+    import numba
+
+    monkeypatch.setattr(numba.config, "NUMBA_NUM_THREADS", 1)
+    assert worker_count() == 1
+    slices = []
+    run_rows(100_000, lambda a, b: slices.append((a, b)), min_rows=10)
+    assert slices == [(0, 100_000)]
