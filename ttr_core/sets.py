@@ -187,7 +187,7 @@ class Box(Set):
                       for j, d in enumerate(self.dims))
 
         def member(state: np.ndarray) -> bool:  # _excess <= 0 on every dimension, in Python floats
-            values = _floats(state)
+            values = state.tolist() if type(state) is np.ndarray else _floats(state)  # inline: one call less per step
             for d, centre, half, period in terms:
                 diff = values[d] - centre
                 if period is not None:
@@ -265,7 +265,7 @@ class Ball(Set):
         radius = self.radius
 
         def member(state: np.ndarray) -> bool:  # signed_distance <= 0, in Python floats
-            values = _floats(state)
+            values = state.tolist() if type(state) is np.ndarray else _floats(state)  # inline: one call less per step
             total = 0.0
             for d, centre, period in terms:
                 diff = values[d] - centre
