@@ -75,16 +75,22 @@ def names_in(text: str, field: str) -> set[str]:
     return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and n.id not in CONSTANTS and n.id not in FUNCTIONS}
 
 
+def _integer_index(index: ast.AST) -> int | None:
+    """The integer of a subscript ``[i]`` or ``[-i]``, else None."""
+    sign = 1
+    if isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub):
+        index, sign = index.operand, -1
+    return sign * index.value if isinstance(index, ast.Constant) and type(index.value) is int else None
+
+
 def positions_in(text: str, field: str) -> list[tuple[str, int]]:
     """Every ``name[i]`` with an integer ``i`` (negative too) in ``text``: ``[(name, i), ...]``."""
     found = []
     for node in ast.walk(_parse(text, field)):
         if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name):
-            index, sign = node.slice, 1
-            if isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub):
-                index, sign = index.operand, -1
-            if isinstance(index, ast.Constant) and type(index.value) is int:
-                found.append((node.value.id, sign * index.value))
+            position = _integer_index(node.slice)
+            if position is not None:
+                found.append((node.value.id, position))
     return found
 
 
@@ -92,19 +98,13 @@ def obs_positions(texts: list[str]) -> list[int] | None:
     """The positions ``[i, j, ...]`` when every text is a plain ``obs[i]`` (negative ``i`` too), else None:
     such a state is an index of the observation, read without evaluating expressions."""
     positions = []
-    for text in texts:
-        try:
-            node = ast.parse(str(text).strip(), mode="eval").body
-        except SyntaxError:
+    for k, text in enumerate(texts):
+        node = _parse(text, f"state.components[{k}]").body
+        plain = isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id == "obs"
+        position = _integer_index(node.slice) if plain else None
+        if position is None:
             return None
-        if not (isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id == "obs"):
-            return None
-        index, sign = node.slice, 1
-        if isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub):
-            index, sign = index.operand, -1
-        if not (isinstance(index, ast.Constant) and type(index.value) is int):
-            return None
-        positions.append(sign * index.value)
+        positions.append(position)
     return positions or None
 
 
@@ -172,15 +172,11 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
 
 
 def _subscript(node: ast.Subscript, base: Compiled, refuse: Callable[[str], ConfigError]) -> Compiled:
-    index = node.slice
-    negative = isinstance(index, ast.UnaryOp) and isinstance(index.op, ast.USub) and isinstance(index.operand, ast.Constant)
-    if negative:
-        index = ast.Constant(-index.operand.value)
+    index, position = node.slice, _integer_index(node.slice)
     if isinstance(index, ast.Constant) and isinstance(index.value, str):
         key = index.value
         return lambda scope: base(scope)[key]
-    if isinstance(index, ast.Constant) and isinstance(index.value, int) and not isinstance(index.value, bool):
-        position = index.value
+    if position is not None:
 
         def element(scope: Scope) -> Any:  # the last axis (one env or N envs), in float64 whatever the env's dtype
             value = base(scope)
