@@ -1,4 +1,4 @@
-# The README's two commands: `make demo` (set up, solve, plot) and `make test`.
+# The README's two commands: `make demo` (set up, solve, train, compare) and `make test`.
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
@@ -14,14 +14,15 @@ $(STAMP): pyproject.toml
 .PHONY: setup demo test test-all docs experiment bench clean clean-jit
 setup: $(STAMP)
 
-# the main job, short: solve the car's TTR, train PPO with the TTR and the sparse reward, compare
+# the main job, short: solve the trap layout's TTR, train PPO with the TTR and the distance reward, compare
 demo: $(STAMP)
 	mkdir -p out
-	$(VENV)/bin/ttr plot examples/car_ttr.yaml -o out/car_ttr_slices.png --slices=-0.785,0,1.571,2.356
+	$(VENV)/bin/ttr plot examples/car_trap_ttr.yaml -o out/car_trap_ttr_slices.png --slices=-0.785,0,1.571,2.356
 	$(VENV)/bin/ttr experiment examples/experiments/demo.yaml --plot
 
+# TTR_NO_SKIPS=1: a skipped test fails the run (tests/conftest.py), so a missing extra cannot pass untested
 test: $(STAMP)
-	$(PY) -m pytest -m "not slow" -n 2
+	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not slow" -n 2
 	$(VENV)/bin/lint-imports
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 
@@ -30,7 +31,7 @@ docs: $(STAMP)
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict
 
 test-all: $(STAMP)
-	$(PY) -m pytest -n 2
+	TTR_NO_SKIPS=1 $(PY) -m pytest -n 2
 	$(VENV)/bin/lint-imports
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 

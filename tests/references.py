@@ -48,6 +48,38 @@ def dubins_disk_ttr(states: np.ndarray, radius: float, speed: float = 1.0, max_t
     return best
 
 
+def turn_in_place_ttr(states: np.ndarray, radius: float, speed: float = 1.0, max_turn_rate: float = 1.0) -> np.ndarray:
+    """A wrong model's time to the same disk: turn in place until facing the origin, then drive straight.
+
+    The tests use it as a decoy: a solver of the wrong dynamics would be about as close to
+    :func:`dubins_disk_ttr` as this is (13.6 % mean relative difference on the tests' annulus),
+    so a check against the exact reference must demand clearly less than that.
+    """
+    bearing = np.arctan2(-states[:, 1], -states[:, 0])
+    turn = np.abs((bearing - states[:, 2] + np.pi) % (2 * np.pi) - np.pi)
+    return turn / max_turn_rate + (np.hypot(states[:, 0], states[:, 1]) - radius) / speed
+
+
+def dubins_errors(solve, shapes) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``solve(grid)`` on the Dubins disk problem at each ``(n, n_theta)`` of ``shapes``.
+
+    Returns:
+        Per shape, ``(phi - exact) / exact`` and ``(decoy - exact) / exact`` on the annulus
+        ``2.5 < |(x, y)|`` within ``[-3.5, 3.5]^2``, where :func:`dubins_disk_ttr` is exact.
+    """
+    from ttr_core.grid import Grid
+
+    found = []
+    for n, n_theta in shapes:
+        grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (n, n, n_theta), periodic=(2,))
+        s = grid.states()
+        mask = (np.abs(s[:, 0]) <= 3.5) & (np.abs(s[:, 1]) <= 3.5) & (np.hypot(s[:, 0], s[:, 1]) > 2.5)
+        exact = dubins_disk_ttr(s[mask], 0.5)
+        values = solve(grid).values.ravel()[mask]
+        found.append(((values - exact) / exact, (turn_in_place_ttr(s[mask], 0.5) - exact) / exact))
+    return found
+
+
 WALL_LOWER, WALL_UPPER, WALL_GOAL_RADIUS = (0.4, -0.5), (0.6, 0.5), 0.2
 """The solver tests' wall: a box between the goal disk at the origin and the cells behind it."""
 

@@ -55,7 +55,9 @@ def test_installed_plugin_solves_through_the_cli(installed):
     near, far = phi(np.array([[1.0, 0.0, np.pi, 1.0], [2.5, 0.0, 0.0, 0.0]]))
     assert 0 < near < far < 50
     again = ttr(env, "solve", str(PACKAGE / "unicycle.yaml"))
-    assert again.returncode == 0 and "cache" in (again.stdout + again.stderr).lower()
+    assert again.returncode == 0, again.stderr
+    first_line = again.stdout.splitlines()[0]
+    assert first_line.startswith("loaded from cache in ") and first_line.endswith(".npz")  # not "solved in"
 
 
 def test_without_the_plugin_the_name_is_unknown():

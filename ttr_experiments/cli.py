@@ -36,13 +36,16 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
             print(f"wrote {path}")
         return 0
     from ttr_experiments.executors import run_experiment
-    from ttr_experiments.figures import summarize, summary_markdown
+    from ttr_experiments.figures import curves_markdown, summarize, summary_markdown
     from ttr_experiments.store import read_results
 
     config = load_experiment(args.target)
     out = run_experiment(config, workers=args.workers, ray_address=args.ray, limit=args.limit)
     if (out / "results.csv").exists() and (out / "results.csv").stat().st_size > 100:
-        print(summary_markdown(summarize(read_results(out))))
+        rows = read_results(out)
+        print("success rate of the deterministic policy at each evaluation (mean over seeds):")
+        print(curves_markdown(rows))
+        print(summary_markdown(summarize(rows)))
     if args.plot:
         from ttr_experiments.figures import plot_experiment
 

@@ -113,6 +113,9 @@ class ExperimentConfig(_Strict):
     normalize: bool = True
     gamma: float = Field(0.99, gt=0, le=1)
     log_states_every: int = 4
+    pages: list[str] = []
+    """Markdown pages whose generated blocks (:mod:`ttr_experiments.pages`) ``ttr experiment plot``
+    refreshes after writing ``summary.md``, relative to the folder it runs from."""
 
     @model_validator(mode="after")
     def _known_names(self) -> ExperimentConfig:
@@ -127,6 +130,10 @@ class ExperimentConfig(_Strict):
             if not Path(task.ttr_config).is_file():
                 raise ValueError(f"tasks.{name}.ttr_config: no file {task.ttr_config!r} (paths are relative to the "
                                  "folder you run `ttr experiment` from)")
+        for page in self.pages:
+            if not Path(page).is_file():
+                raise ValueError(f"pages: no file {page!r} (paths are relative to the folder you run `ttr experiment` "
+                                 "from)")
         for name, algo in self.algorithms.items():
             if algo.cls is None and name not in ALGORITHMS:
                 raise ValueError(f"algorithms.{name}: unknown algorithm name; give 'class: module:Class' "

@@ -6,6 +6,7 @@
 * ``visits_<task>_<algorithm>.png`` (Fig. 5): where training went, per reward and window of
   steps: a heatmap of the visited positions and the log-density of the angle.
 * ``summary.md``: steps to 90 % success and final success per (task, algorithm, reward).
+* ``curves.md``: the success rate at every evaluation, one column per (task, algorithm, reward).
 """
 
 from __future__ import annotations
@@ -85,6 +86,21 @@ def summary_markdown(summary: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def curves_markdown(rows: list[dict]) -> str:
+    """The learning curves as a Markdown table: one row per evaluation step, one column per
+    (task, algorithm, reward), the success rate (mean over seeds) at that step."""
+    table = curves(rows)
+    keys = sorted(table)
+    steps = sorted({step for by_step in table.values() for step in by_step})
+    many_tasks = len({k[0] for k in keys}) > 1 or len({k[1] for k in keys}) > 1
+    names = ["/".join(k) if many_tasks else k[2] for k in keys]
+    lines = ["| steps | " + " | ".join(names) + " |", "| --- |" + " --- |" * len(keys)]
+    for step in steps:
+        cells = [f"{np.mean(table[k][step]):.2f}" if step in table[k] else "" for k in keys]
+        lines.append(f"| {step:,} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def plot_learning_curves(rows: list[dict], path: Path) -> Path:
     """Success rate against steps, a panel per (task, algorithm), a line per reward."""
     plt = _pyplot()
@@ -92,7 +108,8 @@ def plot_learning_curves(rows: list[dict], path: Path) -> Path:
     tasks = sorted({k[0] for k in table})
     algorithms = sorted({k[1] for k in table})
     rewards = sorted({k[2] for k in table})
-    colors = {r: plt.cm.tab20(i % 20) for i, r in enumerate(rewards)}
+    palette = plt.cm.tab10 if len(rewards) <= 10 else plt.cm.tab20  # tab20 pairs light and dark shades
+    colors = {r: palette(i % palette.N) for i, r in enumerate(rewards)}
     fig, axes = plt.subplots(len(tasks), len(algorithms), figsize=(5 * len(algorithms), 3.6 * len(tasks)),
                              squeeze=False, sharey=True)
     for i, task in enumerate(tasks):
@@ -229,13 +246,16 @@ def _obstacle_mask(problem: Any, px: int, py: int, points: int = 200) -> tuple[A
 
 
 def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
-    """Write every figure and ``summary.md`` into ``out_dir``; returns the paths written."""
+    """Write every figure, ``summary.md`` and ``curves.md`` into ``out_dir``, and refresh the
+    generated blocks of the config's ``pages``; returns the paths written."""
     out_dir = Path(out_dir)
     rows = read_results(out_dir)
     written = [plot_learning_curves(rows, out_dir / "learning_curves.png")]
     summary = summarize(rows)
     (out_dir / "summary.md").write_text(summary_markdown(summary))
     written.append(out_dir / "summary.md")
+    (out_dir / "curves.md").write_text(curves_markdown(rows))
+    written.append(out_dir / "curves.md")
     for task in sorted({r["task"] for r in rows}):
         ttr_figure = plot_ttr(config, task, out_dir / f"ttr_{task}.png")
         if ttr_figure is None:
@@ -246,4 +266,9 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
             path = plot_visits(out_dir, config, task, algorithm, rewards, out_dir / f"visits_{task}_{algorithm}.png")
             if path is not None:
                 written.append(path)
+    from ttr_experiments.pages import refresh_page
+
+    for page in config.pages:
+        if refresh_page(Path(page), Path(".")):
+            written.append(Path(page))
     return written

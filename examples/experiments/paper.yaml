@@ -14,6 +14,7 @@
 # The sub-grids run in order: what the comparison rests on first, then the lambda
 # screening, then more seeds. docs/results.md reports what this produced.
 name: paper
+pages: [docs/results.md]     # `ttr experiment plot` refreshes the summary table there
 total_steps: 150000
 eval_every: 15000
 eval_episodes: 20

@@ -78,8 +78,18 @@ def test_parking_wraps_from_its_yaml_in_the_spots_frame():
     env = ttr_adapters.make("examples/gallery/parking_ttr.yaml")
     phi = env.get_wrapper_attr("ttr")
     check_potential_rewards(env, None, lambda obs: phi(parking_pose_in_goal_frame(obs)), scale=0.1)
-    spots = {tuple(np.round(env.reset(seed=seed)[0]["desired_goal"][:2], 3)) for seed in range(4)}
-    assert len(spots) > 1  # the spot changes between episodes and the same TTR serves them all
+    spots, phis = set(), []
+    for seed in range(6):  # the spot changes between episodes; the one TTR serves each, in that spot's frame
+        obs, info = env.reset(seed=seed)
+        spots.add(tuple(np.round(obs["desired_goal"][:2], 3)))
+        assert env.get_wrapper_attr("ttr") is phi
+        pose = parking_pose_in_goal_frame(obs)
+        assert info["ttr"] == pytest.approx(phi(pose), abs=1e-9)
+        world = 100 * np.asarray(obs["observation"][:2], float)  # the same car pose read in the world frame:
+        phis.append((info["ttr"], phi(np.array([world[0], world[1], pose[2]]))))
+    assert len(spots) > 1
+    # the frame matters: phi in the spot's frame differs from phi of the world position in most episodes
+    assert sum(abs(a - b) > 1e-3 for a, b in phis) >= len(phis) // 2
 
 
 def test_point_maze_wraps_from_its_yaml_with_one_ttr_per_goal_cell():

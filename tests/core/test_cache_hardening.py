@@ -28,18 +28,53 @@ def small_ttr():
     return TTRFunction(np.arange(16.0).reshape(4, 4), grid)
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root ignores folder permissions")
+READ_ONLY_CHECK = """
+import json, sys, warnings
+import numpy as np
+from ttr_core.cache import CacheWriteWarning, TTRCache
+from ttr_core.problem import TTRProblem
+folder = sys.argv[1]
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    ttr, hit = TTRProblem.from_config(json.loads(sys.argv[2])).solve_cached(TTRCache(folder))
+named = [str(w.message) for w in caught if issubclass(w.category, CacheWriteWarning) and folder in str(w.message)]
+print(json.dumps({"hit": hit, "phi": float(ttr(np.array([0.75, 0.0]))), "warnings": named}))
+"""
+
+
+def _solve_into_read_only_folder(folder):
+    """Run READ_ONLY_CHECK with ``folder`` read-only: by its mode bits for a normal user, and
+    for root (who ignores mode bits, as in CI) on a read-only bind mount in a private mount
+    namespace (``unshare -m``)."""
+    import subprocess
+    import sys
+
+    args = [sys.executable, "-c", READ_ONLY_CHECK, str(folder), json.dumps(PROBLEM)]
+    if os.geteuid() != 0:
+        folder.chmod(0o500)
+        try:
+            out = subprocess.run(args, capture_output=True, text=True)
+        finally:
+            folder.chmod(0o700)
+    else:
+        quoted = " ".join(f"'{a}'" for a in args)
+        script = (f"{{ mount --bind {folder} {folder} && mount -o remount,bind,ro {folder}; }} || "
+                  f"{{ echo 'no read-only bind mount' >&2; exit 4; }}; "
+                  f"if touch {folder}/probe 2>/dev/null; then echo 'the mount is writable' >&2; exit 3; fi; "
+                  f"exec {quoted}")
+        out = subprocess.run(["unshare", "-m", "sh", "-c", script], capture_output=True, text=True)
+    assert out.returncode == 0, f"the read-only check could not run: {out.stderr[-2000:]}"
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def test_read_only_cache_returns_the_solve_with_a_warning(tmp_path):
     """A solve whose cache folder is read-only is returned, with one CacheWriteWarning naming the folder."""
     folder = tmp_path / "ro"
     folder.mkdir()
-    folder.chmod(0o500)
-    try:
-        with pytest.warns(CacheWriteWarning, match=str(folder)):
-            ttr, hit = TTRProblem.from_config(PROBLEM).solve_cached(TTRCache(folder))
-    finally:
-        folder.chmod(0o700)
-    assert not hit and float(ttr(np.array([0.75, 0.0]))) == pytest.approx(0.5, abs=0.05)
+    result = _solve_into_read_only_folder(folder)
+    assert len(result["warnings"]) == 1
+    assert result["hit"] is False and result["phi"] == pytest.approx(0.5, abs=0.05)
+    assert list(folder.iterdir()) == []  # nothing was written, not even a temp file
 
 
 def test_unwritable_cache_path_returns_the_solve_with_a_warning(tmp_path):

@@ -114,11 +114,21 @@ def test_corrupted_cache_entry_is_recomputed(isolated_cache):
 
 
 def test_failed_solve_leaves_no_file(isolated_cache):
-    """A solve that raises writes nothing into the cache."""
-    problem = TTRProblem.from_config(with_field(("solver", "settings"), {"order": 7}))
-    with pytest.raises(ConfigError):
-        problem.solve_cached()
+    """A solve that raises part way (here, from its progress callback after 3 sweeps) writes nothing into the cache."""
+    problem = TTRProblem.from_config(CONFIG)  # a valid config: the failure comes from inside the solve
+    sweeps = []
+
+    def fail_after_three(*args, **kwargs):
+        sweeps.append(args)
+        if len(sweeps) == 3:
+            raise RuntimeError("the solve was interrupted")
+
+    with pytest.raises(RuntimeError, match="interrupted"):
+        problem.solve_cached(progress=fail_after_three)
+    assert len(sweeps) == 3  # the solve itself ran and was stopped mid-way
     assert not isolated_cache.exists() or not any(isolated_cache.iterdir())
+    _, hit = problem.solve_cached()  # and the next call solves it from scratch
+    assert not hit and len(list(isolated_cache.glob("*.npz"))) == 1
 
 
 def test_cli_solve_then_load(tmp_path, capsys):

@@ -9,6 +9,7 @@ hypothesis = pytest.importorskip("hypothesis")
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from ttr_core.cells import BIG  # noqa: E402
 from ttr_core.errors import TTRError  # noqa: E402
 from ttr_core.problem import TTRProblem  # noqa: E402
 
@@ -60,7 +61,12 @@ def test_any_config_solves_or_raises_a_project_error(config):
             ttr = problem.solve()
         except TTRError:
             return
-    assert np.isfinite(ttr.values[ttr.values < 1e5]).all()
+    values = ttr.values
+    assert not np.isnan(values).any()  # every cell is a time or +inf (unreachable), never NaN
+    assert not np.isneginf(values).any()
+    finite = values[np.isfinite(values)]
+    assert (finite >= -0.01).all()  # a time, up to the interpolation's rounding at the goal's edge
+    assert (finite < BIG / 2).all()  # never-reached cells are reported as inf, not as the solver's BIG
 
 
 STATES = st.one_of(

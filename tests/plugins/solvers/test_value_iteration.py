@@ -7,7 +7,7 @@ import pytest
 
 from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import (
-    dubins_disk_ttr,
+    dubins_errors,
     isotropic_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
@@ -34,14 +34,20 @@ def test_precomputed_and_streamed_stencils_agree():
     np.testing.assert_allclose(fast.values, slow.values, atol=1e-6)
 
 
-def test_dubins_matches_cs_paths():
-    """The Dubins car's phi matches the exact CS-path time far from the goal."""
-    grid = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (41, 41, 24), periodic=(2,))
-    phi = solve_quiet(DubinsCar(), grid, Ball((0.0, 0.0), 0.5, dims=(0, 1)), tol=1e-4)
-    s = grid.states()
-    mask = (np.abs(s[:, 0]) <= 3.5) & (np.abs(s[:, 1]) <= 3.5) & (np.hypot(s[:, 0], s[:, 1]) > 2.5)
-    rel = np.abs(phi.values.ravel()[mask] - dubins_disk_ttr(s[mask], 0.5)) / dubins_disk_ttr(s[mask], 0.5)
-    assert rel.mean() < 0.08
+def test_dubins_converges_to_the_cs_paths_from_above():
+    """Value iteration on the Dubins car converges to the exact CS-path time under refinement, from above.
+
+    Every state's error is an overestimate (a sampled control set and interpolation only
+    lose time), the mean error falls by at least 2x from 21^2 x 12 to 41^2 x 24 (measured:
+    14.2 % -> 4.9 %), and on the finer grid it is under half the 13.6 % by which a
+    turn-in-place model differs from the exact time.
+    """
+    coarse, fine = dubins_errors(lambda grid: solve_quiet(DubinsCar(), grid, Ball((0.0, 0.0), 0.5, dims=(0, 1)),
+                                                          tol=1e-4), [(21, 12), (41, 24)])
+    for rel, _ in (coarse, fine):
+        assert (rel > -1e-3).all()
+    assert np.abs(coarse[0]).mean() > 2.0 * np.abs(fine[0]).mean()
+    assert np.abs(fine[0]).mean() < 0.5 * np.abs(fine[1]).mean()
 
 
 def test_non_affine_model_uses_sampled_controls():

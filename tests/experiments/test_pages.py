@@ -1,0 +1,90 @@
+"""Every published table equals what its stored data give (ttr_experiments.pages)."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from ttr_experiments.figures import curves_markdown, summarize, summary_markdown
+from ttr_experiments.pages import blocks, main, pages, refresh_page, render, stale_blocks
+from ttr_experiments.store import read_results
+
+ROOT = Path(__file__).resolve().parents[2]
+RESULT_DIRS = sorted(p.parent for p in (ROOT / "results").glob("*/results.csv"))
+
+
+@pytest.mark.parametrize("out_dir", RESULT_DIRS, ids=lambda p: p.name)
+def test_stored_summary_equals_what_the_csv_gives(out_dir):
+    """results/<name>/summary.md (and curves.md where stored) is summarize() of results.csv, to the character."""
+    rows = read_results(out_dir)
+    assert (out_dir / "summary.md").read_text() == summary_markdown(summarize(rows))
+    if (out_dir / "curves.md").exists():
+        assert (out_dir / "curves.md").read_text() == curves_markdown(rows)
+
+
+def test_every_csv_group_is_in_the_summary_with_all_its_seeds():
+    """No (task, algorithm, reward) of results/paper/results.csv is missing from the page, and each shows every seed."""
+    rows = read_results(ROOT / "results" / "paper")
+    seeds = {}
+    for row in rows:
+        seeds.setdefault((row["task"], row["algorithm"], row["reward"]), set()).add(row["seed"])
+    page = (ROOT / "docs" / "results.md").read_text()
+    for (task, algorithm, reward), group in seeds.items():
+        assert f"| {task} | {algorithm} | {reward} | {len(group)} |" in page, (task, algorithm, reward)
+
+
+def test_no_page_holds_a_stale_generated_block():
+    """Every generated block of the README and docs/ equals its source (refresh: python -m ttr_experiments.pages)."""
+    found = {page.name: stale_blocks(page, ROOT) for page in pages(ROOT)}
+    assert not {name: stale for name, stale in found.items() if stale}
+    assert sum(len(blocks(page.read_text())) for page in pages(ROOT)) >= 3  # README, results, solvers at least
+
+
+def _page(tmp_path, body="old\n"):
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / "table.md").write_text("| a |\n| --- |\n| 1 |\n")
+    page = tmp_path / "page.md"
+    page.write_text(f"intro\n<!-- generated from results/table.md -->\n{body}<!-- end generated -->\noutro\n")
+    return page
+
+
+def test_refresh_rewrites_only_the_block_and_then_nothing_is_stale(tmp_path):
+    page = _page(tmp_path)
+    assert stale_blocks(page, tmp_path) == ["results/table.md"]
+    assert refresh_page(page, tmp_path) is True
+    assert page.read_text() == ("intro\n<!-- generated from results/table.md -->\n| a |\n| --- |\n| 1 |\n"
+                                "<!-- end generated -->\noutro\n")
+    assert stale_blocks(page, tmp_path) == []
+    assert refresh_page(page, tmp_path) is False
+
+
+def test_check_mode_exits_1_on_a_stale_page_and_writes_nothing(tmp_path, capsys):
+    page = _page(tmp_path)
+    (tmp_path / "docs").mkdir()
+    moved = tmp_path / "docs" / "page.md"
+    page.rename(moved)
+    before = moved.read_text()
+    assert main(["--check", str(tmp_path)]) == 1
+    assert "stale" in capsys.readouterr().err
+    assert moved.read_text() == before
+    assert main([str(tmp_path)]) == 0 and main(["--check", str(tmp_path)]) == 0
+
+
+def test_json_source_renders_its_table_command_and_date(tmp_path):
+    data = {"command": "python benchmarks/x.py", "date": "2026-12-18",
+            "table": {"columns": ["case", "time"], "rows": [["a", "1.0 s"]]},
+            "tables": {"other": {"columns": ["k"], "rows": [[2]]}}}
+    (tmp_path / "x.json").write_text(json.dumps(data))
+    text = render("x.json", tmp_path)
+    assert text.startswith("| case | time |\n| --- | --- |\n| a | 1.0 s |\n")
+    assert "`python benchmarks/x.py`" in text and "2026-12-18" in text
+    assert render("x.json#other", tmp_path).startswith("| k |\n| --- |\n| 2 |\n")
+    with pytest.raises(ValueError, match="tables.missing"):
+        render("x.json#missing", tmp_path)
+
+
+def test_bad_blocks_are_one_clear_error(tmp_path):
+    with pytest.raises(ValueError, match="no file"):
+        render("results/none.md", tmp_path)
+    with pytest.raises(ValueError, match="has no '<!-- end generated -->' line"):
+        blocks("<!-- generated from a.md -->\ntext\n", "p.md")
