@@ -32,3 +32,41 @@ def test_changelog_uses_the_four_sections_in_order():
     for release in releases:
         sections = re.findall(r"^### (.+)$", release, flags=re.M)
         assert sections == ["Breaking changes", "New features", "Bug fixes", "Deprecations"], release.splitlines()[0]
+
+
+def _claim(readme: str, name: str) -> str:
+    text = readme.split(f"<!-- claim:{name} -->", 1)[1].split("<!-- /claim -->", 1)[0]
+    return " ".join(text.split())
+
+
+def test_readme_claims_are_what_the_stored_results_give():
+    """The README's 'where it helps / where it does not' sentences, rebuilt from results/paper/results.csv."""
+    from ttr_experiments.figures import summarize
+    from ttr_experiments.store import read_results
+
+    rows = read_results(ROOT / "results" / "paper")
+    summary = {(s["task"], s["algorithm"], s["reward"]): s for s in summarize(rows)}
+    trap = {r: summary[("car_trap", "PPO", r)] for r in ("ttr_progress", "distance_progress", "ttr")}
+    last = {}
+    for row in rows:
+        if (row["task"], row["algorithm"], row["reward"]) == ("car_trap", "PPO", "ttr_progress"):
+            if row["seed"] not in last or row["step"] > last[row["seed"]]["step"]:
+                last[row["seed"]] = row
+    assert all(r["seeds"] == 3 for r in trap.values())
+    every = "in every seed" if all(r["success_rate"] == trap["ttr_progress"]["final_success"] for r in last.values()) \
+        else "on average"
+    steps = trap["ttr_progress"]["steps"] // 1000 * 1000 // 100_000 * 100
+    expected = (f"behind a U-shaped dead end (`car_trap`, {steps}k steps) `ttr_progress` ends at "
+                f"{trap['ttr_progress']['final_success']:.2f} success {every}, while `distance_progress` ends at "
+                f"{trap['distance_progress']['final_success']:.2f} and the paper's `ttr` form at "
+                f"{trap['ttr']['final_success']:.2f} success with {trap['ttr']['final_collision']:.2f} collisions")
+    readme = (ROOT / "README.md").read_text()
+    assert _claim(readme, "trap") == expected
+    car = {r: summary[("car", "PPO", r)] for r in ("ttr_progress", "distance_progress")}
+    wall = {r: summary[("car_blocked", "PPO", r)] for r in ("ttr_progress", "distance_progress")}
+    expected = (f"on the paper's open layout `distance_progress` reaches 90 % success at "
+                f"{car['distance_progress']['steps_to_90']:,} steps and `ttr_progress` at "
+                f"{car['ttr_progress']['steps_to_90']:,}, and behind a single wall with a gap `distance_progress` "
+                f"ends at {wall['distance_progress']['final_success']:.2f} against "
+                f"{wall['ttr_progress']['final_success']:.2f}")
+    assert _claim(readme, "open") == expected

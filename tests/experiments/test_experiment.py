@@ -240,3 +240,25 @@ def test_a_2d_ttr_has_no_slice_figure(tmp_path):
     })  # fmt: skip
     assert plot_ttr(config, "car", tmp_path / "ttr_car.png") is None
     assert not (tmp_path / "ttr_car.png").exists()
+
+
+def test_two_runs_of_the_same_config_give_the_same_csv(tmp_path):
+    """Seeded runs repeat on one machine: the same CSV (wall time aside) and the same visited states."""
+    import numpy as np
+
+    outputs = []
+    for name in ("a", "b"):
+        config = yaml.safe_load(open(SMOKE))
+        config["output"] = str(tmp_path / name)
+        config["rewards"] = {"ttr": config["rewards"]["ttr"]}
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(yaml.safe_dump(config))
+        done = _ttr("experiment", str(path), "--workers", "1")
+        assert done.returncode == 0, done.stderr
+        outputs.append(tmp_path / name)
+    a, b = ([{k: v for k, v in row.items() if k != "wall_s"} for row in csv.DictReader(open(out / "results.csv"))]
+            for out in outputs)
+    assert a == b and len(a) >= 3
+    assert len({row["mean_return"] for row in a}) > 1  # the compared numbers change as the policy learns
+    (sa,), (sb,) = (list((out / "states").glob("*.npz")) for out in outputs)
+    np.testing.assert_array_equal(np.load(sa)["states"], np.load(sb)["states"])

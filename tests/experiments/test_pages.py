@@ -88,3 +88,25 @@ def test_bad_blocks_are_one_clear_error(tmp_path):
         render("results/none.md", tmp_path)
     with pytest.raises(ValueError, match="has no '<!-- end generated -->' line"):
         blocks("<!-- generated from a.md -->\ntext\n", "p.md")
+
+
+def test_results_page_compute_times_are_the_csv_medians():
+    """docs/results.md's run times are the medians of results/paper/results.csv's wall_s (last evaluation of each run)."""
+    import re
+    from statistics import median
+
+    rows = read_results(ROOT / "results" / "paper")
+    last = {}
+    for row in rows:
+        key = (row["task"], row["reward"], row["algorithm"], row["seed"])
+        if key not in last or row["step"] > last[key]["step"]:
+            last[key] = row
+
+    def wall(algorithm, env):
+        return round(median(r["wall_s"] for (task, _, algo, _), r in last.items()
+                            if algo == algorithm and task.startswith(env) and r["step"] < 200_000))
+
+    page = (ROOT / "docs" / "results.md").read_text()
+    claim = re.search(r"<!-- claim:compute -->(.*?)<!-- /claim -->", page).group(1)
+    assert claim == (f"PPO on the batched car {wall('PPO', 'car')} s, TRPO {wall('TRPO', 'car')} s, "
+                     f"DDPG {wall('DDPG', 'car')} s, PPO on the pybullet quadrotor {wall('PPO', 'quad')} s")
