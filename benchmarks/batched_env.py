@@ -14,7 +14,9 @@ Goals (issue 13): wrapper overhead <= 10 % at 4096 envs; >= 1 M env steps/s at 4
 on the CPU for the bare car. Each rate is the best of ``--repeats`` timings; with
 ``--load N`` the whole table is repeated with N CPU-bound processes running.
 
-Run: python benchmarks/batched_env.py [--steps 50] [--torch] [--load 2]
+Stores the figures in ``results/bench/batched_env.json`` (:mod:`record`).
+
+Run: python benchmarks/batched_env.py [--steps 50] [--torch] [--load 2] [--no-save]
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import argparse
 import time
 from collections.abc import Callable
 
+import record
 import torch
 import yaml
 from wrapper_overhead import Load
@@ -69,9 +72,11 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> di
     return out
 
 
-def table(args: argparse.Namespace, label: str) -> None:
+def table(args: argparse.Namespace, label: str) -> list[dict]:
+    """Print one table of rates; returns its rows (device, envs, rates, overhead)."""
     devices = ["cpu"] + (["cuda"] if torch.cuda.is_available() else [])
     print(f"\n{label}: env steps/s (best of {args.repeats})")
+    found = []
     for device in devices:
         for n in (1, 1024, 4096):
             steps = max(args.steps, 2000 // n)
@@ -79,6 +84,20 @@ def table(args: argparse.Namespace, label: str) -> None:
             overhead = 100 * (r["rsl-rl VecEnv"] / r["rsl-rl + RslRlTTRReward"] - 1)
             cells = "  ".join(f"{name} {value:11,.0f}" for name, value in r.items())
             print(f"{device:>4} {n:>5} envs: {cells}  | TTR wrapper overhead {overhead:5.1f} %")
+            found.append({"device": device, "envs": n, "rates": r, "overhead_percent": overhead})
+    return found
+
+
+def rows_of(found: list[dict]) -> tuple[list[str], list[list]]:
+    """The docs' table: one row per device and env count, steps/s per stack, and the overheads."""
+    names = list(found[0]["rates"])
+    columns = ["device", "envs", *names, "RslRlTTRReward overhead", "VecTTRReward / bare"]
+    rows = []
+    for f in found:
+        bare = next(v for k, v in f["rates"].items() if k.startswith("bare"))
+        rows.append([f["device"], f"{f['envs']:,}", *(f"{f['rates'].get(n, float('nan')):,.0f}" for n in names),
+                     f"{f['overhead_percent']:.1f} %", f"{f['rates']['sb3 VecTTRReward'] / bare:.2f}x"])
+    return columns, rows
 
 
 def main() -> None:
@@ -87,13 +106,17 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--torch", action="store_true", help="also time the tensor-op backend on the CPU")
     parser.add_argument("--load", type=int, default=0, help="CPU-bound background processes for a second table")
+    record.add_arguments(parser, "batched_env")
     args = parser.parse_args()
     print(f"torch {torch.__version__}, {torch.get_num_threads()} threads; goals at 4096 envs on the CPU: bare "
           ">= 1,000,000 steps/s, TTR wrapper overhead <= 10 %")
-    table(args, "quiet")
+    figures = {"quiet": table(args, "quiet")}
+    tables = {"quiet": record.table(*rows_of(figures["quiet"]))}
     if args.load:
         with Load(args.load):  # the same background load as benchmarks/wrapper_overhead.py
-            table(args, f"busy ({args.load} CPU-bound processes)")
+            figures["busy"] = table(args, f"busy ({args.load} CPU-bound processes)")
+        tables["busy"] = record.table(*rows_of(figures["busy"]))
+    record.save(args, "batched_env", figures, tables)
 
 
 if __name__ == "__main__":

@@ -5,11 +5,14 @@ Problem: Dubins car, v = 1, |omega| <= 1, goal the disk of radius 0.5 at the ori
 against the exact CS-path reference (tests/references.py) on interior cells:
 |x|, |y| <= 3.5 and more than 2.5 m from the goal.
 
-With the ``bench`` extra installed (hj-reachability, jax), hj_reachability solves
-the same problem in the same run (a backward reachable tube, then the first time
-the value is <= 0); otherwise the figures measured for the issue are printed.
+With ``--hj`` and the ``bench`` extra installed (hj-reachability, jax), hj_reachability
+solves the same problem in the same run (a backward reachable tube, then the first time
+the value is <= 0), and the ratios are taken against it; without it there is no baseline
+and no ratio is printed.
 
-Run: python benchmarks/solvers.py [--scaling] [--big] [--quad] [--quad-points 41] [--hj]
+Stores the figures and tables in ``results/bench/solvers.json`` (:mod:`record`).
+
+Run: python benchmarks/solvers.py [--scaling] [--big] [--quad] [--quad-points 41] [--hj] [--no-save]
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import record
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -31,9 +35,6 @@ from ttr_core.errors import NotConvergedWarning  # noqa: E402
 from ttr_core.registry import get_registry  # noqa: E402
 from ttr_plugins.models.dubins import DubinsCar  # noqa: E402
 from ttr_plugins.models.quadrotor import PlanarQuadrotor  # noqa: E402
-
-HJ_ISSUE_FIGURES = {"hj_reachability low accuracy": (29.0, 8.2), "hj_reachability very high accuracy": (102.0, 1.35)}
-"""Peer figures from the issue (2-core machine, same problem): seconds, mean % error."""
 
 GOAL = Ball((0.0, 0.0), 0.5, dims=(0, 1))
 REPEAT = 3
@@ -118,7 +119,7 @@ def run_hj_reachability(shape: tuple[int, int, int], accuracy: str, horizon: flo
             "ns_per_cell_pass": 1e9 * elapsed / (steps * ours.size), "mean": mean, "max": worst, "converged": True}
 
 
-def quadrotor(points: int) -> None:
+def quadrotor(points: int) -> dict:
     """The paper's decomposed planar quadrotor: two 4-D subsystems at ``points`` per axis."""
     quad = PlanarQuadrotor()
     grid = Grid((0.0, -3.0, 0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, 10.0, 3.0, np.pi / 2, 6.0), (points,) * 6)
@@ -131,7 +132,10 @@ def quadrotor(points: int) -> None:
     print(f"\ndecomposed planar quadrotor, 2 subsystems of {points}^4 = {points**4:,} cells, semi_lagrangian "
           f"(bang-bang thrust corners): {elapsed:.1f} s, sweeps {sweeps}; goal <= 10 s, the paper: 90 s "
           f"(ratio to the paper {elapsed / 90:.2f}x)")
-    print(f"  phi at the start-area centre (x=3, z=3, at rest): {float(phi(np.array([3.0, 0, 3.0, 0, 0, 0]))):.3f} s")
+    start_phi = float(phi(np.array([3.0, 0, 3.0, 0, 0, 0])))
+    print(f"  phi at the start-area centre (x=3, z=3, at rest): {start_phi:.3f} s")
+    return {"points": points, "cells_per_subsystem": points**4, "seconds": elapsed, "sweeps": sweeps,
+            "phi_start": start_phi}
 
 
 def main() -> None:
@@ -141,6 +145,7 @@ def main() -> None:
     parser.add_argument("--quad", action="store_true", help="the decomposed quadrotor")
     parser.add_argument("--quad-points", type=int, default=41)
     parser.add_argument("--hj", action="store_true", help="also run hj_reachability (needs the bench extra)")
+    record.add_arguments(parser, "solvers")
     args = parser.parse_args()
     for solver in ("lax_friedrichs", "semi_lagrangian"):
         run("warm-up", solver, (21, 21, 16))  # compile the numba kernels outside the timings
@@ -171,24 +176,49 @@ def main() -> None:
     for r in rows + hj_rows:
         print(f"{r['label']:>32} {'x'.join(map(str, r['shape'])):>12} {r['seconds']:>8.2f} {r['passes']:>6} "
               f"{r['ns_per_cell_pass']:>12.1f} {r['mean']:>7.2f} {r['max']:>7.2f} {r['converged']}")
-    peers = {r["label"]: (r["seconds"], r["mean"]) for r in hj_rows} or HJ_ISSUE_FIGURES
-    source = "measured in this run" if hj_rows else "figures from the issue, same problem, 2 cores"
-    print(f"\nbaseline ({source}):")
-    for label, (sec, err) in peers.items():
-        print(f"  {label:>36}: {sec:7.2f} s, mean error {err:.2f} %")
-    best_sec, best_err = list(peers.values())[-1]
-    print("ratios against the most accurate baseline (time ratio < 1 is faster, error ratio < 1 is more accurate):")
     main_rows = [r for r in rows if r["shape"] == shape]
-    for r in main_rows:
-        print(f"  {r['label']:>32}: time {r['seconds'] / best_sec:6.3f}x, error {r['mean'] / best_err:5.2f}x")
+    tables = {"dubins": record.table(
+        ["solver", "grid", "time", "passes", "ns / cell / pass", "mean error", "max error", "converged"],
+        [[r["label"] + (" (baseline)" if r in hj_rows else ""), "x".join(map(str, r["shape"])), f"{r['seconds']:.2f} s",
+          r["passes"], f"{r['ns_per_cell_pass']:.1f}", f"{r['mean']:.2f} %", f"{r['max']:.2f} %",
+          "yes" if r["converged"] else "no (cap)"] for r in main_rows + hj_rows])}
+    if hj_rows:
+        best = hj_rows[-1]
+        print(f"\nbaseline, measured in this run: {best['label']} {best['seconds']:.2f} s, mean error {best['mean']:.2f} %")
+        print("ratios against it (time ratio < 1 is faster, error ratio < 1 is more accurate):")
+        ratio_rows = []
+        for r in main_rows:
+            print(f"  {r['label']:>32}: time {r['seconds'] / best['seconds']:6.3f}x, error {r['mean'] / best['mean']:5.2f}x")
+            ratio_rows.append([r["label"], f"{r['seconds'] / best['seconds']:.3f}x", f"{best['seconds'] / r['seconds']:.0f}x",
+                               f"{r['mean'] / best['mean']:.2f}x"])
+        tables["ratios"] = record.table([f"solver (against {best['label']}, same run)", "time ratio", "speed-up",
+                                         "error ratio"], ratio_rows)
+    else:
+        print("\nno baseline in this run: pass --hj with the bench extra installed (pip install -e '.[bench]')")
     first = min((r for r in main_rows if "euler" in r["label"]), key=lambda r: r["seconds"])
     accurate = min((r for r in main_rows if r["mean"] < 1.35), key=lambda r: r["seconds"])
     print(f"goals: first order <= 0.5 s: {first['label']} {first['seconds']:.2f} s "
           f"({'met' if first['seconds'] <= 0.5 else 'NOT met'}); accurate variant <= 2 s with mean error < 1.35 % "
           f"(stretch 1 %): {accurate['label']} {accurate['seconds']:.2f} s at {accurate['mean']:.2f} % "
           f"({'met' if accurate['seconds'] <= 2 else 'NOT met'}{', stretch met' if accurate['mean'] < 1 else ''})")
-    if args.quad:
-        quadrotor(args.quad_points)
+    goals = [["first order <= 0.5 s", f"{first['label']}: {first['seconds']:.2f} s at {first['mean']:.2f} %",
+              "met" if first["seconds"] <= 0.5 else "NOT met"],
+             ["accurate variant <= 2 s, mean error < 1.35 % (stretch 1 %)",
+              f"{accurate['label']}: {accurate['seconds']:.2f} s at {accurate['mean']:.2f} %",
+              ("met" if accurate["seconds"] <= 2 else "NOT met") + (", stretch met" if accurate["mean"] < 1 else "")]]
+    scaling = [r for r in rows if r["shape"] != shape]
+    if scaling:
+        tables["scaling"] = record.table(
+            ["grid", "cells", "time", "sweeps", "ns / cell / pass", "mean error"],
+            [["x".join(map(str, r["shape"])), f"{int(np.prod(r['shape'])):,}", f"{r['seconds']:.2f} s", r["passes"],
+              f"{r['ns_per_cell_pass']:.1f}", f"{r['mean']:.2f} %"] for r in scaling])
+    quad = quadrotor(args.quad_points) if args.quad else None
+    if quad:
+        goals.append([f"decomposed quadrotor, 2 x {quad['points']}^4, <= 10 s (the paper: 90 s)",
+                      f"{quad['seconds']:.1f} s, sweeps {quad['sweeps']}", "met" if quad["seconds"] <= 10 else "NOT met"])
+    tables["goals"] = record.table(["goal", "measured", "verdict"], goals)
+    record.save(args, "solvers", {"dubins": main_rows, "baseline": hj_rows, "scaling": scaling, "quadrotor": quad},
+                tables)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,9 @@ processes that the benchmark starts itself (a learner keeps the cores busy durin
 training). torch is imported first, as in a training script. Then the batched numpy lookup
 on a 3-D grid, quiet and under load.
 
-Run: python benchmarks/wrapper_overhead.py [--load 2] [--steps 3000] [--quick]
+Stores the figures in ``results/bench/wrapper_overhead.json`` (:mod:`record`).
+
+Run: python benchmarks/wrapper_overhead.py [--load 2] [--steps 3000] [--quick] [--no-save]
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from typing import Any
 
 import numba
 import numpy as np
+import record
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -229,6 +232,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=3000, help="steps per cell and env: 15 alternating blocks of steps/5")
     parser.add_argument("--lookup-states", type=int, default=5_000_000)
     parser.add_argument("--quick", action="store_true", help="three cells only (a smoke run)")
+    record.add_arguments(parser, "wrapper_overhead")
     args = parser.parse_args()
 
     results = {"quiet": matrix(args.steps, args.quick)}
@@ -241,7 +245,7 @@ def main() -> None:
           "thread's CPU time, without the time the scheduler gave the background processes)")
     print(f"{'state':>10} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>8} {'%':>4} {'cpu':>5} | "
           f"{'busy raw':>8} {'overhead':>8} {'%':>4} {'cpu':>5}")
-    worst, floor = {}, {}
+    worst, floor, cell_rows = {}, {}, []
     for quiet, loaded in zip(results["quiet"], results[f"load {args.load}"], strict=True):
         state, events, transform, raw_q, over_q, cpu_q = quiet
         raw_l, over_l, cpu_l = loaded[3:]
@@ -252,6 +256,8 @@ def main() -> None:
             worst["busy"] = max(worst.get("busy", 0.0), over_l)
         print(f"{state:>10} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:8.1f} {100 * over_q / raw_q:3.0f}% "
               f"{cpu_q:5.1f} | {raw_l:8.1f} {over_l:8.1f} {100 * over_l / raw_l:3.0f}% {cpu_l:5.1f}")
+        cell_rows.append([state, events, transform, f"{raw_q:.1f}", f"{over_q:.1f} ({100 * over_q / raw_q:.0f} %)",
+                          f"{cpu_q:.1f}", f"{raw_l:.1f}", f"{over_l:.1f} ({100 * over_l / raw_l:.0f} %)", f"{cpu_l:.1f}"])
     print(f"worst overhead: quiet {worst['quiet']:.1f} us, busy {worst['busy']:.1f} us "
           f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell); "
           f"the floor: quiet {floor['quiet']:.1f} us, busy {floor['busy']:.1f} us")
@@ -286,6 +292,30 @@ def main() -> None:
                         ("general", "general kernel, serial (the baseline)")):
         print(f"  {label:>38}: quiet {quiet[name]:5.1f}, busy {busy[name]:5.1f}")
     print(f"one state per call (evaluate_one): quiet {quiet['one_us']:.1f} us, busy {busy['one_us']:.1f} us")
+    floor_row = next(r for r in cell_rows if r[0] == "floor")
+    median_quiet = statistics.median(q[4] for q in results["quiet"] if q[0] != "floor")
+    median_busy_cpu = statistics.median(q[5] for q in results[f"load {args.load}"] if q[0] != "floor")
+    tables = {
+        "cells": record.table(["state", "events", "transform", "quiet raw us", "quiet overhead us", "quiet cpu us",
+                               f"busy ({args.load}) raw us", "busy overhead us", "busy cpu us"], cell_rows),
+        "summary": record.table(["figure", "quiet", f"busy ({args.load} CPU-bound processes)"], [
+            ["floor (hand-written wrapper, the baseline), overhead us", floor_row[4], floor_row[7]],
+            ["median cell, overhead us", f"{median_quiet:.1f}",
+             f"{statistics.median(q[4] for q in results[f'load {args.load}'] if q[0] != 'floor'):.1f}"],
+            ["median cell, overhead in thread CPU time us",
+             f"{statistics.median(q[5] for q in results['quiet'] if q[0] != 'floor'):.1f}", f"{median_busy_cpu:.1f}"],
+            ["worst cell, overhead us", f"{worst['quiet']:.1f}", f"{worst['busy']:.1f}"],
+            ["TTRRewardVector, 64 envs, overhead per env step us",
+             f"{statistics.median(overheads):.1f} (raw {statistics.median(raws):.1f})", ""],
+            ["batched lookup, default kernel, M states/s", f"{quiet['batched']:.1f}", f"{busy['batched']:.1f}"],
+            ["batched lookup, serial kernel (one thread), M states/s", f"{quiet['serial']:.1f}", f"{busy['serial']:.1f}"],
+            ["batched lookup, general kernel (the baseline), M states/s", f"{quiet['general']:.1f}",
+             f"{busy['general']:.1f}"],
+            ["one state per call (evaluate_one) us", f"{quiet['one_us']:.1f}", f"{busy['one_us']:.1f}"],
+        ]),
+    }
+    record.save(args, "wrapper_overhead", {"cells": results, "vector": {"raw_us": raws, "overhead_us": overheads},
+                                           "lookup": {"quiet": quiet, "busy": busy}}, tables)
 
 
 if __name__ == "__main__":

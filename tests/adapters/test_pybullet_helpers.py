@@ -52,7 +52,6 @@ def test_lidar_measures_from_the_origin_and_ignores_the_robot(client):
     ranges = lidar(client, [0, 0, 0], rays, min_range=0.4, max_range=6.0)
     assert ranges[0] == pytest.approx(2.0, abs=1e-6)
     np.testing.assert_allclose(ranges[1:], 6.0)
-    assert robot >= 0
 
 
 def test_planar_ray_directions_are_unit_and_in_plane():

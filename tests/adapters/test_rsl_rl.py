@@ -132,15 +132,24 @@ def test_a_state_the_env_cannot_give_is_refused_at_construction(state, match):
 
 
 def test_terminal_state_from_extras_serves_as_the_state_source():
-    """state {source: info, key: terminal_state} reads the env's post-step states; reward parts stay finite."""
+    """state {source: info, key: terminal_state} reads the env's post-step states, and the rewards are the
+    progress transform of those states' phi."""
     import yaml
 
     config = yaml.safe_load(open(CONFIG))
     config["state"] = {"source": "info", "key": "terminal_state"}
     env = RslRlTTRReward(_car(3), config)
-    _, rewards, _, extras = env.step(torch.ones(3, 2))
+    _, first, _, before = env.step(torch.ones(3, 2))
+    _, rewards, dones, extras = env.step(torch.ones(3, 2))
     phi = env.reward_fn.ttr.evaluate(extras["terminal_state"].numpy())[0]
     np.testing.assert_allclose(extras["ttr"].numpy(), phi, rtol=1e-5)
+    assert torch.isfinite(first).all() and torch.isfinite(rewards).all()
+    assert not dones.any() and not extras["collision"].any()
+    # the progress transform of examples/car_rsl_rl.yaml: r_env + scale (phi(s) - phi(s')), on the states read
+    scale = config["transform"]["params"]["scale"]
+    expected = extras["reward_original"] + scale * (before["ttr"] - extras["ttr"])
+    torch.testing.assert_close(rewards, expected.to(rewards.dtype), rtol=1e-5, atol=1e-4)  # float32 rewards
+    assert (rewards > 0).all()  # full speed ahead from the start area gains time-to-reach in these three envs
 
 
 def test_on_policy_runner_trains_and_tensorboard_shows_the_ttr_terms(tmp_path):

@@ -188,8 +188,10 @@ def test_ttr_controller_reaches_the_car_goal_in_most_episodes(car):
     assert rate >= 0.8
 
 
-def test_ttr_controller_reaches_the_quad_goal_in_some_episodes(quad):
-    """Greedy descent of the decomposed quadrotor TTR over thrust pairs reaches S_g in some of 10 seeds."""
+def test_ttr_controller_reaches_the_quad_goal_where_distance_descent_never_does(quad):
+    """Greedy descent of the decomposed quadrotor TTR over thrust pairs reaches S_g in at least 30 % of 20 seeds
+    (measured: 40 %), and the same controller descending the distance to the goal's centre, with or without a
+    speed penalty, in none: the TTR carries the dynamics (brake before the goal) that the distance lacks."""
     base = quad.unwrapped
     phi = TTRProblem.from_config(base.ttr_config()).solve()
     model, top = base.model, base.model.max_thrust
@@ -200,6 +202,11 @@ def test_ttr_controller_reaches_the_quad_goal_in_some_episodes(quad):
         return s
 
     candidates = [np.array([a, b]) for a in (0, top / 2, top) for b in (0, top / 2, top)]
-    rate = _greedy_success(quad, phi, candidates, predict, range(10), 120)
-    print(f"quadrotor TTR-controller success rate: {rate:.2f}")
-    assert rate >= 0.1
+    rate = _greedy_success(quad, phi, candidates, predict, range(20), 120)
+    goal = (np.asarray(base.goal_lower) + np.asarray(base.goal_upper)) / 2  # (x, z, psi)
+    distance = [lambda s: float(np.hypot(s[0] - goal[0], s[2] - goal[1])),
+                lambda s: float(np.hypot(s[0] - goal[0], s[2] - goal[1]) + 0.5 * np.hypot(s[1], s[3]))]
+    baseline = max(_greedy_success(quad, d, candidates, predict, range(20), 120) for d in distance)
+    print(f"quadrotor greedy success: TTR {rate:.2f}, distance {baseline:.2f}")
+    assert rate >= 0.3
+    assert rate >= baseline + 0.3

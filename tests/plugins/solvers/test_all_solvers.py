@@ -19,12 +19,12 @@ from ttr_core.registry import get_registry
 from ttr_core.sets import Ball, Box
 from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
 
-# name -> (registered solver, settings, mean excess allowed behind the wall)
+# name -> (registered solver, settings)
 SOLVERS = {
-    "lax_friedrichs-1": ("lax_friedrichs", {"order": 1}, 0.12),
-    "lax_friedrichs-2": ("lax_friedrichs", {"order": 2}, 0.08),
-    "semi_lagrangian": ("semi_lagrangian", {}, 0.05),
-    "value_iteration": ("value_iteration", {}, 0.08),
+    "lax_friedrichs-1": ("lax_friedrichs", {"order": 1}),
+    "lax_friedrichs-2": ("lax_friedrichs", {"order": 2}),
+    "semi_lagrangian": ("semi_lagrangian", {}),
+    "value_iteration": ("value_iteration", {}),
 }
 # name -> mean-error bound of isotropic motion at (2-D, 41^2) and (3-D, 21^3); max error < 4x it
 ISOTROPIC_TOL = {
@@ -44,7 +44,7 @@ def ball_samples(name, dim):
 
 def solve(name, *args, **extra):
     """Solve with the named configuration; returns ``(phi, converged)``."""
-    solver, settings, _ = SOLVERS[name]
+    solver, settings = SOLVERS[name]
     if solver not in get_registry().entries["solver"]:
         pytest.skip(f"{solver} is not installed (its extra is missing)")
     with warnings.catch_warnings(record=True) as caught:
@@ -77,19 +77,24 @@ def test_error_shrinks_under_refinement(name):
 
 @pytest.mark.parametrize("name", SOLVERS)
 def test_box_obstacle_goes_around(name):
-    """Behind a wall, phi is the shortest path around its corners (never below it, a little above),
-    inf inside it, and the solve converges."""
-    grid = Grid((-1.0, -1.0), (1.0, 1.0), (81, 81))
+    """Behind a wall, phi is the shortest path around its corners: never below it, above it by an excess that
+    halves with the grid spacing (first order; measured 41^2 -> 81^2: 1.9x to 2.1x) and that is a small part of
+    the detour itself; inf inside the wall; and the solve converges."""
     wall = Box(WALL_LOWER, WALL_UPPER)
-    extra = ball_samples(name, 2)
-    phi, converged = solve(name, Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, **extra)
-    assert converged
-    s = grid.states()
-    behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
-    got, exact = phi.values.ravel()[behind], wall_detour_ttr(s[behind])
-    assert (got >= exact - 0.01).all()  # no leak through the wall
-    assert (got - exact).mean() < SOLVERS[name][2]
-    assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
+    excess = []
+    for n in (41, 81):
+        grid = Grid((-1.0, -1.0), (1.0, 1.0), (n, n))
+        phi, converged = solve(name, Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, **ball_samples(name, 2))
+        assert converged
+        s = grid.states()
+        behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
+        got, exact = phi.values.ravel()[behind], wall_detour_ttr(s[behind])
+        assert (got >= exact - 0.01).all()  # no leak through the wall
+        assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
+        excess.append((got - exact).mean())
+    detour = (exact - (np.hypot(s[behind, 0], s[behind, 1]) - 0.2)).mean()  # the wall's cost: 0.39 s
+    assert excess[0] > 1.6 * excess[1]
+    assert excess[1] < 0.35 * detour
 
 
 @pytest.mark.parametrize("name", ["lax_friedrichs-2", "semi_lagrangian", "value_iteration"])
