@@ -11,7 +11,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[all]"
 	touch $(STAMP)
 
-.PHONY: setup demo test test-all docs experiment bench clean clean-jit
+.PHONY: setup demo test test-all docs docs-check experiment bench clean clean-jit
 setup: $(STAMP)
 
 # the main job, short: solve the trap layout's TTR, train PPO with the TTR and the distance reward, compare
@@ -22,7 +22,7 @@ demo: $(STAMP)
 
 # TTR_NO_SKIPS=1: a skipped test fails the run (tests/conftest.py), so a missing extra cannot pass untested
 test: $(STAMP)
-	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not slow" -n 2
+	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not slow and not browser" -n 2
 	$(VENV)/bin/lint-imports
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 
@@ -31,9 +31,17 @@ docs: $(STAMP)
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict
 
 test-all: $(STAMP)
-	TTR_NO_SKIPS=1 $(PY) -m pytest -n 2
+	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not browser" -n 2
 	$(VENV)/bin/lint-imports
+	$(MAKE) docs-check
+
+# the docs site in headless Chromium, offline: math, images, links, search (tests/docs/test_site_in_browser.py);
+# needs Debian's chromium and chromium-driver (.ci/run installs them)
+docs-check: $(STAMP)
+	@command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
+		{ echo "make docs-check needs Debian's chromium and chromium-driver: apt-get install -y chromium chromium-driver"; exit 1; }
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
+	TTR_SITE_DIR=out/site TTR_NO_SKIPS=1 $(PY) -m pytest -m browser -p no:xdist tests/docs
 
 # the paper's experiments (hours; resumable: run it again to continue)
 experiment: $(STAMP)
@@ -43,6 +51,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/solvers.py --scaling --quad
 	$(PY) benchmarks/wrapper_overhead.py
 	$(PY) benchmarks/envs.py
+	$(PY) benchmarks/batched_env.py --load 2
 
 clean:
 	rm -rf $(VENV) out

@@ -2,17 +2,17 @@
 # (warnings are errors); .ci/run checks it through `make test`.
 site_name: ttr-shaping
 site_description: Time-to-reach rewards for reinforcement learning, from a robot's approximate dynamics.
-repo_url: https://example.invalid/ttr-shaping
-edit_uri: ""
 docs_dir: docs
 site_dir: out/site
 theme:
   name: material
   features: [navigation.sections, navigation.top, content.code.copy, search.highlight]
   palette: {primary: indigo}
+  font: false   # system fonts: the site loads nothing from outside (no Google Fonts offline)
 hooks:
   - docs/_hooks/repo_links.py
   - docs/_hooks/api_pages.py
+  - docs/_hooks/math.py
 exclude_docs: |
   _hooks/
 plugins:
@@ -38,10 +38,8 @@ markdown_extensions:
   - toc: {permalink: true}
   - pymdownx.superfences
   - pymdownx.highlight
-  - pymdownx.arithmatex: {generic: true}
+  - pymdownx.arithmatex: {generic: true}   # TeX to MathML at build time: docs/_hooks/math.py
   - pymdownx.snippets: {base_path: ["."], check_paths: true}
-extra_javascript:
-  - https://unpkg.com/mathjax@3/es5/tex-mml-chtml.js
 validation:
   omitted_files: warn
   absolute_links: warn

@@ -295,7 +295,12 @@ def main() -> None:
     floor_row = next(r for r in cell_rows if r[0] == "floor")
     median_quiet = statistics.median(q[4] for q in results["quiet"] if q[0] != "floor")
     median_busy_cpu = statistics.median(q[5] for q in results[f"load {args.load}"] if q[0] != "floor")
+    by_transform = [r for r in cell_rows if r[0] == "floor" or (r[0], r[1]) == ("obs", "info")]
     tables = {
+        "transforms": record.table(["transform (obs state, info events)", "quiet overhead us", "busy overhead us",
+                                    "busy cpu us"],
+                                   [["floor (the baseline)" if r[0] == "floor" else f"`{r[2]}`", r[4], r[7], r[8]]
+                                    for r in by_transform]),
         "cells": record.table(["state", "events", "transform", "quiet raw us", "quiet overhead us", "quiet cpu us",
                                f"busy ({args.load}) raw us", "busy overhead us", "busy cpu us"], cell_rows),
         "summary": record.table(["figure", "quiet", f"busy ({args.load} CPU-bound processes)"], [

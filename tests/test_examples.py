@@ -59,17 +59,25 @@ def test_decomposition_example_is_a_lower_bound_with_the_closed_forms():
     assert result["decomposed vs Chebyshev (mean abs error, s)"] < 0.01
     assert result["decomposed - full (max, s; <= 0 is a lower bound)"] < 0.02
     assert abs(result["decomposed / full on the diagonal"] - 2**-0.5) < 0.03
+    page = (ROOT / "docs" / "tutorials" / "decomposition.md").read_text()  # the tutorial's table is this run
+    assert f"mean error {result['full vs Euclidean (mean abs error, s)']:.3f} s" in page
+    assert f"mean error {result['decomposed vs Chebyshev (mean abs error, s)']:.3f} s" in page
+    assert f"| {result['decomposed / full on the diagonal']:.3f} |" in page
 
 
 def test_choose_solver_example_reports_every_solver_and_the_errors_shrink():
-    """Tutorial 6: each solver's error against |s| - 0.2 is small and shrinks from the coarse to the fine grid."""
-    rows = load("choose_solver").main(shapes=(21, 41))
+    """Tutorial 6: each solver's error against |s| - 0.2 shrinks from the coarse to the fine grid, and the
+    tutorial's table holds exactly the errors the example computes."""
+    rows = load("choose_solver").main(shapes=(41, 81))
     by_solver = {}
     for solver, shape, _, mean, _ in rows:
         by_solver.setdefault(solver, {})[shape] = mean
-    assert {"semi_lagrangian", "lax_friedrichs"} <= set(by_solver)
+    assert set(by_solver) == {"semi_lagrangian", "lax_friedrichs", "value_iteration"}
     for errors in by_solver.values():
-        assert errors[41] < errors[21] < 0.1
+        assert errors[81] < errors[41] < 0.1
+    page = (ROOT / "docs" / "tutorials" / "solvers-and-grids.md").read_text()
+    for solver, shape, _, mean, worst in rows:
+        assert f"| {solver} | {shape} x {shape} | {mean:.4f} | {worst:.4f} |" in page, (solver, shape)
 
 
 def test_sb3_script_example_trains_and_logs_ttr_terms(monkeypatch):
@@ -83,3 +91,16 @@ def test_sb3_script_example_trains_and_logs_ttr_terms(monkeypatch):
     assert isinstance(model.get_env().venv, VecTTRReward)  # VecNormalize outside the reward, as it must be
     rewards = model.rollout_buffer.rewards  # normalized shaped rewards: not the sparse reward's zeros
     assert np.count_nonzero(rewards) > 0.5 * rewards.size
+
+
+def test_landing_page_example_runs_and_its_figure_is_the_stored_demo(monkeypatch):
+    """docs/index.md's first example runs as written (with a shorter budget), and its picture is results/demo's."""
+    monkeypatch.chdir(ROOT)
+    page = (ROOT / "docs" / "index.md").read_text()
+    code = page.split("```python\n", 1)[1].split("```", 1)[0]
+    assert "PPO(\"MlpPolicy\", env).learn(20_000)" in code
+    namespace = {}
+    exec(compile(code.replace("learn(20_000)", "learn(256)"), "docs/index.md", "exec"), namespace)
+    assert namespace["env"].get_wrapper_attr("ttr") is not None
+    picture = (ROOT / "docs" / "images" / "demo_learning_curves.png").read_bytes()
+    assert picture == (ROOT / "results" / "demo" / "learning_curves.png").read_bytes()

@@ -17,27 +17,20 @@ import pytest
 torch = pytest.importorskip("torch")
 pytest.importorskip("rsl_rl")
 
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
 from rsl_rl.runners import OnPolicyRunner  # noqa: E402
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
 from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
 from ttr_plugins.envs.car_layout import BODY_RADIUS, car_ttr_config  # noqa: E402
 
-ENVS, ITERATIONS, WINDOW = 256, 40, 10
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+from rsl_rl_car import EpisodeOutcomes, train_cfg  # noqa: E402
+
+ENVS, ITERATIONS, WINDOW, STEPS_PER_ENV = 256, 40, 10, 24
 TARGET = {"target": [4.0, 4.0, 0.75], "weights": [1, 1, 1], "angle_dims": [2]}
-
-
-def runner_config() -> dict:
-    """examples/rsl_rl_car.py's runner config (rsl-rl-lib 5.5+ keys)."""
-    model = {"class_name": "MLPModel", "hidden_dims": [128, 128], "activation": "elu", "obs_normalization": True}
-    return {
-        "num_steps_per_env": 24, "save_interval": 1000,
-        "obs_groups": {"actor": ["policy"], "critic": ["policy"]},
-        "actor": {**model, "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": 0.6}},
-        "critic": model,
-        "algorithm": {"class_name": "PPO", "learning_rate": 1e-3, "num_learning_epochs": 5, "num_mini_batches": 4,
-                      "gamma": 0.99, "lam": 0.95, "entropy_coef": 0.005, "desired_kl": 0.01},
-    }  # fmt: skip
 
 
 def success_share(transform: dict, seed: int = 0) -> float:
@@ -49,22 +42,12 @@ def success_share(transform: dict, seed: int = 0) -> float:
                    "collision_detection": {"source": "info", "key": "collision"}, "transform": transform})
     torch.manual_seed(seed)
     env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=ENVS, layout="trap"), seed=seed), config)
-    counts = {"ended": 0, "goal": 0, "iteration_steps": 0}
-    step = env.step
-
-    def counting_step(actions):
-        obs, rewards, dones, extras = step(actions)
-        counts["iteration_steps"] += 1
-        if counts["iteration_steps"] > (ITERATIONS - WINDOW) * 24:
-            ended = dones.bool()
-            counts["ended"] += int(ended.sum())
-            counts["goal"] += int((extras["is_success"].bool() & ended).sum())
-        return obs, rewards, dones, extras
-
-    env.step = counting_step
-    OnPolicyRunner(env, runner_config(), log_dir=None, device="cpu").learn(ITERATIONS, init_at_random_ep_len=True)
-    assert counts["ended"] > 100  # the window saw enough episodes to measure a share
-    return counts["goal"] / counts["ended"]
+    outcomes = EpisodeOutcomes(env, STEPS_PER_ENV)
+    runner_config = dict(train_cfg(STEPS_PER_ENV), save_interval=1000)
+    OnPolicyRunner(env, runner_config, log_dir=None, device="cpu").learn(ITERATIONS, init_at_random_ep_len=True)
+    ended, goal = sum(outcomes.ended[-WINDOW:]), sum(outcomes.goal[-WINDOW:])
+    assert len(outcomes.ended) == ITERATIONS and ended > 100  # the window saw enough episodes to measure a share
+    return goal / ended
 
 
 def test_ttr_progress_learns_the_trap_where_distance_progress_does_not():

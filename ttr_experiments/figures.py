@@ -6,7 +6,8 @@
 * ``visits_<task>_<algorithm>.png`` (Fig. 5): where training went, per reward and window of
   steps: a heatmap of the visited positions and the log-density of the angle.
 * ``summary.md``: steps to 90 % success and final success per (task, algorithm, reward).
-* ``curves.md``: the success rate at every evaluation, one column per (task, algorithm, reward).
+* ``curves.md`` and ``lengths.md``: the success rate and the mean episode length at every
+  evaluation, one column per (task, algorithm, reward).
 """
 
 from __future__ import annotations
@@ -33,11 +34,11 @@ def _pyplot() -> Any:
     return plt
 
 
-def curves(rows: list[dict]) -> dict[tuple[str, str, str], dict[int, list[float]]]:
-    """``(task, algorithm, reward) -> {step: [success per seed]}``."""
+def curves(rows: list[dict], column: str = "success_rate") -> dict[tuple[str, str, str], dict[int, list[float]]]:
+    """``(task, algorithm, reward) -> {step: [column per seed]}`` (the success rate by default)."""
     table: dict[tuple[str, str, str], dict[int, list[float]]] = defaultdict(lambda: defaultdict(list))
     for row in rows:
-        table[(row["task"], row["algorithm"], row["reward"])][row["step"]].append(row["success_rate"])
+        table[(row["task"], row["algorithm"], row["reward"])][row["step"]].append(row[column])
     return table
 
 
@@ -86,17 +87,18 @@ def summary_markdown(summary: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def curves_markdown(rows: list[dict]) -> str:
+def curves_markdown(rows: list[dict], column: str = "success_rate", digits: int = 2) -> str:
     """The learning curves as a Markdown table: one row per evaluation step, one column per
-    (task, algorithm, reward), the success rate (mean over seeds) at that step."""
-    table = curves(rows)
+    (task, algorithm, reward), ``column`` (the success rate by default; ``"mean_length"``
+    for the episode length) at that step, the mean over seeds."""
+    table = curves(rows, column)
     keys = sorted(table)
     steps = sorted({step for by_step in table.values() for step in by_step})
     many_tasks = len({k[0] for k in keys}) > 1 or len({k[1] for k in keys}) > 1
     names = ["/".join(k) if many_tasks else k[2] for k in keys]
     lines = ["| steps | " + " | ".join(names) + " |", "| --- |" + " --- |" * len(keys)]
     for step in steps:
-        cells = [f"{np.mean(table[k][step]):.2f}" if step in table[k] else "" for k in keys]
+        cells = [f"{np.mean(table[k][step]):.{digits}f}" if step in table[k] else "" for k in keys]
         lines.append(f"| {step:,} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -255,7 +257,8 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
     (out_dir / "summary.md").write_text(summary_markdown(summary))
     written.append(out_dir / "summary.md")
     (out_dir / "curves.md").write_text(curves_markdown(rows))
-    written.append(out_dir / "curves.md")
+    (out_dir / "lengths.md").write_text(curves_markdown(rows, "mean_length", 0))
+    written += [out_dir / "curves.md", out_dir / "lengths.md"]
     for task in sorted({r["task"] for r in rows}):
         ttr_figure = plot_ttr(config, task, out_dir / f"ttr_{task}.png")
         if ttr_figure is None:

@@ -141,12 +141,16 @@ def main(argv: list[str] | None = None) -> int:
     root = Path(args[0] if args else ".")
     stale = 0
     for page in pages(root):
-        if check:
-            for source in stale_blocks(page, root):
-                print(f"{page}: the block from {source} is stale", file=sys.stderr)
-                stale += 1
-        elif refresh_page(page, root):
-            print(f"updated {page}")
+        try:
+            if check:
+                for source in stale_blocks(page, root):
+                    print(f"{page}: the block from {source} is stale", file=sys.stderr)
+                    stale += 1
+            elif refresh_page(page, root):
+                print(f"updated {page}")
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     return 1 if stale else 0
 
 

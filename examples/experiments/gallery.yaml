@@ -1,12 +1,15 @@
 # Gallery comparisons (docs/gallery.md): two third-party envs, each wrapped by its gallery
 # config, trained with the env's own reward, the TTR reward and potential-based TTR shaping.
 #   ttr experiment examples/experiments/gallery.yaml      (resumable; about 1.5 h on 2 cores)
+#   ttr experiment examples/experiments/gallery.yaml --limit 9   (the MountainCar runs only)
+# Results go to results/gallery; `ttr experiment plot` refreshes docs/gallery.md's tables.
 # MountainCarContinuous-v0 (PPO): the env pays +100 at the flag and -0.1 u^2 per step, so an
 #   agent that never finds the flag learns to stand still. phi is in env steps.
 # PointMaze_UMaze-v3 (SAC): the env pays 1 at the goal and 0 elsewhere; the goal moves every
 #   episode and the TTR is solved per goal cell (per_goal).
 name: gallery
-output: out/gallery
+output: results/gallery
+pages: [docs/gallery.md]
 total_steps: 100000
 eval_every: 10000
 eval_episodes: 10

@@ -20,6 +20,8 @@ def test_stored_summary_equals_what_the_csv_gives(out_dir):
     assert (out_dir / "summary.md").read_text() == summary_markdown(summarize(rows))
     if (out_dir / "curves.md").exists():
         assert (out_dir / "curves.md").read_text() == curves_markdown(rows)
+    if (out_dir / "lengths.md").exists():
+        assert (out_dir / "lengths.md").read_text() == curves_markdown(rows, "mean_length", 0)
 
 
 def test_every_csv_group_is_in_the_summary_with_all_its_seeds():

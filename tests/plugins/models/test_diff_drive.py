@@ -56,3 +56,27 @@ def test_constant_speed_is_the_dubins_car(states):
     dubins = _problem({"name": "dubins", "params": {"speed": 1.0}}).solve()(states)
     finite = np.isfinite(same) & np.isfinite(dubins) & (dubins < 12)
     np.testing.assert_allclose(same[finite], dubins[finite], atol=0.05)
+
+
+def test_diff_drive_page_figures_are_the_blocked_layout_solves():
+    """docs/models/diff-drive.md's three figures are what the two blocked-layout configs solve to."""
+    import re
+    from pathlib import Path
+
+    import yaml
+
+    from ttr_core.problem import TTRProblem
+
+    root = Path(__file__).resolve().parents[3]
+    values = []
+    for name in ("car_blocked_ttr.yaml", "car_blocked_diffdrive_ttr.yaml"):
+        config = yaml.safe_load(open(root / "examples" / name))
+        problem = TTRProblem.from_config({k: config[k] for k in ("model", "grid", "goal", "obstacles", "solver")})
+        values.append(problem.solve().values)
+    dubins, diff = values
+    both = np.isfinite(dubins) & np.isfinite(diff)
+    page = (root / "docs" / "models" / "diff-drive.md").read_text()
+    claims = dict(re.findall(r"<!-- claim:(\S+) -->(.*?) s<!-- /claim -->", page))
+    assert claims == {"dubins-max": f"{dubins[np.isfinite(dubins)].max():.1f}",
+                      "diff-max": f"{diff[np.isfinite(diff)].max():.1f}",
+                      "mean-gap": f"{(dubins[both] - diff[both]).mean():.1f}"}
