@@ -32,6 +32,7 @@ from pathlib import Path
 
 BEGIN = re.compile(r"^<!-- generated from (?P<source>\S+) -->\n", re.M)
 END = "<!-- end generated -->"
+FENCE = re.compile(r"^(`{3,}|~{3,})[^\n]*\n.*?^\1[ \t]*$", re.M | re.S)
 
 
 @dataclass(frozen=True)
@@ -52,13 +53,16 @@ class Block:
 
 
 def blocks(text: str, page: str | Path = "<page>") -> list[Block]:
-    """The generated blocks of a page's text, in order.
+    """The generated blocks of a page's text, in order (markers inside fenced code are examples, not blocks).
 
     Raises:
         ValueError: a begin marker without its end marker, naming the page and the source.
     """
+    fences = [(m.start(), m.end()) for m in FENCE.finditer(text)]
     found = []
     for match in BEGIN.finditer(text):
+        if any(start <= match.start() < stop for start, stop in fences):
+            continue  # an example of the syntax in a code block, not a block
         end = text.find(END, match.end())
         if end < 0:
             raise ValueError(f"{page}: the block 'generated from {match['source']}' has no {END!r} line")

@@ -259,6 +259,6 @@ def test_two_runs_of_the_same_config_give_the_same_csv(tmp_path):
     a, b = ([{k: v for k, v in row.items() if k != "wall_s"} for row in csv.DictReader(open(out / "results.csv"))]
             for out in outputs)
     assert a == b and len(a) >= 3
-    assert len({row["mean_return"] for row in a}) > 1  # the compared numbers change as the policy learns
+    assert len({row["mean_length"] for row in a}) > 1  # the compared numbers change as the policy learns
     (sa,), (sb,) = (list((out / "states").glob("*.npz")) for out in outputs)
     np.testing.assert_array_equal(np.load(sa)["states"], np.load(sb)["states"])

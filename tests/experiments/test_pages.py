@@ -112,3 +112,17 @@ def test_results_page_compute_times_are_the_csv_medians():
     claim = re.search(r"<!-- claim:compute -->(.*?)<!-- /claim -->", page).group(1)
     assert claim == (f"PPO on the batched car {wall('PPO', 'car')} s, TRPO {wall('TRPO', 'car')} s, "
                      f"DDPG {wall('DDPG', 'car')} s, PPO on the pybullet quadrotor {wall('PPO', 'quad')} s")
+
+
+def test_docs_result_figures_are_the_stored_ones():
+    """docs/images/results/*.png are byte copies of results/paper's figures (`ttr experiment plot`, then copy)."""
+    figures = sorted((ROOT / "docs" / "images" / "results").glob("*.png"))
+    assert len(figures) >= 5
+    for figure in figures:
+        assert figure.read_bytes() == (ROOT / "results" / "paper" / figure.name).read_bytes(), figure.name
+
+
+def test_markers_inside_fenced_code_are_examples_not_blocks():
+    text = "```markdown\n<!-- generated from a.md -->\n| x |\n<!-- end generated -->\n```\n"
+    assert blocks(text) == []
+    assert len(blocks(text + "<!-- generated from b.md -->\n<!-- end generated -->\n")) == 1
