@@ -251,6 +251,7 @@ def test_two_runs_of_the_same_config_give_the_same_csv(tmp_path):
         config = yaml.safe_load(open(SMOKE))
         config["output"] = str(tmp_path / name)
         config["rewards"] = {"ttr": config["rewards"]["ttr"]}
+        config.update(total_steps=512, eval_every=256)
         path = tmp_path / f"{name}.yaml"
         path.write_text(yaml.safe_dump(config))
         done = _ttr("experiment", str(path), "--workers", "1")
