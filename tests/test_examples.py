@@ -104,3 +104,13 @@ def test_landing_page_example_runs_and_its_figure_is_the_stored_demo(monkeypatch
     assert namespace["env"].get_wrapper_attr("ttr") is not None
     picture = (ROOT / "docs" / "images" / "demo_learning_curves.png").read_bytes()
     assert picture == (ROOT / "results" / "demo" / "learning_curves.png").read_bytes()
+
+
+def test_car_layouts_example_draws_every_generator_with_its_stratum(tmp_path):
+    """docs/tasks/car.md's picture: two seeds of each generator, titled with the stratum car_layout gives."""
+    from ttr_plugins.envs.car_layout import car_layout
+
+    drawn = load("car_layouts").draw(tmp_path / "layouts.png", seeds=(0, 1))
+    assert len(drawn) == 8 and (tmp_path / "layouts.png").read_bytes()[:4] == b"\x89PNG"
+    for item in drawn:
+        assert item["stratum"] == car_layout({"generator": item["generator"], "seed": item["seed"]}).stratum

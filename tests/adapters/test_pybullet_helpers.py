@@ -46,7 +46,7 @@ def test_body_state_reads_pose_and_velocities(client):
 
 def test_lidar_measures_from_the_origin_and_ignores_the_robot(client):
     """Rays start outside the robot, so they report the wall 2 m away, and max range where nothing is hit."""
-    robot = box(client, [0, 0, 0], [0.3, 0.3, 0.3])
+    box(client, [0, 0, 0], [0.3, 0.3, 0.3])  # the robot, around the rays' origin
     box(client, [2.5, 0, 0], [0.5, 3, 1])  # face at x = 2
     rays = planar_ray_directions(4)
     ranges = lidar(client, [0, 0, 0], rays, min_range=0.4, max_range=6.0)

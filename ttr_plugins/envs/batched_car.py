@@ -48,8 +48,8 @@ from ttr_plugins.envs.car_layout import (
     GOAL_UPPER,
     START_LOWER,
     START_UPPER,
+    car_layout,
     car_ttr_config,
-    layout_obstacles,
 )
 
 RAY_COUNT = 8
@@ -63,7 +63,9 @@ class BatchedCarEnv(VectorEnv):
     Args:
         num_envs: number of envs ``N``.
         device: torch device of the state tensors (``"cpu"``, ``"cuda"``).
-        layout: ``"paper"``, ``"blocked"`` or ``"trap"`` (:mod:`ttr_plugins.envs.car_layout`).
+        layout: ``"paper"``, ``"blocked"`` or ``"trap"`` (:mod:`ttr_plugins.envs.car_layout`), or
+            data: a list of boxes ``[{lower: [x, y], upper: [x, y]}, ...]`` or
+            ``{generator: NAME, seed: N}`` (:mod:`ttr_plugins.envs.layouts`), checked here.
         max_speed: bound on the commanded ``v`` (m/s), ``v`` in ``[0, max_speed]``.
         max_turn_rate: bound on the commanded ``|omega|`` (rad/s).
         dt: control period (s).
@@ -82,6 +84,8 @@ class BatchedCarEnv(VectorEnv):
         state: ``(N, 5)`` tensor ``(x, y, theta, v, omega)``.
         boxes: ``(B, 4)`` tensor of ``(x_lo, y_lo, x_hi, y_hi)`` of the layout's obstacles
             (the arena's walls are tested analytically, as the inside of ``ARENA``).
+        stratum: ``"open"`` or ``"blocked"``: whether the straight line from the start area's
+            centre to the goal misses every box.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
@@ -90,7 +94,7 @@ class BatchedCarEnv(VectorEnv):
         self,
         num_envs: int = 16,
         device: str = "cpu",
-        layout: str = "paper",
+        layout: Any = "paper",
         max_speed: float = 1.0,
         max_turn_rate: float = 1.0,
         dt: float = 0.1,
@@ -114,7 +118,8 @@ class BatchedCarEnv(VectorEnv):
         self.num_envs, self.layout = int(num_envs), layout
         self.max_speed, self.max_turn_rate, self.dt, self.substeps, self.lag = max_speed, max_turn_rate, dt, substeps, lag
         self.lidar_range, self.max_episode_steps = lidar_range, max_episode_steps
-        self.obstacles = layout_obstacles(layout)
+        resolved = car_layout(layout)
+        self.obstacles, self.stratum = resolved.obstacles, resolved.stratum
         self.boxes = torch.tensor([[*b.bounds((0, 1))[0], *b.bounds((0, 1))[1]] for b in self.obstacles],
                                   dtype=self.dtype, device=self.device).reshape(-1, 4)
         self.single_action_space = spaces.Box(

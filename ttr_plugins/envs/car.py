@@ -28,8 +28,8 @@ from ttr_plugins.envs.car_layout import (
     PAPER_OBSTACLES,
     START_LOWER,
     START_UPPER,
+    car_layout,
     car_ttr_config,
-    layout_obstacles,
 )
 from ttr_plugins.envs.pybullet_helpers import body_state, in_collision, lidar, planar_ray_directions
 
@@ -49,11 +49,15 @@ class TTRCarEnv(ArenaTask):
         lidar_range: maximum lidar range (m).
         layout: ``"paper"`` (the paper's three boxes), ``"blocked"`` (plus a wall across the
             straight line to the goal) or ``"trap"`` (a U-shaped cup in front of the goal),
-            see :mod:`ttr_plugins.envs.car_layout`.
+            see :mod:`ttr_plugins.envs.car_layout`; or data: a list of boxes
+            ``[{lower: [x, y], upper: [x, y]}, ...]`` or ``{generator: NAME, seed: N}``
+            (:mod:`ttr_plugins.envs.layouts`), checked when the env is made.
 
     Attributes:
         goal_lower, goal_upper: the goal region on ``(x, y, theta)``.
         obstacles: the fixed obstacles (walls not included), as :class:`BoxObstacle`.
+        stratum: ``"open"`` or ``"blocked"``: whether the straight line from the start area's
+            centre to the goal misses every box.
         arena: ``((x0, y0), (x1, y1))``, the walled area.
     """
 
@@ -68,14 +72,15 @@ class TTRCarEnv(ArenaTask):
         dt: float = 0.1,
         substeps: int = 6,
         lidar_range: float = 5.0,
-        layout: str = "paper",
+        layout: Any = "paper",
     ) -> None:
         self.render_mode = render_mode
         self.max_speed, self.max_turn_rate, self.dt, self.substeps = max_speed, max_turn_rate, dt, substeps
         self.lidar_range = lidar_range
         self.goal_lower, self.goal_upper = np.array(GOAL_LOWER), np.array(GOAL_UPPER)
         self.layout = layout
-        self.obstacles, self.arena = layout_obstacles(layout), ARENA
+        resolved = car_layout(layout)
+        self.obstacles, self.stratum, self.arena = resolved.obstacles, resolved.stratum, ARENA
         self.action_space = spaces.Box(
             np.array([0.0, -max_turn_rate], dtype=np.float32), np.array([max_speed, max_turn_rate], dtype=np.float32)
         )

@@ -13,6 +13,9 @@ Three layouts:
   way out and around starts 9 m from it. A distance reward has a deep local optimum here,
   the TTR has none.
 
+Any other layout is data: a list of boxes, or a generator and a seed
+(:mod:`ttr_plugins.envs.layouts`, :func:`car_layout`).
+
 Nothing here imports pybullet or torch.
 """
 
@@ -20,8 +23,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 from ttr_plugins.envs.geometry import BoxObstacle
+from ttr_plugins.envs.layouts import Layout, Site, resolve_layout
 
 ARENA = ((-5.0, -5.0), (5.0, 5.0))
 """``((x0, y0), (x1, y1))``: the inside of the arena's walls."""
@@ -54,18 +59,30 @@ LAYOUTS: dict[str, tuple[BoxObstacle, ...]] = {
 }
 
 
-def layout_obstacles(layout: str) -> tuple[BoxObstacle, ...]:
-    """The fixed obstacles (walls not included) of a named layout.
+CAR_SITE = Site(ARENA, BODY_RADIUS, START_LOWER, START_UPPER, GOAL_LOWER[:2], GOAL_UPPER[:2])
+"""What a car layout must leave alone: the arena, the robot's radius, the start area and ``S_g``."""
+
+
+def car_layout(layout: Any) -> Layout:
+    """The car layout of a name, a list of boxes, ``{boxes: [...]}`` or ``{generator: NAME, seed: N}``
+    (:mod:`ttr_plugins.envs.layouts`), checked, with its stratum.
 
     Raises:
-        ValueError: naming the layout and the valid names.
+        ConfigError: naming the field and the value (a ``ValueError``).
     """
-    if layout not in LAYOUTS:
-        raise ValueError(f"layout={layout!r} is not a car layout; choose one of {sorted(LAYOUTS)}")
-    return LAYOUTS[layout]
+    return resolve_layout(layout, LAYOUTS, CAR_SITE)
 
 
-def car_ttr_config(layout: str = "paper", shape: Sequence[int] = (81, 81, 48), speed: float = 1.0,
+def layout_obstacles(layout: Any) -> tuple[BoxObstacle, ...]:
+    """The obstacles (walls not included) of a car layout; see :func:`car_layout`.
+
+    Raises:
+        ConfigError: naming the layout and what is wrong with it (a ``ValueError``).
+    """
+    return car_layout(layout).obstacles
+
+
+def car_ttr_config(layout: Any = "paper", shape: Sequence[int] = (81, 81, 48), speed: float = 1.0,
                    max_turn_rate: float = 1.0, inflate: float | None = None, model: str = "dubins") -> dict:
     """A TTR config dict (model, grid, goal, obstacles, solver) for a car layout.
 
