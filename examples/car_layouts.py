@@ -18,7 +18,14 @@ matplotlib.use("Agg")
 import matplotlib.patches as patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ttr_plugins.envs.car_layout import ARENA, GOAL_LOWER, GOAL_UPPER, START_LOWER, START_UPPER, car_layout  # noqa: E402
+from ttr_plugins.envs.car_layout import (  # noqa: E402
+    ARENA,
+    GOAL_LOWER,
+    GOAL_UPPER,
+    START_LOWER,
+    START_UPPER,
+    car_layout,
+)
 from ttr_plugins.envs.layouts import GENERATORS  # noqa: E402
 
 

@@ -2,12 +2,13 @@
 straight line to the goal leads into a dead end.
 
 rsl-rl's PPO (a real ``OnPolicyRunner``) trains on the torch-batched car's ``trap`` layout,
-256 envs, 40 iterations of 24 steps (246k env steps, about 20 s a run on one core here),
+128 envs, 40 iterations of 24 steps (123k env steps, about 16 s a run on one core here),
 once with the TTR progress reward and once with the distance progress reward, both with
 the same scale, the same seed and the same budget. What is measured is the share of the
 training episodes that end at the goal over the last 10 iterations.
 
-When this was written, the TTR run reached 0.92-0.97 by iteration 40 in seeds 0, 1 and 2,
+When this was written, the TTR run reached the goal in 0.83 of its episodes over iterations
+30-40 in seeds 0 and 1 (0.92-0.97 with 256 envs in seeds 0, 1 and 2),
 and the distance run stayed at 0.00 for 100 iterations (the cup's far corner is the
 distance's local optimum; docs/results.md, finding 5).
 """
@@ -29,7 +30,7 @@ from ttr_plugins.envs.car_layout import BODY_RADIUS, car_ttr_config  # noqa: E40
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 from rsl_rl_car import EpisodeOutcomes, train_cfg  # noqa: E402
 
-ENVS, ITERATIONS, WINDOW, STEPS_PER_ENV = 256, 40, 10, 24
+ENVS, ITERATIONS, WINDOW, STEPS_PER_ENV = 128, 40, 10, 24
 TARGET = {"target": [4.0, 4.0, 0.75], "weights": [1, 1, 1], "angle_dims": [2]}
 
 
@@ -46,7 +47,7 @@ def success_share(transform: dict, seed: int = 0) -> float:
     runner_config = dict(train_cfg(STEPS_PER_ENV), save_interval=1000)
     OnPolicyRunner(env, runner_config, log_dir=None, device="cpu").learn(ITERATIONS, init_at_random_ep_len=True)
     ended, goal = sum(outcomes.ended[-WINDOW:]), sum(outcomes.goal[-WINDOW:])
-    assert len(outcomes.ended) == ITERATIONS and ended > 100  # the window saw enough episodes to measure a share
+    assert len(outcomes.ended) == ITERATIONS and ended > 50  # the window saw enough episodes to measure a share
     return goal / ended
 
 

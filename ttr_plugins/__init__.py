@@ -26,11 +26,11 @@ _LAZY = {
     "ValueIterationSolver": "ttr_plugins.solvers.value_iteration",
     # reward transforms
     "TTRShapedReward": "ttr_plugins.transforms.rewards",
-    "TTRProgressReward": "ttr_plugins.transforms.rewards",
-    "PotentialShaping": "ttr_plugins.transforms.rewards",
+    "TTRProgressReward": "ttr_plugins.transforms.shaping",
+    "PotentialShaping": "ttr_plugins.transforms.shaping",
     "DistanceReward": "ttr_plugins.transforms.rewards",
-    "DistanceProgressReward": "ttr_plugins.transforms.rewards",
-    "DistancePotentialShaping": "ttr_plugins.transforms.rewards",
+    "DistanceProgressReward": "ttr_plugins.transforms.shaping",
+    "DistancePotentialShaping": "ttr_plugins.transforms.shaping",
     "SparseReward": "ttr_plugins.transforms.rewards",
     # tasks
     "BatchedCarEnv": "ttr_plugins.envs.batched_car",

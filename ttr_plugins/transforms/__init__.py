@@ -8,14 +8,16 @@ from ttr_core.hookspecs import hookimpl
 @hookimpl
 def ttr_register_transforms() -> dict[str, type]:
     from ttr_plugins.transforms.rewards import (
-        DistancePotentialShaping,
-        DistanceProgressReward,
         DistanceReward,
         EnvReward,
-        PotentialShaping,
         SparseReward,
-        TTRProgressReward,
         TTRShapedReward,
+    )
+    from ttr_plugins.transforms.shaping import (
+        DistancePotentialShaping,
+        DistanceProgressReward,
+        PotentialShaping,
+        TTRProgressReward,
     )
 
     return {"ttr": TTRShapedReward, "distance": DistanceReward, "sparse": SparseReward, "potential": PotentialShaping,

@@ -6,7 +6,14 @@ import yaml
 
 from ttr_core.errors import ConfigError
 from ttr_core.problem import TTRProblem
-from ttr_plugins.envs.car_layout import BODY_RADIUS, CAR_SITE, START_LOWER, START_UPPER, car_layout, car_ttr_config
+from ttr_plugins.envs.car_layout import (
+    BODY_RADIUS,
+    CAR_SITE,
+    START_LOWER,
+    START_UPPER,
+    car_layout,
+    car_ttr_config,
+)
 from ttr_plugins.envs.layouts import GENERATORS, box, layout_problem
 
 SEEDS = range(12)

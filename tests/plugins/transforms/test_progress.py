@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ttr_core.transform import TransitionBatch
-from ttr_plugins.transforms.rewards import (
+from ttr_plugins.transforms.shaping import (
     DistancePotentialShaping,
     DistanceProgressReward,
     PotentialShaping,

@@ -5,12 +5,8 @@ import pytest
 
 from ttr_core.errors import ConfigError
 from ttr_core.transform import TransitionBatch
-from ttr_plugins.transforms.rewards import (
-    DistanceReward,
-    PotentialShaping,
-    SparseReward,
-    TTRShapedReward,
-)
+from ttr_plugins.transforms.rewards import DistanceReward, SparseReward, TTRShapedReward
+from ttr_plugins.transforms.shaping import PotentialShaping
 
 
 def batch(ttr, goal=None, coll=None, env=None, states=None, **kw):
