@@ -49,6 +49,12 @@ class TaskSpec(_Strict):
     or a gymnasium id (``"ttr_plugins.envs:TTRCar-v0"``); a ``Dict`` observation trains
     with SB3's ``MultiInputPolicy``. ``ttr_config`` is an env-wrapping
     config (state, events, model, grid, goal, obstacles) whose ``env`` section is ignored.
+
+    ``ttr_from_env`` (for envs whose layout is data, such as the car's generated layouts):
+    the model, grid, goal, obstacles and solver come from the env's own ``ttr_config(**it)``
+    (for example ``{shape: [161, 161, 48], inflate: 0.17}``), and only the state and event
+    sections from ``ttr_config``. ``stratum`` labels the task in the results (``open`` or
+    ``blocked``); left out, it is the env's ``stratum`` attribute where it has one.
     """
 
     env: str
@@ -59,6 +65,8 @@ class TaskSpec(_Strict):
     success: str = "is_success"
     """How an evaluation episode counts as a success: the ``info`` key the env sets (gymnasium
     robotics: ``success``), or ``terminated`` for envs that end only at their goal (MountainCar)."""
+    ttr_from_env: dict[str, Any] | None = None
+    stratum: str | None = None
 
 
 class RewardSpec(_Strict):

@@ -43,6 +43,28 @@ class VecRescaleAction(VecEnvWrapper):
         return self.venv.step_wait()
 
 
+def _one_env(task: TaskSpec) -> Any:
+    """One unwrapped instance of the task's env, to ask it about itself."""
+    if task.env == BATCHED_CAR:
+        from ttr_plugins.envs.batched_car import BatchedCarEnv
+
+        return BatchedCarEnv(num_envs=1, **{"dtype": "float64", **task.kwargs})
+    import ttr_plugins.envs  # noqa: F401  (registers the built-in tasks)
+
+    return gym.make(task.env, **task.kwargs).unwrapped
+
+
+def task_stratum(task: TaskSpec) -> str:
+    """The task's stratum: its ``stratum`` field, else the env's ``stratum`` attribute, else ``""``."""
+    if task.stratum is not None:
+        return task.stratum
+    env = _one_env(task)
+    try:
+        return str(getattr(env, "stratum", ""))
+    finally:
+        env.close()
+
+
 def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:
     """The task's envs as one SB3 VecEnv (no reward wrapper, no normalization)."""
     if task.env == BATCHED_CAR:
@@ -63,6 +85,16 @@ def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float
     with open(task.ttr_config) as handle:
         config = yaml.safe_load(handle)
     config.pop("env", None)
+    if task.ttr_from_env is not None:
+        env = _one_env(task)
+        if not hasattr(env, "ttr_config"):
+            from ttr_core.errors import ConfigError
+
+            raise ConfigError(f"ttr_from_env: the env {task.env!r} has no ttr_config() method to take its TTR from; "
+                              "drop ttr_from_env and give the whole TTR in ttr_config", field="ttr_from_env",
+                              value=task.ttr_from_env)
+        config.update(env.ttr_config(**task.ttr_from_env))
+        env.close()
     if reward.model is not None:
         config["model"] = dict(reward.model)
     params = dict(reward.params)

@@ -5,7 +5,7 @@ Layout of an experiment's output folder::
     runs/<run_id>.csv     one row per evaluation (appended as it happens)
     runs/<run_id>.done    written last: the run is complete
     states/<run_id>.npz   visited low-dimensional states, rows (step, s~...)
-    results.csv           every complete run's rows (task, reward, algorithm, seed, step, ...)
+    results.csv           every complete run's rows (task, reward, algorithm, seed, step, ..., scale, stratum)
 
 A run without its ``.done`` marker is incomplete; :func:`pending_runs` restarts it, so an
 interrupted experiment resumes where it stopped.
@@ -23,7 +23,7 @@ import numpy as np
 from ttr_experiments.config import RunSpec
 
 COLUMNS = ["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate", "mean_length",
-           "mean_return", "wall_s", "scale"]
+           "mean_return", "wall_s", "scale", "stratum"]
 
 
 class RunWriter:
@@ -45,7 +45,7 @@ class RunWriter:
             "task": s.task, "reward": s.reward, "algorithm": s.algorithm, "seed": s.seed, "step": step,
             "success_rate": result.success_rate, "collision_rate": result.collision_rate,
             "mean_length": result.mean_length, "mean_return": result.mean_return, "wall_s": round(wall_s, 2),
-            "scale": self.extra.get("scale", ""),
+            "scale": self.extra.get("scale", ""), "stratum": self.extra.get("stratum", ""),
         })  # fmt: skip
         self._file.flush()
         self.last_step = step

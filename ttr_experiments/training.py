@@ -81,7 +81,7 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from ttr_experiments.envs import base_vec_env, start_potential, training_vec_env
+    from ttr_experiments.envs import base_vec_env, start_potential, task_stratum, training_vec_env
 
     torch.set_num_threads(1)
     if torch.get_num_interop_threads() > 1:
@@ -104,7 +104,8 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
     eval_env = base_vec_env(task, config.eval_episodes)
     from ttr_experiments.evaluation import evaluate
 
-    writer = RunWriter(out_dir, spec, extra={"scale": scale if scale is not None else reward.params.get("scale", "")})
+    writer = RunWriter(out_dir, spec, extra={"scale": scale if scale is not None else reward.params.get("scale", ""),
+                                             "stratum": task_stratum(task)})
     started = time.perf_counter()
 
     def evaluate_at(step: int) -> None:

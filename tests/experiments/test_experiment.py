@@ -263,3 +263,30 @@ def test_two_runs_of_the_same_config_give_the_same_csv(tmp_path):
     assert len({row["mean_length"] for row in a}) > 1  # the compared numbers change as the policy learns
     (sa,), (sb,) = (list((out / "states").glob("*.npz")) for out in outputs)
     np.testing.assert_array_equal(np.load(sa)["states"], np.load(sb)["states"])
+
+
+def test_a_generated_layout_trains_with_the_envs_own_ttr_and_its_stratum(tmp_path):
+    """ttr_from_env: the TTR's obstacles are the generated layout's; results.csv labels the runs with its stratum."""
+    from ttr_experiments.config import TaskSpec
+    from ttr_experiments.envs import reward_config, task_stratum
+    from ttr_plugins.envs.car_layout import car_layout
+
+    layout = {"generator": "cup", "seed": 3}
+    task = {"env": "batched_car", "kwargs": {"layout": layout}, "ttr_config": "examples/car_trap_ttr.yaml",
+            "ttr_from_env": {"shape": [41, 41, 16], "inflate": 0.17}, "n_envs": 4}
+    spec = TaskSpec(**task)
+    config = reward_config(spec, load_experiment(SMOKE).rewards["ttr"], 0.99)
+    expected = car_layout(layout)
+    assert config["grid"]["shape"] == [41, 41, 16] and config["state"]["indices"] == [0, 1, 2]
+    lowers = [o["lower"] for o in config["obstacles"]][: len(expected.obstacles)]
+    assert lowers == [b.bounds((0, 1), 0.17)[0] for b in expected.obstacles]
+    assert task_stratum(spec) == expected.stratum
+    path = tmp_path / "gen.yaml"
+    path.write_text(yaml.safe_dump({"name": "gen", "output": str(tmp_path / "out"), "total_steps": 256,
+                                    "eval_every": 256, "eval_episodes": 2, "tasks": {"cup3": task},
+                                    "rewards": {"ttr": {"transform": "ttr"}},
+                                    "algorithms": {"PPO": {"kwargs": {"n_steps": 64, "batch_size": 128, "n_epochs": 1}}}}))
+    done = _ttr("experiment", str(path), "--workers", "1")
+    assert done.returncode == 0, done.stderr
+    rows = list(csv.DictReader(open(tmp_path / "out" / "results.csv")))
+    assert rows and {row["stratum"] for row in rows} == {expected.stratum}
