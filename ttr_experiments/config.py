@@ -121,6 +121,9 @@ class ExperimentConfig(_Strict):
     normalize: bool = True
     gamma: float = Field(0.99, gt=0, le=1)
     log_states_every: int = 4
+    recipe: str | None = None
+    """The reward whose probability of improvement over every other reward ``ttr experiment plot``
+    reports (``statistics.md``, :mod:`ttr_experiments.statistics`); None: no statistics."""
     pages: list[str] = []
     """Markdown pages whose generated blocks (:mod:`ttr_experiments.pages`) ``ttr experiment plot``
     refreshes after writing ``summary.md``, relative to the folder it runs from."""
@@ -138,6 +141,8 @@ class ExperimentConfig(_Strict):
             if not Path(task.ttr_config).is_file():
                 raise ValueError(f"tasks.{name}.ttr_config: no file {task.ttr_config!r} (paths are relative to the "
                                  "folder you run `ttr experiment` from)")
+        if self.recipe is not None and self.recipe not in self.rewards:
+            raise ValueError(f"recipe: {self.recipe!r} is not in rewards (known: {sorted(self.rewards)})")
         for page in self.pages:
             if not Path(page).is_file():
                 raise ValueError(f"pages: no file {page!r} (paths are relative to the folder you run `ttr experiment` "

@@ -269,6 +269,13 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
             path = plot_visits(out_dir, config, task, algorithm, rewards, out_dir / f"visits_{task}_{algorithm}.png")
             if path is not None:
                 written.append(path)
+    if config.recipe is not None:
+        try:
+            from ttr_experiments.statistics import write_statistics
+
+            written += write_statistics(rows, config.recipe, out_dir)
+        except ImportError as exc:
+            print(f"statistics.md not written: it needs rliable ({exc}); pip install \"ttr-shaping[stats]\"")
     from ttr_experiments.pages import refresh_page
 
     for page in config.pages:

@@ -1,0 +1,70 @@
+"""rliable statistics of an experiment's results (ttr_experiments.statistics)."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rliable")
+
+from ttr_experiments.statistics import (  # noqa: E402
+    score_matrices,
+    statistics_markdown,
+    steps_to_target,
+    success_auc,
+    write_statistics,
+)
+
+
+def curve(reach: int | None, budget: int = 100, every: int = 10):
+    """A run that jumps from 0 to 1 success at step ``reach`` (never for None)."""
+    return [(s, 1.0 if reach is not None and s >= reach else 0.0) for s in range(0, budget + 1, every)]
+
+
+def rows_of(runs):
+    """``{(reward, task, seed): points}`` as results.csv rows (PPO, stratum from the task's name)."""
+    rows = []
+    for (reward, task, seed), points in runs.items():
+        for step, success in points:
+            rows.append({"task": task, "reward": reward, "algorithm": "PPO", "seed": seed, "step": step,
+                         "success_rate": success, "stratum": task.split("_")[0]})
+    return rows
+
+
+def test_auc_and_steps_to_target_have_closed_forms():
+    assert success_auc(curve(None)) == 0.0
+    assert success_auc([(0, 0.0), (100, 1.0)]) == pytest.approx(0.5)  # a ramp: half the area
+    assert success_auc(curve(50)) == pytest.approx(0.5 + 0.05)  # the jump's trapezoid adds half a step
+    assert steps_to_target(curve(30)) == pytest.approx(0.3) and steps_to_target(curve(None)) == 1.0
+
+
+def test_matrices_compare_rewards_on_the_same_runs_only():
+    runs = {("a", "open_1", s): curve(20) for s in range(3)} | {("b", "open_1", s): curve(60) for s in range(2)}
+    matrices = score_matrices(rows_of(runs))
+    assert set(matrices) == {("PPO", "open")}
+    assert {r: m.shape for r, m in matrices[("PPO", "open")].items()} == {"a": (2, 1), "b": (2, 1)}
+
+
+def test_a_reward_that_learns_sooner_everywhere_is_separated_with_its_interval():
+    """Recipe reaches 90 % at 20-40 % of the budget on 6 tasks x 3 seeds, the other at 60-80 % or never."""
+    rng = np.random.default_rng(0)
+    runs = {}
+    for task in [f"blocked_{i}" for i in range(6)]:
+        for seed in range(3):
+            runs[("recipe", task, seed)] = curve(int(rng.integers(2, 5)) * 10)
+            runs[("distance", task, seed)] = curve(None if rng.random() < 0.5 else int(rng.integers(6, 9)) * 10)
+            runs[("same", task, seed)] = runs[("recipe", task, seed)]
+    text = statistics_markdown(rows_of(runs), "recipe", reps=300)
+    line = next(row for row in text.splitlines() if row.startswith("| distance |"))
+    p, interval = line.split("|")[4].split("[")
+    low = float(interval.split(",")[0])
+    assert float(p) == 1.0 and low > 0.5  # every recipe run beats every distance run
+    same = next(row for row in text.splitlines() if row.startswith("| same |"))
+    assert same.split("|")[4].strip().startswith("0.50")  # identical runs: a coin toss
+    assert "### PPO, blocked (6 tasks x 3 seeds)" in text
+
+
+def test_plot_writes_the_statistics_and_the_profiles(tmp_path):
+    runs = {(r, f"open_{i}", s): curve(reach) for r, reach in (("recipe", 20), ("other", 70))
+            for i in range(3) for s in range(3)}
+    written = write_statistics(rows_of(runs), "recipe", tmp_path, reps=200)
+    assert [p.name for p in written] == ["statistics.md", "performance_profiles.png"]
+    assert (tmp_path / "performance_profiles.png").read_bytes()[:4] == b"\x89PNG"

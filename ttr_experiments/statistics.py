@@ -1,0 +1,167 @@
+"""Statistics that can separate rewards: IQMs with stratified-bootstrap intervals, the probability
+of improvement and performance profiles, with rliable (Agarwal et al., NeurIPS 2021).
+
+A score matrix holds one number per run: rows are seeds, columns are tasks. For each group
+(an algorithm, and a stratum where the results have one) and each reward:
+
+* **success AUC**: the mean success rate over the run's evaluations, the area under the
+  learning curve normalized by the budget, in ``[0, 1]`` (higher is better);
+* **steps to 90 %**: the first evaluation step with success >= 0.9 as a fraction of the
+  run's budget, 1 where it never got there (lower is better).
+
+``statistics_markdown`` gives, per group, the IQM of both with 95 % stratified-bootstrap
+intervals, and the probability that the ``recipe`` reward improves on every other reward
+(its AUC against theirs; an interval whose lower bound is above 0.5 separates them).
+``plot_performance_profiles`` draws the success-AUC profiles. ``ttr experiment plot``
+writes both when the experiment config names a ``recipe``.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+SUCCESS_TARGET = 0.9
+
+
+def _runs(rows: list[dict]) -> dict[tuple, list[tuple[int, float]]]:
+    """``(group, reward, task, seed) -> [(step, success)]`` sorted by step; group = (algorithm, stratum)."""
+    runs: dict[tuple, list[tuple[int, float]]] = defaultdict(list)
+    for row in rows:
+        group = (row["algorithm"], row.get("stratum") or "all")
+        runs[(group, row["reward"], row["task"], row["seed"])].append((row["step"], row["success_rate"]))
+    return {key: sorted(points) for key, points in runs.items()}
+
+
+def success_auc(points: list[tuple[int, float]]) -> float:
+    """The area under the success curve ``[(step, success)]``, normalized by its last step (trapezoids)."""
+    steps = np.array([p[0] for p in points], float)
+    success = np.array([p[1] for p in points], float)
+    if len(steps) < 2 or steps[-1] <= steps[0]:
+        return float(success.mean())
+    area = float(np.sum((success[1:] + success[:-1]) / 2 * np.diff(steps)))
+    return area / (steps[-1] - steps[0])
+
+
+def steps_to_target(points: list[tuple[int, float]]) -> float:
+    """The first step with success >= 0.9 as a fraction of the last step; 1 where it never reached it."""
+    last = points[-1][0]
+    first = next((step for step, success in points if success >= SUCCESS_TARGET), None)
+    return 1.0 if first is None or last <= 0 else first / last
+
+
+def score_matrices(rows: list[dict], metric: str = "auc") -> dict[tuple[str, str], dict[str, np.ndarray]]:
+    """``(algorithm, stratum) -> reward -> (seeds, tasks)`` scores, ``metric`` ``"auc"`` or ``"steps"``.
+
+    Only the tasks and seeds that every reward of a group has enter its matrices, so the
+    rewards are compared on the same runs.
+    """
+    measure = success_auc if metric == "auc" else steps_to_target
+    runs = _runs(rows)
+    found: dict[tuple[str, str], dict[str, dict[tuple[str, int], float]]] = defaultdict(lambda: defaultdict(dict))
+    for (group, reward, task, seed), points in runs.items():
+        found[group][reward][(task, seed)] = measure(points)
+    matrices = {}
+    for group, by_reward in found.items():
+        common = set.intersection(*(set(scores) for scores in by_reward.values()))
+        tasks = sorted({task for task, _ in common})
+        seeds = [s for s in sorted({seed for _, seed in common}) if all((t, s) in common for t in tasks)]
+        if tasks and seeds:
+            matrices[group] = {reward: np.array([[scores[(t, s)] for t in tasks] for s in seeds])
+                               for reward, scores in by_reward.items()}
+    return matrices
+
+
+def _iqm(scores: np.ndarray) -> np.ndarray:
+    from rliable import metrics
+
+    return np.array([metrics.aggregate_iqm(scores)])
+
+
+def interval_estimates(matrices: dict[str, np.ndarray], reps: int = 2000, seed: int = 0) -> dict[str, tuple]:
+    """Per reward: ``(IQM, lower, upper)`` with a 95 % stratified-bootstrap interval (over tasks)."""
+    from rliable import library as rly
+
+    np.random.seed(seed)  # rliable's bootstrap draws from numpy's global generator
+    point, interval = rly.get_interval_estimates(matrices, _iqm, reps=reps)
+    bounds = {r: np.ravel(interval[r]) for r in matrices}
+    return {r: (float(np.ravel(point[r])[0]), float(bounds[r][0]), float(bounds[r][1])) for r in matrices}
+
+
+def probability_of_improvement(matrices: dict[str, np.ndarray], recipe: str, reps: int = 2000,
+                               seed: int = 0) -> dict[str, tuple[float, float, float]]:
+    """P(recipe > other) with its 95 % interval, per other reward (higher scores are better)."""
+    from rliable import library as rly
+    from rliable import metrics
+
+    pairs = {other: (matrices[recipe], matrices[other]) for other in matrices if other != recipe}
+    if not pairs:
+        return {}
+    np.random.seed(seed)
+    point, interval = rly.get_interval_estimates(pairs, metrics.probability_of_improvement, reps=reps)
+    bounds = {o: np.ravel(interval[o]) for o in pairs}
+    return {o: (float(np.ravel(point[o])[0]), float(bounds[o][0]), float(bounds[o][1])) for o in pairs}
+
+
+def statistics_markdown(rows: list[dict], recipe: str, reps: int = 2000) -> str:
+    """The tables of IQMs and probabilities of improvement, one section per group."""
+    auc, steps = score_matrices(rows, "auc"), score_matrices(rows, "steps")
+    lines = []
+    for group in sorted(auc):
+        algorithm, stratum = group
+        matrices = auc[group]
+        shape = next(iter(matrices.values())).shape
+        lines += [f"### {algorithm}, {stratum} ({shape[1]} tasks x {shape[0]} seeds)", "",
+                  "| reward | IQM success AUC [95 % CI] | IQM steps to 90 %, fraction of the budget [95 % CI] "
+                  f"| P({recipe} > reward) [95 % CI] |", "| --- | --- | --- | --- |"]
+        estimates, step_estimates = interval_estimates(matrices, reps), interval_estimates(steps[group], reps)
+        improvement = probability_of_improvement(matrices, recipe, reps) if recipe in matrices else {}
+        for reward in sorted(matrices):
+            iqm, lo, hi = estimates[reward]
+            s_iqm, s_lo, s_hi = step_estimates[reward]
+            p = improvement.get(reward)
+            p_text = "-" if p is None else f"{p[0]:.2f} [{p[1]:.2f}, {p[2]:.2f}]"
+            lines.append(f"| {reward} | {iqm:.2f} [{lo:.2f}, {hi:.2f}] | {s_iqm:.2f} [{s_lo:.2f}, {s_hi:.2f}] | "
+                         f"{p_text} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) -> Path | None:
+    """The success-AUC performance profiles (fraction of runs above each threshold), a panel per group."""
+    from rliable import library as rly
+
+    from ttr_experiments.figures import _pyplot
+
+    matrices = score_matrices(rows, "auc")
+    if not matrices:
+        return None
+    plt = _pyplot()
+    thresholds = np.linspace(0.0, 1.0, 41)
+    fig, axes = plt.subplots(1, len(matrices), figsize=(4.5 * len(matrices), 3.4), squeeze=False)
+    for ax, group in zip(axes[0], sorted(matrices), strict=True):
+        np.random.seed(0)
+        profiles, intervals = rly.create_performance_profile(matrices[group], thresholds, reps=reps)
+        for reward in sorted(profiles):
+            line = ax.plot(thresholds, profiles[reward], label=reward)[0]
+            ax.fill_between(thresholds, intervals[reward][0], intervals[reward][1], color=line.get_color(), alpha=0.15)
+        ax.set_title(", ".join(group), fontsize=9)
+        ax.set_xlabel("success AUC threshold")
+        ax.set_ylabel("fraction of runs above")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def write_statistics(rows: list[dict], recipe: str, out_dir: Path, reps: int = 2000) -> list[Any]:
+    """``statistics.md`` and ``performance_profiles.png`` in ``out_dir``; returns the paths written."""
+    out_dir = Path(out_dir)
+    (out_dir / "statistics.md").write_text(statistics_markdown(rows, recipe, reps))
+    written = [out_dir / "statistics.md"]
+    figure = plot_performance_profiles(rows, out_dir / "performance_profiles.png", reps)
+    return written + ([figure] if figure else [])
