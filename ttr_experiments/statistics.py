@@ -132,14 +132,14 @@ def statistics_markdown(rows: list[dict], recipe: str, reps: int = 2000) -> str:
 
 def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) -> Path | None:
     """The success-AUC performance profiles (fraction of runs above each threshold), a panel per group."""
+    import matplotlib
     from rliable import library as rly
-
-    from ttr_experiments.figures import _pyplot
 
     matrices = score_matrices(rows, "auc")
     if not matrices:
         return None
-    plt = _pyplot()
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     thresholds = np.linspace(0.0, 1.0, 41)
     fig, axes = plt.subplots(1, len(matrices), figsize=(4.5 * len(matrices), 3.4), squeeze=False)
     for ax, group in zip(axes[0], sorted(matrices), strict=True):
