@@ -29,7 +29,7 @@ def start_cell(problem):
 
 def test_the_boxes_lengthen_the_way_and_the_slab_closes_it():
     """Without the slab the start reaches the goal, later than in the empty arena (the boxes are in the way);
-    with it, no path is left at the body's size: the gaps round the slab are narrower than the quadrotor."""
+    with it, no path is left at the body's size (docs/results.md, finding 9)."""
     empty, phi_empty = solve(walls_only=True)
     paper, phi_paper = solve(drop_slab=True)
     blocked, phi_blocked = solve()
