@@ -28,6 +28,12 @@ class BoxObstacle:
         return lower, upper
 
 
+def floor_box(lower: Sequence[float], upper: Sequence[float], half_height: float = 0.25) -> BoxObstacle:
+    """A box standing on the floor from its ``(x, y)`` corners (0.5 m tall, as the car's walls)."""
+    (x0, y0), (x1, y1) = lower, upper
+    return BoxObstacle(((x0 + x1) / 2, (y0 + y1) / 2, half_height), ((x1 - x0) / 2, (y1 - y0) / 2, half_height))
+
+
 def walls(lower: Sequence[float], upper: Sequence[float], thickness: float, height: float,
           plane: str = "xy") -> list[BoxObstacle]:
     """Four walls around the rectangle ``lower``-``upper`` in the ``"xy"`` (or ``"xz"``) plane."""

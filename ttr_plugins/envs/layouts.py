@@ -29,7 +29,7 @@ goal's centre is free (``"open"``) or crosses a box (``"blocked"``): ``paper`` i
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,10 +37,9 @@ import numpy as np
 from scipy import ndimage
 
 from ttr_core.errors import ConfigError
-from ttr_plugins.envs.geometry import BoxObstacle
+from ttr_plugins.envs.geometry import BoxObstacle, floor_box
+from ttr_plugins.envs.layout_generators import GENERATORS
 
-HEIGHT = 0.25
-"""Half the height of a layout box (m): the walls of the named layouts are 0.5 m tall."""
 RASTER = 0.05
 """Cell size (m) of the free-space raster of :func:`check_layout`."""
 MAX_ATTEMPTS = 200
@@ -86,12 +85,6 @@ class Layout:
     name: str
     obstacles: tuple[BoxObstacle, ...]
     stratum: str
-
-
-def box(lower: Sequence[float], upper: Sequence[float]) -> BoxObstacle:
-    """A floor box from its ``(x, y)`` corners."""
-    (x0, y0), (x1, y1) = lower, upper
-    return BoxObstacle(((x0 + x1) / 2, (y0 + y1) / 2, HEIGHT), ((x1 - x0) / 2, (y1 - y0) / 2, HEIGHT))
 
 
 def _segment_hits(b: BoxObstacle, a: Sequence[float], c: Sequence[float], grow: float) -> bool:
@@ -184,68 +177,6 @@ def check_layout(obstacles: Sequence[BoxObstacle], site: Site, field: str = "lay
                           field=f"{field}.boxes[{i}]", value={"lower": lower, "upper": upper})
 
 
-def _uniform(rng: np.random.Generator, low: float, high: float) -> float:
-    return float(rng.uniform(low, high))
-
-
-def _random_boxes(rng: np.random.Generator) -> list[BoxObstacle]:
-    boxes = []
-    for _ in range(int(rng.integers(2, 6))):
-        w, h = _uniform(rng, 0.3, 2.5), _uniform(rng, 0.3, 2.5)
-        x, y = _uniform(rng, -4.5 + w / 2, 4.5 - w / 2), _uniform(rng, -2.5, 3.5)
-        boxes.append(box((x - w / 2, y - h / 2), (x + w / 2, y + h / 2)))
-    return boxes
-
-
-def _cup(rng: np.random.Generator) -> list[BoxObstacle]:
-    """A U of three walls (0.3 m thick), opening to one of four sides, somewhere between start and goal."""
-    width, depth, t = _uniform(rng, 2.0, 5.0), _uniform(rng, 1.5, 3.5), 0.3
-    cx, cy = _uniform(rng, -2.5, 2.5), _uniform(rng, -0.5, 2.5)
-    opening = int(rng.integers(4))  # 0: open to -y (towards the start), 1: +x, 2: +y, 3: -x
-    half_w, half_d = width / 2, depth / 2
-    # the cup open to -y, then turned by a quarter turn per step of `opening`
-    parts = [((-half_w, half_d - t), (half_w, half_d)),               # the bottom
-             ((-half_w, -half_d), (-half_w + t, half_d)),             # the left side
-             ((half_w - t, -half_d), (half_w, half_d))]               # the right side
-    boxes = []
-    for (x0, y0), (x1, y1) in parts:
-        corners = [(x0, y0), (x1, y1)]
-        for _ in range(opening):
-            corners = [(-y, x) for x, y in corners]
-        (ax, ay), (bx, by) = corners
-        boxes.append(box((cx + min(ax, bx), cy + min(ay, by)), (cx + max(ax, bx), cy + max(ay, by))))
-    return boxes
-
-
-def _corridor(rng: np.random.Generator) -> list[BoxObstacle]:
-    """A wall across the arena with one gap, and a box to go round in the passage beyond it."""
-    y, gap = _uniform(rng, -1.5, 2.0), _uniform(rng, 0.9, 1.6)
-    gap_x = _uniform(rng, -4.0 + gap / 2, 4.0 - gap / 2)
-    t = 0.3
-    boxes = [box((-5.0, y - t / 2), (gap_x - gap / 2, y + t / 2)), box((gap_x + gap / 2, y - t / 2), (5.0, y + t / 2))]
-    bx = _uniform(rng, -3.5, 3.5)
-    boxes.append(box((bx - 0.4, y + 0.9), (bx + 0.4, y + 1.5)))
-    return [b for b in boxes if b.half_extents[0] > 0.05]
-
-
-def _maze(rng: np.random.Generator) -> list[BoxObstacle]:
-    """Two or three walls across the arena at random heights, each with one opening."""
-    rows = sorted(rng.uniform(-2.0, 3.0, size=int(rng.integers(2, 4))))
-    boxes, t = [], 0.25
-    for y in rows:
-        gap, gx = _uniform(rng, 1.0, 1.8), _uniform(rng, -4.0, 4.0)
-        for x0, x1 in ((-5.0, gx - gap / 2), (gx + gap / 2, 5.0)):
-            if x1 - x0 > 0.1:
-                boxes.append(box((x0, y - t / 2), (x1, y + t / 2)))
-    return boxes
-
-
-GENERATORS: dict[str, Callable[[np.random.Generator], list[BoxObstacle]]] = {
-    "boxes": _random_boxes, "cup": _cup, "corridor": _corridor, "maze": _maze,
-}
-"""The layout generators by name; ``mixed`` picks one of them by the seed."""
-
-
 def generate(generator: str, seed: int, site: Site) -> Layout:
     """The layout of ``generator`` for ``seed``: the first of its draws that :func:`check_layout` accepts.
 
@@ -293,7 +224,7 @@ def _user_boxes(items: Any, site: Site, field: str) -> tuple[BoxObstacle, ...]:
         if lower[0] >= ax1 or upper[0] <= ax0 or lower[1] >= ay1 or upper[1] <= ay0:
             raise ConfigError(f"{where}: the box {list(lower)}-{list(upper)} lies outside the arena {list(site.arena)}",
                               field=where, value=item)
-        boxes.append(box(lower, upper))
+        boxes.append(floor_box(lower, upper))
     check_layout(boxes, site, field)
     return tuple(boxes)
 

@@ -14,7 +14,8 @@ from ttr_plugins.envs.car_layout import (
     car_layout,
     car_ttr_config,
 )
-from ttr_plugins.envs.layouts import GENERATORS, box, layout_problem
+from ttr_plugins.envs.geometry import floor_box as box
+from ttr_plugins.envs.layouts import GENERATORS, layout_problem
 
 SEEDS = range(12)
 
