@@ -1,6 +1,8 @@
 """Every published table equals what its stored data give (ttr_experiments.pages)."""
 
+import csv
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -126,3 +128,49 @@ def test_markers_inside_fenced_code_are_examples_not_blocks():
     text = "```markdown\n<!-- generated from a.md -->\n| x |\n<!-- end generated -->\n```\n"
     assert blocks(text) == []
     assert len(blocks(text + "<!-- generated from b.md -->\n<!-- end generated -->\n")) == 1
+
+
+NUMBER = re.compile(r"(?<![\w.])-?\d[\d,]*(?:\.\d+)?k?(?![\w])")
+DERIVED = {
+    60.0: "degrees of pitch at which the quadrotor's 1 m body fits a 0.5 m gap (finding 9, geometry)",
+    6.5: "the top of the quadrotor's first box: its centre z = 6.0 plus its half height 0.5 (finding 9)",
+    2000.0: "phi / (1 - gamma) for phi = 20 s and gamma = 0.99 (finding 1, arithmetic)",
+}
+"""Numbers on docs/results.md that are derived in the text itself, each with its derivation."""
+
+
+def _numbers(text: str) -> set[float]:
+    found = set()
+    for token in NUMBER.findall(text):
+        token = token.rstrip(",")
+        value = float(token.rstrip("k").replace(",", "")) * (1000 if token.endswith("k") else 1)
+        found.add(round(value, 6))
+    return found
+
+
+def test_every_number_on_the_results_page_comes_from_a_stored_file():
+    """Outside its generated tables, each number of docs/results.md is in the stored results (tables, CSVs,
+    per-run values), in the configs and task definitions the experiments ran, in a figure another test ties
+    to its data (the run times, the diff-drive page), or derived in the text (DERIVED)."""
+    text = (ROOT / "docs" / "results.md").read_text()
+    for block in reversed(blocks(text)):
+        text = text[:block.start] + text[block.end:]
+    text = re.sub(r"```.*?```", "", text, flags=re.S)
+    stored = set()
+    for name in ("paper", "pilot", "paper-progress-v1"):
+        for path in (ROOT / "results" / name).glob("*.md"):
+            stored |= _numbers(path.read_text())
+        for path in (ROOT / "results" / name).rglob("*.csv"):
+            for row in csv.DictReader(open(path)):
+                for key in ("step", "success_rate", "collision_rate", "mean_length"):
+                    stored |= {round(float(row[key]), 6), round(round(float(row[key]), 2), 6)}
+    for source in ("examples/experiments/paper.yaml", "examples/experiments/pilot.yaml", "examples/car_ttr.yaml",
+                   "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
+                   "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_plugins/envs/car_layout.py",
+                   "ttr_plugins/envs/quadrotor.py", "ttr_plugins/envs/batched_car.py", "ttr_experiments/config.py"):
+        stored |= _numbers((ROOT / source).read_text())
+    claims = re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "models" / "diff-drive.md").read_text())
+    claims += re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "results.md").read_text())
+    for claim in claims:  # tied to their data by test_results_page_compute_times_are_the_csv_medians and the
+        stored |= _numbers(claim)  # diff-drive page's own test
+    assert sorted(_numbers(text) - stored - set(DERIVED)) == []
