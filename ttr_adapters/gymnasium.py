@@ -247,7 +247,7 @@ class TTRRewardVector(VectorWrapper, _TTRLogic):
         info["ttr"], info["reward_original"], info["reward_shaped"] = phi, original, shaped
         parts = {name: np.where(valid, np.asarray(value, dtype=float), 0.0) for name, value in out.parts.items()}
         for name, value in parts.items():
-            info.setdefault(f"ttr/{name}", value)
+            info[f"ttr/{name}"] = value
         # a NEXT_STEP reset step belongs to no episode: it adds nothing to the sums
         self._episode.add(np.where(valid, shaped, 0.0), np.where(valid, original, 0.0), parts)
         if done.any():

@@ -120,7 +120,7 @@ class _AgentReward:
         parts = {name: float(value[0]) for name, value in out.parts.items()}
         info["ttr"], info["reward_original"] = parts["ttr"], float(reward)
         for name, value in parts.items():
-            info.setdefault(f"ttr/{name}", value)
+            info[f"ttr/{name}"] = value
         self.sums.add(shaped, float(reward), parts)
         self.prev_state, self.prev_ttr = state, parts["ttr"]
         return shaped

@@ -156,7 +156,7 @@ class VecTTRReward(VecEnvWrapper):
             info["ttr"] = float(parts["ttr"][i])
             info["reward_original"] = float(env_reward[i])
             for name, value in parts.items():
-                info.setdefault(f"ttr/{name}", float(value[i]))
+                info[f"ttr/{name}"] = float(value[i])
         if len(done_index):
             done = np.asarray(dones, dtype=bool)
             totals = self._episode.pop_done(done)

@@ -131,6 +131,24 @@ def test_third_party_mpe2_env_wraps_from_a_config_file():
                                         "examples/mpe_simple_ttr.yaml"), num_cycles=30)
 
 
+def test_info_keys_follow_every_step_on_an_env_that_reuses_its_info_dicts():
+    """mpe2 hands back the same info dict every step: ttr/<part> must be this step's value, not the first's."""
+    simple_v3 = pytest.importorskip("mpe2.simple_v3", reason="mpe2 is not installed (dev extra)")
+    env = TTRRewardParallel(simple_v3.parallel_env(continuous_actions=True, max_cycles=25),
+                            "examples/mpe_simple_ttr.yaml")
+    env.reset(seed=0)
+    seen, dicts = [], set()
+    for _ in range(4):
+        _, rewards, _, _, infos = env.step({"agent_0": np.array([0, 1, 0, 1, 0], np.float32)})
+        info = infos["agent_0"]
+        dicts.add(id(info))
+        assert info["ttr/ttr"] == info["ttr"] and info["ttr/progress"] == pytest.approx(
+            rewards["agent_0"] - info["reward_original"])
+        seen.append(info["ttr/ttr"])
+    assert len(dicts) == 1  # the env did reuse its dict, so the test exercised the stale case
+    assert len(set(seen)) == 4  # and the keys changed with every step
+
+
 def test_state_expressions_serve_each_agent():
     """mpe2's simple_v3 with the state written as expressions gives each step the same phi as obs indices."""
     import yaml
