@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from ttr_core.grid import Grid
-from ttr_core.multilinear import KERNELS, one_state_layout, unpack_layout
+from ttr_core.multilinear import KERNELS, PERIODIC_LIMIT, one_state_layout, unpack_layout
 from ttr_core.threads import run_rows
 
 PARALLEL_MIN_STATES = 4096
@@ -86,7 +86,8 @@ def corner(c, base, fracs, steps):  # noqa: ANN001, ANN201
 @numba.njit(cache=True, inline="always")
 def _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch):  # noqa: ANN001, ANN202
     """phi and the outside flag of state ``states[k]`` of ``(N, n)``: NaN and True for a NaN
-    (or an infinite periodic) coordinate.
+    coordinate, or a periodic one beyond :data:`~ttr_core.multilinear.PERIODIC_LIMIT` cells
+    (infinite, or so large that its wrap loses the cell).
 
     ``scratch`` is ``(fracs (n,), steps (n,) int64, weights (2**n,), indices (2**n,) int64)``,
     allocated once per batch. The ``2**n`` corner weights and indices are built one axis at
@@ -97,10 +98,10 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, states,
     fracs, steps, weights, indices = scratch
     ndim = states.shape[1]
     for d in range(ndim):
-        x = states[k, d]
-        if x != x or (periodic[d] and (x == np.inf or x == -np.inf)):
-            return np.nan, True  # no cell to read
-        fracs[d] = (x - lower[d]) / spacing[d]
+        t = (states[k, d] - lower[d]) / spacing[d]
+        if t != t or (periodic[d] and not abs(t) < PERIODIC_LIMIT):
+            return np.nan, True  # no cell to read: NaN, or a periodic coordinate too large to wrap
+        fracs[d] = t
     base, flag = cell_corners(fracs, shape, strides, periodic, fracs, steps)
     weights[0], indices[0] = 1.0, base
     filled = 1

@@ -9,7 +9,7 @@ axis first. ``benchmarks/wrapper_overhead.py`` measures them against the general
 
 Each ``rangeN`` interpolates ``states[start:stop]`` into ``out`` and ``outside`` with the
 general kernel's conventions: periodic axes wrap, other axes clamp (``outside`` True), and
-a NaN (or an infinite periodic) coordinate gives ``(nan, True)``; such a state reads the
+a NaN (or an infinite or absurdly large periodic) coordinate gives ``(nan, True)``; such a state reads the
 grid's first cell and discards the value. The loop bodies are written out, not calls of an
 inlined per-state function taking the arrays: measured, that form runs at half the speed.
 The 3- and 4-D loops take two passes over blocks of states (:func:`range3`); the 2-D loop,
@@ -57,11 +57,19 @@ def axis(x, lower, spacing, m, stride, periodic):  # noqa: ANN001, ANN201
     return i0 * stride, t - i0, step, clamped
 
 
+PERIODIC_LIMIT = 2.0**40
+"""The largest ``|x - lower| / spacing`` of a periodic coordinate that has a cell: beyond it the
+wrap ``t - floor(t / m) m`` loses the cell (and at 1e308 it overflows to NaN), so such a
+state is unreadable, like NaN, instead of being read at a garbage index."""
+
+
 @numba.njit(cache=True, inline="always")
-def unreadable(x, periodic):  # noqa: ANN001, ANN201
-    """Whether coordinate ``x`` has no cell: NaN, or infinite on a periodic axis. Bitwise, not
-    short-circuit, operators: one branch per state instead of several (twice as fast)."""
-    return (x != x) | (periodic & (abs(x) == np.inf))
+def unreadable(x, periodic, lower, spacing):  # noqa: ANN001, ANN201
+    """Whether coordinate ``x`` has no cell: NaN, or on a periodic axis infinite or so large
+    that its position in index units (checked after scaling, where an overflow shows) exceeds
+    :data:`PERIODIC_LIMIT`. Bitwise, not short-circuit, operators: one branch per state
+    instead of several (twice as fast)."""
+    return (x != x) | (periodic & ~(abs((x - lower) / spacing) < PERIODIC_LIMIT))
 
 
 @numba.njit(cache=True, inline="always")
@@ -96,7 +104,7 @@ def range2(values, lower, spacing, shape, strides, periodic, states, out, outsid
     """Interpolate 2-D ``states[start:stop]`` into ``out`` and ``outside``."""
     for k in range(start, stop):
         x0, x1 = states[k, 0], states[k, 1]
-        bad = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1])
+        bad = unreadable(x0, periodic[0], lower[0], spacing[0]) | unreadable(x1, periodic[1], lower[1], spacing[1])
         if bad:  # read the first cell instead; the result is NaN
             x0, x1 = lower[0], lower[1]
         b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
@@ -138,7 +146,8 @@ def range3(values, lower, spacing, shape, strides, periodic, states, out, outsid
         for k in range(begin, end):
             j = k - begin
             x0, x1, x2 = states[k, 0], states[k, 1], states[k, 2]
-            b = unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
+            b = (unreadable(x0, periodic[0], lower[0], spacing[0]) | unreadable(x1, periodic[1], lower[1], spacing[1])
+                 | unreadable(x2, periodic[2], lower[2], spacing[2]))
             if b:
                 x0, x1, x2 = lower[0], lower[1], lower[2]
             b0, frac0[j], s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
@@ -174,8 +183,8 @@ def range4(values, lower, spacing, shape, strides, periodic, states, out, outsid
         for k in range(begin, end):
             j = k - begin
             x0, x1, x2, x3 = states[k, 0], states[k, 1], states[k, 2], states[k, 3]
-            b = (unreadable(x0, periodic[0]) | unreadable(x1, periodic[1]) | unreadable(x2, periodic[2])
-                 | unreadable(x3, periodic[3]))
+            b = (unreadable(x0, periodic[0], lower[0], spacing[0]) | unreadable(x1, periodic[1], lower[1], spacing[1])
+                 | unreadable(x2, periodic[2], lower[2], spacing[2]) | unreadable(x3, periodic[3], lower[3], spacing[3]))
             if b:
                 x0, x1, x2, x3 = lower[0], lower[1], lower[2], lower[3]
             b0, frac0[j], s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])

@@ -85,3 +85,38 @@ def test_torch_flags_nan_in_periodic_dimensions():
     result, outside = interpolate_torch(values, grid, states)
     assert outside.tolist() == [True, True, False]
     assert torch.isnan(result[0]) and torch.isfinite(result[2])
+
+
+HUGE_HEADINGS = """
+import json, sys
+import numpy as np
+from ttr_core import Grid, TTRFunction
+shape = tuple(int(v) for v in sys.argv[1].split("x"))
+grid = Grid((-1.0, -1.0, -np.pi), (1.0, 1.0, np.pi), shape, periodic=(2,))
+ttr = TTRFunction(np.random.default_rng(0).random(grid.shape), grid)
+huge = [1e308, -1e308, 1e300, 1e20, np.inf, -np.inf, np.nan]
+states = np.array([[0.1, 0.2, h] for h in huge] * (int(sys.argv[2]) // len(huge) + 1))[: int(sys.argv[2])]
+phi, outside = ttr.evaluate(states)
+ones = [ttr.evaluate_one(s) for s in states[: len(huge)]]
+moderate = [float(ttr(np.array([0.1, 0.2, a]))) for a in (1e6, np.mod(1e6 + np.pi, 2 * np.pi) - np.pi)]
+print(json.dumps({"nan": bool(np.isnan(phi).all()), "outside": bool(outside.all()),
+                  "ones": [[bool(np.isnan(v)), bool(o)] for v, o in ones], "moderate": moderate}))
+"""
+
+
+@pytest.mark.parametrize(("shape", "count"), [("301x301x16", 7), ("301x301x16", 20000), ("9x9x8", 7)])
+def test_a_huge_periodic_coordinate_is_unreadable_not_a_crash(shape, count):
+    """Issue 30's reproducer: a heading of 1e308 on a 301x301x16 grid segfaulted ((x - lower) / spacing overflowed
+    and the wrap turned it into a garbage index); on small grids it read a valid cell. Now it is NaN and outside,
+    in the batched (serial and threaded) and the one-state paths, while a merely large angle still wraps."""
+    import json
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-c", HUGE_HEADINGS, shape, str(count)], capture_output=True, text=True,
+                         timeout=300)
+    assert run.returncode == 0, f"the process died ({run.returncode}): {run.stderr[-2000:]}"
+    result = json.loads(run.stdout.strip().splitlines()[-1])
+    assert result["nan"] and result["outside"]
+    assert result["ones"] == [[True, True]] * 7
+    assert result["moderate"][0] == pytest.approx(result["moderate"][1], abs=1e-6)
