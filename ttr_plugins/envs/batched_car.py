@@ -118,7 +118,7 @@ class BatchedCarEnv(VectorEnv):
         self.num_envs, self.layout = int(num_envs), layout
         self.max_speed, self.max_turn_rate, self.dt, self.substeps, self.lag = max_speed, max_turn_rate, dt, substeps, lag
         self.lidar_range, self.max_episode_steps = lidar_range, max_episode_steps
-        resolved = car_layout(layout)
+        self._layout = resolved = car_layout(layout)  # resolved (generated, checked) once
         self.obstacles, self.stratum = resolved.obstacles, resolved.stratum
         self.boxes = torch.tensor([[*b.bounds((0, 1))[0], *b.bounds((0, 1))[1]] for b in self.obstacles],
                                   dtype=self.dtype, device=self.device).reshape(-1, 4)
@@ -328,4 +328,4 @@ class BatchedCarEnv(VectorEnv):
 
     def ttr_config(self, shape: tuple[int, int, int] = (81, 81, 48), inflate: float | None = None) -> dict:
         """The TTR config of this env's layout (the same as ``TTRCar-v0``'s for that layout)."""
-        return car_ttr_config(self.layout, shape, self.max_speed, self.max_turn_rate, inflate)
+        return car_ttr_config(self._layout, shape, self.max_speed, self.max_turn_rate, inflate)

@@ -79,7 +79,7 @@ class TTRCarEnv(ArenaTask):
         self.lidar_range = lidar_range
         self.goal_lower, self.goal_upper = np.array(GOAL_LOWER), np.array(GOAL_UPPER)
         self.layout = layout
-        resolved = car_layout(layout)
+        self._layout = resolved = car_layout(layout)  # resolved (generated, checked) once
         self.obstacles, self.stratum, self.arena = resolved.obstacles, resolved.stratum, ARENA
         self.action_space = spaces.Box(
             np.array([0.0, -max_turn_rate], dtype=np.float32), np.array([max_speed, max_turn_rate], dtype=np.float32)
@@ -183,4 +183,4 @@ class TTRCarEnv(ArenaTask):
         Obstacles and walls are grown by the robot's radius (plus 5 cm) so the Dubins car's
         point state stays clear of them.
         """
-        return car_ttr_config(self.layout, shape, self.max_speed, self.max_turn_rate, inflate)
+        return car_ttr_config(self._layout, shape, self.max_speed, self.max_turn_rate, inflate)

@@ -65,7 +65,7 @@ CAR_SITE = Site(ARENA, BODY_RADIUS, START_LOWER, START_UPPER, GOAL_LOWER[:2], GO
 
 def car_layout(layout: Any) -> Layout:
     """The car layout of a name, a list of boxes, ``{boxes: [...]}`` or ``{generator: NAME, seed: N}``
-    (:mod:`ttr_plugins.envs.layouts`), checked, with its stratum.
+    (:mod:`ttr_plugins.envs.layouts`), checked, with its stratum; a :class:`Layout` as it is.
 
     Raises:
         ConfigError: naming the field and the value (a ``ValueError``).

@@ -230,11 +230,14 @@ def _user_boxes(items: Any, site: Site, field: str) -> tuple[BoxObstacle, ...]:
 
 
 def resolve_layout(spec: Any, named: dict[str, tuple[BoxObstacle, ...]], site: Site, field: str = "layout") -> Layout:
-    """A :class:`Layout` from a name, a list of boxes, ``{boxes: [...]}`` or ``{generator, seed}``.
+    """A :class:`Layout` from a name, a list of boxes, ``{boxes: [...]}`` or ``{generator, seed}``
+    (a :class:`Layout` is returned as it is: it was checked when it was made).
 
     Raises:
         ConfigError: naming the field, the value and the fix.
     """
+    if isinstance(spec, Layout):
+        return spec
     if isinstance(spec, str):
         if spec not in named:
             raise ConfigError(f"{field}={spec!r} is not a car layout; choose one of {sorted(named)}, give boxes "
