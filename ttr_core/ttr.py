@@ -15,6 +15,15 @@ Policies:
       (unreachable states, obstacles) before interpolation. Defaults to the
       largest finite value on the grid, so an unreachable state is never better
       than the worst reachable one.
+
+Capped cells at a boundary: an unreachable node next to a reachable one (any of its
+``3**n`` neighbours, periodic axes wrapped) reads the largest of its reachable neighbours'
+values instead of the cap (:func:`lookup_values`). A free state between the last reachable
+node and an obstacle node then interpolates reachable values only, not a blend with the
+cap: before, a band one cell wide around every obstacle read up to the cap, a spike that
+a progress reward turned into a penalty for driving near a wall (``docs/results.md``,
+finding 4). The cap starts one node inside the unreachable set, where a state is in
+collision anyway; :attr:`TTRFunction.values` keep their ``+inf``.
 """
 
 from __future__ import annotations
@@ -107,7 +116,7 @@ class TTRFunction(TTRArtifact):
 
     def _set_cap(self, cap: float) -> None:
         self.cap = cap
-        self._capped = np.where(np.isfinite(self.values), self.values, cap)
+        self._capped = lookup_values(self.values, self.grid, cap)
         self._one_args = one_state_args(self._capped, self.grid)  # the single-state kernel's
         self._one_shape = (self.grid.ndim,)
         self._one_kernel = one_state_kernel(self.grid.ndim)
@@ -223,3 +232,26 @@ class TTRFunction(TTRArtifact):
                 f"its metadata promises {grid.shape} float64"
             )
         return cls(values, grid, metadata, **policies)
+
+
+def lookup_values(values: np.ndarray, grid: Grid, cap: float) -> np.ndarray:
+    """The array the interpolation reads: ``values`` with ``+inf`` replaced, float64 ``grid.shape``.
+
+    An unreachable node with a reachable node among its ``3**n`` neighbours (periodic axes
+    wrapped, the others not) takes the largest reachable neighbour's value; every other
+    unreachable node takes ``cap``. See the module docstring.
+
+    Example:
+        >>> grid = Grid((0.0,), (4.0,), (5,))
+        >>> lookup_values(np.array([0.0, 1.0, np.inf, np.inf, np.inf]), grid, 9.0).tolist()
+        [0.0, 1.0, 1.0, 9.0, 9.0]
+    """
+    from scipy.ndimage import maximum_filter
+
+    finite = np.isfinite(values)
+    if finite.all():
+        return values.copy()
+    modes = ["wrap" if d in grid.periodic else "constant" for d in range(grid.ndim)]
+    neighbours = maximum_filter(np.where(finite, values, -np.inf), size=3, mode=modes, cval=-np.inf)
+    edge = ~finite & np.isfinite(neighbours)
+    return np.where(finite, values, np.where(edge, np.minimum(neighbours, cap), cap))

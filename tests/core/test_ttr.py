@@ -63,11 +63,24 @@ def test_raise_policy():
 
 
 def test_unreachable_cells_are_capped():
-    """+inf cells are replaced by the cap, by default the largest finite value."""
-    grid = Grid((0.0,), (2.0,), (3,))
-    ttr = TTRFunction(np.array([0.0, 1.0, np.inf]), grid)
-    assert ttr(np.array([[2.0]]))[0] == 1.0
-    assert ttr.with_policy(unreachable_value=50.0)(np.array([[1.5]]))[0] == pytest.approx(25.5)
+    """+inf cells are replaced by the cap, by default the largest finite value; the first
+    unreachable node next to a reachable one reads that neighbour instead (no blend with the cap)."""
+    grid = Grid((0.0,), (4.0,), (5,))
+    ttr = TTRFunction(np.array([0.0, 1.0, np.inf, np.inf, np.inf]), grid)
+    assert ttr(np.array([[4.0]]))[0] == 1.0
+    capped = ttr.with_policy(unreachable_value=50.0)
+    assert capped(np.array([[1.5]]))[0] == pytest.approx(1.0)  # between reachable 1.0 and the boundary node
+    assert capped(np.array([[2.5]]))[0] == pytest.approx(25.5)  # inside: boundary node 1.0, then the cap
+    assert capped(np.array([[3.5]]))[0] == 50.0
+    assert np.isinf(ttr.values[2])  # the stored values keep their +inf
+
+
+def test_boundary_fill_wraps_periodic_axes():
+    """On a periodic axis the boundary node's neighbour across the wrap counts."""
+    grid = Grid((0.0,), (4.0,), (4,), periodic=(0,))
+    ttr = TTRFunction(np.array([np.inf, np.inf, np.inf, 2.0]), grid, unreachable_value=9.0)
+    # node 0 neighbours node 3 across the wrap; node 1 has no reachable neighbour
+    assert ttr(np.array([[0.0], [1.0], [2.0]])).tolist() == [2.0, 9.0, 2.0]
 
 
 def test_single_state_gives_float():

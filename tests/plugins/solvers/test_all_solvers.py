@@ -111,3 +111,23 @@ def test_solve_is_deterministic(name):
     grid = Grid((-1.0, -1.0), (1.0, 1.0), (25, 25))
     (a, _), (b, _) = (solve(name, Isotropic(dim=2), grid, Ball((0.2, 0.0), 0.2)) for _ in range(2))
     assert a.content_hash == b.content_hash
+
+
+def test_no_cap_spike_at_an_obstacle_face():
+    """Free states between the last free node and the wall read the distance, not a blend with the cap:
+    on the goal side of the test wall phi stays within two cells of the straight-line time, and behind it
+    within two cells of the detour (before the boundary fill, the front's largest error was 0.92 s,
+    18 cells' worth)."""
+    wall = Box(WALL_LOWER, WALL_UPPER)
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (41, 41))
+    h = grid.spacing[0]
+    phi, _ = solve("semi_lagrangian", Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, **ball_samples("semi_lagrangian", 2))
+    y = np.linspace(-0.3, 0.3, 13)
+    front = np.stack([np.full_like(y, WALL_LOWER[0] - 0.2 * h), y], axis=1)  # 1 cm off the face, outside it
+    back = np.stack([np.full_like(y, WALL_UPPER[0] + 0.2 * h), y], axis=1)
+    assert not wall.contains(front).any() and not wall.contains(back).any()
+    front_error = phi(front) - isotropic_ttr(front, np.zeros(2), 0.2)
+    back_error = phi(back) - wall_detour_ttr(back)
+    assert np.abs(front_error).max() < 2 * h, front_error
+    assert np.abs(back_error).max() < 2 * h, back_error
+    assert phi(front).max() < 0.5 * phi.cap
