@@ -104,6 +104,30 @@ class SubGrid(_Strict):
     total_steps: PositiveInt | None = None
 
 
+class TuningSpec(_Strict):
+    """Fair tuning of every reward's scale on held-out tasks (:mod:`ttr_experiments.tuning`).
+
+    ``tasks`` are tasks of the config that the evaluation grid never trains on; ``factors``
+    multiply each tuned reward's scale; ``rewards`` (default: every reward with a scale)
+    and ``algorithms`` (default: all) say what is tuned.
+    """
+
+    tasks: list[str] = Field(min_length=1)
+    factors: list[float] = Field([0.25, 1.0, 4.0], min_length=1)
+    rewards: list[str] | None = None
+    algorithms: list[str] | None = None
+    seeds: list[int] = Field([0], min_length=1)
+    total_steps: PositiveInt | None = None
+
+    @model_validator(mode="after")
+    def _positive(self) -> TuningSpec:
+        for factor in self.factors:
+            if not (factor > 0 and factor < float("inf")):
+                raise ValueError(f"tuning.factors: {factor!r} must be a positive finite number (it multiplies a "
+                                 "reward's scale)")
+        return self
+
+
 class ExperimentConfig(_Strict):
     """The whole experiment; see the module docstring."""
 
@@ -124,6 +148,8 @@ class ExperimentConfig(_Strict):
     recipe: str | None = None
     """The reward whose probability of improvement over every other reward ``ttr experiment plot``
     reports (``statistics.md``, :mod:`ttr_experiments.statistics`); None: no statistics."""
+    tuning: TuningSpec | None = None
+    """Tune each reward's scale on held-out tasks first, with the same budget for every reward."""
     pages: list[str] = []
     """Markdown pages whose generated blocks (:mod:`ttr_experiments.pages`) ``ttr experiment plot``
     refreshes after writing ``summary.md``, relative to the folder it runs from."""
@@ -141,6 +167,18 @@ class ExperimentConfig(_Strict):
             if not Path(task.ttr_config).is_file():
                 raise ValueError(f"tasks.{name}.ttr_config: no file {task.ttr_config!r} (paths are relative to the "
                                  "folder you run `ttr experiment` from)")
+        if self.tuning is not None:
+            tuning = self.tuning
+            for section, names in (("tasks", tuning.tasks), ("rewards", tuning.rewards or []),
+                                   ("algorithms", tuning.algorithms or [])):
+                for name in names:
+                    if name not in sections[section]:
+                        raise ValueError(f"tuning.{section} names {name!r}, which is not in {section} "
+                                         f"(known: {sorted(sections[section])})")
+            for i, sub in enumerate(self.grid or []):
+                for name in set(sub.tasks or []) & set(tuning.tasks):
+                    raise ValueError(f"grid[{i}].tasks names {name!r}, a tuning task: the evaluation grid must not "
+                                     "train on the tasks its scales were tuned on (drop it from one list)")
         if self.recipe is not None and self.recipe not in self.rewards:
             raise ValueError(f"recipe: {self.recipe!r} is not in rewards (known: {sorted(self.rewards)})")
         for page in self.pages:
@@ -163,11 +201,21 @@ class RunSpec:
     algorithm: str
     seed: int
     total_steps: int
+    scale_factor: float = 1.0
+    """Multiplies the reward's scale (chosen by the tuning, :mod:`ttr_experiments.tuning`)."""
+    tuning: bool = False
+    """A tuning run: stored under ``tuning/``, its reward column ``name@factor``."""
+
+    @property
+    def label(self) -> str:
+        """The reward column of the run's rows: the reward, or ``reward@factor`` for a tuning run."""
+        return f"{self.reward}@{self.scale_factor:g}" if self.tuning else self.reward
 
     @property
     def run_id(self) -> str:
-        """A file-name-safe id, ``task__reward__algorithm__s<seed>``."""
-        return f"{self.task}__{self.reward}__{self.algorithm}__s{self.seed}"
+        """A file-name-safe id, ``task__reward__algorithm__s<seed>`` (``__x<factor>`` for a tuning run)."""
+        base = f"{self.task}__{self.reward}__{self.algorithm}__s{self.seed}"
+        return f"{base}__x{self.scale_factor:g}" if self.tuning else base
 
 
 def load_experiment(source: str | os.PathLike | dict | BaseModel) -> ExperimentConfig:
@@ -186,12 +234,14 @@ def output_dir(config: ExperimentConfig) -> Path:
 
 def run_specs(config: ExperimentConfig) -> list[RunSpec]:
     """Every run of the grid, without duplicates, in the order of the sub-grids (each one
-    seed-major), so the config decides what a partial experiment has first."""
+    seed-major), so the config decides what a partial experiment has first. Tuning tasks
+    are left out of a sub-grid that lists no tasks."""
     subgrids = config.grid or [SubGrid()]
+    held_out = set(config.tuning.tasks) if config.tuning is not None else set()
     runs: dict[str, RunSpec] = {}
     for sub in subgrids:
         for seed in sub.seeds or config.seeds:
-            for task in sub.tasks or list(config.tasks):
+            for task in sub.tasks or [t for t in config.tasks if t not in held_out]:
                 for algorithm in sub.algorithms or list(config.algorithms):
                     for reward in sub.rewards or list(config.rewards):
                         spec = RunSpec(task, reward, algorithm, seed, sub.total_steps or config.total_steps)

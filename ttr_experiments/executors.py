@@ -58,6 +58,10 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
                    limit: int | None = None) -> Path:
     """Train every run that is not done yet, then merge ``results.csv``.
 
+    With a ``tuning`` section the tuning runs come first (in ``<output>/tuning/``); the
+    evaluation grid starts once they are all done, each tuned reward at its chosen scale
+    factor (:mod:`ttr_experiments.tuning`).
+
     Args:
         config: the experiment.
         workers: parallel runs (default: the number of CPU cores); 1 runs in this process.
@@ -68,17 +72,59 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
     Returns:
         The experiment's output folder.
     """
+    from ttr_experiments import tuning
+
     out = output_dir(config)
     out.mkdir(parents=True, exist_ok=True)
+    tuning_runs, tuning_out = tuning.tuning_specs(config), out / tuning.FOLDER
     specs = run_specs(config)
-    todo = pending_runs(out, specs)[:limit]
-    print(f"experiment {config.name!r}: {len(specs)} runs, {len(specs) - len(pending_runs(out, specs))} done, "
-          f"{len(todo)} to run now; results in {out}", file=sys.stderr)
-    bar = _progress(len(specs), len(specs) - len(pending_runs(out, specs)))
+    total = len(tuning_runs) + len(specs)
+    tuning_todo = pending_runs(tuning_out, tuning_runs)
+    done = len(tuning_runs) - len(tuning_todo) + len(specs) - len(pending_runs(out, specs))
+    now = total - done if limit is None else min(limit, total - done)
+    print(f"experiment {config.name!r}: {total} runs ({len(tuning_runs)} of them tuning), {done} done, "
+          f"{now} to run now; results in {out}", file=sys.stderr)
+    bar = _progress(total, done)
     data = config.model_dump(by_alias=True)
-    started = time.perf_counter()
+    started, ran, failed = time.perf_counter(), 0, []
+    try:
+        if tuning_runs:
+            todo = tuning_todo[:limit]
+            failed += _execute(data, todo, tuning_out, workers, ray_address, bar)
+            ran += len(todo)
+            if pending_runs(tuning_out, tuning_runs):
+                bar.write(f"tuning: {len(pending_runs(tuning_out, tuning_runs))} runs still pending; the evaluation "
+                          "grid starts when they are done", file=sys.stderr)
+                specs = []
+            else:
+                from ttr_experiments.store import read_results
 
+                rows = read_results(tuning_out)
+                bar.write(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
+                specs = tuning.with_factors(specs, tuning.choose_factors(rows))
+        todo = pending_runs(out, specs)[: None if limit is None else max(limit - ran, 0)]
+        failed += _execute(data, todo, out, workers, ray_address, bar)
+        ran += len(todo)
+    finally:
+        bar.close()
+    merge(out)
+    print(f"experiment {config.name!r}: {ran - len(failed)} runs in {time.perf_counter() - started:.0f} s",
+          file=sys.stderr)
+    if failed:
+        from ttr_core.errors import TTRError
+
+        raise TTRError(f"{len(failed)} of {ran} runs failed (they stay pending; fix and run again):\n  "
+                       + "\n  ".join(failed))
+    return out
+
+
+def _execute(data: dict, todo: list[RunSpec], out: Path, workers: int | None, ray_address: str | None,
+             bar) -> list[str]:  # noqa: ANN001
+    """Run ``todo`` into ``out`` (merging ``results.csv`` after each); returns the failures, one line each."""
     failed: list[str] = []
+    if not todo:
+        return failed
+    out.mkdir(parents=True, exist_ok=True)
 
     def finished(spec: RunSpec, error: BaseException | None = None) -> None:
         if error is not None:  # one broken run does not stop the others; it stays pending
@@ -89,37 +135,27 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
         bar.set_postfix_str(f"last: {spec.run_id}", refresh=False)
         bar.update(1)
 
-    try:
-        if ray_address is not None:
-            _run_on_ray(data, todo, out, ray_address, finished)
-        elif (workers or os.cpu_count() or 1) <= 1 or len(todo) <= 1:
-            _worker_init()
-            for spec in todo:
-                try:
-                    _run(data, spec, str(out))
-                except Exception as exc:  # noqa: BLE001 - reported per run, then raised below
-                    finished(spec, exc)
-                else:
-                    finished(spec)
-        else:
-            os.environ.update(SINGLE_THREAD)  # read by the BLAS and numba of the spawned workers at import
-            context = multiprocessing.get_context("spawn")
-            with futures.ProcessPoolExecutor(workers or os.cpu_count(), mp_context=context,
-                                             initializer=_pool_worker_init, initargs=(os.getpid(),)) as pool:
-                jobs = {pool.submit(_run, data, spec, str(out)): spec for spec in todo}
-                for job in futures.as_completed(jobs):
-                    finished(jobs[job], job.exception())
-    finally:
-        bar.close()
+    if ray_address is not None:
+        _run_on_ray(data, todo, out, ray_address, finished)
+    elif (workers or os.cpu_count() or 1) <= 1 or len(todo) <= 1:
+        _worker_init()
+        for spec in todo:
+            try:
+                _run(data, spec, str(out))
+            except Exception as exc:  # noqa: BLE001 - reported per run, then raised by the caller
+                finished(spec, exc)
+            else:
+                finished(spec)
+    else:
+        os.environ.update(SINGLE_THREAD)  # read by the BLAS and numba of the spawned workers at import
+        context = multiprocessing.get_context("spawn")
+        with futures.ProcessPoolExecutor(workers or os.cpu_count(), mp_context=context,
+                                         initializer=_pool_worker_init, initargs=(os.getpid(),)) as pool:
+            jobs = {pool.submit(_run, data, spec, str(out)): spec for spec in todo}
+            for job in futures.as_completed(jobs):
+                finished(jobs[job], job.exception())
     merge(out)
-    print(f"experiment {config.name!r}: {len(todo) - len(failed)} runs in {time.perf_counter() - started:.0f} s",
-          file=sys.stderr)
-    if failed:
-        from ttr_core.errors import TTRError
-
-        raise TTRError(f"{len(failed)} of {len(todo)} runs failed (they stay pending; fix and run again):\n  "
-                       + "\n  ".join(failed))
-    return out
+    return failed
 
 
 def _run_on_ray(data: dict, todo: list[RunSpec], out: Path, address: str, finished) -> None:  # noqa: ANN001

@@ -251,8 +251,13 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
     """Write every figure, ``summary.md`` and ``curves.md`` into ``out_dir``, and refresh the
     generated blocks of the config's ``pages``; returns the paths written."""
     out_dir = Path(out_dir)
+    written = []
+    if config.tuning is not None and (out_dir / "tuning" / "runs").is_dir():
+        from ttr_experiments.tuning import FOLDER, write_choice
+
+        written.append(write_choice(config, out_dir, read_results(out_dir / FOLDER)))
     rows = read_results(out_dir)
-    written = [plot_learning_curves(rows, out_dir / "learning_curves.png")]
+    written.append(plot_learning_curves(rows, out_dir / "learning_curves.png"))
     summary = summarize(rows)
     (out_dir / "summary.md").write_text(summary_markdown(summary))
     written.append(out_dir / "summary.md")

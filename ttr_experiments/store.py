@@ -42,7 +42,7 @@ class RunWriter:
         """Write the evaluation ``result`` (an :class:`~ttr_experiments.evaluation.Evaluation`) at ``step``."""
         s = self.spec
         self._csv.writerow({
-            "task": s.task, "reward": s.reward, "algorithm": s.algorithm, "seed": s.seed, "step": step,
+            "task": s.task, "reward": s.label, "algorithm": s.algorithm, "seed": s.seed, "step": step,
             "success_rate": result.success_rate, "collision_rate": result.collision_rate,
             "mean_length": result.mean_length, "mean_return": result.mean_return, "wall_s": round(wall_s, 2),
             "scale": self.extra.get("scale", ""), "stratum": self.extra.get("stratum", ""),

@@ -95,6 +95,10 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
     if reward.scale_to_goal:
         goal_reward = float(reward.params.get("goal_reward", 1000.0))
         scale = goal_reward / start_potential(task, reward, config.gamma)
+    elif spec.scale_factor != 1.0:
+        scale = float(reward.params.get("scale", 1.0))
+    if scale is not None:
+        scale *= spec.scale_factor  # the tuned factor (ttr_experiments.tuning)
     venv = training_vec_env(task, reward, n_envs, spec.seed, config.gamma, scale)
     venv_config = venv.config
     state_indices = list(venv_config.state.indices or range(venv.reward_fn.problem.model.state_dim))

@@ -290,3 +290,54 @@ def test_a_generated_layout_trains_with_the_envs_own_ttr_and_its_stratum(tmp_pat
     assert done.returncode == 0, done.stderr
     rows = list(csv.DictReader(open(tmp_path / "out" / "results.csv")))
     assert rows and {row["stratum"] for row in rows} == {expected.stratum}
+
+
+def test_tuning_runs_first_on_its_own_tasks_and_sets_each_rewards_scale(tmp_path):
+    """With a tuning section, every scaled reward trains at each factor on the tuning task only
+    (tuning/results.csv, reward column name@factor), choice.md records the budget, and the
+    evaluation grid trains on the other task alone at the chosen factor's scale."""
+    config = yaml.safe_load(open(SMOKE))
+    config.update(output=str(tmp_path / "out"), total_steps=512, eval_every=512)
+    config["tasks"]["tune"] = dict(config["tasks"]["car"])
+    config["rewards"] = {"ttr": {"transform": "ttr", "params": {"scale": 0.5}}, "sparse": {"transform": "sparse"}}
+    config["tuning"] = {"tasks": ["tune"], "factors": [0.5, 2.0]}
+    path = tmp_path / "tuned.yaml"
+    path.write_text(yaml.safe_dump(config))
+    result = _ttr("experiment", str(path), "--workers", "1")
+    assert result.returncode == 0, result.stderr
+    out = tmp_path / "out"
+    tuning_rows = list(csv.DictReader(open(out / "tuning" / "results.csv")))
+    assert {(r["task"], r["reward"], r["scale"]) for r in tuning_rows} == {("tune", "ttr@0.5", "0.25"),
+                                                                            ("tune", "ttr@2", "1.0")}
+    choice = (out / "tuning" / "choice.md").read_text()
+    assert "2 runs per reward and algorithm (2 scale factors x 1 tuning tasks x 1 seeds" in choice
+    chosen = float(choice.split("| ttr | PPO |")[1].split("|")[-2].strip().lstrip("x"))
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert {r["task"] for r in rows} == {"car"}  # the tuning task is held out
+    assert {float(r["scale"]) for r in rows if r["reward"] == "ttr"} == {0.5 * chosen}
+
+
+def test_choose_factors_takes_the_best_mean_auc_and_breaks_ties_towards_one():
+    """The factor with the highest mean success AUC wins; equal means go to the factor nearest 1."""
+    from ttr_experiments.tuning import choose_factors
+
+    def rows(label, successes, task="t"):
+        return [{"reward": label, "algorithm": "PPO", "task": task, "seed": 0, "step": 100 * i, "success_rate": s}
+                for i, s in enumerate(successes)]
+
+    data = rows("a@0.25", [0, 1, 1]) + rows("a@1", [0, 0, 1]) + rows("a@4", [0, 0, 0])
+    data += rows("b@0.25", [0, 1, 1]) + rows("b@1", [0, 1, 1]) + rows("b@4", [0, 1, 1], task="u")
+    assert choose_factors(data) == {("a", "PPO"): 0.25, ("b", "PPO"): 1.0}
+
+
+def test_a_tuning_task_in_the_evaluation_grid_is_refused():
+    """Naming a tuning task in a sub-grid is a config error: its scales were tuned there."""
+    config = yaml.safe_load(open(SMOKE))
+    config["tasks"]["tune"] = dict(config["tasks"]["car"])
+    config["tuning"] = {"tasks": ["tune"]}
+    config["grid"] = [{"tasks": ["tune", "car"]}]
+    with pytest.raises(ConfigError, match=r"grid\[0\]\.tasks names 'tune', a tuning task"):
+        load_experiment(config)
+    config["grid"], config["tuning"] = None, {"tasks": ["nope"]}
+    with pytest.raises(ConfigError, match="tuning.tasks names 'nope'"):
+        load_experiment(config)

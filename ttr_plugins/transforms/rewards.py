@@ -128,9 +128,10 @@ class TTRShapedReward(_EventRewards):
 
 @dataclass(frozen=True)
 class DistanceReward(_EventRewards):
-    """The paper's distance baseline: ``-sqrt((x-x_g)^2 + (y-y_g)^2 + lambda (theta-theta_g)^2)``.
+    """The paper's distance baseline: ``-scale * sqrt((x-x_g)^2 + (y-y_g)^2 + lambda (theta-theta_g)^2)``.
 
     Args:
+        scale: multiplies the distance (1: the paper's reward).
         target: the goal state ``G`` on ``dims``.
         dims: which low-dimensional state components enter the distance.
         weights: per-dimension weights (``lambda`` for the angle); default all 1.
@@ -149,6 +150,7 @@ class DistanceReward(_EventRewards):
     dims: tuple[int, ...] = ()
     weights: tuple[float, ...] = ()
     angle_dims: tuple[int, ...] = ()
+    scale: float = 1.0
 
     def __post_init__(self) -> None:
         if not self.target:
@@ -195,7 +197,7 @@ class DistanceReward(_EventRewards):
 
     def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
         dist = self.distance_one(step.state)
-        return self._single_with_events(step, -dist, {"distance": dist})
+        return self._single_with_events(step, -self.scale * dist, {"distance": dist})
 
     def _distance_pair(self, batch: TransitionBatch) -> tuple[Any, Any, Any]:
         """The array namespace, d(s') and d(s) ``(N,)`` (d(s') where there is no previous state)."""
@@ -205,4 +207,4 @@ class DistanceReward(_EventRewards):
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
         dist = self.distance(batch.states)
-        return self._with_events(batch, -dist, {"distance": dist})
+        return self._with_events(batch, -self.scale * dist, {"distance": dist})

@@ -53,6 +53,16 @@ def test_distance_wraps_angles_and_weights_them():
     assert t(batch([0.0], states=s)).reward[0] == pytest.approx(-np.sqrt(10 * 0.01))
 
 
+def test_distance_scale_multiplies_the_distance_in_both_paths():
+    """``scale`` (what fair tuning varies) multiplies -d in the batch and the one-step path alike."""
+    from ttr_core.transform import Transition
+
+    t = DistanceReward(target=(0.0, 0.0), scale=0.5)
+    assert t(batch([0.0], states=[[3.0, 4.0]])).reward.tolist() == [-2.5]
+    step = Transition(np.array([3.0, 4.0]), 0.0, False, False, 0.0)
+    assert t.single(step)[0] == -2.5
+
+
 def test_distance_needs_target():
     """A distance transform without a target names the field."""
     with pytest.raises(ConfigError, match="target"):

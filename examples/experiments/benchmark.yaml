@@ -1,0 +1,99 @@
+# The benchmark of issue 25: does the TTR reward help beyond the layout built to show it?
+#
+# Tasks, chosen before any run by seed order alone: generator `mixed`, from seed 1000 on, the
+# first 12 `open` layouts (the straight line from the start area's centre to the goal is free)
+# and the first 12 `blocked` ones, none of them seen by the pilot (seeds 0-16) or the tuning.
+# Tuning tasks: the first two of each stratum from seed 500 on. Each task takes its TTR from
+# the env (ttr_from_env); state and events come from examples/car_trap_ttr.yaml.
+#
+# Rewards: the recipe (`recipe`: TTR progress of the differential-drive model, at most
+# dt (1 + margin) of TTR per step, the env's +1000 / -400), the best distance shaping of the
+# paper grid (`distance_progress`), the paper's `distance` and `ttr`, and `sparse`. Every
+# scaled reward gets the same tuning budget for its scale (tuning: 3 factors x 4 layouts x
+# 1 seed = 12 runs per reward and algorithm, at 100k steps) and trains at the factor with
+# the best mean success AUC there (results/benchmark/tuning/choice.md).
+#
+#   ttr experiment examples/experiments/benchmark.yaml --plot   (resumable; hours on 2 cores)
+name: benchmark
+pages: [docs/results.md]
+recipe: recipe
+total_steps: 150000
+eval_every: 15000
+eval_episodes: 20
+tasks:
+  tune502: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 502}}, ttr_config: examples/car_trap_ttr.yaml,
+           ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  tune504: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 504}}, ttr_config: examples/car_trap_ttr.yaml,
+           ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  tune500: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 500}}, ttr_config: examples/car_trap_ttr.yaml,
+           ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  tune501: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 501}}, ttr_config: examples/car_trap_ttr.yaml,
+           ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1007: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1007}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1011: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1011}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1015: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1015}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1019: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1019}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1020: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1020}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1024: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1024}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1026: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1026}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1029: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1029}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1031: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1031}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1032: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1032}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1041: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1041}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1045: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1045}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1000: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1000}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1001: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1001}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1002: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1002}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1003: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1003}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1004: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1004}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1005: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1005}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1006: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1006}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1008: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1008}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1009: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1009}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1010: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1010}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1012: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1012}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  blocked1013: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1013}}, ttr_config: examples/car_trap_ttr.yaml,
+               ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+rewards:
+  recipe:
+    transform: progress
+    params: {dt: 0.1, margin: 0.5}
+    scale_to_goal: true
+    model: {name: diff_drive, params: {max_speed: 1.0, min_speed: 0.0, max_turn_rate: 1.0}}
+  distance_progress: {transform: distance_progress, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 1], angle_dims: [2]}, scale_to_goal: true}
+  distance: {transform: distance, params: {target: [4.0, 4.0, 0.75], weights: [1, 1, 1], angle_dims: [2], scale: 1.0}}
+  ttr: {transform: ttr, params: {scale: 1.0}}
+  sparse: {transform: sparse}
+algorithms:
+  PPO: {kwargs: {n_steps: 64, batch_size: 256}}
+  SAC: {n_envs: 8, kwargs: {learning_starts: 1000, policy_kwargs: {net_arch: [64, 64]}}}
+seeds: [0, 1, 2]
+tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0], algorithms: [PPO], seeds: [0], total_steps: 100000}
+grid:
+  - {algorithms: [PPO], seeds: [0]}
+  - {algorithms: [PPO], seeds: [1]}
+  - {algorithms: [PPO], seeds: [2]}
+  - {algorithms: [SAC], seeds: [0, 1, 2]}
