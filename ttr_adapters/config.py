@@ -158,9 +158,10 @@ class GoalConditionSpec(_Strict):
 
 
 class TransformSpec(_Strict):
-    """A registered reward transform and its parameters."""
+    """A registered reward transform and its parameters. The default is the recommended
+    recipe, ``progress`` (``docs/transforms.md``, "Which reward when")."""
 
-    name: str = "ttr"
+    name: str = "progress"
     params: dict[str, Any] = {}
 
 

@@ -190,10 +190,17 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from ttr_core.cache import TTRCache
     from ttr_core.problem import TTRProblem
 
-    problem = TTRProblem.from_config(args.config)
+    from ttr_core.problem import load_problem_config
+
+    config = load_problem_config(args.config)
+    problem = TTRProblem.from_config(config)
     size = problem.size()
     cached = TTRCache(args.cache_dir).path(problem.key).exists()
     print(f"{args.config}: valid")
+    transform = getattr(config, "transform", None)  # env-wrapping schemas (a plugin's) have one
+    if transform is not None:
+        default = "" if "transform" in config.model_fields_set else " (the default: the config names no transform)"
+        print(f"  reward: {transform.name} {transform.params}{default}")
     print(f"  model: {type(problem.model).__name__} {problem.model.params()}")
     print(f"  grid: {list(problem.grid.shape)}, largest solved grid {list(size.shape)} = {size.cells:,} cells, "
           f"about {size.bytes / 1e6:,.0f} MB to solve")

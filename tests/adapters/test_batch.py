@@ -62,3 +62,33 @@ def test_torch_float32_stays_float32(reward_fn):
     states = torch.zeros((4, 2), dtype=torch.float32)
     out = reward_fn(states, env_reward=torch.zeros(4), terminated=torch.zeros(4, dtype=torch.bool))
     assert out.reward.dtype == torch.float32
+
+
+def test_a_config_without_a_transform_gets_the_recipe_and_ttr_check_says_so(tmp_path):
+    """No ``transform`` section: the recommended ``progress`` (phi(s) - phi(s'), 0 on the first step,
+    -400 on a collision), and ``ttr check`` names it as the default; a named transform is not called one."""
+    import subprocess
+    import sys
+
+    import yaml
+
+    from ttr_plugins.transforms.shaping import TTRProgressReward
+
+    config = yaml.safe_load(open(CONFIG))
+    del config["transform"]
+    fn = TTRRewardFunction(config)
+    assert type(fn.transform) is TTRProgressReward
+    states, prev = np.array([[0.0, 0.0]]), np.array([[-0.5, -0.5]])
+    out = fn(states, env_reward=np.zeros(1), terminated=np.zeros(1, bool), prev_states=prev,
+             prev_ttr=fn.ttr(prev), valid_prev=np.ones(1, bool))
+    np.testing.assert_allclose(out.reward, fn.ttr(prev) - fn.ttr(states))
+    path = tmp_path / "no_transform.yaml"
+    path.write_text(yaml.safe_dump(config))
+    lines = {}
+    for name, source in (("default", path), ("named", CONFIG)):
+        run = subprocess.run([sys.executable, "-m", "ttr_core.cli", "check", str(source)], capture_output=True,
+                             text=True, timeout=120)
+        assert run.returncode == 0, run.stderr
+        lines[name] = next(line for line in run.stdout.splitlines() if "reward:" in line)
+    assert lines["default"].strip() == "reward: progress {} (the default: the config names no transform)"
+    assert lines["named"].strip() == "reward: ttr {'scale': 1.0}"
