@@ -26,10 +26,8 @@ import math
 import operator
 import os
 import re
-from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import yaml
 from pydantic import (
     BaseModel,
     BeforeValidator,
@@ -42,6 +40,8 @@ from pydantic import (
 
 from ttr_core.errors import ConfigError
 from ttr_core.grid import Grid
+from ttr_core.yaml_reader import read_yaml  # noqa: F401 (re-exported)
+from ttr_core.yaml_reader import short_repr as _short
 
 _CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau}
 _BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv, ast.Pow: operator.pow}
@@ -223,17 +223,6 @@ def format_validation_error(exc: ValidationError, source: str) -> ConfigError:
     return ConfigError(message, field=first[0] if first else None, value=first[1] if first else None)
 
 
-class _Loader(yaml.SafeLoader):
-    """YAML 1.1 with YAML 1.2's floats: ``1e-3`` and ``5E+2`` are numbers, not strings."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
-
-
 def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) -> Any:
     """``cls(**params)`` with the parameters validated: a dataclass's fields by type (numeric
     strings such as ``"1e-3"`` become numbers), an unknown name named with the valid ones.
@@ -314,27 +303,6 @@ def _flat(value: Any) -> list:
     if isinstance(value, (list, tuple)):
         return [x for v in value for x in _flat(v)]
     return [value]
-
-
-def _short(value: Any, limit: int = 200) -> str:
-    """``repr(value)``, cut to ``limit`` characters."""
-    text = repr(value)
-    return text if len(text) <= limit else text[:limit] + "..."
-
-
-def read_yaml(source: str | os.PathLike) -> dict:
-    """Read a YAML mapping from a file, with errors that name the file and line."""
-    path = Path(source)
-    if not path.exists():
-        raise ConfigError(f"config file {str(path)!r} does not exist", field="path", value=str(path))
-    try:
-        with path.open() as stream:  # a stream, so that YAML's marks name the file
-            data = yaml.load(stream, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"config file {path} is not valid YAML: {exc}", field="path", value=str(path)) from exc
-    if not isinstance(data, dict):
-        raise ConfigError(f"config file {path} must hold a mapping; got {type(data).__name__}", value=data)
-    return data
 
 
 def load_config(source: str | os.PathLike | dict | BaseModel, schema: type[BaseModel] = TTRConfig) -> Any:

@@ -23,6 +23,7 @@ screening pass with one seed and a full pass with five fit in one file.
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -157,6 +158,10 @@ class ExperimentConfig(_Strict):
     @model_validator(mode="after")
     def _known_names(self) -> ExperimentConfig:
         sections = {"tasks": self.tasks, "rewards": self.rewards, "algorithms": self.algorithms}
+        _check_name("name", self.name)
+        for section, table in sections.items():
+            for name in table:
+                _check_name(f"{section}.{name}", name)
         for i, sub in enumerate(self.grid or []):
             for section, table in sections.items():
                 for name in getattr(sub, section) or []:
@@ -190,6 +195,17 @@ class ExperimentConfig(_Strict):
                 raise ValueError(f"algorithms.{name}: unknown algorithm name; give 'class: module:Class' "
                                  f"or use one of {sorted(ALGORITHMS)}")
         return self
+
+
+NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+"""What an experiment, task, reward or algorithm name may be: it becomes part of a file name."""
+
+
+def _check_name(field: str, name: str) -> None:
+    """Refuse a name that would leave the output folder or break a run id (``__`` joins its parts)."""
+    if not NAME.match(name) or "__" in name or len(name) > 100:
+        raise ValueError(f"{field}: the name {name[:100]!r} becomes part of a file name; use letters, digits and "
+                         "_ . + - (not starting with . or a separator, no '__', at most 100 characters)")
 
 
 @dataclass(frozen=True)
