@@ -1,6 +1,7 @@
 # The benchmark of issue 25: does the TTR reward help beyond the layout built to show it?
 #
-# Tasks, chosen before any run by seed order alone: generator `mixed`, from seed 1000 on, the
+# Tasks, chosen before any run by seed order alone (listed open and blocked in turn, so a
+# partial run covers both strata): generator `mixed`, from seed 1000 on, the
 # first 12 `open` layouts (the straight line from the start area's centre to the goal is free)
 # and the first 12 `blocked` ones, none of them seen by the pilot (seeds 0-16) or the tuning.
 # Tuning tasks: the first two of each stratum from seed 500 on. Each task takes its TTR from
@@ -31,50 +32,50 @@ tasks:
            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   open1007: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1007}}, ttr_config: examples/car_trap_ttr.yaml,
             ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1011: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1011}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1015: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1015}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1019: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1019}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1020: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1020}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1024: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1024}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1026: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1026}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1029: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1029}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1031: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1031}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1032: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1032}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1041: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1041}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
-  open1045: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1045}}, ttr_config: examples/car_trap_ttr.yaml,
-            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1000: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1000}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1011: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1011}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1001: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1001}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1015: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1015}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1002: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1002}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1019: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1019}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1003: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1003}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1020: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1020}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1004: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1004}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1024: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1024}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1005: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1005}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1026: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1026}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1006: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1006}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1029: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1029}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1008: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1008}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1031: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1031}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1009: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1009}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1032: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1032}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1010: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1010}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1041: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1041}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1012: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1012}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  open1045: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1045}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1013: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1013}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
 rewards:
@@ -93,7 +94,10 @@ algorithms:
 seeds: [0, 1, 2]
 tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0], algorithms: [PPO], seeds: [0], total_steps: 100000}
 grid:
-  - {algorithms: [PPO], seeds: [0]}
-  - {algorithms: [PPO], seeds: [1]}
-  - {algorithms: [PPO], seeds: [2]}
+  # the recipe against the best distance shaping first, on every layout, one seed at a time
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [0]}
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [1]}
+  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [0]}
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [2]}
+  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [1, 2]}
   - {algorithms: [SAC], seeds: [0, 1, 2]}
