@@ -13,6 +13,7 @@ import hashlib
 import json
 import math
 import os
+import stat
 import tempfile
 import zipfile
 from collections.abc import Callable
@@ -146,16 +147,46 @@ def metadata_digest(meta: dict) -> str:
     return hashlib.sha256(canonical_json(meta).encode()).hexdigest()[:32]
 
 
+MARKER = "written_by_ttr_shaping"
+"""The first member of every artifact file (``MARKER.npy``, its local header at byte 0): how the
+cache knows a file is its own (:func:`has_marker`), even truncated; an ``np.savez`` archive of
+a user's does not start with it."""
+_HEAD = b"PK\x03\x04"
+
+
+def is_regular_file(path: Path) -> bool:
+    """True for a regular file, not a link, folder, FIFO or device (opening a FIFO would block)."""
+    try:
+        return stat.S_ISREG(os.lstat(path).st_mode)
+    except OSError:
+        return False
+
+
+def has_marker(path: Path) -> bool:
+    """Whether ``path`` is a regular file whose first zip member is :data:`MARKER` (an artifact this library wrote)."""
+    if not is_regular_file(path):
+        return False
+    name = f"{MARKER}.npy".encode()
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(30 + len(name))
+    except OSError:
+        return False
+    return (len(head) == 30 + len(name) and head[:4] == _HEAD
+            and int.from_bytes(head[26:28], "little") == len(name) and head[30:] == name)
+
+
 def atomic_savez(path: Path, arrays: dict[str, np.ndarray], metadata: dict) -> Path:
-    """Write an ``.npz`` through a temporary file in the same folder, then rename."""
+    """Write an ``.npz`` opening with :data:`MARKER` through a temporary file in the same folder, then rename."""
     path.parent.mkdir(parents=True, exist_ok=True)
     # a unique temporary name per call: threads and processes writing the same key never share one
     fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     tmp = Path(name)
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, metadata=np.array(json.dumps(metadata, sort_keys=True)),
-                     format_version=np.array(FORMAT_VERSION), **arrays)
+            members = {MARKER: np.array(FORMAT_VERSION), "metadata": np.array(json.dumps(metadata, sort_keys=True)),
+                       "format_version": np.array(FORMAT_VERSION)}
+            np.savez(fh, **members, **arrays)  # the marker first: its header opens the file
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -174,27 +205,48 @@ def read_artifact_file(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], 
     """
     path = Path(path)
     try:
+        regular = stat.S_ISREG(os.stat(path).st_mode)  # a link to an artifact is read; a FIFO would block
+    except FileNotFoundError:
+        if not os.path.lexists(path):
+            raise
+        regular = False  # a dangling link
+    except OSError:  # a looping link
+        regular = False
+    if not regular:
+        raise CacheError(f"TTR file {path} is not a regular file (a folder, FIFO or broken link); it was not "
+                         "written by ttr-shaping")
+    try:
         with np.load(path, allow_pickle=False) as data:
             _check_sizes(path, data)
             arrays = {k: data[k] for k in data.files}
+        arrays.pop(MARKER, None)
         metadata = json.loads(str(arrays.pop("metadata")))
         version = int(arrays.pop("format_version", FORMAT_VERSION))
     except FileNotFoundError:
         raise
     except CacheError:
         raise
-    except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError, json.JSONDecodeError) as exc:
+    except Exception as exc:  # noqa: BLE001 - whatever a damaged file raises (a bad zip, header, JSON, nesting)
         raise CacheError(
-            f"cannot read TTR file {path}: {type(exc).__name__}: {exc}. The file is truncated or "
+            f"cannot read TTR file {path}: {type(exc).__name__}: {str(exc)[:200]}. The file is truncated or "
             "corrupted; delete it (or run `ttr cache clear`) and solve again."
-        ) from exc
+        ) from None
     if version > FORMAT_VERSION:
         raise CacheError(f"TTR file {path} has format version {version}; this ttr-shaping reads up to "
                          f"{FORMAT_VERSION}. Upgrade ttr-shaping, or solve again.")
     if not isinstance(metadata, dict):
         raise CacheError(f"TTR file {path} has a metadata record of type {type(metadata).__name__}, not a mapping; "
                          "it was not written by ttr-shaping. Delete it and solve again.")
+    for key, kind in METADATA_TYPES.items():
+        if key in metadata and not isinstance(metadata[key], kind):
+            raise CacheError(f"TTR file {path}: metadata field {key!r} is a {type(metadata[key]).__name__}, not a "
+                             f"{kind.__name__}; the file is corrupted or was not written by ttr-shaping")
     return arrays, metadata
+
+
+METADATA_TYPES = {"kind": str, "model": dict, "grid": dict, "content_hash": str,
+                  "library_version": str}
+"""The metadata fields that readers use, and their types (a forged ``model: [1]`` is refused, not crashed on)."""
 
 
 def max_artifact_bytes() -> int:

@@ -151,26 +151,42 @@ def _describe(metadata: dict) -> str:
 
 
 def _cmd_cache(args: argparse.Namespace) -> int:
-    from ttr_core.artifact import read_artifact_file
-    from ttr_core.cache import TTRCache
+    from ttr_core.cache import TEMP_GRACE_S, TTRCache
+    from ttr_core.load import load_ttr
 
     cache = TTRCache(args.cache_dir)
+    foreign, temporary = cache.foreign(), cache.temporary_files()
     if args.action == "clear":
-        print(f"removed {cache.clear()} entries from {cache.directory}")
+        print(f"removed {cache.clear()} files from {cache.directory}")
+        left = len(cache.temporary_files())
+        if foreign:
+            print(f"left alone {len(foreign)} files named like entries that the cache did not write: "
+                  + ", ".join(p.name for p in foreign[:5]) + (" ..." if len(foreign) > 5 else ""))
+        if left:
+            print(f"kept {left} temporary files written in the last {TEMP_GRACE_S:.0f} s (a solve may be writing them)")
         return 0
     print(cache.directory)
     for path in cache.entries():
         try:
-            described = _describe(read_artifact_file(path)[1])
+            artifact = load_ttr(path)  # the full check: members, shape, dtype, content hash
+            described = _describe(artifact.metadata)
         except TTRError as exc:  # a damaged entry is listed, not fatal
-            described = f"unreadable ({exc})"
-        print(f"  {path.stem}  {path.stat().st_size / 1e6:7.2f} MB  {described}")
+            described = f"corrupted, recomputed on next use ({str(exc)[:160]})"
+        print(f"  {path.stem}  {path.lstat().st_size / 1e6:7.2f} MB  {described}")
+    for path in foreign:
+        print(f"  {path.name}: not written by the cache, left alone")
+    if temporary:
+        size = sum(p.lstat().st_size for p in temporary) / 1e6
+        print(f"  {len(temporary)} temporary files ({size:.1f} MB) of interrupted writes; `ttr cache clear` removes "
+              "those older than a minute")
     return 0
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
     from ttr_core.artifact import read_artifact_file
+    from ttr_core.load import load_ttr
 
+    load_ttr(args.file)  # the full check first: members, shape, dtype, content hash (one line if it fails)
     arrays, metadata = read_artifact_file(args.file)
     print(f"{args.file}: {_describe(metadata)}")
     solver = metadata.get("solver")

@@ -135,7 +135,7 @@ def test_threads_writing_the_same_key_do_not_collide(tmp_path):
 
 
 def rewrite(path, **changes):
-    """Rewrite an artifact's members, replacing some."""
+    """Rewrite an artifact's members, replacing some, the marker first: an entry the cache wrote, corrupted."""
     with np.load(path) as data:
         members = {k: data[k] for k in data.files}
     members.update(changes)
