@@ -15,7 +15,6 @@ import math
 import os
 import stat
 import tempfile
-import zipfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Literal

@@ -204,9 +204,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 def _cmd_check(args: argparse.Namespace) -> int:
     from ttr_core.cache import TTRCache
-    from ttr_core.problem import TTRProblem
-
-    from ttr_core.problem import load_problem_config
+    from ttr_core.problem import TTRProblem, load_problem_config
 
     config = load_problem_config(args.config)
     problem = TTRProblem.from_config(config)

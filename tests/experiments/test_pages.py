@@ -174,3 +174,42 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     for claim in claims:  # tied to their data by test_results_page_compute_times_are_the_csv_medians and the
         stored |= _numbers(claim)  # diff-drive page's own test
     assert sorted(_numbers(text) - stored - set(DERIVED)) == []
+
+
+@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "statistics.md").exists()], ids=lambda p: p.name)
+def test_stored_statistics_equal_what_the_csv_gives(out_dir):
+    """results/<name>/statistics.md is statistics_markdown() of results.csv (same bootstrap seed), to the character."""
+    from ttr_experiments.statistics import statistics_markdown
+
+    text = (out_dir / "statistics.md").read_text()
+    recipe = re.search(r"\| P\((\S+) > reward\)", text).group(1)
+    assert text == statistics_markdown(read_results(out_dir), recipe)
+
+
+def test_which_reward_table_is_what_the_stored_results_give():
+    """results/which_reward.md (the table of docs/transforms.md) is which_reward_markdown() of the stored CSVs."""
+    from ttr_experiments.recommendation import OUTPUT, which_reward_markdown
+
+    assert (ROOT / OUTPUT).read_text() == which_reward_markdown(ROOT)
+    assert f"<!-- generated from {OUTPUT} -->" in (ROOT / "docs" / "transforms.md").read_text()
+
+
+@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "tuning" / "choice.md").exists()],
+                         ids=lambda p: p.name)
+def test_stored_tuning_choice_is_what_the_tuning_csv_gives(out_dir):
+    """tuning/choice.md is choice_markdown() of tuning/results.csv, and every evaluation run of a reward with
+    a fixed scale trains at the chosen factor times that scale."""
+    from ttr_experiments import load_experiment
+    from ttr_experiments.tuning import choice_markdown, choose_factors
+
+    config = load_experiment(ROOT / "examples" / "experiments" / f"{out_dir.name}.yaml")
+    rows = read_results(out_dir / "tuning")
+    assert (out_dir / "tuning" / "choice.md").read_text().endswith(choice_markdown(config, rows))
+    choice = choose_factors(rows)
+    checked = 0
+    for row in read_results(out_dir):
+        reward = config.rewards[row["reward"]]
+        if (row["reward"], row["algorithm"]) in choice and not reward.scale_to_goal:
+            assert float(row["scale"]) == pytest.approx(choice[(row["reward"], row["algorithm"])] * reward.params["scale"])
+            checked += 1
+    assert checked > 0
