@@ -29,6 +29,7 @@ import re
 from typing import Annotated, Any, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     BeforeValidator,
     ConfigDict,
@@ -51,7 +52,8 @@ MAX_EXPRESSION_CHARS = 200
 
 
 def _power(base: float, exponent: float) -> float:
-    if base != 0 and abs(exponent) * math.log10(max(abs(base), 1e-300)) > 308:
+    """``base ** exponent``, refusing a result beyond float range before computing it (a tiny one is 0)."""
+    if base != 0 and exponent * math.log10(max(abs(base), 1e-300)) > 308:
         raise OverflowError
     return operator.pow(base, exponent)
 
@@ -107,13 +109,23 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+def _distinct_axes(dims: list[int]) -> list[int]:
+    """A set's ``dims``: state axes, each at most once, none negative (``-1`` would silently mean the last)."""
+    if any(d < 0 for d in dims) or len(set(dims)) != len(dims):
+        raise ValueError(f"dims {dims} must be distinct state axes 0, 1, ... (no negative or repeated index)")
+    return dims
+
+
+Axes = Annotated[list[int], AfterValidator(_distinct_axes)]
+
+
 class BoxSpec(_Strict):
     """``{type: box, lower: [...], upper: [...], dims: [...]}``."""
 
     type: Literal["box"]
     lower: list[Number]
     upper: list[Number]
-    dims: list[int] = []
+    dims: Axes = []
 
 
 class BallSpec(_Strict):
@@ -122,7 +134,7 @@ class BallSpec(_Strict):
     type: Literal["ball"]
     center: list[Number]
     radius: Annotated[Number, Field(gt=0)]
-    dims: list[int] = []
+    dims: Axes = []
 
 
 class OccupancySpec(_Strict):
@@ -133,8 +145,21 @@ class OccupancySpec(_Strict):
     map: list[list[int | str]]
     cell_size: Annotated[Number, Field(gt=0)] = 1.0
     center: Annotated[list[Number], Field(min_length=2, max_length=2)] = [0.0, 0.0]
-    dims: Annotated[list[int], Field(min_length=2, max_length=2)] = [0, 1]
+    dims: Annotated[Axes, Field(min_length=2, max_length=2)] = [0, 1]
     inflate: Annotated[Number, Field(ge=0)] = 0.0
+
+    @model_validator(mode="after")
+    def _rectangular(self) -> OccupancySpec:
+        if not self.map or not self.map[0]:
+            raise ValueError("the occupancy map is empty; give rows of cells, 1 for a wall")
+        widths = {len(row) for row in self.map}
+        if len(widths) > 1:
+            short = next(i for i, row in enumerate(self.map) if len(row) != len(self.map[0]))
+            raise ValueError(f"the occupancy map is ragged: row 0 has {len(self.map[0])} cells, row {short} "
+                             f"{len(self.map[short])}; every row needs the same number")
+        if not any(cell == 1 and not isinstance(cell, bool) for row in self.map for cell in row):
+            raise ValueError("the occupancy map has no wall (no cell holds 1); leave the obstacle out instead")
+        return self
 
 
 class UnionSpec(_Strict):
@@ -255,6 +280,10 @@ def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) ->
             err = exc.errors()[0]
             loc = ".".join(str(p) for p in err["loc"])
             value = err.get("input")
+            if not loc:  # a check across fields (__post_init__): name the parameter its message names
+                named = [n for n in params if re.search(rf"\b{re.escape(n)}\b", err["msg"])]
+                loc = named[0] if named else next(iter(params), "")
+                value = params.get(loc, value)
             raise ConfigError(f"{field_path}.{loc}: {err['msg']} (got {_short(value)}) for {what}",
                               field=f"{field_path}.{loc}", value=value) from None
         for name in params:

@@ -23,7 +23,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from ttr_core.errors import SolverError, StateShapeError
+from ttr_core.errors import ConfigError, SolverError, StateShapeError
 
 
 def check_batch(array: np.ndarray, width: int, what: str) -> np.ndarray:
@@ -254,3 +254,40 @@ class SampledControlDynamics(Dynamics):
     def partial_max_magnitudes(self, states: np.ndarray) -> np.ndarray:
         states = check_batch(states, self.state_dim, "states")
         return np.abs(self._all_controls(states)[1]).max(axis=1)
+
+
+MAX_CONTROL_SAMPLES = 1_000_000
+"""The most control samples a solve may use (``points ** m``): beyond it the sample alone would not fit."""
+
+
+def control_points(model: Dynamics, points: int | None) -> int:
+    """Points per control dimension: the solver's ``control_samples`` if set, else the model's own.
+
+    The one knob of docs/solvers.md: a model that is not control-affine samples its controls
+    with its ``control_points_per_dim`` (default 11), and every solver uses that unless its
+    ``control_samples`` setting overrides it. A box-constrained control-affine model needs
+    only the box's corners and centre (3), where the minimum of a linear function lies.
+    """
+    if points is not None:
+        return int(points)
+    if isinstance(model, ControlAffineDynamics) and model.control_set == "box":
+        return 3
+    return int(getattr(model, "control_points_per_dim", 11))
+
+
+def check_control_samples(model: Dynamics, points: int | None, field: str = "solver.settings.control_samples") -> int:
+    """The number of control samples of ``model`` at ``points`` per dimension (:func:`control_points`).
+
+    Raises:
+        ConfigError: fewer than 2 points per dimension, or more than :data:`MAX_CONTROL_SAMPLES` samples.
+    """
+    per_dim = control_points(model, points)
+    if per_dim < 2:
+        raise ConfigError(f"{field}: {per_dim} control points per dimension; at least 2 (the bounds) are needed",
+                          field=field, value=per_dim)
+    count = per_dim ** model.control_dim
+    if count > MAX_CONTROL_SAMPLES:
+        raise ConfigError(f"{field}: {per_dim} points per control dimension make {per_dim}**{model.control_dim} = "
+                          f"{count:.3g} control samples, over {MAX_CONTROL_SAMPLES:,}; use fewer points per dimension "
+                          "or a decomposition", field=field, value=per_dim)
+    return count

@@ -67,6 +67,9 @@ class Grid:
         for i, (lo, hi, m) in enumerate(zip(self.lower, self.upper, self.shape, strict=True)):
             if not (math.isfinite(lo) and math.isfinite(hi)):
                 raise InvalidGridError(f"grid bounds of dimension {i} must be finite; got [{lo}, {hi}]")
+            if not math.isfinite(hi - lo):
+                raise InvalidGridError(f"grid dimension {i} spans [{lo}, {hi}], wider than a float can hold; "
+                                       "use bounds within about +-1e307")
             if lo >= hi:
                 raise InvalidGridError(
                     f"grid dimension {i} needs lower < upper; got lower={lo}, upper={hi}. "

@@ -28,7 +28,7 @@ from pydantic import BaseModel
 from ttr_core.cache import CACHE_DIR_ENV, CacheWriteWarning, TTRCache, cache_key
 from ttr_core.config import TTRConfig, instantiate, load_config
 from ttr_core.decomposed_model import Decomposed
-from ttr_core.dynamics import Dynamics
+from ttr_core.dynamics import Dynamics, check_control_samples
 from ttr_core.errors import ConfigError, ProblemError, SolverError, StateShapeError
 from ttr_core.estimate import SolveSize, check_solve_size
 from ttr_core.grid import Grid
@@ -137,11 +137,19 @@ class TTRProblem:
                     )
                 subsystems = model.default_subsystems
             model = Decomposed(model, tuple(tuple(s) for s in subsystems))
-        registry.solver(cfg.solver.name)  # fail early on an unknown solver
+        solver = registry.solver(cfg.solver.name)  # fail early on an unknown solver
+        try:  # and on a bad setting: `ttr check` runs every check that `ttr solve` runs
+            settings = solver().settings(**cfg.solver.settings)
+        except SolverError as exc:
+            if isinstance(exc, ConfigError):
+                raise
+            raise ConfigError(f"solver.settings: {exc}", field="solver.settings", value=cfg.solver.settings) from None
+        if not isinstance(model, Decomposed):  # the control sample: points ** m, bounded before a solve allocates it
+            check_control_samples(model, getattr(settings, "control_samples", None))
         grid = cfg.grid.build()
         if model.state_dim != grid.ndim:
             raise ConfigError(
-                f"grid: model {cfg.model.name!r} has {model.state_dim} states {model.state_names} "
+                f"grid: model {cfg.model.name!r} has {model.state_dim} states {model.state_names[:8]} "
                 f"but the grid has {grid.ndim} dimensions",
                 field="grid.shape",
                 value=list(grid.shape),

@@ -51,10 +51,10 @@ def test_arithmetic_in_a_grid_field_names_the_field():
     ("value_iteration", "tol", "1e-6x", "valid number"),
 ])
 def test_solver_settings_are_type_checked(solver, setting, value, match):
-    """A setting of the wrong type raises SettingsError naming solver.settings.<name>, before the solve."""
-    problem = TTRProblem.from_config(_config(solver={"name": solver, "settings": {setting: value}}))
+    """A setting of the wrong type raises SettingsError naming solver.settings.<name> when the config is
+    loaded (so `ttr check` reports it too), before any solve."""
     with pytest.raises(SettingsError, match=match) as info:
-        problem.solve()
+        TTRProblem.from_config(_config(solver={"name": solver, "settings": {setting: value}}))
     assert info.value.field == f"solver.settings.{setting}"
     assert isinstance(info.value, SolverError) and isinstance(info.value, ConfigError)
 

@@ -77,10 +77,9 @@ def test_wrong_parameter_type():
 
 
 def test_unknown_solver_setting():
-    """An unknown solver setting names the valid settings."""
-    problem = TTRProblem.from_config(with_field(("solver", "settings"), {"sweeps": 3}))
+    """An unknown solver setting names the valid settings, when the config is loaded."""
     with pytest.raises(ConfigError, match="'sweeps'.*max_sweeps"):
-        problem.solve()
+        TTRProblem.from_config(with_field(("solver", "settings"), {"sweeps": 3}))
 
 
 def test_cache_round_trip(isolated_cache):

@@ -11,6 +11,10 @@ from typing import ClassVar
 import numpy as np
 
 from ttr_core.dynamics import ControlAffineDynamics
+from ttr_core.errors import ConfigError
+
+MAX_DIM = 16
+"""The most dimensions of :class:`Isotropic` (no grid of more fits in memory)."""
 
 
 @dataclass(frozen=True)
@@ -27,6 +31,15 @@ class Isotropic(ControlAffineDynamics):
     dim: int = 2
     max_speed: float = 1.0
     control_set: ClassVar[str] = "ball"
+
+    def __post_init__(self) -> None:
+        if not 1 <= self.dim <= MAX_DIM:
+            raise ConfigError(f"isotropic model: dim={self.dim} must be between 1 and {MAX_DIM} (a grid of more "
+                              "dimensions cannot be solved)", field="model.params.dim", value=self.dim)
+
+    @property
+    def state_dim(self) -> int:  # type: ignore[override]
+        return self.dim
 
     @property
     def state_names(self) -> tuple[str, ...]:  # type: ignore[override]

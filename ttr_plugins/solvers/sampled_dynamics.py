@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, sampled_derivatives
+from ttr_core.dynamics import ControlAffineDynamics, Dynamics, control_points, sampled_derivatives  # noqa: F401 (re-exported)
 
 AFFINE_BOX, AFFINE_BALL, SAMPLED = 0, 1, 2
 """``DynamicsSamples.mode``: ``f0 + G a`` with box or ball controls, or ``f(s, a_k)`` per sampled control."""
@@ -61,21 +61,6 @@ class DynamicsSamples:
         if self.mode == SAMPLED:
             return DynamicsSamples(self.mode, self.f0, self.G, cut(self.F), self.uc, self.ur)
         return DynamicsSamples(self.mode, cut(self.f0), cut(self.G), self.F, self.uc, self.ur)
-
-
-def control_points(model: Dynamics, points: int | None) -> int:
-    """Points per control dimension: the solver's ``control_samples`` if set, else the model's own.
-
-    The one knob of docs/solvers.md: a model that is not control-affine samples its controls
-    with its ``control_points_per_dim`` (default 11), and every solver uses that unless its
-    ``control_samples`` setting overrides it. A box-constrained control-affine model needs
-    only the box's corners and centre (3), where the minimum of a linear function lies.
-    """
-    if points is not None:
-        return int(points)
-    if isinstance(model, ControlAffineDynamics) and model.control_set == "box":
-        return 3
-    return int(getattr(model, "control_points_per_dim", 11))
 
 
 def control_set_samples(model: Dynamics, points: int | None) -> np.ndarray:

@@ -1,0 +1,78 @@
+"""Config values that `ttr solve` rejects are rejected by `ttr check` too, each with one line naming the
+field (issue 30, classes 3, 9, 10, 13 and 14): no traceback, no hang, nothing accepted that fails later."""
+
+import copy
+import time
+
+import pytest
+
+from ttr_core.cli import main
+
+BASE = {
+    "model": {"name": "isotropic", "params": {"dim": 2}},
+    "grid": {"lower": [-1, -1], "upper": [1, 1], "shape": [11, 11]},
+    "goal": {"type": "ball", "center": [0, 0], "radius": 0.25},
+}
+
+
+def lax(**settings):
+    return {"solver": {"name": "lax_friedrichs", "settings": settings}}
+
+
+CASES = {  # name -> (changes to BASE, the field the error names, a phrase of it)
+    "unknown setting": (lax(tolx=1e-3), "solver.settings", "has no setting 'tolx'"),
+    "tol: small": (lax(tol="small"), "solver.settings.tol", "valid number"),
+    "tol: 0": (lax(tol=0), "solver.settings.tol", "tol must be positive"),
+    "tol: 10**-400 (0, not 'too large')": (lax(tol="10**-400"), "solver.settings.tol", "tol must be positive"),
+    "max_sweeps: 2.5": (lax(max_sweeps=2.5), "solver.settings.max_sweeps", "valid integer"),
+    "control_samples: 1": ({"solver": {"name": "semi_lagrangian", "settings": {"control_samples": 1}}},
+                           "solver.settings.control_samples", "at least 2"),
+    "control_samples: 100000": ({"solver": {"name": "value_iteration", "settings": {"control_samples": 100000}}},
+                                "solver.settings.control_samples", "control samples, over 1,000,000"),
+    "isotropic dim 12 on 3^12 (11^12 controls)": (
+        {"model": {"name": "isotropic", "params": {"dim": 12}},
+         "grid": {"lower": [-1] * 12, "upper": [1] * 12, "shape": [3] * 12},
+         "goal": {"type": "ball", "center": [0] * 12, "radius": 0.5}},
+        "solver.settings.control_samples", "11**12"),
+    "isotropic dim 1e8 (hung)": ({"model": {"name": "isotropic", "params": {"dim": 100000000}}},
+                                 "model.params.dim", "between 1 and 16"),
+    "bounds +-1.5e308": ({"grid": {"lower": [-1.5e308, -1], "upper": [1.5e308, 1], "shape": [11, 11]}},
+                         "grid", "wider than a float can hold"),
+    "goal dims [0, 0]": ({"goal": {"type": "ball", "center": [0, 0], "radius": 0.25, "dims": [0, 0]}},
+                         "goal.ball.dims", "distinct state axes"),
+    "goal dims [-3, -2]": ({"goal": {"type": "ball", "center": [0, 0], "radius": 0.25, "dims": [-3, -2]}},
+                           "goal.ball.dims", "no negative"),
+    "empty occupancy map": ({"obstacles": [{"type": "occupancy", "map": []}]}, "obstacles.0.occupancy",
+                            "map is empty"),
+    "ragged occupancy map": ({"obstacles": [{"type": "occupancy", "map": [[0, 1], [1]]}]}, "obstacles.0.occupancy",
+                             "ragged: row 0 has 2 cells, row 1 1"),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_ttr_check_refuses_what_solve_would_with_one_line(tmp_path, capsys, name):
+    """Exit 2, one `ttr: error:` line (or the config's field list) naming the field, within seconds."""
+    import yaml
+
+    changes, field, phrase = CASES[name]
+    config = copy.deepcopy(BASE)
+    config.update(changes)
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    started = time.perf_counter()
+    code = main(["check", str(path)])
+    out, err = capsys.readouterr()
+    assert code == 2, out
+    assert err.startswith("ttr: error:") and "Traceback" not in err
+    assert field in err and phrase in err, err
+    assert time.perf_counter() - started < 10.0
+
+
+def test_a_valid_config_still_checks(tmp_path, capsys):
+    """The control-sample and settings checks pass an ordinary config."""
+    import yaml
+
+    path = tmp_path / "ok.yaml"
+    path.write_text(yaml.safe_dump({**BASE, **lax(tol=1e-4, max_sweeps=50)}))
+    assert main(["check", str(path)]) == 0
+    assert "valid" in capsys.readouterr().out
