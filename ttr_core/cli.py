@@ -25,7 +25,8 @@ def _cmd_plugins(args: argparse.Namespace) -> int:
     for kind, table in registry.entries.items():
         print(f"{kind}s:")
         for name, entry in sorted(table.items()):
-            print(f"  {name:<20} {entry.cls.__module__}.{entry.cls.__qualname__}  [{entry.distribution}]")
+            where = f"{getattr(entry.cls, '__module__', '?')}.{getattr(entry.cls, '__qualname__', type(entry.cls).__name__)}"
+            print(f"  {name:<20} {where}  [{entry.distribution}]")
         for name, hint in sorted(registry.unavailable.get(kind, {}).items()):
             print(f"  {name:<20} unavailable: {hint}")
     return 0
@@ -267,8 +268,32 @@ def build_parser() -> argparse.ArgumentParser:
     cache.set_defaults(func=_cmd_cache)
     from ttr_core.registry import get_registry
 
-    get_registry().pm.hook.ttr_add_cli_commands(subparsers=sub)  # e.g. `ttr experiment`
+    _add_plugin_commands(sub)  # e.g. `ttr experiment`
     return parser
+
+
+def _add_plugin_commands(subparsers: argparse._SubParsersAction) -> None:
+    """Each plugin's ``ttr_add_cli_commands`` on its own: one that raises, or that takes a built-in
+    command's name, is skipped with a warning naming it, and every other command still works."""
+    import warnings
+
+    from ttr_core.errors import PluginLoadError, PluginWarning
+    from ttr_core.registry import STRICT_ENV, get_registry, strict_plugins
+
+    pm = get_registry().pm
+    for impl in pm.hook.ttr_add_cli_commands.get_hookimpls():
+        before = dict(subparsers.choices)
+        try:
+            impl.function(subparsers=subparsers)
+        except Exception as exc:  # noqa: BLE001 - the plugin's failure, reported as its own
+            for name in set(subparsers.choices) - set(before):  # nothing half-added stays
+                del subparsers.choices[name]
+            subparsers._choices_actions[:] = [a for a in subparsers._choices_actions if a.dest in before]
+            message = (f"plugin {impl.plugin_name!r}: ttr_add_cli_commands() raised {type(exc).__name__}: "
+                       f"{str(exc)[:200]}; its commands are skipped")
+            if strict_plugins():
+                raise PluginLoadError(message, plugin=impl.plugin_name) from None
+            warnings.warn(f"{message} (set {STRICT_ENV}=1 to make this an error)", PluginWarning, stacklevel=2)
 
 
 def _log_to_stderr() -> None:
@@ -285,7 +310,12 @@ def _log_to_stderr() -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ttr`` console script; returns the exit code."""
-    args = build_parser().parse_args(argv)
+    try:
+        parser = build_parser()
+    except TTRError as exc:  # a broken plugin in strict mode
+        print(f"ttr: error: {exc}", file=sys.stderr)
+        return 2
+    args = parser.parse_args(argv)
     args.cache_dir = getattr(args, "cache_dir", None)  # --cache-dir before or after the command, or neither
     if getattr(args, "verbose", False):
         _log_to_stderr()

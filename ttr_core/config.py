@@ -44,6 +44,7 @@ from ttr_core.grid import Grid
 from ttr_core.yaml_reader import read_yaml  # noqa: F401 (re-exported)
 from ttr_core.yaml_reader import short_repr as _short
 
+
 _CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau}
 _BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv, ast.Pow: operator.pow}
 _UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
@@ -352,3 +353,12 @@ def load_config(source: str | os.PathLike | dict | BaseModel, schema: type[BaseM
         return schema.model_validate(data)
     except ValidationError as exc:
         raise format_validation_error(exc, label) from None
+    except ConfigError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a plugin schema's validator that raises something else
+        frame = exc.__traceback__
+        while frame.tb_next is not None:  # the validator itself: where the plugin's code raised
+            frame = frame.tb_next
+        where = f"{frame.tb_frame.f_globals.get('__name__', '?')}.{frame.tb_frame.f_code.co_qualname}"
+        raise ConfigError(f"invalid config {label}: the config validator {where} raised "
+                          f"{type(exc).__name__}: {str(exc)[:200]}", value=label) from None

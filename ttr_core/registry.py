@@ -85,7 +85,7 @@ def _load_entry_points(pm: pluggy.PluginManager) -> None:
         try:
             pm.load_setuptools_entrypoints(group, name=ep.name)
             pm.check_pending()
-        except Exception as exc:  # any failure is the plugin's: say whose
+        except (Exception, SystemExit) as exc:  # any failure is the plugin's, even sys.exit() at import: say whose
             if pm.has_plugin(ep.name):
                 pm.unregister(name=ep.name)
             _fail(PluginLoadError(
@@ -213,11 +213,15 @@ class Registry:
                 if not (isinstance(schema, type) and issubclass(schema, TTRConfig)):
                     raise PluginLoadError(f"plugin {plugin_name!r} ({dist}): ttr_config_schema() must return a "
                                           f"subclass of TTRConfig; got {schema!r}", plugin=plugin_name)
+                if schema.model_config.get("extra") != "forbid":  # it would let every config's typos through
+                    raise PluginLoadError(f"plugin {plugin_name!r} ({dist}): ttr_config_schema() returned "
+                                          f"{schema.__qualname__} with extra={schema.model_config.get('extra')!r}; "
+                                          "config schemas must keep extra='forbid'", plugin=plugin_name)
                 schemas.append(schema)
         except PluginError as exc:
             _fail(exc, builtin)
             return
-        except Exception as exc:  # a hook that raises: name the plugin
+        except (Exception, SystemExit) as exc:  # a hook that raises: name the plugin
             _fail(PluginLoadError(f"plugin {plugin_name!r} ({dist}): a hook raised {type(exc).__name__}: {exc}",
                                   plugin=plugin_name), builtin)
             return

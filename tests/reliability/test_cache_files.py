@@ -62,30 +62,34 @@ def test_a_users_archive_named_like_a_key_is_never_deleted_or_overwritten(tmp_pa
     assert foreign.read_bytes() == before
 
 
-@pytest.mark.parametrize("kind", ["fifo", "folder", "dangling link", "looping link"])
-def test_odd_files_at_an_entry_path_neither_block_nor_hang_solve_list_or_clear(tmp_path, kind):
-    """A FIFO, a folder, a dangling or a looping link named <key>.npz: solve, list and clear all finish
-    (in a subprocess with a timeout: a FIFO opened for reading would block forever) and the file stays."""
-    path = tmp_path / f"{KEY}.npz"
-    if kind == "fifo":
-        os.mkfifo(path)
-    elif kind == "folder":
-        path.mkdir()
-    elif kind == "dangling link":
-        path.symlink_to(tmp_path / "nowhere.npz")
-    else:
-        path.symlink_to(path)
+KINDS = ("fifo", "folder", "dangling link", "looping link")
+
+
+def test_odd_files_at_entry_paths_neither_block_nor_hang_solve_list_or_clear(tmp_path):
+    """A FIFO, a folder, a dangling and a looping link, each named like the entry of its own problem: the
+    solves, list and clear all finish (in subprocesses with a timeout: a FIFO opened for reading would block
+    forever), and every one of those files stays."""
+    problems = [{**PROBLEM, "goal": {**PROBLEM["goal"], "radius": 0.2 + 0.01 * i}} for i in range(len(KINDS))]
+    paths = [tmp_path / f"{TTRProblem.from_config(p).key}.npz" for p in problems]
+    for kind, path in zip(KINDS, paths, strict=True):
+        if kind == "fifo":
+            os.mkfifo(path)
+        elif kind == "folder":
+            path.mkdir()
+        elif kind == "dangling link":
+            path.symlink_to(tmp_path / "nowhere.npz")
+        else:
+            path.symlink_to(path)
     script = ("import json, sys, warnings; warnings.simplefilter('ignore'); from ttr_core.cache import TTRCache; "
               "from ttr_core.problem import TTRProblem; "
-              "ttr, hit = TTRProblem.from_config(json.loads(sys.argv[2])).solve_cached(TTRCache(sys.argv[1])); "
-              "print(hit, ttr.grid.shape)")
-    run = subprocess.run([sys.executable, "-c", script, str(tmp_path), json.dumps(PROBLEM)], capture_output=True,
+              "print([TTRProblem.from_config(p).solve_cached(TTRCache(sys.argv[1]))[1] for p in json.loads(sys.argv[2])])")
+    run = subprocess.run([sys.executable, "-c", script, str(tmp_path), json.dumps(problems)], capture_output=True,
                          text=True, timeout=60)
-    assert run.returncode == 0 and run.stdout.strip() == "False (11, 11)", run.stderr[-800:]
+    assert run.returncode == 0 and run.stdout.strip() == "[False, False, False, False]", run.stderr[-800:]
     for action in ("list", "clear"):
         result = cli("--cache-dir", str(tmp_path), "cache", action, timeout=30)
         assert result.returncode == 0 and "Traceback" not in result.stderr, result.stderr[-800:]
-    assert os.path.lexists(path)
+    assert all(os.path.lexists(path) for path in paths)
 
 
 def corrupt(path, how):
