@@ -266,7 +266,6 @@ def build_parser() -> argparse.ArgumentParser:
     cache = sub.add_parser("cache", help="list or clear cached TTR functions", parents=[common])
     cache.add_argument("action", choices=["list", "clear"], help="list: each entry's key, size, model and grid")
     cache.set_defaults(func=_cmd_cache)
-    from ttr_core.registry import get_registry
 
     _add_plugin_commands(sub)  # e.g. `ttr experiment`
     return parser

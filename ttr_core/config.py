@@ -44,7 +44,6 @@ from ttr_core.grid import Grid
 from ttr_core.yaml_reader import read_yaml  # noqa: F401 (re-exported)
 from ttr_core.yaml_reader import short_repr as _short
 
-
 _CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau}
 _BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv, ast.Pow: operator.pow}
 _UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
