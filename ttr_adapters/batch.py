@@ -24,6 +24,7 @@ from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, load_env_config
 from ttr_adapters.goals import PerGoalRegion, PerGoalTTR, check_goal_frame
+from ttr_adapters.nan_policy import NaNPolicy
 from ttr_core.arrays import is_tensor, namespace
 from ttr_core.cache import TTRCache
 from ttr_core.config import instantiate
@@ -142,6 +143,8 @@ class TTRRewardFunction:
                                     f"transform {spec.name!r}")
         self.transform = transform
         self.gamma = self.config.gamma
+        state = self.config.state
+        self.nan_policy = NaNPolicy(state.nan, f"state (source {state.source!r})", getattr(ttr, "cap", 0.0))
 
     def in_set(self, which: str, states: Any) -> Any:
         """Membership of ``states`` ``(N, n)`` in the config's ``"goal"`` or ``"obstacles"`` set, bool ``(N,)``.
@@ -186,6 +189,7 @@ class TTRRewardFunction:
         """
         xp = namespace(states)
         phi, outside = self.ttr.evaluate(states)
+        states, phi, nan_counts = self.nan_policy.batch(states, phi, prev_states, prev_ttr, valid_prev)
         collided = self.in_set("obstacles", states) if collided is None else xp.asarray(collided, xp.bool)
         if reached_goal is None:
             reached_goal = self.in_set("goal", states)
@@ -196,4 +200,6 @@ class TTRRewardFunction:
         )  # fmt: skip
         out = self.transform(batch, self.gamma)
         out.parts.setdefault("ttr", phi)
+        if self.nan_policy.mode == "warn":  # counted per env (ttr_adapters.nan_policy)
+            out.parts["nan_states"] = phi.new_tensor(nan_counts) if is_tensor(phi) else nan_counts.copy()
         return out

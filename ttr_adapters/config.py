@@ -54,6 +54,9 @@ class StateSpec(_Strict):
     fn: str | None = None
     components: list[str | float] | None = None
     define: dict[str, str | float] = {}
+    nan: Literal["raise", "warn"] = "raise"
+    """A state with no value (NaN, or an infinite angle): ``raise`` one error naming the source, the
+    env and the step; ``warn`` reads it as the previous state (:mod:`ttr_adapters.nan_policy`)."""
 
     @model_validator(mode="after")
     def _needs(self) -> StateSpec:

@@ -135,6 +135,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         self._reached_goal = None if self.config.goal_detection.source == "none" else self.detect_goal.single()
         self._reward_one = self.transform.single
         self._record = self._episode.recorder()
+        self._count_nans = self.reward_fn.nan_policy.mode == "warn"
 
     def __getstate__(self) -> dict:
         return {k: v for k, v in self.__dict__.items() if k not in self._STEP_FUNCTIONS}  # closures: rebuilt
@@ -147,6 +148,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         obs, info = self.env.reset(seed=seed, options=options)
         self._prev_state = self._read_state(self.env, obs, info)
         self._prev_ttr = self._phi(self._prev_state)[0]
+        if self._prev_ttr != self._prev_ttr:  # no value (ttr_adapters.nan_policy)
+            self._prev_state, self._prev_ttr = self.reward_fn.nan_policy.one(self._prev_state, self._prev_ttr, None, None)
         self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr
@@ -157,6 +160,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         obs, reward, terminated, truncated, info = env.step(action)
         state = self._read_state(env, obs, info)
         phi, outside = self._phi(state)
+        if phi != phi:  # no value (ttr_adapters.nan_policy): raise, or read as the previous state
+            state, phi = self.reward_fn.nan_policy.one(state, phi, self._prev_state, self._prev_ttr)
         collided = self._collided is not None and self._collided(env, obs, info, state, terminated)
         goal = not collided and self._reached_goal is not None and self._reached_goal(env, obs, info, state, terminated)
         env_reward = float(reward)
@@ -171,6 +176,9 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
             key = keys.get(name) or keys.setdefault(name, f"ttr/{name}")
             if key not in info:
                 info[key] = value
+        if self._count_nans:
+            counts = self.reward_fn.nan_policy.counts
+            info["ttr/nan_states"] = 0 if counts is None else int(counts[0])
         self._record((shaped, env_reward, parts))
         if terminated or truncated:
             info[EPISODE_KEY] = self._episode.pop()

@@ -41,7 +41,7 @@ def _torch_namespace(like: Any) -> SimpleNamespace:
         return torch.minimum(a, b if is_tensor(b) else torch.as_tensor(b, device=a.device, dtype=a.dtype))
 
     return SimpleNamespace(
-        name="torch", asarray=asarray, where=where, minimum=minimum, sqrt=torch.sqrt,
+        name="torch", asarray=asarray, where=where, minimum=minimum, sqrt=torch.sqrt, isnan=torch.isnan,
         remainder=torch.remainder, zeros=lambda n: torch.zeros(n, device=like.device, dtype=like.dtype),
         ones=lambda n: torch.ones(n, device=like.device, dtype=like.dtype), bool=torch.bool, float=like.dtype,
     )  # fmt: skip
@@ -50,7 +50,7 @@ def _torch_namespace(like: Any) -> SimpleNamespace:
 _NUMPY = SimpleNamespace(
     name="numpy", asarray=lambda v, dtype=None: None if v is None else np.asarray(v, dtype=dtype),
     where=np.where, minimum=np.minimum, sqrt=np.sqrt, remainder=np.remainder, zeros=np.zeros, ones=np.ones,
-    bool=bool, float=float,
+    isnan=np.isnan, bool=bool, float=float,
 )  # fmt: skip
 
 
