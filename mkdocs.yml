@@ -68,6 +68,7 @@ nav:
       - Reward transforms: transforms.md
       - Registry and hooks: registry.md
       - Writing a plugin: writing-a-plugin.md
+      - Reliability: reliability.md
       - Architecture: architecture.md
   - Built-in models:
       - Dubins car: models/dubins.md
