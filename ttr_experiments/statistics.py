@@ -53,26 +53,53 @@ def steps_to_target(points: list[tuple[int, float]]) -> float:
     return 1.0 if first is None or last <= 0 else first / last
 
 
+def run_scores(rows: list[dict], metric: str) -> dict[tuple[str, str], dict[str, dict[tuple[str, int], float]]]:
+    """``group -> reward -> {(task, seed): score}`` of every run."""
+    measure = success_auc if metric == "auc" else steps_to_target
+    found: dict[tuple[str, str], dict[str, dict[tuple[str, int], float]]] = defaultdict(lambda: defaultdict(dict))
+    for (group, reward, task, seed), points in _runs(rows).items():
+        found[group][reward][(task, seed)] = measure(points)
+    return found
+
+
+def rectangle(scores: dict[tuple[str, int], float]) -> np.ndarray | None:
+    """The ``(seeds, tasks)`` matrix of the tasks and seeds that form a complete rectangle: every task with
+    the seeds all of them have, or, where no seed is common to all, the tasks of the most frequent seed."""
+    tasks = sorted({task for task, _ in scores})
+    all_seeds = sorted({seed for _, seed in scores})
+    seeds = [s for s in all_seeds if all((t, s) in scores for t in tasks)]
+    if not seeds and all_seeds:
+        common = max(all_seeds, key=lambda s: (sum((t, s) in scores for t in tasks), -s))
+        tasks = [t for t in tasks if (t, common) in scores]
+        seeds = [s for s in all_seeds if all((t, s) in scores for t in tasks)]
+    if not tasks or not seeds:
+        return None
+    return np.array([[scores[(t, s)] for t in tasks] for s in seeds])
+
+
 def score_matrices(rows: list[dict], metric: str = "auc") -> dict[tuple[str, str], dict[str, np.ndarray]]:
     """``(algorithm, stratum) -> reward -> (seeds, tasks)`` scores, ``metric`` ``"auc"`` or ``"steps"``.
 
     Only the tasks and seeds that every reward of a group has enter its matrices, so the
-    rewards are compared on the same runs.
+    rewards are compared on the same runs (:func:`pair_matrices` compares two on what they share).
     """
-    measure = success_auc if metric == "auc" else steps_to_target
-    runs = _runs(rows)
-    found: dict[tuple[str, str], dict[str, dict[tuple[str, int], float]]] = defaultdict(lambda: defaultdict(dict))
-    for (group, reward, task, seed), points in runs.items():
-        found[group][reward][(task, seed)] = measure(points)
     matrices = {}
-    for group, by_reward in found.items():
+    for group, by_reward in run_scores(rows, metric).items():
         common = set.intersection(*(set(scores) for scores in by_reward.values()))
-        tasks = sorted({task for task, _ in common})
-        seeds = [s for s in sorted({seed for _, seed in common}) if all((t, s) in common for t in tasks)]
-        if tasks and seeds:
-            matrices[group] = {reward: np.array([[scores[(t, s)] for t in tasks] for s in seeds])
-                               for reward, scores in by_reward.items()}
+        shared = {reward: {key: scores[key] for key in common} for reward, scores in by_reward.items()}
+        grids = {reward: rectangle(scores) for reward, scores in shared.items()}
+        if all(grid is not None for grid in grids.values()):
+            matrices[group] = grids
     return matrices
+
+
+def pair_matrices(by_reward: dict[str, dict[tuple[str, int], float]], a: str, b: str) -> tuple | None:
+    """The ``(seeds, tasks)`` matrices of rewards ``a`` and ``b`` on the runs both have, or None."""
+    common = set(by_reward[a]) & set(by_reward[b])
+    first = rectangle({key: by_reward[a][key] for key in common})
+    if first is None:
+        return None
+    return first, rectangle({key: by_reward[b][key] for key in common})
 
 
 def _iqm(scores: np.ndarray) -> np.ndarray:
@@ -107,25 +134,39 @@ def probability_of_improvement(matrices: dict[str, np.ndarray], recipe: str, rep
 
 
 def statistics_markdown(rows: list[dict], recipe: str, reps: int = 2000) -> str:
-    """The tables of IQMs and probabilities of improvement, one section per group."""
-    auc, steps = score_matrices(rows, "auc"), score_matrices(rows, "steps")
+    """The tables of IQMs and probabilities of improvement, one section per group.
+
+    Each reward's IQMs are over its own complete runs (tasks x seeds, shown); the probability
+    that the recipe improves on a reward is over the runs both have (shown), so a partial
+    experiment compares what it has.
+    """
+    auc, steps = run_scores(rows, "auc"), run_scores(rows, "steps")
     lines = []
     for group in sorted(auc):
         algorithm, stratum = group
-        matrices = auc[group]
-        shape = next(iter(matrices.values())).shape
-        lines += [f"### {algorithm}, {stratum} ({shape[1]} tasks x {shape[0]} seeds)", "",
-                  "| reward | IQM success AUC [95 % CI] | IQM steps to 90 %, fraction of the budget [95 % CI] "
-                  f"| P({recipe} > reward) [95 % CI] |", "| --- | --- | --- | --- |"]
-        estimates, step_estimates = interval_estimates(matrices, reps), interval_estimates(steps[group], reps)
-        improvement = probability_of_improvement(matrices, recipe, reps) if recipe in matrices else {}
-        for reward in sorted(matrices):
+        by_reward = auc[group]
+        own = {reward: rectangle(scores) for reward, scores in by_reward.items()}
+        own_steps = {reward: rectangle(scores) for reward, scores in steps[group].items()}
+        own = {r: m for r, m in own.items() if m is not None}
+        tasks = len({task for scores in by_reward.values() for task, _ in scores})
+        lines += [f"### {algorithm}, {stratum} ({tasks} tasks)", "",
+                  "| reward | runs (tasks x seeds) | IQM success AUC [95 % CI] | IQM steps to 90 %, fraction of the "
+                  f"budget [95 % CI] | P({recipe} > reward) [95 % CI] | on (tasks x seeds) |",
+                  "| --- | --- | --- | --- | --- | --- |"]
+        estimates = interval_estimates(own, reps)
+        step_estimates = interval_estimates({r: own_steps[r] for r in own}, reps)
+        for reward in sorted(own):
             iqm, lo, hi = estimates[reward]
             s_iqm, s_lo, s_hi = step_estimates[reward]
-            p = improvement.get(reward)
-            p_text = "-" if p is None else f"{p[0]:.2f} [{p[1]:.2f}, {p[2]:.2f}]"
-            lines.append(f"| {reward} | {iqm:.2f} [{lo:.2f}, {hi:.2f}] | {s_iqm:.2f} [{s_lo:.2f}, {s_hi:.2f}] | "
-                         f"{p_text} |")
+            p_text, on = "-", "-"
+            if recipe in by_reward and reward != recipe:
+                pair = pair_matrices(by_reward, recipe, reward)
+                if pair is not None:
+                    p = probability_of_improvement({recipe: pair[0], reward: pair[1]}, recipe, reps)[reward]
+                    p_text, on = f"{p[0]:.2f} [{p[1]:.2f}, {p[2]:.2f}]", f"{pair[0].shape[1]} x {pair[0].shape[0]}"
+            shape = own[reward].shape
+            lines.append(f"| {reward} | {shape[1]} x {shape[0]} | {iqm:.2f} [{lo:.2f}, {hi:.2f}] | "
+                         f"{s_iqm:.2f} [{s_lo:.2f}, {s_hi:.2f}] | {p_text} | {on} |")
         lines.append("")
     return "\n".join(lines)
 

@@ -54,12 +54,24 @@ def test_a_reward_that_learns_sooner_everywhere_is_separated_with_its_interval()
             runs[("same", task, seed)] = runs[("recipe", task, seed)]
     text = statistics_markdown(rows_of(runs), "recipe", reps=300)
     line = next(row for row in text.splitlines() if row.startswith("| distance |"))
-    p, interval = line.split("|")[4].split("[")
+    p, interval = line.split("|")[5].split("[")
     low = float(interval.split(",")[0])
     assert float(p) == 1.0 and low > 0.5  # every recipe run beats every distance run
     same = next(row for row in text.splitlines() if row.startswith("| same |"))
-    assert same.split("|")[4].strip().startswith("0.50")  # identical runs: a coin toss
-    assert "### PPO, blocked (6 tasks x 3 seeds)" in text
+    assert same.split("|")[5].strip().startswith("0.50")  # identical runs: a coin toss
+    assert "### PPO, blocked (6 tasks)" in text and "| distance | 6 x 3 |" in text
+
+
+def test_a_partial_experiment_compares_each_pair_on_the_runs_it_shares():
+    """The recipe has 4 tasks x 2 seeds, another reward only 2 tasks x 1 seed: each row shows its own runs
+    and P(recipe > reward) is computed on the 2 x 1 they share."""
+    runs = {("recipe", f"open_{i}", s): curve(20) for i in range(4) for s in range(2)}
+    runs |= {("late", f"open_{i}", 0): curve(None) for i in range(2)}
+    text = statistics_markdown(rows_of(runs), "recipe", reps=200)
+    late = next(row for row in text.splitlines() if row.startswith("| late |"))
+    assert late.split("|")[2].strip() == "2 x 1" and late.split("|")[6].strip() == "2 x 1"
+    assert late.split("|")[5].strip().startswith("1.00")
+    assert next(row for row in text.splitlines() if row.startswith("| recipe |")).split("|")[2].strip() == "4 x 2"
 
 
 def test_plot_writes_the_statistics_and_the_profiles(tmp_path):

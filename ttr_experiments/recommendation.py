@@ -1,0 +1,137 @@
+"""Which reward when: the "which reward when" table of ``docs/transforms.md``, computed from stored results.
+
+Each situation is a slice of a stored experiment (a results folder, a learner, and a
+stratum or a task). For each, the table gives the reward with the highest IQM of the
+success AUC (:mod:`ttr_experiments.statistics`), the runner-up, the probability that the
+best improves on the runner-up with its 95 % stratified-bootstrap interval, and the
+verdict: the best reward where the interval's lower bound is above 0.5, a tie otherwise, and no verdict on
+fewer than :data:`MIN_SEEDS` seeds.
+Run ``python -m ttr_experiments.recommendation`` to rewrite ``results/which_reward.md``
+from the stored CSVs; a test checks that the stored file is what they give.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ttr_experiments.statistics import (
+    interval_estimates,
+    pair_matrices,
+    probability_of_improvement,
+    rectangle,
+    run_scores,
+)
+from ttr_experiments.store import read_results
+
+
+@dataclass(frozen=True)
+class Situation:
+    """A slice of stored results.
+
+    Attributes:
+        label: what a user would recognise, for the table's first column.
+        results: the experiment's output folder, relative to the repository root.
+        algorithm: the learner.
+        where: ``{"stratum": ...}`` or ``{"task": ...}``: the rows kept.
+        rewards: the rewards compared, with the names the table shows (stored name -> shown name).
+    """
+
+    label: str
+    results: str
+    algorithm: str
+    where: dict = field(default_factory=dict)
+    rewards: dict = field(default_factory=dict)
+
+
+BENCHMARK_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress",
+                     "distance": "distance", "ttr": "ttr", "sparse": "sparse"}
+PAPER_REWARDS = {"ttr_progress": "progress (recipe)", "distance_progress": "distance_progress",
+                 "distance_l1": "distance", "ttr": "ttr", "sparse": "sparse"}
+
+SITUATIONS = (
+    Situation("straight line to the goal free (12 generated `open` layouts)", "results/benchmark", "PPO",
+              {"stratum": "open"}, BENCHMARK_REWARDS),
+    Situation("straight line to the goal blocked (12 generated `blocked` layouts)", "results/benchmark", "PPO",
+              {"stratum": "blocked"}, BENCHMARK_REWARDS),
+    Situation("a dead end on the straight line (`car_trap`)", "results/paper", "PPO", {"task": "car_trap"},
+              PAPER_REWARDS),
+)
+"""The situations of the table, in its order."""
+
+OUTPUT = "results/which_reward.md"
+MIN_SEEDS = 2
+"""The fewest seeds a verdict needs: with one run per task the stratified bootstrap has no spread."""
+
+
+def situation_rows(situation: Situation, root: Path) -> list[dict]:
+    """The stored rows of one situation, rewards renamed to their shown names, as one group."""
+    from ttr_core.errors import ConfigError
+
+    try:
+        stored = read_results(root / situation.results)
+    except ConfigError:  # no run of that experiment has finished yet
+        return []
+    rows = []
+    for row in stored:
+        if row["algorithm"] != situation.algorithm or row["reward"] not in situation.rewards:
+            continue
+        if any(str(row.get(key)) != str(value) for key, value in situation.where.items()):
+            continue
+        rows.append({**row, "reward": situation.rewards[row["reward"]], "stratum": "all"})
+    return rows
+
+
+def situation_line(situation: Situation, root: Path, reps: int = 2000) -> str:
+    """One table row: the situation, the evidence, best and runner-up with intervals, P(best > runner-up), verdict.
+
+    Each reward's IQM is over its own complete runs; P(best > runner-up) over the runs both have.
+    """
+    by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
+    own = {reward: rectangle(scores) for reward, scores in by_reward.items()}
+    own = {reward: matrix for reward, matrix in own.items() if matrix is not None}
+    if len(own) < 2:
+        return f"| {situation.label} | no stored runs yet | | | | |"
+    estimates = interval_estimates(own, reps)
+    ranked = sorted(own, key=lambda r: (-estimates[r][0], r))
+    best, second = ranked[0], ranked[1]
+    pair = pair_matrices(by_reward, best, second)
+    p, lo, hi = probability_of_improvement({best: pair[0], second: pair[1]}, best, reps)[second]
+    seeds = pair[0].shape[0]
+    if seeds < MIN_SEEDS:  # a stratified bootstrap of one run per task has no spread: no verdict
+        verdict = f"undecided ({seeds} seed{'s' if seeds > 1 else ''} so far)"
+    elif lo > 0.5:
+        verdict = f"`{best.split(' ')[0]}`"
+    else:
+        verdict = f"either (`{best.split(' ')[0]}` or `{second.split(' ')[0]}`)"
+
+    def cell(reward: str) -> str:
+        iqm, low, high = estimates[reward]
+        seeds, tasks = own[reward].shape
+        return f"`{reward}` {iqm:.2f} [{low:.2f}, {high:.2f}] ({tasks} x {seeds})"
+
+    seeds, tasks = pair[0].shape
+    return (f"| {situation.label} | {situation.algorithm}, `{situation.results}` | {cell(best)} | {cell(second)} | "
+            f"{p:.2f} [{lo:.2f}, {hi:.2f}] ({tasks} x {seeds}) | {verdict} |")
+
+
+def which_reward_markdown(root: Path, reps: int = 2000) -> str:
+    """The whole table (see the module docstring)."""
+    lines = ["| situation | evidence | best: IQM success AUC [95 % CI] (tasks x seeds) | runner-up | "
+             "P(best > runner-up) [95 % CI] (shared runs) | use |", "| --- | --- | --- | --- | --- | --- |"]
+    lines += [situation_line(s, root, reps) for s in SITUATIONS]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Rewrite ``results/which_reward.md`` from the stored results (run from the repository root)."""
+    root = Path(argv[0]) if argv else Path(".")
+    path = root / OUTPUT
+    path.write_text(which_reward_markdown(root))
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
