@@ -54,6 +54,9 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
     "wrap_angle": wrap_angle,
 }  # fmt: skip
 
+#: How many arguments each function takes.
+ARITY: dict[str, int] = {name: getattr(fn, "nin", 1) for name, fn in FUNCTIONS.items()} | {"clip": 3}
+
 #: Named constants an expression may use.
 CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e, "tau": math.tau}
 
@@ -121,13 +124,22 @@ def compile_expression(text: str, field: str) -> Compiled:
     return _compile(_parse(text, field).body, text, field)
 
 
+MAX_CHARS = 2000
+"""The longest expression (a state component is a few dozen characters; 20,000 terms would exhaust the parser)."""
+
+
 def _parse(text: Any, field: str) -> ast.Expression:
     if isinstance(text, bool) or not isinstance(text, (str, int, float)):
-        raise ConfigError(f"{field}: expected an expression string, got {text!r}", field=field, value=text)
+        raise ConfigError(f"{field}: expected an expression string, got {str(text)[:80]!r}", field=field,
+                          value=str(text)[:80])
+    if len(str(text)) > MAX_CHARS:
+        raise ConfigError(f"{field}: the expression is {len(str(text)):,} characters long; at most {MAX_CHARS:,} "
+                          "(name parts of it in state.define)", field=field, value=str(text)[:80])
     try:
         return ast.parse(str(text).strip(), mode="eval")
-    except SyntaxError as exc:
-        raise ConfigError(f"{field}: {text!r} is not a valid expression ({exc.msg})", field=field, value=text) from exc
+    except (SyntaxError, RecursionError, MemoryError) as exc:
+        raise ConfigError(f"{field}: {str(text)[:80]!r} is not a valid expression ({getattr(exc, 'msg', 'nested too deeply')})",
+                          field=field, value=text) from None
 
 
 def _compile(node: ast.AST, text: str, field: str) -> Compiled:
@@ -141,9 +153,9 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
     def sub(child: ast.AST) -> Compiled:
         return _compile(child, text, field)
 
-    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
-        value = float(node.value)
-        return lambda scope: value
+    folded = _constant(node, text, field)
+    if folded is not None:  # no names: computed once here, so 1/0 or 9**9**9 is refused before any step
+        return lambda scope: folded
     if isinstance(node, ast.Name):
         name = node.id
         if name in CONSTANTS:
@@ -161,6 +173,10 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
     if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and not node.keywords:
         if node.func.id not in FUNCTIONS:
             raise refuse(f"the function {node.func.id!r}")
+        arity = ARITY[node.func.id]
+        if len(node.args) != arity or any(isinstance(a, ast.Starred) for a in node.args):
+            raise ConfigError(f"{field}: {node.func.id}() takes {arity} argument{'s' if arity > 1 else ''}; "
+                              f"{text!r} gives it {len(node.args)}", field=field, value=text)
         fn, args = FUNCTIONS[node.func.id], [sub(a) for a in node.args]
         return lambda scope: fn(*(a(scope) for a in args))
     if isinstance(node, ast.Subscript):
@@ -169,6 +185,48 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
         base, attr = sub(node.value), node.attr
         return lambda scope: _attribute(base(scope), attr)
     raise refuse(f"{type(node).__name__} ({ast.unparse(node)!r})")
+
+
+def _constant(node: ast.AST, text: str, field: str) -> float | None:
+    """The value of a subtree that uses no names (numbers, constants, operators, calls on those), or None.
+
+    Raises:
+        ConfigError: it divides by zero, overflows or is not a finite number (``1e999``).
+    """
+    def value(n: ast.AST) -> float | None:
+        if isinstance(n, ast.Constant) and isinstance(n.value, (int, float)) and not isinstance(n.value, bool):
+            return float(n.value)
+        if isinstance(n, ast.Name) and n.id in CONSTANTS:
+            return CONSTANTS[n.id]
+        if isinstance(n, ast.BinOp) and type(n.op) in _BINARY:
+            left, right = value(n.left), value(n.right)
+            if left is None or right is None:
+                return None
+            if isinstance(n.op, ast.Pow) and left != 0 and right * math.log10(max(abs(left), 1e-300)) > 308:
+                raise OverflowError
+            return _BINARY[type(n.op)](left, right)
+        if isinstance(n, ast.UnaryOp) and type(n.op) in _UNARY:
+            operand = value(n.operand)
+            return None if operand is None else _UNARY[type(n.op)](operand)
+        if (isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in FUNCTIONS and not n.keywords
+                and len(n.args) == ARITY[n.func.id]):
+            args = [value(a) for a in n.args]
+            if any(a is None for a in args):
+                return None
+            with np.errstate(all="ignore"):
+                return float(FUNCTIONS[n.func.id](*args))
+        return None
+
+    try:
+        result = value(node)
+    except ZeroDivisionError:
+        raise ConfigError(f"{field}: {text!r} divides by zero", field=field, value=text) from None
+    except (OverflowError, RecursionError):
+        raise ConfigError(f"{field}: {text!r} is too large a number", field=field, value=text) from None
+    if result is not None and (isinstance(result, complex) or not math.isfinite(result)):
+        raise ConfigError(f"{field}: {text!r} is not a finite number ({result}); every step would read it",
+                          field=field, value=text)
+    return result
 
 
 def _subscript(node: ast.Subscript, base: Compiled, refuse: Callable[[str], ConfigError]) -> Compiled:
@@ -196,11 +254,18 @@ def _rooted_at_env(node: ast.AST) -> bool:
 
 
 def _attribute(target: Any, name: str) -> Any:
-    """``target.name``, on each sub-env of a vector env (stacked), calling methods."""
+    """``target.name``, on each sub-env of a vector env (stacked); a method is refused."""
     if isinstance(target, _EnvView):
         return target.get(name)
-    value = getattr(target, name)
-    return value() if callable(value) else value
+    return _not_a_method(getattr(target, name), name)
+
+
+def _not_a_method(value: Any, name: str) -> Any:
+    """``value``, unless it is a method: an expression reads state, it never calls the env (``env.reset``)."""
+    if callable(value):
+        raise ConfigError(f"env.{name} is a method; a state expression reads attributes only (use state.source: "
+                          "callable to call code)", field="state", value=name)
+    return value
 
 
 class _EnvView:
@@ -213,9 +278,8 @@ class _EnvView:
 
     def get(self, name: str) -> Any:
         if self.batched and hasattr(self.env, "get_attr"):
-            return np.stack([np.asarray(v() if callable(v) else v, dtype=float) for v in self.env.get_attr(name)])
-        value = getattr(self.env.unwrapped, name)
-        return value() if callable(value) else value
+            return np.stack([np.asarray(_not_a_method(v, name), dtype=float) for v in self.env.get_attr(name)])
+        return _not_a_method(getattr(self.env.unwrapped, name), name)
 
 
 def step_scope(env: Any, obs: Any, info: dict, batched: bool) -> Scope:

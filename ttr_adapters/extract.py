@@ -79,7 +79,8 @@ class StateExtractor:
             return self.state(env, obs, info, batched)
         scope = self._scope(env, obs, info, batched)
         state = self.state(env, obs, info, batched, scope)
-        goal = _stack([fn(scope) for fn in self._goal], batched, "goal_conditioned.goal")
+        goal = _stack([_evaluate(fn, scope, f"goal_conditioned.goal[{i}]", self.goal.goal[i])
+                       for i, fn in enumerate(self._goal)], batched, "goal_conditioned.goal")
         if self.goal.mode == "goal_frame":
             return to_goal_frame(state, goal, self.goal)
         return np.concatenate([state, np.broadcast_to(goal, state.shape[:-1] + goal.shape[-1:])], axis=-1)
@@ -110,12 +111,12 @@ class StateExtractor:
                     scope = {"obs": obs if obs.dtype == f64 else obs.astype(f64)}
                 else:
                     scope = step_scope(env, obs, info, False)
-                for name, fn in define:
-                    scope[name] = fn(scope)
                 try:
+                    for name, fn in define:
+                        scope[name] = fn(scope)
                     state = np.array([fn(scope) for fn in components], dtype=f64)
-                except (TypeError, ValueError):
-                    state = None  # not one number per component: the long way names the shapes
+                except Exception:  # noqa: BLE001 - the long way names the component and the cause
+                    state = None
                 return state if state is not None and state.shape == shape else self.state(env, obs, info)
 
             return read_expression
@@ -177,7 +178,7 @@ class StateExtractor:
     def _scope(self, env: Any, obs: Any, info: dict, batched: bool) -> dict:
         scope = step_scope(env, obs, info, batched)
         for name, fn in self._define:
-            scope[name] = fn(scope)
+            scope[name] = _evaluate(fn, scope, f"state.define.{name}", self.spec.define[name])
         return scope
 
     def state(self, env: Any, obs: Any, info: dict, batched: bool = False, scope: dict | None = None) -> np.ndarray:
@@ -185,7 +186,8 @@ class StateExtractor:
         spec = self.spec
         if spec.source == "expression":
             scope = scope if scope is not None else self._scope(env, obs, info, batched)
-            value = _stack([fn(scope) for fn in self._components], batched, "state.components")
+            value = _stack([_evaluate(fn, scope, f"state.components[{i}]", self.spec.components[i])
+                            for i, fn in enumerate(self._components)], batched, "state.components")
         elif spec.source == "obs":
             value = obs[spec.key] if spec.key is not None else obs
             if self._index is not None:
@@ -211,6 +213,22 @@ class StateExtractor:
                 "Fix state.indices / state.slice."
             )
         return value
+
+
+def _evaluate(fn: Any, scope: dict, field: str, text: Any) -> Any:
+    """``fn(scope)``, with a failure turned into one ConfigError naming the field and what is missing."""
+    try:
+        return fn(scope)
+    except ConfigError as exc:  # a method read as an attribute
+        raise ConfigError(f"{field}: {text!r}: {exc}", field=field, value=text) from None
+    except KeyError as exc:
+        keys = sorted(str(k) for k in scope["info"]) if isinstance(scope.get("info"), dict) else []
+        raise ConfigError(f"{field}: {text!r} reads the key {exc} that this env's step does not have "
+                          f"(info keys: {keys[:20]}; a Dict observation's keys are names of their own)",
+                          field=field, value=text) from None
+    except (IndexError, TypeError, AttributeError, ValueError, ZeroDivisionError, OverflowError) as exc:
+        raise ConfigError(f"{field}: {text!r} cannot be read from this env's step: {type(exc).__name__}: "
+                          f"{str(exc)[:160]}", field=field, value=text) from None
 
 
 def _stack(values: list, batched: bool, field: str) -> np.ndarray:
