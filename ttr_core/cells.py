@@ -95,8 +95,10 @@ def initial_values(
 
 def final_values(phi: np.ndarray, status: np.ndarray, unreachable: np.ndarray | None = None) -> np.ndarray:
     """phi after the last sweep as the TTR: 0 on the goal, inf on obstacles, on cells never
-    reached (phi >= BIG/2) and where ``unreachable``."""
-    phi = np.array(phi, dtype=np.float64)
+    reached (phi >= BIG/2) and where ``unreachable``, and nowhere below 0 (a time-to-reach is
+    never negative; a signed goal-boundary arrival time, :func:`goal_extension`, can leave a
+    free cell next to the goal a few milliseconds below)."""
+    phi = np.maximum(np.array(phi, dtype=np.float64), 0.0)
     phi[status == GOAL] = 0.0
     never = (phi >= BIG / 2) | (status == OBSTACLE)
     if unreachable is not None:

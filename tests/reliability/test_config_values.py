@@ -76,3 +76,14 @@ def test_a_valid_config_still_checks(tmp_path, capsys):
     path.write_text(yaml.safe_dump({**BASE, **lax(tol=1e-4, max_sweeps=50)}))
     assert main(["check", str(path)]) == 0
     assert "valid" in capsys.readouterr().out
+
+
+def test_final_values_are_never_negative():
+    """A free cell that a solver's last sweep left below 0 reads 0; goal 0, obstacles and never-reached inf."""
+    import numpy as np
+
+    from ttr_core.cells import BIG, FREE, GOAL, OBSTACLE, final_values
+
+    phi = np.array([-0.0053, 0.0, 2.5, BIG, 1.0])
+    status = np.array([FREE, GOAL, FREE, FREE, OBSTACLE], dtype=np.int8)
+    assert final_values(phi, status).tolist() == [0.0, 0.0, 2.5, np.inf, np.inf]
