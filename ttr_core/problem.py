@@ -66,7 +66,9 @@ def _check_finite_model(model: Dynamics, grid: Grid, name: str, samples: int = 6
     (a NaN parameter, ``1e999*cos(theta)``, ``sqrt`` of a negative state...)."""
     rng = np.random.default_rng(0)
     lower, upper = np.asarray(grid.lower, dtype=float), np.asarray(grid.upper, dtype=float)
-    states = np.vstack([lower, upper, (lower + upper) / 2, rng.uniform(lower, upper, (samples, grid.ndim))])
+    # every grid coordinate of every axis appears in some state (a pole such as 1/(x - 1) sits on a node)
+    nodes = np.stack([np.resize(rng.permutation(axis), max(grid.shape)) for axis in grid.axes], axis=1)
+    states = np.vstack([lower, upper, (lower + upper) / 2, rng.uniform(lower, upper, (samples, grid.ndim)), nodes])
     low, high = (np.asarray(b, dtype=float) for b in model.control_bounds)
     for controls in (low, high, (low + high) / 2):
         with np.errstate(all="ignore"):

@@ -87,3 +87,17 @@ def test_final_values_are_never_negative():
     phi = np.array([-0.0053, 0.0, 2.5, BIG, 1.0])
     status = np.array([FREE, GOAL, FREE, FREE, OBSTACLE], dtype=np.int8)
     assert final_values(phi, status).tolist() == [0.0, 0.0, 2.5, np.inf, np.inf]
+
+
+def test_a_model_infinite_at_grid_nodes_is_refused(tmp_path, capsys):
+    """CasADi f = cos(theta) / (x - 1) is infinite on the x = 1 nodes of the grid: refused by ttr check,
+    naming the model (before, the check sampled 67 random states and missed it)."""
+    import yaml
+
+    data = yaml.safe_load(open("examples/casadi_dubins.yaml"))
+    data["model"]["params"]["f"] = ["v*cos(theta)/(x - 1)", "v*sin(theta)", "omega"]
+    path = tmp_path / "pole.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "model: f(s, a) of model 'casadi' is not finite at the state [1.0," in err
