@@ -67,7 +67,9 @@ def _check_finite_model(model: Dynamics, grid: Grid, name: str, samples: int = 6
     rng = np.random.default_rng(0)
     lower, upper = np.asarray(grid.lower, dtype=float), np.asarray(grid.upper, dtype=float)
     # every grid coordinate of every axis appears in some state (a pole such as 1/(x - 1) sits on a node)
-    nodes = np.stack([np.resize(rng.permutation(axis), max(grid.shape)) for axis in grid.axes], axis=1)
+    count = min(max(grid.shape), 4096)  # every node of axes up to 4,096 points (an oversized grid is refused later)
+    nodes = np.stack([np.resize(rng.permutation(lo + h * np.arange(m) if m <= count else np.linspace(lo, hi, count)), count)
+                      for lo, hi, h, m in zip(grid.lower, grid.upper, grid.spacing, grid.shape, strict=True)], axis=1)
     states = np.vstack([lower, upper, (lower + upper) / 2, rng.uniform(lower, upper, (samples, grid.ndim)), nodes])
     low, high = (np.asarray(b, dtype=float) for b in model.control_bounds)
     for controls in (low, high, (low + high) / 2):
