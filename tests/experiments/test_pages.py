@@ -157,14 +157,16 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
         text = text[:block.start] + text[block.end:]
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
-    for name in ("paper", "pilot", "paper-progress-v1"):
+    for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
             for row in csv.DictReader(open(path)):
                 for key in ("step", "success_rate", "collision_rate", "mean_length"):
                     stored |= {round(float(row[key]), 6), round(round(float(row[key]), 2), 6)}
+    stored |= _numbers((ROOT / "results" / "which_reward.md").read_text())
     for source in ("examples/experiments/paper.yaml", "examples/experiments/pilot.yaml", "examples/car_ttr.yaml",
+                   "examples/experiments/benchmark.yaml", "examples/experiments/layouts_pilot.yaml",
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_plugins/envs/car_layout.py",
                    "ttr_plugins/envs/quadrotor.py", "ttr_plugins/envs/batched_car.py", "ttr_experiments/config.py"):

@@ -53,8 +53,8 @@ def test_what_the_env_lacks_is_one_error_at_the_first_reset(components, message)
 
 def test_a_goal_index_beyond_the_observation_names_the_goal_field():
     """goal_conditioned.goal with desired_goal[3] of a 3-vector: a ConfigError naming the field, not IndexError."""
-    from ttr_adapters.extract import StateExtractor
     from ttr_adapters.config import GoalConditionSpec, StateSpec
+    from ttr_adapters.extract import StateExtractor
 
     spec = StateSpec(source="expression", components=["observation[0]", "observation[1]"])
     goal = GoalConditionSpec(mode="per_goal", goal=["desired_goal[0]", "desired_goal[3]"])
