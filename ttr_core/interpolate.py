@@ -200,25 +200,31 @@ def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:
     spacing = torch.as_tensor(grid.spacing, dtype=states.dtype, device=states.device)
     t = (states - lower) / spacing
     outside = torch.zeros(n_states, dtype=torch.bool, device=states.device)
+    unreadable = torch.zeros(n_states, dtype=torch.bool, device=states.device)
     strides = grid.strides
     i0s, i1s, fracs = [], [], []
     for d in range(ndim):
         m = grid.shape[d]
         td = t[:, d]
+        # as the compiled kernels (multilinear.unreadable): NaN, or a periodic coordinate with no cell
+        bad = ~(td.abs() < PERIODIC_LIMIT) if d in grid.periodic else torch.isnan(td)
+        unreadable |= bad
+        td = torch.where(bad, torch.zeros_like(td), td)
         if d in grid.periodic:
-            outside |= ~torch.isfinite(td)  # NaN or +-inf: no cell to read
             td = torch.remainder(td, m)
             i0 = torch.floor(td).long().clamp_(0, m - 1)
             i1 = torch.remainder(i0 + 1, m)
         else:
-            outside |= (td < 0) | (td > m - 1) | torch.isnan(td)
+            outside |= (td < 0) | (td > m - 1)
             td = td.clamp(0, m - 1)
             i0 = torch.floor(td).long().clamp_(0, m - 2)
             i1 = i0 + 1
         fracs.append(td - i0.to(td.dtype))
         i0s.append(i0 * strides[d])
         i1s.append(i1 * strides[d])
-    return i0s, i1s, fracs, outside
+    if bool(unreadable.any()):  # NaN weights: the value is NaN, as in the numpy path
+        fracs = [torch.where(unreadable, torch.full_like(f, float("nan")), f) for f in fracs]
+    return i0s, i1s, fracs, outside | unreadable
 
 
 def interpolate_torch(values: Any, grid: Grid, states: Any, chunk: int = 65536) -> tuple[Any, Any]:
