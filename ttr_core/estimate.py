@@ -74,9 +74,16 @@ def memory_limit() -> int:
         return 16 * 10**9
 
 
-def check_solve_size(grid: Grid, subsystems: Any = None) -> SolveSize:
-    """The solve size, or a :class:`ConfigError` naming ``grid.shape`` if it exceeds :func:`memory_limit`."""
+def check_solve_size(grid: Grid, subsystems: Any = None, solver_bytes: int | None = None) -> SolveSize:
+    """The solve size, or a :class:`ConfigError` naming ``grid.shape`` if it exceeds :func:`memory_limit`.
+
+    Args:
+        solver_bytes: the solver's own estimate (:meth:`~ttr_core.solver.Solver.memory_bytes`), used
+            where it exceeds the generic one.
+    """
     size = estimate_cells(grid, subsystems)
+    if solver_bytes is not None and solver_bytes > size.bytes:
+        size = SolveSize(size.cells, size.shape, int(solver_bytes))
     limit = memory_limit()
     if size.bytes > limit:
         raise ConfigError(

@@ -201,9 +201,14 @@ class TTRProblem:
                 raise
             raise ConfigError(f"solver.settings: {exc}", field="solver.settings", value=self.settings) from exc
 
-    def size(self) -> SolveSize:
-        """The estimated size of the solve; a :class:`ConfigError` if it exceeds the memory limit."""
-        return check_solve_size(self.grid, self.model.subsystems if isinstance(self.model, Decomposed) else None)
+    def size(self, registry: Registry | None = None) -> SolveSize:
+        """The estimated size of the solve (the solver's own estimate where it has one, :meth:`Solver.memory_bytes`);
+        a :class:`ConfigError` if it exceeds the memory limit."""
+        if isinstance(self.model, Decomposed):
+            return check_solve_size(self.grid, self.model.subsystems)
+        solver = (registry or get_registry()).solver(self.solver)()
+        estimate = solver.memory_bytes(self.model, self.grid, solver.settings(**self.settings))
+        return check_solve_size(self.grid, None, estimate)
 
     def solve_cached(
         self, cache: TTRCache | None = None, progress: ProgressCallback | None = None, **policies: Any

@@ -73,6 +73,11 @@ class Solver(ABC):
     Settings: ClassVar[type]
     parallel_subsystems: ClassVar[bool] = False
 
+    def memory_bytes(self, model: Dynamics, grid: Grid, settings: Any) -> int | None:
+        """The peak memory of a solve in bytes where this solver knows it better than the generic
+        per-cell bound (:mod:`ttr_core.estimate`); None: the generic bound. ``settings`` is validated."""
+        return None
+
     def settings(self, **settings: Any) -> Any:
         """Validate keyword settings into a ``Settings`` instance.
 

@@ -101,3 +101,39 @@ def test_a_model_infinite_at_grid_nodes_is_refused(tmp_path, capsys):
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err
     assert "model: f(s, a) of model 'casadi' is not finite at the state [1.0," in err
+
+
+VI_PEAK = """
+import resource, sys, warnings, yaml, torch
+torch.set_num_threads(1)
+from ttr_core.problem import TTRProblem
+config = yaml.safe_load(open("examples/dubins.yaml"))
+config["grid"]["shape"] = [41, 41, 32]
+config["solver"] = {"name": "value_iteration", "settings": {"max_iterations": 3}}
+problem = TTRProblem.from_config(config)
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+warnings.simplefilter("ignore")
+problem.solve()
+print(problem.size().bytes, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024)
+"""
+
+
+def test_the_value_iteration_estimate_covers_its_measured_peak(tmp_path, capsys, monkeypatch):
+    """value_iteration's own estimate (stencils and samples) is at least the peak memory growth of a real
+    solve and at most twice it (before: the generic bound, 6x too low); a 0.25 GB limit refuses the probe's
+    121 x 121 x 48 solve in `ttr check` (it peaked at 1.4 GB under a 202 MB estimate)."""
+    import subprocess
+    import sys
+
+    import yaml
+
+    run = subprocess.run([sys.executable, "-c", VI_PEAK], capture_output=True, text=True, timeout=300)
+    estimate, peak = (int(v) for v in run.stdout.split())
+    assert peak <= estimate <= 2 * peak, (estimate, peak)
+    config = yaml.safe_load(open("examples/dubins.yaml"))
+    config["grid"]["shape"], config["solver"] = [121, 121, 48], {"name": "value_iteration"}
+    path = tmp_path / "vi.yaml"
+    path.write_text(yaml.safe_dump(config))
+    monkeypatch.setenv("TTR_MAX_SOLVE_GB", "0.25")
+    assert main(["check", str(path)]) == 2
+    assert "needs about 1.4 GB" in capsys.readouterr().err
