@@ -137,3 +137,25 @@ def test_the_value_iteration_estimate_covers_its_measured_peak(tmp_path, capsys,
     monkeypatch.setenv("TTR_MAX_SOLVE_GB", "0.25")
     assert main(["check", str(path)]) == 2
     assert "needs about 1.4 GB" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"f": ["v*cos(theta)", "v*sin(theta)", "omega + 1/0"]}, "divides by zero"),
+    ({"f": ["v*cos(theta)", "v*sin(theta)", "omega * 9**9**9"]}, "too large a number"),
+    ({"f": ["v*cos(theta)", "v*sin(theta)", "omega * 2.0**10000"]}, "too large a number"),
+    ({"f": ["v*cos(theta)" + " + x" * 20000, "v*sin(theta)", "omega"]}, "characters long; at most 2,000"),
+    ({"control_points_per_dim": 0}, "control_points_per_dim: 0 must be between 2"),
+    ({"control_points_per_dim": 100000}, "control_points_per_dim: 100000 must be between 2"),
+])
+def test_casadi_expressions_and_sampling_are_one_line_errors(tmp_path, capsys, change, message):
+    """CasADi strings: 1/0, 9**9**9, 2.0**10000, a 20,000-term expression and a control sample of 0 or
+    100,000 points per control were tracebacks or a MemoryError after 42 s; now one line each."""
+    import yaml
+
+    data = yaml.safe_load(open("examples/casadi_dubins.yaml"))
+    data["model"]["params"].update(change)
+    path = tmp_path / "casadi.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("ttr: error:") and message in err and len(err.strip().splitlines()) == 1

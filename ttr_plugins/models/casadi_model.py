@@ -83,6 +83,10 @@ class CasadiDynamics(Dynamics):
         self._bounds = control_bounds
         self.state_bounds = state_bounds
         self.control_points_per_dim = int(control_points_per_dim)
+        if not 2 <= self.control_points_per_dim <= 1000:
+            raise ConfigError(f"model.params.control_points_per_dim: {control_points_per_dim!r} must be between 2 "
+                              "(the bounds) and 1000 per control", field="model.params.control_points_per_dim",
+                              value=control_points_per_dim)
         self._f = ca.Function("f", [states, controls], [expression])
         self._dependence = tuple(i for i in range(states.shape[0]) if ca.depends_on(expression, states[i]))
         if isinstance(self, ControlAffineDynamics):

@@ -36,8 +36,18 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
 #: Named constants an expression may use.
 CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e}
 
+def _power(base: Any, exponent: Any) -> Any:
+    """``base ** exponent``; two numbers whose result is beyond float range are refused before computing it."""
+    if isinstance(base, float) and isinstance(exponent, float) and base != 0 \
+            and exponent * math.log10(max(abs(base), 1e-300)) > 308:
+        raise OverflowError
+    return base**exponent
+
+
 _BINARY = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
-           ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: a**b}  # fmt: skip
+           ast.Div: lambda a, b: a / b, ast.Pow: _power}  # fmt: skip
+MAX_CHARS = 2000
+"""The longest expression (as for state expressions, ``ttr_adapters.expressions``)."""
 _UNARY = {ast.USub: lambda a: -a, ast.UAdd: lambda a: a}
 
 
@@ -53,7 +63,11 @@ def parse_expression(text: str, symbols: dict[str, Any], field: str = "f") -> ca
         ConfigError: on a syntax error or any name, operator or construct outside the whitelist.
     """
     if not isinstance(text, str):
-        raise ConfigError(f"{field}: expected an expression string, got {text!r}", field=field, value=text)
+        raise ConfigError(f"{field}: expected an expression string, got {str(text)[:80]!r}", field=field,
+                          value=str(text)[:80])
+    if len(text) > MAX_CHARS:
+        raise ConfigError(f"{field}: the expression is {len(text):,} characters long; at most {MAX_CHARS:,}",
+                          field=field, value=text[:80])
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
@@ -99,6 +113,11 @@ def parse_expression(text: str, symbols: dict[str, Any], field: str = "f") -> ca
 
     try:
         return ca.SX(walk(tree))
+    except ZeroDivisionError:
+        raise ConfigError(f"{field}: {text!r} divides by zero", field=field, value=text) from None
+    except (OverflowError, RecursionError, MemoryError):
+        raise ConfigError(f"{field}: {text!r} is too large a number (or nested too deeply)", field=field,
+                          value=text) from None
     except (TypeError, NotImplementedError, RuntimeError) as exc:
         if isinstance(exc, ConfigError):
             raise
