@@ -118,18 +118,23 @@ print(problem.size().bytes, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss 
 """
 
 
-def test_the_value_iteration_estimate_covers_its_measured_peak(tmp_path, capsys, monkeypatch):
+@pytest.mark.slow
+def test_the_value_iteration_estimate_covers_its_measured_peak():
     """value_iteration's own estimate (stencils and samples) is at least the peak memory growth of a real
-    solve and at most twice it (before: the generic bound, 6x too low); a 0.25 GB limit refuses the probe's
-    121 x 121 x 48 solve in `ttr check` (it peaked at 1.4 GB under a 202 MB estimate)."""
+    solve and at most twice it (before: the generic bound, 6x too low)."""
     import subprocess
     import sys
-
-    import yaml
 
     run = subprocess.run([sys.executable, "-c", VI_PEAK], capture_output=True, text=True, timeout=300)
     estimate, peak = (int(v) for v in run.stdout.split())
     assert peak <= estimate <= 2 * peak, (estimate, peak)
+
+
+def test_the_value_iteration_estimate_refuses_the_probes_solve(tmp_path, capsys, monkeypatch):
+    """A 0.25 GB limit refuses the probe's 121 x 121 x 48 value_iteration solve in `ttr check` (it peaked
+    at 1.4 GB under the generic estimate of 202 MB)."""
+    import yaml
+
     config = yaml.safe_load(open("examples/dubins.yaml"))
     config["grid"]["shape"], config["solver"] = [121, 121, 48], {"name": "value_iteration"}
     path = tmp_path / "vi.yaml"
