@@ -135,3 +135,26 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
+
+
+def headline(root: Path, reps: int = 2000) -> str:
+    """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
+    success AUC under PPO, and P(recipe > distance_progress) on the runs both have."""
+    parts, seeds_seen = [], set()
+    for stratum, where in (("blocked", "where the straight line to the goal is blocked"),
+                           ("open", "where it is free")):
+        situation = Situation(where, "results/benchmark", "PPO", {"stratum": stratum}, BENCHMARK_REWARDS)
+        by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
+        recipe, distance = "progress (recipe)", "distance_progress"
+        if recipe not in by_reward or distance not in by_reward:
+            return "the benchmark has no stored runs yet"
+        first, second = pair_matrices(by_reward, recipe, distance)
+        estimates = interval_estimates({recipe: first, distance: second}, reps)
+        p = probability_of_improvement({recipe: first, distance: second}, recipe, reps)[distance]
+        seeds_seen.add(first.shape[0])
+        parts.append(f"{where} the recipe's IQM success AUC is {estimates[recipe][0]:.2f} against "
+                     f"{estimates[distance][0]:.2f} for `distance_progress` (P(recipe > distance) = {p[0]:.2f} "
+                     f"over {first.shape[1]} layouts)")
+    seeds = min(seeds_seen)
+    return (f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), "
+            + ", and ".join(parts))
