@@ -37,6 +37,9 @@ logger = logging.getLogger(__name__)
 CACHE_DIR_ENV = "TTR_CACHE_DIR"
 KEY_PATTERN = re.compile(r"[0-9a-f]{32}")
 """Cache keys: :func:`cache_key` gives 32 hex digits."""
+CACHE_FORMAT = 2
+"""2: entries open with the artifact marker (:data:`~ttr_core.artifact.MARKER`). Entries of format 1
+have other keys, so they are never looked up; `ttr cache list` shows them as not the cache's."""
 TEMP_PATTERN = re.compile(r"\.[0-9a-f]{32}\.npz\..+\.tmp")
 """The cache's temporary files (:func:`~ttr_core.artifact.atomic_savez`)."""
 TEMP_GRACE_S = 60.0
@@ -60,9 +63,11 @@ def default_cache_dir() -> Path:
 def cache_key(description: dict[str, Any]) -> str:
     """Content key of a TTR problem description (model, grid, goal, obstacles, solver).
 
-    The library version is mixed in, so an upgrade never reuses stale solutions.
+    The library version and :data:`CACHE_FORMAT` are mixed in, so an upgrade never reuses stale
+    solutions, and entries of an older format are never looked up.
     """
-    return stable_hash({"problem": description, "library_version": __version__}, length=32)
+    return stable_hash({"problem": description, "library_version": __version__, "cache_format": CACHE_FORMAT},
+                       length=32)
 
 
 class TTRCache:
