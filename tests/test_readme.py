@@ -3,6 +3,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 from ttr_core.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -70,3 +72,24 @@ def test_readme_claims_are_what_the_stored_results_give():
                 f"ends at {wall['distance_progress']['final_success']:.2f} against "
                 f"{wall['ttr_progress']['final_success']:.2f}")
     assert _claim(readme, "open") == expected
+
+
+def test_readme_benchmark_sentence_names_the_stored_seeds_and_layouts():
+    """The fast check (the bootstrap is in make test-all): the sentence's seed count and layout counts are the CSV's."""
+    from ttr_experiments.statistics import rectangle, run_scores
+    from ttr_experiments.store import read_results
+
+    claim = _claim((ROOT / "README.md").read_text(), "benchmark")
+    by_group = run_scores(read_results(ROOT / "results" / "benchmark"), "auc")
+    shapes = {stratum: rectangle(by_group[("PPO", stratum)]["recipe"]).shape for stratum in ("open", "blocked")}
+    seeds = min(s for s, _ in shapes.values())
+    assert f"(PPO, {seeds} seed{'s' if seeds > 1 else ''} so far)" in claim
+    assert claim.count(f"over {shapes['blocked'][1]} layouts") >= 1
+
+
+@pytest.mark.slow
+def test_readme_benchmark_sentence_is_what_the_stored_benchmark_gives():
+    """The README's one sentence on the generated-layout benchmark, rebuilt from results/benchmark/results.csv."""
+    from ttr_experiments.recommendation import headline
+
+    assert _claim((ROOT / "README.md").read_text(), "benchmark") == " ".join(headline(ROOT).split())

@@ -172,11 +172,16 @@ def statistics_markdown(rows: list[dict], recipe: str, reps: int = 2000) -> str:
 
 
 def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) -> Path | None:
-    """The success-AUC performance profiles (fraction of runs above each threshold), a panel per group."""
+    """The success-AUC performance profiles (fraction of runs above each threshold), a panel per group,
+    each reward over its own complete runs."""
     import matplotlib
     from rliable import library as rly
 
-    matrices = score_matrices(rows, "auc")
+    matrices = {}
+    for group, by_reward in run_scores(rows, "auc").items():  # each reward on its own complete runs
+        own = {reward: rectangle(scores) for reward, scores in by_reward.items()}
+        if any(m is not None for m in own.values()):
+            matrices[group] = {reward: m for reward, m in own.items() if m is not None}
     if not matrices:
         return None
     matplotlib.use("Agg")

@@ -117,11 +117,13 @@ def test_results_page_compute_times_are_the_csv_medians():
 
 
 def test_docs_result_figures_are_the_stored_ones():
-    """docs/images/results/*.png are byte copies of results/paper's figures (`ttr experiment plot`, then copy)."""
-    figures = sorted((ROOT / "docs" / "images" / "results").glob("*.png"))
-    assert len(figures) >= 5
-    for figure in figures:
-        assert figure.read_bytes() == (ROOT / "results" / "paper" / figure.name).read_bytes(), figure.name
+    """docs/images/results/*.png are byte copies of results/paper's figures, docs/images/benchmark/*.png of
+    results/benchmark's (`ttr experiment plot`, then copy)."""
+    for folder, source, least in (("results", "paper", 5), ("benchmark", "benchmark", 2)):
+        figures = sorted((ROOT / "docs" / "images" / folder).glob("*.png"))
+        assert len(figures) >= least
+        for figure in figures:
+            assert figure.read_bytes() == (ROOT / "results" / source / figure.name).read_bytes(), figure.name
 
 
 def test_markers_inside_fenced_code_are_examples_not_blocks():
@@ -179,6 +181,21 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
 
 
 @pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "statistics.md").exists()], ids=lambda p: p.name)
+def test_stored_statistics_list_the_csvs_rewards_and_runs(out_dir):
+    """The fast check (the bootstrap itself is in make test-all): every group of results.csv is a section of
+    statistics.md, with each reward's complete runs (tasks x seeds) as the CSV gives them."""
+    from ttr_experiments.statistics import rectangle, run_scores
+
+    text = (out_dir / "statistics.md").read_text()
+    for (algorithm, stratum), by_reward in run_scores(read_results(out_dir), "auc").items():
+        section = text.split(f"### {algorithm}, {stratum} (", 1)[1].split("###", 1)[0]
+        for reward, scores in by_reward.items():
+            seeds, tasks = rectangle(scores).shape
+            assert f"| {reward} | {tasks} x {seeds} |" in section, (stratum, reward)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "statistics.md").exists()], ids=lambda p: p.name)
 def test_stored_statistics_equal_what_the_csv_gives(out_dir):
     """results/<name>/statistics.md is statistics_markdown() of results.csv (same bootstrap seed), to the character."""
     from ttr_experiments.statistics import statistics_markdown
@@ -188,12 +205,30 @@ def test_stored_statistics_equal_what_the_csv_gives(out_dir):
     assert text == statistics_markdown(read_results(out_dir), recipe)
 
 
+@pytest.mark.slow
 def test_which_reward_table_is_what_the_stored_results_give():
     """results/which_reward.md (the table of docs/transforms.md) is which_reward_markdown() of the stored CSVs."""
     from ttr_experiments.recommendation import OUTPUT, which_reward_markdown
 
     assert (ROOT / OUTPUT).read_text() == which_reward_markdown(ROOT)
     assert f"<!-- generated from {OUTPUT} -->" in (ROOT / "docs" / "transforms.md").read_text()
+
+
+def test_which_reward_table_names_each_situations_runs():
+    """The fast check of results/which_reward.md: each situation's row names the stored runs of its two best
+    rewards (tasks x seeds) and sits in docs/transforms.md's generated block."""
+    from ttr_experiments.recommendation import OUTPUT, SITUATIONS, situation_rows
+    from ttr_experiments.statistics import rectangle, run_scores
+
+    table = (ROOT / OUTPUT).read_text()
+    assert f"<!-- generated from {OUTPUT} -->" in (ROOT / "docs" / "transforms.md").read_text()
+    for situation in SITUATIONS:
+        row = next(line for line in table.splitlines() if line.startswith(f"| {situation.label} |"))
+        by_reward = next(iter(run_scores(situation_rows(situation, ROOT), "auc").values()))
+        shown = re.findall(r"`([^`]+)` [0-9.]+ \[[0-9.]+, [0-9.]+\] \((\d+) x (\d+)\)", row)
+        assert len(shown) == 2
+        for reward, tasks, seeds in shown:
+            assert rectangle(by_reward[reward]).shape == (int(seeds), int(tasks)), (situation.label, reward)
 
 
 @pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "tuning" / "choice.md").exists()],
