@@ -25,8 +25,10 @@ from ttr_core.errors import ConfigError
 from ttr_core.grid import Grid
 
 MAX_SOLVE_GB_ENV = "TTR_MAX_SOLVE_GB"
-BYTES_PER_CELL_PER_DIM = 96
-"""An upper bound of a built-in solver's memory per grid cell and state dimension (bytes)."""
+BYTES_PER_CELL_PER_DIM = 160
+"""An upper bound of a built-in solver's memory per grid cell and state dimension (bytes), raised from 96
+when the peaks of semi_lagrangian and lax_friedrichs solves on Dubins 81 x 81 x 32 were measured above it;
+value_iteration adds its own (:meth:`~ttr_core.solver.Solver.memory_bytes`)."""
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 field (issue 30, classes 3, 9, 10, 13 and 14): no traceback, no hang, nothing accepted that fails later."""
 
 import copy
+import re
 import time
 
 import pytest
@@ -141,7 +142,8 @@ def test_the_value_iteration_estimate_refuses_the_probes_solve(tmp_path, capsys,
     path.write_text(yaml.safe_dump(config))
     monkeypatch.setenv("TTR_MAX_SOLVE_GB", "0.25")
     assert main(["check", str(path)]) == 2
-    assert "needs about 1.4 GB" in capsys.readouterr().err
+    needed = float(re.search(r"needs about ([0-9.]+) GB", capsys.readouterr().err).group(1))
+    assert needed >= 1.4  # at least the measured peak
 
 
 @pytest.mark.parametrize(("change", "message"), [

@@ -154,7 +154,7 @@ class ValueIterationSolver(Solver):
     def memory_bytes(self, model: Dynamics, grid: Grid, settings: ValueIterationSettings) -> int:
         """Per cell: the generic arrays, the sampled derivatives and landing points ``(K, n)``, and the
         stencils ``(K, 2^n)`` of index and weight, counted four times (built, and the gather and product
-        of each iteration). Measured on Dubins 81 x 81 x 32 (K = 3): 347 MB at peak, estimated 413 MB."""
+        of each iteration). Measured on Dubins 81 x 81 x 32 (K = 3): 347 MB at peak, estimated 453 MB."""
         points = control_points(model, settings.control_samples)
         samples, n = points ** model.control_dim, grid.ndim
         itemsize = 4 if settings.dtype == "float32" else 8
