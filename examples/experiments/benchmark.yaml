@@ -94,10 +94,11 @@ algorithms:
 seeds: [0, 1, 2]
 tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0], algorithms: [PPO], seeds: [0], total_steps: 100000}
 grid:
-  # the recipe against the best distance shaping first, on every layout, one seed at a time
+  # the recipe against the best distance shaping first, on every layout, one seed at a time,
+  # to 3 seeds; then the paper's rewards and sparse
   - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [0]}
   - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [1]}
-  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [0]}
   - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [2]}
+  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [0]}
   - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [1, 2]}
   - {algorithms: [SAC], seeds: [0, 1, 2]}
