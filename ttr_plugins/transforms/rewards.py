@@ -8,46 +8,71 @@
 | ``env`` | r_env (phi is still computed and logged) | r_env | r_env |
 
 The shaping transforms (``potential``, ``distance_potential``, ``progress``,
-``distance_progress``) are in :mod:`ttr_plugins.transforms.shaping`. Every transform works
-on numpy arrays and, unchanged, on torch tensors on their device (:mod:`ttr_core.arrays`).
+``distance_progress``) are in :mod:`ttr_plugins.transforms.shaping`. Each transform is one
+formula (:mod:`ttr_plugins.transforms.step`): the same code computes the reward of one step,
+of numpy and torch batches, and, compiled, inside the fused kernel.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, ClassVar
 
 import numpy as np
+from numba.extending import register_jitable
 
 from ttr_core.arrays import namespace
+from ttr_core.elementwise import minimum, where
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
+from ttr_core.transform import TransitionBatch  # noqa: F401 (the doctests use it)
+from ttr_plugins.transforms.step import FormulaTransform, events, optional, upper_bound
+
+# the fused kernel's code of each transform (ttr_plugins.transforms.fused)
+SPARSE, ENV, TTR, DISTANCE, POTENTIAL, DISTANCE_POTENTIAL, PROGRESS, DISTANCE_PROGRESS = range(8)
+
+
+@register_jitable
+def sparse_step(x, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """0 for intermediate states; parts: ``reward_original``."""
+    return events(x, 0.0 * x.env_reward, goal_reward, collision_reward), x.env_reward
+
+
+@register_jitable
+def env_step(x):  # noqa: ANN001, ANN201
+    """The env's reward; parts: ``reward_original``."""
+    return x.env_reward, x.env_reward
+
+
+@register_jitable
+def ttr_step(x, scale, cap, outside_value, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """Eq. (approx_r), ``-scale min(phi, cap)``; parts: ``ttr``, ``reward_original``."""
+    phi = where(x.outside & (outside_value == outside_value), outside_value, x.phi)
+    phi = minimum(phi, cap)
+    return events(x, -scale * phi, goal_reward, collision_reward), phi, x.env_reward
+
+
+@register_jitable
+def distance_step(x, scale, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """``-scale d(s')``; parts: ``distance``, ``reward_original``."""
+    return events(x, -scale * x.dist, goal_reward, collision_reward), x.dist, x.env_reward
+
+
+@register_jitable
+def distance_row(state, dims, target, weights, angles):  # noqa: ANN001, ANN201
+    """``d(s)`` of one state ``(n,)``: ``sqrt(sum_j w_j (s_{dims_j} - G_j)^2)``, angle differences wrapped."""
+    total = 0.0
+    for j in range(len(dims)):
+        diff = state[dims[j]] - target[j]
+        if angles[j]:
+            diff = (diff + math.pi) % (2 * math.pi) - math.pi
+        total += weights[j] * (diff * diff)
+    return math.sqrt(total)
 
 
 @dataclass(frozen=True)
-class _EventRewards(RewardTransform):
-    """Shared goal and collision terms (collision wins if both fire)."""
-
-    goal_reward: float = 1000.0
-    collision_reward: float = -400.0
-
-    def _with_events(self, batch: TransitionBatch, intermediate: Any, parts: dict) -> RewardOutput:
-        xp = namespace(intermediate)
-        reward = xp.where(batch.reached_goal, self.goal_reward, intermediate)
-        reward = xp.where(batch.collided, self.collision_reward, reward)
-        parts["reward_original"] = xp.asarray(batch.env_reward, xp.float)
-        return RewardOutput(reward, parts)
-
-    def _single_with_events(self, step: Transition, intermediate: float, parts: dict) -> tuple[float, dict]:
-        parts["reward_original"] = float(step.env_reward)
-        if step.collided:
-            return float(self.collision_reward), parts
-        return (float(self.goal_reward) if step.reached_goal else intermediate), parts
-
-
-@dataclass(frozen=True)
-class SparseReward(_EventRewards):
+class SparseReward(FormulaTransform):
     """0 for intermediate states, ``goal_reward`` at the goal, ``collision_reward`` on collision.
 
     Example:
@@ -58,16 +83,18 @@ class SparseReward(_EventRewards):
 
     name: ClassVar[str] = "sparse"
     needs_ttr: ClassVar[bool] = False
+    formula: ClassVar = sparse_step
+    parts: ClassVar = ("reward_original",)
+    kind: ClassVar[int] = SPARSE
+    goal_reward: float = 1000.0
+    collision_reward: float = -400.0
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        return self._with_events(batch, namespace(batch.ttr).zeros(len(batch.ttr)), {})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        return self._single_with_events(step, 0.0, {})
+    def numbers(self) -> tuple[float, ...]:
+        return self.goal_reward, self.collision_reward
 
 
 @dataclass(frozen=True)
-class EnvReward(RewardTransform):
+class EnvReward(FormulaTransform):
     """The env's own reward, unchanged: the baseline of a comparison, with phi still logged.
 
     Example:
@@ -78,17 +105,16 @@ class EnvReward(RewardTransform):
     """
 
     name: ClassVar[str] = "env"
+    formula: ClassVar = env_step
+    parts: ClassVar = ("reward_original",)
+    kind: ClassVar[int] = ENV
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        reward = namespace(batch.ttr).asarray(batch.env_reward, batch.ttr.dtype)
-        return RewardOutput(reward, {"reward_original": reward})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        return float(step.env_reward), {"reward_original": float(step.env_reward)}
+    def numbers(self) -> tuple[float, ...]:
+        return ()
 
 
 @dataclass(frozen=True)
-class TTRShapedReward(_EventRewards):
+class TTRShapedReward(FormulaTransform):
     """Eq. (approx_r): ``-scale * min(phi, cap)`` for intermediate states.
 
     Args:
@@ -96,6 +122,7 @@ class TTRShapedReward(_EventRewards):
         cap: upper bound applied to phi (unreachable or out-of-grid states); None keeps the
             TTR function's own cap.
         outside_value: if set, phi of states outside the TTR grid is replaced by this value.
+        goal_reward, collision_reward: the rewards of the goal and collision steps.
 
     Example:
         >>> b = TransitionBatch(np.zeros((2, 1)), np.array([2.5, 9.0]), np.zeros(2, bool), np.zeros(2, bool), np.zeros(2))
@@ -104,30 +131,22 @@ class TTRShapedReward(_EventRewards):
     """
 
     name: ClassVar[str] = "ttr"
+    formula: ClassVar = ttr_step
+    parts: ClassVar = ("ttr", "reward_original")
+    kind: ClassVar[int] = TTR
+    goal_reward: float = 1000.0
+    collision_reward: float = -400.0
     scale: float = 1.0
     cap: float | None = None
     outside_value: float | None = None
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp = namespace(batch.ttr)
-        phi = xp.asarray(batch.ttr, xp.float)
-        if self.outside_value is not None and batch.outside is not None:
-            phi = xp.where(batch.outside, self.outside_value, phi)
-        if self.cap is not None:
-            phi = xp.minimum(phi, self.cap)
-        return self._with_events(batch, -self.scale * phi, {"ttr": phi})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        phi = float(step.ttr)
-        if self.outside_value is not None and step.outside:
-            phi = float(self.outside_value)
-        if self.cap is not None:
-            phi = min(phi, self.cap)
-        return self._single_with_events(step, -self.scale * phi, {"ttr": phi})
+    def numbers(self) -> tuple[float, ...]:
+        return (self.scale, upper_bound(self.cap), optional(self.outside_value), self.goal_reward,
+                self.collision_reward)
 
 
 @dataclass(frozen=True)
-class DistanceReward(_EventRewards):
+class DistanceReward(FormulaTransform):
     """The paper's distance baseline: ``-scale * sqrt((x-x_g)^2 + (y-y_g)^2 + lambda (theta-theta_g)^2)``.
 
     Args:
@@ -136,6 +155,7 @@ class DistanceReward(_EventRewards):
         dims: which low-dimensional state components enter the distance.
         weights: per-dimension weights (``lambda`` for the angle); default all 1.
         angle_dims: positions *within dims* whose differences are wrapped into [-pi, pi).
+        goal_reward, collision_reward: the rewards of the goal and collision steps.
 
     Example:
         >>> r = DistanceReward(target=(0.0, 0.0, 0.0), weights=(1.0, 1.0, 4.0), angle_dims=(2,))
@@ -146,6 +166,12 @@ class DistanceReward(_EventRewards):
 
     name: ClassVar[str] = "distance"
     needs_ttr: ClassVar[bool] = False
+    formula: ClassVar = distance_step
+    parts: ClassVar = ("distance", "reward_original")
+    kind: ClassVar[int] = DISTANCE
+    uses_distance: ClassVar[bool] = True
+    goal_reward: float = 1000.0
+    collision_reward: float = -400.0
     target: tuple[float, ...] = ()
     dims: tuple[int, ...] = ()
     weights: tuple[float, ...] = ()
@@ -163,10 +189,17 @@ class DistanceReward(_EventRewards):
                 value={"target": self.target, "dims": dims, "weights": self.weights},
             )
         object.__setattr__(self, "dims", dims)
-        weights = self.weights or (1.0,) * len(dims)
-        # (dimension, target, weight, is an angle) per term, as Python floats: the scalar path's loop
-        terms = tuple((d, float(self.target[j]), float(weights[j]), j in self.angle_dims) for j, d in enumerate(dims))
-        object.__setattr__(self, "_terms", terms)
+
+    def numbers(self) -> tuple[float, ...]:
+        return self.scale, self.goal_reward, self.collision_reward
+
+    @property
+    def terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(dims, target, weights, angles)`` of :func:`distance_row`, as arrays ``(k,)``."""
+        weights = self.weights or (1.0,) * len(self.dims)
+        angles = [j in self.angle_dims for j in range(len(self.dims))]
+        return (np.asarray(self.dims, np.int64), np.asarray(self.target, np.float64),
+                np.asarray(weights, np.float64), np.asarray(angles, np.bool_))
 
     def distance(self, states: Any) -> Any:
         """``d(s)`` of states ``(N, n)``, shape ``(N,)`` (numpy or torch)."""
@@ -179,32 +212,11 @@ class DistanceReward(_EventRewards):
         return xp.sqrt((weights * diff**2).sum(1))
 
     def distance_one(self, state: np.ndarray) -> float:
-        """``d(s)`` of one state ``(n,)`` in scalar arithmetic (the single-env path; the same
-        operations in the same order as :meth:`distance`, so the same bits)."""
+        """``d(s)`` of one state ``(n,)``, by :func:`distance_row` in Python arithmetic (the single-env path)."""
         values = state.tolist() if type(state) is np.ndarray else [float(v) for v in state]
-        total = 0.0
-        for d, target, weight, angle in self._terms:
-            diff = values[d] - target
-            if angle:
-                diff = (diff + math.pi) % (2 * math.pi) - math.pi
-            total += weight * (diff * diff)
-        return math.sqrt(total)
+        return distance_row(values, *self._row_terms)
 
-    def _distance_one_pair(self, step: Transition) -> tuple[float, float]:
-        """d(s') and d(s) of one transition (d(s') where there is no previous state)."""
-        dist = self.distance_one(step.state)
-        return dist, (self.distance_one(step.prev_state) if step.prev_state is not None else dist)
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        dist = self.distance_one(step.state)
-        return self._single_with_events(step, -self.scale * dist, {"distance": dist})
-
-    def _distance_pair(self, batch: TransitionBatch) -> tuple[Any, Any, Any]:
-        """The array namespace, d(s') and d(s) ``(N,)`` (d(s') where there is no previous state)."""
-        dist = self.distance(batch.states)
-        prev = self.distance(batch.prev_states) if batch.prev_states is not None else dist
-        return namespace(dist), dist, prev
-
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        dist = self.distance(batch.states)
-        return self._with_events(batch, -self.scale * dist, {"distance": dist})
+    @cached_property
+    def _row_terms(self) -> tuple[tuple, ...]:
+        dims, target, weights, angles = self.terms
+        return tuple(dims.tolist()), tuple(target.tolist()), tuple(weights.tolist()), tuple(angles.tolist())

@@ -14,22 +14,75 @@ never pays a shaping term: with Phi = 0 at termination, a discounted potential w
 ``scale phi(s)`` for crashing far from the goal. ``collision_reward: null`` keeps the env's
 reward and the shaping term on that step. No shaping on the first step after a reset.
 
-Every transform works on numpy arrays and, unchanged, on torch tensors on their device
-(:mod:`ttr_core.arrays`).
+Each is one formula (:mod:`ttr_plugins.transforms.step`), for one step, numpy and torch
+batches and the fused kernel alike.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np  # noqa: F401 (the doctests use it)
+from numba.extending import register_jitable
 
-from ttr_core.arrays import namespace
+from ttr_core.elementwise import minimum, not_, where
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
-from ttr_plugins.transforms.rewards import DistanceReward
+from ttr_core.transform import TransitionBatch  # noqa: F401 (the doctests use it)
+from ttr_plugins.transforms.rewards import (
+    DISTANCE_POTENTIAL,
+    DISTANCE_PROGRESS,
+    POTENTIAL,
+    PROGRESS,
+    DistanceReward,
+)
+from ttr_plugins.transforms.step import FormulaTransform, optional, outcome, upper_bound
+
+
+@register_jitable
+def potential_difference(x, potential_next, potential_prev):  # noqa: ANN001, ANN201
+    """``gamma Phi(s') - Phi(s)``, with ``Phi(s') = 0`` where the episode terminated and 0 on the
+    first step after a reset."""
+    potential_next = where(x.terminated, 0.0 * potential_next, potential_next)
+    return where(x.valid_prev, x.gamma * potential_next - potential_prev, 0.0 * potential_next)
+
+
+@register_jitable
+def progress_term(x, gain):  # noqa: ANN001, ANN201
+    """``gain``, or 0 on the first step after a reset and on a step that collided: a collision is judged by
+    the collision reward alone, not by the TTR of the obstacle it ran into (phi jumps to its cap there)."""
+    return where(x.collided | not_(x.valid_prev), 0.0 * gain, gain)
+
+
+@register_jitable
+def potential_step(x, scale, cap, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """Potential shaping with ``Phi = -scale min(phi, cap)``; parts: ``ttr``, ``shaping``, ``reward_original``."""
+    phi, prev = minimum(x.phi, cap), minimum(x.prev_phi, cap)
+    shaping = potential_difference(x, -scale * phi, -scale * prev)
+    return outcome(x, shaping, goal_reward, collision_reward), phi, shaping, x.env_reward
+
+
+@register_jitable
+def distance_potential_step(x, scale, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """Potential shaping with ``Phi = -scale d``; parts: ``distance``, ``shaping``, ``reward_original``."""
+    shaping = potential_difference(x, -scale * x.dist, -scale * x.prev_dist)
+    return outcome(x, shaping, goal_reward, collision_reward), x.dist, shaping, x.env_reward
+
+
+@register_jitable
+def progress_step(x, scale, cap, bound, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """``scale (phi(s) - phi(s'))``, at most ``bound``; parts: ``ttr``, ``progress``, ``reward_original``."""
+    phi, prev = minimum(x.phi, cap), minimum(x.prev_phi, cap)
+    progress = progress_term(x, minimum(scale * (prev - phi), bound))
+    return outcome(x, progress, goal_reward, collision_reward), phi, progress, x.env_reward
+
+
+@register_jitable
+def distance_progress_step(x, scale, goal_reward, collision_reward):  # noqa: ANN001, ANN201
+    """``scale (d(s) - d(s'))``; parts: ``distance``, ``progress``, ``reward_original``."""
+    progress = progress_term(x, scale * (x.prev_dist - x.dist))
+    return outcome(x, progress, goal_reward, collision_reward), x.dist, progress, x.env_reward
 
 
 @dataclass(frozen=True)
@@ -46,27 +99,12 @@ class _Outcomes:
     goal_reward: float | None = None
     collision_reward: float | None = -400.0
 
-    def _outcome(self, batch: TransitionBatch, env_reward: Any, shaping: Any) -> Any:
-        """The reward ``(N,)``: ``env_reward + shaping`` with the goal and collision rules."""
-        xp = namespace(shaping)
-        if self.goal_reward is not None:
-            env_reward = xp.where(xp.asarray(batch.reached_goal, xp.bool), self.goal_reward, env_reward)
-        reward = env_reward + shaping
-        if self.collision_reward is not None:
-            reward = xp.where(xp.asarray(batch.collided, xp.bool), self.collision_reward, reward)
-        return reward
-
-    def _outcome_one(self, step: Transition, env_reward: float, shaping: float) -> float:
-        """:meth:`_outcome` of one transition, in scalar arithmetic."""
-        if step.collided and self.collision_reward is not None:
-            return float(self.collision_reward)
-        if step.reached_goal and self.goal_reward is not None:
-            env_reward = float(self.goal_reward)
-        return env_reward + shaping
+    def _events(self) -> tuple[float, float]:
+        return optional(self.goal_reward), optional(self.collision_reward)
 
 
 @dataclass(frozen=True)
-class PotentialShaping(_Outcomes, RewardTransform):
+class PotentialShaping(_Outcomes, FormulaTransform):
     """Potential-based shaping (Ng, Harada and Russell 1999) with ``Phi = -scale * phi``:
 
     ``r = r_env + gamma * Phi(s') - Phi(s)``, with ``Phi(s') = 0`` when the episode
@@ -82,53 +120,14 @@ class PotentialShaping(_Outcomes, RewardTransform):
 
     name: ClassVar[str] = "potential"
     needs_previous: ClassVar[bool] = True
+    formula: ClassVar = potential_step
+    parts: ClassVar = ("ttr", "shaping", "reward_original")
+    kind: ClassVar[int] = POTENTIAL
     scale: float = 1.0
     cap: float | None = None
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp, phi, prev = _ttr_pair(batch, self.cap)
-        shaping = _potential_difference(batch, -self.scale * phi, -self.scale * prev, gamma)
-        env_reward = xp.asarray(batch.env_reward, phi.dtype)
-        return RewardOutput(self._outcome(batch, env_reward, shaping),
-                            {"ttr": phi, "shaping": shaping, "reward_original": env_reward})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        phi = float(step.ttr)
-        shaping = 0.0
-        if step.prev_ttr is not None:
-            prev = float(step.prev_ttr)
-            if self.cap is not None:
-                phi, prev = min(phi, self.cap), min(prev, self.cap)
-            potential_next = 0.0 if step.terminated else -self.scale * phi
-            shaping = gamma * potential_next + self.scale * prev
-        elif self.cap is not None:
-            phi = min(phi, self.cap)
-        env_reward = float(step.env_reward)
-        return self._outcome_one(step, env_reward, shaping), {"ttr": phi, "shaping": shaping,
-                                                              "reward_original": env_reward}
-
-
-def _ttr_pair(batch: TransitionBatch, cap: float | None) -> tuple[Any, Any, Any]:
-    """The array namespace, phi(s') and phi(s) ``(N,)`` (phi(s') where there is no previous), capped."""
-    xp = namespace(batch.ttr)
-    phi = xp.asarray(batch.ttr, xp.float)
-    prev = xp.asarray(batch.prev_ttr, phi.dtype) if batch.prev_ttr is not None else phi
-    if cap is not None:
-        phi, prev = xp.minimum(phi, cap), xp.minimum(prev, cap)
-    return xp, phi, prev
-
-
-def _potential_difference(batch: TransitionBatch, potential_next: Any, potential_prev: Any, gamma: float) -> Any:
-    """``gamma Phi(s') - Phi(s)``, ``(N,)``, with ``Phi(s') = 0`` where the episode terminated
-    and 0 where the previous state is not valid (the first step after a reset)."""
-    xp = namespace(potential_next)
-    terminal = batch.extras.get("terminated")
-    if terminal is not None:
-        potential_next = xp.where(terminal, 0.0, potential_next)
-    shaping = gamma * potential_next - potential_prev
-    if batch.valid_prev is not None:
-        shaping = xp.where(batch.valid_prev, shaping, 0.0)
-    return shaping
+    def numbers(self) -> tuple[float, ...]:
+        return (self.scale, upper_bound(self.cap), *self._events())
 
 
 @dataclass(frozen=True)
@@ -149,28 +148,17 @@ class DistancePotentialShaping(_Outcomes, DistanceReward):
 
     name: ClassVar[str] = "distance_potential"
     needs_previous: ClassVar[bool] = True
+    formula: ClassVar = distance_potential_step
+    parts: ClassVar = ("distance", "shaping", "reward_original")
+    kind: ClassVar[int] = DISTANCE_POTENTIAL
     scale: float = 1.0
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp, dist, prev = self._distance_pair(batch)
-        shaping = _potential_difference(batch, -self.scale * dist, -self.scale * prev, gamma)
-        env_reward = xp.asarray(batch.env_reward, dist.dtype)
-        return RewardOutput(self._outcome(batch, env_reward, shaping),
-                            {"distance": dist, "shaping": shaping, "reward_original": env_reward})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        dist, prev = self._distance_one_pair(step)
-        shaping = 0.0
-        if step.prev_ttr is not None:  # no shaping on the first step after a reset
-            potential_next = 0.0 if step.terminated else -self.scale * dist
-            shaping = gamma * potential_next + self.scale * prev
-        env_reward = float(step.env_reward)
-        return self._outcome_one(step, env_reward, shaping), {"distance": dist, "shaping": shaping,
-                                                              "reward_original": env_reward}
+    def numbers(self) -> tuple[float, ...]:
+        return (self.scale, *self._events())
 
 
 @dataclass(frozen=True)
-class TTRProgressReward(_Outcomes, RewardTransform):
+class TTRProgressReward(_Outcomes, FormulaTransform):
     """The time-to-reach a step took off: ``r = r_env + scale * (phi(s) - phi(s'))``.
 
     Potential shaping with ``Phi = -scale * phi`` but without discount and without zeroing
@@ -204,6 +192,9 @@ class TTRProgressReward(_Outcomes, RewardTransform):
 
     name: ClassVar[str] = "progress"
     needs_previous: ClassVar[bool] = True
+    formula: ClassVar = progress_step
+    parts: ClassVar = ("ttr", "progress", "reward_original")
+    kind: ClassVar[int] = PROGRESS
     scale: float = 1.0
     cap: float | None = None
     dt: float | None = None
@@ -216,31 +207,10 @@ class TTRProgressReward(_Outcomes, RewardTransform):
         if not (isinstance(self.margin, (int, float)) and math.isfinite(self.margin) and self.margin >= 0):
             raise ConfigError(f"progress transform: margin={self.margin!r} must be a number >= 0",
                               field="transform.params.margin", value=self.margin)
-        bound = None if self.dt is None else float(self.scale * self.dt * (1.0 + self.margin))
-        object.__setattr__(self, "_bound", bound)
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp, phi, prev = _ttr_pair(batch, self.cap)
-        gain = self.scale * (prev - phi)
-        if self._bound is not None:
-            gain = xp.minimum(gain, self._bound)
-        progress = _progress(batch, gain)
-        env_reward = xp.asarray(batch.env_reward, phi.dtype)
-        return RewardOutput(self._outcome(batch, env_reward, progress),
-                            {"ttr": phi, "progress": progress, "reward_original": env_reward})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        phi = float(step.ttr)
-        prev = float(step.prev_ttr) if step.prev_ttr is not None else phi
-        if self.cap is not None:
-            phi, prev = min(phi, self.cap), min(prev, self.cap)
-        gain = self.scale * (prev - phi)
-        if self._bound is not None:
-            gain = min(gain, self._bound)
-        progress = _progress_one(step, gain)
-        env_reward = float(step.env_reward)
-        return self._outcome_one(step, env_reward, progress), {"ttr": phi, "progress": progress,
-                                                               "reward_original": env_reward}
+    def numbers(self) -> tuple[float, ...]:
+        bound = None if self.dt is None else self.scale * self.dt * (1.0 + self.margin)
+        return (self.scale, upper_bound(self.cap), upper_bound(bound), *self._events())
 
 
 @dataclass(frozen=True)
@@ -257,34 +227,10 @@ class DistanceProgressReward(_Outcomes, DistanceReward):
 
     name: ClassVar[str] = "distance_progress"
     needs_previous: ClassVar[bool] = True
+    formula: ClassVar = distance_progress_step
+    parts: ClassVar = ("distance", "progress", "reward_original")
+    kind: ClassVar[int] = DISTANCE_PROGRESS
     scale: float = 1.0
 
-    def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
-        xp, dist, prev = self._distance_pair(batch)
-        progress = _progress(batch, self.scale * (prev - dist))
-        env_reward = xp.asarray(batch.env_reward, dist.dtype)
-        return RewardOutput(self._outcome(batch, env_reward, progress),
-                            {"distance": dist, "progress": progress, "reward_original": env_reward})
-
-    def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
-        dist, prev = self._distance_one_pair(step)
-        progress = _progress_one(step, self.scale * (prev - dist))
-        env_reward = float(step.env_reward)
-        return self._outcome_one(step, env_reward, progress), {"distance": dist, "progress": progress,
-                                                               "reward_original": env_reward}
-
-
-def _progress(batch: TransitionBatch, progress: Any) -> Any:
-    """``progress`` ``(N,)`` with 0 where the previous state is not valid (first step after a
-    reset) and on a step that collided: a collision is judged by the collision reward alone,
-    not by the TTR of the obstacle it ran into (phi jumps to its cap there)."""
-    xp = namespace(progress)
-    progress = xp.where(xp.asarray(batch.collided, xp.bool), 0.0, progress)
-    if batch.valid_prev is None:
-        return progress
-    return xp.where(batch.valid_prev, progress, 0.0)
-
-
-def _progress_one(step: Transition, progress: float) -> float:
-    """:func:`_progress` of one transition: 0 on the first step after a reset and on a collision."""
-    return 0.0 if step.collided or step.prev_ttr is None else progress
+    def numbers(self) -> tuple[float, ...]:
+        return (self.scale, *self._events())
