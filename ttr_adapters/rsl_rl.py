@@ -20,8 +20,9 @@ the first episode end, unless ``missing_terminal="previous"``: then the state be
 last step stands in for it (goal and collision flags still come from the config's event
 sources), which underestimates the progress of that one step.
 
-On the CPU the lookup runs the compiled numpy kernel on the tensors' memory (no copy); on
-other devices the torch interpolation runs on the device.
+On the CPU the whole reward runs in compiled code on the tensors' memory
+(:mod:`ttr_adapters.rsl_rl_fused`), for the built-in transforms; on other devices the torch
+interpolation and the transform's formula run on the device.
 
 Example:
     >>> import torch
@@ -45,6 +46,7 @@ from tensordict import TensorDict
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import load_env_config
+from ttr_adapters.rsl_rl_fused import fused_stepper
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform
@@ -97,6 +99,7 @@ class RslRlTTRReward(VecEnv):
                                       device=self._prev_states.device)  # no extras before the first step
         self._sums: torch.Tensor | None = None
         self._sum_names: list[str] = []
+        self._fused = fused_stepper(self)  # the compiled step on the CPU, where it applies (rsl_rl_fused)
 
     # -- forwarded attributes -----------------------------------------------------------------
     @property
@@ -174,13 +177,17 @@ class RslRlTTRReward(VecEnv):
         elif self.missing_terminal == "previous":
             states[done] = self._prev_states[done].to(states.dtype)
         else:
-            raise ConfigError(
-                "the env ended an episode but gave neither extras['final_obs'] nor extras['terminal_state'], so the "
-                "state that ended it is unknown; add one of them to the env's step, or wrap with "
-                "missing_terminal='previous' to use the state before the step", field="missing_terminal",
-                value=self.missing_terminal,
-            )  # fmt: skip
+            raise self.missing_terminal_error()
         return states
+
+    def missing_terminal_error(self) -> ConfigError:
+        """The error of an episode end with no final state (module docstring)."""
+        return ConfigError(
+            "the env ended an episode but gave neither extras['final_obs'] nor extras['terminal_state'], so the "
+            "state that ended it is unknown; add one of them to the env's step, or wrap with "
+            "missing_terminal='previous' to use the state before the step", field="missing_terminal",
+            value=self.missing_terminal,
+        )  # fmt: skip
 
     def _flags(self, which: str, states: torch.Tensor, extras: dict, terminated: torch.Tensor) -> Any:
         """Goal or collision flags ``(N,)``; None where :class:`TTRRewardFunction` tests its own set."""
@@ -210,6 +217,10 @@ class RslRlTTRReward(VecEnv):
     # -- step ------------------------------------------------------------------------------------
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
         obs, rewards, dones, extras = self.env.step(actions)
+        if self._fused is not None:
+            shaped = self._fused.step(obs, rewards, dones, extras)
+            if shaped is not None:
+                return obs, shaped, dones, extras
         done = dones.reshape(self.num_envs).bool()
         time_outs = extras.get("time_outs")
         terminated = done & ~time_outs.reshape(self.num_envs).bool() if time_outs is not None else done
@@ -255,8 +266,11 @@ class RslRlTTRReward(VecEnv):
         if self._sums is None or self._sums.shape != step.shape:
             self._sums, self._sum_names = torch.zeros_like(step), names
         self._sums += step
-        if not bool(done.any()):
-            return
+        if bool(done.any()):
+            self._write_ended(extras, done)
+
+    def _write_ended(self, extras: dict, done: torch.Tensor) -> None:
+        """Write the episode sums of the envs that ended (``done``, bool ``(N,)``) to the log; reset them."""
         ended = self._sums[:, done]
         self._sums[:, done] = 0.0
         target = extras.setdefault("episode" if "episode" in extras else "log", {})

@@ -58,21 +58,21 @@ def not_(condition: Any) -> Any:
     return ~condition
 
 
-@overload(where, inline="always")
+@overload(where)
 def _where_scalar(condition, a, b):  # noqa: ANN001, ANN202
     if isinstance(condition, types.Boolean):
         return lambda condition, a, b: a if condition else b
     return None
 
 
-@overload(minimum, inline="always")
+@overload(minimum)
 def _minimum_scalar(a, b):  # noqa: ANN001, ANN202
     if isinstance(a, types.Number) and isinstance(b, types.Number):
         return lambda a, b: b if a > b else a
     return None
 
 
-@overload(not_, inline="always")
+@overload(not_)
 def _not_scalar(condition):  # noqa: ANN001, ANN202
     if isinstance(condition, types.Boolean):
         return lambda condition: not condition

@@ -1,0 +1,118 @@
+"""The compiled rsl-rl step (ttr_adapters.rsl_rl_fused) against the general torch path, on the real batched car."""
+
+import numpy as np
+import pytest
+import yaml
+
+torch = pytest.importorskip("torch")
+pytest.importorskip("rsl_rl")
+
+from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
+from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
+from ttr_plugins.transforms.fused import FusedVecReward  # noqa: E402
+
+CONFIG = "examples/car_rsl_rl.yaml"
+TARGET = {"target": [4.0, 4.0, 0.75], "weights": [1, 1, 1], "angle_dims": [2]}
+TRANSFORMS = {
+    "progress": {"name": "progress", "params": {"scale": 100.0, "dt": 0.1}},
+    "potential": {"name": "potential", "params": {"scale": 10.0}},
+    "ttr": {"name": "ttr", "params": {"scale": 2.0, "cap": 8.0}},
+    "sparse": {"name": "sparse"},
+    "env": {"name": "env"},
+    "distance": {"name": "distance", "params": {**TARGET, "scale": 3.0}},
+    "distance_potential": {"name": "distance_potential", "params": {**TARGET, "scale": 5.0}},
+    "distance_progress": {"name": "distance_progress", "params": {**TARGET, "scale": 50.0, "goal_reward": 900.0}},
+}
+
+
+def _config(transform="progress", **changes):
+    config = yaml.safe_load(open(CONFIG))
+    config["transform"] = TRANSFORMS[transform]
+    config.update(changes)
+    return config
+
+
+def _pair(config, n=64, env_type=TensorEnvToRslRl, **kwargs):
+    """The same env twice, wrapped: the compiled step, and the general path (the compiled stepper removed)."""
+    fused = RslRlTTRReward(env_type(BatchedCarEnv(num_envs=n, max_episode_steps=25), seed=3), config, **kwargs)
+    general = RslRlTTRReward(env_type(BatchedCarEnv(num_envs=n, max_episode_steps=25), seed=3), config,
+                             ttr=fused.reward_fn.ttr if config.get("goal_conditioned") is None else None, **kwargs)
+    general._fused = None
+    return fused, general
+
+
+def _run_both(fused, general, steps=60):
+    """Step both with the same random actions; every reward, phi and log must agree."""
+    assert fused._fused is not None, "the compiled step does not apply to this config"
+    generator = torch.Generator().manual_seed(0)
+    logged = 0
+    for _ in range(steps):
+        actions = torch.rand((fused.num_envs, 2), generator=generator) * 2 - 1
+        _, r_fused, d_fused, x_fused = fused.step(actions.clone())
+        _, r_general, d_general, x_general = general.step(actions.clone())
+        torch.testing.assert_close(d_fused, d_general)
+        torch.testing.assert_close(r_fused, r_general.to(r_fused.dtype), rtol=1e-5, atol=1e-3)
+        torch.testing.assert_close(x_fused["ttr"], x_general["ttr"].to(torch.float32), rtol=1e-5, atol=1e-4)
+        logs_fused, logs_general = x_fused.get("log", {}), x_general.get("log", {})
+        keys = sorted(k for k in logs_general if k.startswith("/ttr/"))
+        assert sorted(k for k in logs_fused if k.startswith("/ttr/")) == keys
+        for key in keys:
+            torch.testing.assert_close(logs_fused[key], logs_general[key].to(torch.float32), rtol=1e-4, atol=1e-2)
+        logged += len(keys) > 0
+    assert logged > 0, "no episode ended in the rollout: the episode logs were not compared"
+
+
+@pytest.mark.parametrize("transform", sorted(TRANSFORMS))
+def test_every_builtin_transform_gives_the_general_paths_rewards_phi_and_logs(transform):
+    """Over 60 random steps of 64 cars (episodes of 25 steps, collisions, goals), the compiled step's rewards,
+    extras['ttr'] and episode sums equal the torch path's, for each built-in transform."""
+    _run_both(*_pair(_config(transform)))
+
+
+def test_terminal_state_from_extras_and_goal_from_termination():
+    """state from extras['terminal_state'] (no reset state known: the next step has no previous one) and a goal
+    flag read from termination, with collisions from extras."""
+    config = _config("progress", state={"source": "info", "key": "terminal_state"},
+                     goal_detection={"source": "terminated"})
+    _run_both(*_pair(config))
+
+
+class _NoFinal(TensorEnvToRslRl):
+    def step(self, actions):
+        obs, rewards, dones, extras = super().step(actions)
+        extras.pop("final_obs")
+        extras.pop("terminal_state", None)
+        return obs, rewards, dones, extras
+
+
+def test_missing_terminal_previous_reads_the_state_before_the_step():
+    """missing_terminal='previous': both paths read the state before the last step for an ended episode."""
+    _run_both(*_pair(_config("distance_progress"), env_type=_NoFinal, missing_terminal="previous"))
+
+
+def test_a_nan_state_takes_the_general_path_and_its_error():
+    """A NaN state stops the kernel before it writes (it returns -1); the general path then raises, naming it."""
+    from ttr_adapters.nan_policy import RuntimeStateError
+
+    fused, _ = _pair(_config("progress"), n=4)
+    fused.env.env.state[2, 0] = float("nan")
+    with pytest.raises(RuntimeStateError, match="env 2"):
+        fused.step(torch.zeros(4, 2))
+
+
+def test_the_compiled_step_applies_only_where_it_can_run():
+    """Sets as flag sources, state.nan: warn and a CPU-only kernel: the general path is kept, with the same rewards."""
+    assert isinstance(RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=2)), CONFIG)._fused.fused,
+                      FusedVecReward)
+    by_sets = _config("progress", goal_detection={"source": "ttr_goal"})
+    assert RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=2)), by_sets)._fused is None
+    warn = _config("progress", state={"source": "obs", "key": "policy", "indices": [0, 1, 2], "nan": "warn"})
+    assert RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=2)), warn)._fused is None
+
+
+def test_the_previous_state_buffers_never_alias_the_envs_observation():
+    """The kernel writes the previous states in place: into a buffer of its own, never the env's observation."""
+    env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=8)), CONFIG)
+    for _ in range(3):
+        obs, *_ = env.step(torch.ones(8, 2))
+        assert not np.shares_memory(env._prev_states.numpy(), obs["policy"].numpy())

@@ -1,0 +1,228 @@
+"""The batched TTR reward of a vectorized env in compiled code: one kernel after the lookup, no per-op dispatch.
+
+A vector env of ``N`` envs steps; its states, flags and rewards are arrays in memory (numpy,
+or CPU torch tensors viewed as numpy). :func:`vec_step` reads them and, for each env,
+
+1. takes the state that ended the step: the observation's row, or, where the episode ended
+   and the env gave one, the row of the final observation (looked up here, one state each);
+2. derives the flags: termination is ``done and not time_out``; the goal flag is cleared by
+   a collision;
+3. runs the transform's formula (:mod:`ttr_plugins.transforms.step`, the same code as the
+   one-step and array paths), with the distance of :func:`~ttr_plugins.transforms.rewards.distance_row`
+   for the distance transforms;
+4. adds the reward, the env's reward and the parts to the episode sums;
+5. stores the previous state, phi and validity for the next step (the reset row where an
+   episode ended).
+
+phi of the observation rows comes from the unrolled lookup kernels of
+:mod:`ttr_core.multilinear`, called just before (:class:`FusedVecReward`). A state whose
+phi is NaN stops the kernel before it writes anything (it returns -1), so the caller can
+take the general path, with its NaN policy, for that step.
+
+:class:`FusedVecReward` serves a built-in transform (a :class:`~ttr_plugins.transforms.step.FormulaTransform`)
+on a plain :class:`~ttr_core.ttr.TTRFunction` of 2 to 4 dimensions; :func:`fused_reward` returns
+None for anything else, and the caller keeps its array path.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numba
+import numpy as np
+
+from ttr_core.interpolate import _multilinear_point, _scratch, grid_arrays
+from ttr_core.jit import compile_notice
+from ttr_core.multilinear import KERNELS
+from ttr_plugins.transforms.rewards import (
+    DISTANCE,
+    DISTANCE_POTENTIAL,
+    DISTANCE_PROGRESS,
+    ENV,
+    POTENTIAL,
+    PROGRESS,
+    SPARSE,
+    TTR,
+    distance_row,
+    distance_step,
+    env_step,
+    sparse_step,
+    ttr_step,
+)
+from ttr_plugins.transforms.shaping import (
+    distance_potential_step,
+    distance_progress_step,
+    potential_step,
+    progress_step,
+)
+from ttr_plugins.transforms.step import FormulaTransform, Step
+
+#: flag sources of :func:`vec_step`: an array of the env's, the termination flag, or never
+FLAG_ARRAY, FLAG_TERMINATED, FLAG_NONE = 0, 1, 2
+
+
+@numba.njit(inline="always")
+def _formula(kind, p, x):  # noqa: ANN001, ANN202
+    """``(reward, part 0, part 1, part 2)`` of step ``x`` for transform ``kind`` with numbers ``p``."""
+    if kind == SPARSE:
+        r, a = sparse_step(x, p[0], p[1])
+        return r, a, 0.0, 0.0
+    if kind == ENV:
+        r, a = env_step(x)
+        return r, a, 0.0, 0.0
+    if kind == TTR:
+        r, a, b = ttr_step(x, p[0], p[1], p[2], p[3], p[4])
+        return r, a, b, 0.0
+    if kind == DISTANCE:
+        r, a, b = distance_step(x, p[0], p[1], p[2])
+        return r, a, b, 0.0
+    if kind == POTENTIAL:
+        return potential_step(x, p[0], p[1], p[2], p[3])
+    if kind == DISTANCE_POTENTIAL:
+        return distance_potential_step(x, p[0], p[1], p[2])
+    if kind == PROGRESS:
+        return progress_step(x, p[0], p[1], p[2], p[3], p[4])
+    return distance_progress_step(x, p[0], p[1], p[2])
+
+
+@numba.njit(cache=True, nogil=True)
+def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done, time_outs, goal_mode, goal,
+             collision_mode, collided, env_reward, gamma, phi_obs, outside_obs, prev_phi, prev_valid, prev_states,
+             reset_known, out, out_parts, sums, sum_rows):  # noqa: ANN001, ANN201
+    """One step of ``N`` envs (module docstring); returns the number of envs whose episode ended, or -1.
+
+    Args:
+        kind, p: the transform's code and numbers (:class:`FormulaTransform`).
+        terms: ``(dims, target, weights, angles)`` of the distance (empty for TTR transforms).
+        grid: ``(lower, spacing, shape, strides, periodic)`` of the TTR grid; ``values`` flat.
+        states: the observation's state rows ``(N, n)``; ``final_states`` ``(N, n)`` the final
+            observation's, read where ``use_final`` and ``done``.
+        done, time_outs: ``(N,)`` flags of the env's step.
+        goal_mode, goal, collision_mode, collided: each flag's source (``FLAG_*``) and array ``(N,)``.
+        env_reward: the env's reward ``(N,)``; ``gamma`` the discount.
+        phi_obs, outside_obs: phi and the outside flag of ``states`` ``(N,)``.
+        prev_phi, prev_valid, prev_states: the previous step's, updated in place.
+        reset_known: True when ``states`` holds the reset state of an env whose episode ended.
+        out: ``(2 + T, N)``: the reward, phi (the transform's ``ttr`` part where it has one),
+            and in the first columns the episode sums of the
+            envs whose episode ended (in env order; their sums are then reset to 0).
+        out_parts: ``(3, N)`` scratch for the parts.
+        sums, sum_rows: episode sums ``(T, N)``, added to: the reward, the env's reward, then
+            per row ``sum_rows[k]`` (``(T - 2,)``): part ``k < 3``, or phi (3).
+    """
+    n, ndim = states.shape
+    lower, spacing, shape, strides, periodic = grid
+    dims, target, weights, angles = terms
+    uses_distance = kind == DISTANCE or kind == DISTANCE_POTENTIAL or kind == DISTANCE_PROGRESS
+    scratch = _scratch(ndim)
+    outside = np.empty(n, np.bool_)
+    for i in range(n):  # pass 1: phi after the step; stop before writing anything at a NaN
+        if use_final and done[i]:
+            value, outside[i] = _multilinear_point(values, lower, spacing, shape, strides, periodic, final_states, i,
+                                                   scratch)
+        else:
+            value, outside[i] = phi_obs[i], outside_obs[i]
+        if value != value:
+            return -1
+        out[1, i] = value
+    ended = 0
+    n_sums = sums.shape[0]
+    for i in range(n):  # pass 2: the reward, the episode sums, the next step's previous values
+        ended_here = bool(done[i])
+        terminated = ended_here and not time_outs[i]
+        hit = (bool(collided[i]) if collision_mode == FLAG_ARRAY else
+               (terminated if collision_mode == FLAG_TERMINATED else False))  # fmt: skip
+        reached = bool(goal[i]) if goal_mode == FLAG_ARRAY else (terminated if goal_mode == FLAG_TERMINATED else False)
+        reached = reached and not hit
+        dist = prev_dist = 0.0
+        if uses_distance:  # (no array variable in this loop: each assignment costs two atomic refcounts)
+            if use_final and ended_here:
+                dist = distance_row(final_states[i], dims, target, weights, angles)
+            else:
+                dist = distance_row(states[i], dims, target, weights, angles)
+            prev_dist = distance_row(prev_states[i], dims, target, weights, angles) if prev_valid[i] else dist
+        phi = float(out[1, i])
+        previous = float(prev_phi[i]) if prev_valid[i] else phi
+        x = Step(phi, previous, bool(prev_valid[i]), reached, hit, terminated, bool(outside[i]),
+                 float(env_reward[i]), dist, prev_dist, gamma)
+        r, a, b, c = _formula(kind, p, x)
+        out[0, i], out_parts[0, i], out_parts[1, i], out_parts[2, i] = r, a, b, c
+        if kind == TTR or kind == POTENTIAL or kind == PROGRESS:
+            out[1, i] = a  # the transform's own phi part (capped), as the general path reports it
+        sums[0, i] += r
+        sums[1, i] += env_reward[i]
+        for k in range(n_sums - 2):
+            sums[2 + k, i] += out_parts[sum_rows[k], i] if sum_rows[k] < 3 else phi
+        if ended_here:
+            for k in range(n_sums):
+                out[2 + k, ended] = sums[k, i]
+                sums[k, i] = 0.0
+            ended += 1
+        if ended_here and not reset_known:
+            prev_valid[i] = False
+            continue
+        if ended_here:
+            prev_phi[i] = phi_obs[i]
+        else:
+            prev_phi[i] = phi
+        for d in range(ndim):
+            prev_states[i, d] = states[i, d]
+        prev_valid[i] = True
+    return ended
+
+
+class FusedVecReward:
+    """:func:`vec_step` bound to one transform and one TTR: the compiled reward of a vector env.
+
+    Args:
+        transform: a built-in transform.
+        ttr: a :class:`~ttr_core.ttr.TTRFunction` of 2 to 4 dimensions, clamped outside its grid.
+
+    Attributes:
+        parts: the transform's part names, the rows of ``out_parts``.
+        sum_names: the rows of the episode sums: ``shaped``, ``original``, the parts but
+            ``reward_original``, and ``ttr`` where it is not a part.
+    """
+
+    def __init__(self, transform: FormulaTransform, ttr: Any) -> None:
+        self.transform, self.ttr = transform, ttr
+        self.kind = np.int64(transform.kind)
+        self.numbers = np.zeros(6)
+        self.numbers[: len(transform._numbers)] = transform._numbers
+        self.terms = (transform.terms if transform.uses_distance else
+                      (np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0, np.bool_)))  # fmt: skip
+        grid = ttr.grid
+        self._lookup = KERNELS[grid.ndim][0]
+        self._flat = np.ascontiguousarray(ttr._capped, dtype=np.float64).reshape(-1)
+        self._grid = grid_arrays(grid)
+        self.parts = transform.parts
+        logged = [*transform.parts[:-1], *(("ttr",) if "ttr" not in transform.parts else ())]
+        self.sum_names = ("shaped", "original", *logged)
+        self.sum_rows = np.asarray([self.parts.index(name) if name in self.parts else 3 for name in logged], np.int64)
+        self._compiled = False
+
+    def lookup(self, states: np.ndarray, phi: np.ndarray, outside: np.ndarray) -> None:
+        """phi and the outside flags of ``states`` ``(N, n)`` into ``phi``, ``outside`` ``(N,)``."""
+        self._lookup(self._flat, *self._grid, states, phi, outside)
+
+    def step(self, *arrays: Any) -> int:
+        """:func:`vec_step` with this transform and TTR; ``arrays`` are its arguments from ``states`` to
+        ``sums``, in order."""
+        if self._compiled:
+            return vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows)
+        with compile_notice("the fused TTR reward kernel"):
+            ended = vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows)
+        self._compiled = True
+        return ended
+
+
+def fused_reward(transform: Any, ttr: Any) -> FusedVecReward | None:
+    """The compiled vector-env reward of ``transform`` on ``ttr``, or None where it does not apply
+    (a transform of another package, a decomposed or per-goal TTR, an outside policy other than clamp)."""
+    from ttr_core.ttr import TTRFunction
+
+    if not isinstance(transform, FormulaTransform) or type(ttr) is not TTRFunction:
+        return None
+    if ttr.grid.ndim not in KERNELS or ttr.outside != "clamp":
+        return None
+    return FusedVecReward(transform, ttr)
