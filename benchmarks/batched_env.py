@@ -7,8 +7,10 @@ For 1, 1024 and 4096 envs on the CPU (and on CUDA when available) it prints:
 * ``rsl-rl``: the same env as an rsl-rl VecEnv (``TensorEnvToRslRl``), and through
   ``RslRlTTRReward`` (the TTR progress reward of ``examples/car_rsl_rl.yaml``), with the
   wrapper's overhead over the bare VecEnv;
-* ``sb3``: ``VecTTRReward(VectorEnvToSB3(env))`` (numpy observations and one info dict per
-  env, as SB3 wants them).
+* ``sb3``: ``VectorEnvToSB3(env)`` bare (numpy observations and one info dict per env, as
+  SB3 wants them), and under ``VecTTRReward``.
+
+Then the ratios against issue 27's goals (:data:`GOALS`), from the same table.
 
 Goals (issue 13): wrapper overhead <= 10 % at 4096 envs; >= 1 M env steps/s at 4096 envs
 on the CPU for the bare car. Each rate is the best of ``--repeats`` timings; with
@@ -65,11 +67,37 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> di
     out["rsl-rl + RslRlTTRReward"] = best_rate(lambda: wrapped.step(actions), n, steps, repeats, device)
     config = yaml.safe_load(open(CONFIG))
     config["state"] = {"source": "obs", "indices": [0, 1, 2]}
+    np_actions = actions.cpu().numpy()
+    sb3_plain = VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device))
+    sb3_plain.reset()
+    out["sb3 VecEnv"] = best_rate(lambda: sb3_plain.step(np_actions), n, max(2, steps // 4), repeats, device)
     sb3 = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device)), config)
     sb3.reset()
-    np_actions = actions.cpu().numpy()
     out["sb3 VecTTRReward"] = best_rate(lambda: sb3.step(np_actions), n, max(2, steps // 4), repeats, device)
     return out
+
+
+#: issue 27's goals, on the CPU: RslRlTTRReward's time per step over the bare rsl-rl VecEnv's (at most),
+#: and VecTTRReward's throughput over the SB3 VecEnv it wraps (at least)
+GOALS = {"rsl-rl time ratio": (1.10, (1024, 4096)), "sb3 throughput ratio": (0.5, (1024,))}
+
+
+def goal_lines(found: list[dict]) -> list[str]:
+    """One line per goal and env count: the ratio measured in this run, the goal, met or not."""
+    lines = []
+    for f in found:
+        if f["device"] != "cpu":
+            continue
+        r = f["rates"]
+        ratios = {"rsl-rl time ratio": r["rsl-rl VecEnv"] / r["rsl-rl + RslRlTTRReward"],
+                  "sb3 throughput ratio": r["sb3 VecTTRReward"] / r["sb3 VecEnv"]}
+        for name, (goal, sizes) in GOALS.items():
+            if f["envs"] in sizes:
+                met = ratios[name] <= goal if name.startswith("rsl-rl") else ratios[name] >= goal
+                bound = "<=" if name.startswith("rsl-rl") else ">="
+                lines.append(f"  {name} at {f['envs']:,} envs: {ratios[name]:.2f}x (goal {bound} {goal:.2f}x) "
+                             f"{'met' if met else 'NOT met'}")
+    return lines
 
 
 def table(args: argparse.Namespace, label: str) -> list[dict]:
@@ -85,18 +113,18 @@ def table(args: argparse.Namespace, label: str) -> list[dict]:
             cells = "  ".join(f"{name} {value:11,.0f}" for name, value in r.items())
             print(f"{device:>4} {n:>5} envs: {cells}  | TTR wrapper overhead {overhead:5.1f} %")
             found.append({"device": device, "envs": n, "rates": r, "overhead_percent": overhead})
+    print("goals (issue 27), ratios from this table:", *goal_lines(found), sep="\n")
     return found
 
 
 def rows_of(found: list[dict]) -> tuple[list[str], list[list]]:
     """The docs' table: one row per device and env count, steps/s per stack, and the overheads."""
     names = list(found[0]["rates"])
-    columns = ["device", "envs", *names, "RslRlTTRReward overhead", "VecTTRReward / bare"]
+    columns = ["device", "envs", *names, "RslRlTTRReward overhead", "VecTTRReward / SB3 VecEnv"]
     rows = []
     for f in found:
-        bare = next(v for k, v in f["rates"].items() if k.startswith("bare"))
         rows.append([f["device"], f"{f['envs']:,}", *(f"{f['rates'].get(n, float('nan')):,.0f}" for n in names),
-                     f"{f['overhead_percent']:.1f} %", f"{f['rates']['sb3 VecTTRReward'] / bare:.2f}x"])
+                     f"{f['overhead_percent']:.1f} %", f"{f['rates']['sb3 VecTTRReward'] / f['rates']['sb3 VecEnv']:.2f}x"])
     return columns, rows
 
 

@@ -20,6 +20,7 @@ import numpy as np
 import torch
 
 from ttr_core.errors import ConfigError
+from ttr_plugins.transforms.fused import fused_reward
 
 _FLAG_MODES = {"info": 0, "terminated": 1, "none": 2}
 
@@ -35,7 +36,7 @@ def fused_stepper(wrapper: Any) -> FusedStepper | None:
         return None
     if isinstance(wrapper._index, torch.Tensor):  # scattered columns: a copy per step, as on the general path
         return None
-    fused = reward_fn.transform.fused(reward_fn.ttr)
+    fused = fused_reward(reward_fn.transform, reward_fn.ttr)
     return None if fused is None else FusedStepper(wrapper, fused)
 
 

@@ -125,9 +125,3 @@ class RewardTransform(ABC):
         """
         out = self(step.as_batch(), gamma)
         return float(out.reward[0]), {name: float(np.asarray(v)[0]) for name, v in out.parts.items()}
-
-    def fused(self, ttr: Any) -> Any:
-        """A compiled reward of vector-env steps for this transform on ``ttr``, or None (the default:
-        the wrappers then call :meth:`__call__`). The built-in transforms return
-        :class:`~ttr_plugins.transforms.fused.FusedVecReward` where it applies."""
-        return None

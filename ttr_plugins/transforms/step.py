@@ -111,11 +111,6 @@ class FormulaTransform(RewardTransform):
         reward, *values = type(self).formula(x, *self._numbers)
         return float(reward), {name: float(v) for name, v in zip(self.parts, values, strict=True)}
 
-    def fused(self, ttr: Any) -> Any:
-        from ttr_plugins.transforms.fused import fused_reward
-
-        return fused_reward(self, ttr)
-
     def _batch_step(self, batch: TransitionBatch, gamma: float) -> Step:
         """The :data:`Step` of a batch, as arrays ``(N,)`` of its namespace."""
         xp = namespace(batch.ttr)
