@@ -28,12 +28,9 @@ from numba.extending import overload
 
 from ttr_core.arrays import is_tensor
 
-_SCALAR_BOOLS = (bool, np.bool_)
-
-
 def where(condition: Any, a: Any, b: Any) -> Any:
     """``a`` where ``condition`` holds, else ``b``: element-wise on arrays and tensors."""
-    if type(condition) in _SCALAR_BOOLS:
+    if condition is True or condition is False or type(condition) is np.bool_:  # the one-step path, first
         return a if condition else b
     if is_tensor(condition):
         import torch
@@ -44,16 +41,17 @@ def where(condition: Any, a: Any, b: Any) -> Any:
 
 def minimum(a: Any, b: float) -> Any:
     """The smaller of ``a`` and the number ``b`` (``b = inf``: ``a`` unchanged)."""
-    if is_tensor(a):
-        return a.clamp(max=b)
-    if isinstance(a, np.ndarray):
-        return np.minimum(a, b)
+    if type(a) is not float:  # the one-step path (a Python float) first
+        if isinstance(a, np.ndarray):
+            return np.minimum(a, b)
+        if is_tensor(a):
+            return a.clamp(max=b)
     return b if a > b else a  # NaN stays NaN, as in np.minimum
 
 
 def not_(condition: Any) -> Any:
     """Logical negation of a bool, a bool array or a bool tensor."""
-    if type(condition) in _SCALAR_BOOLS:
+    if condition is True or condition is False or type(condition) is np.bool_:
         return not condition
     return ~condition
 

@@ -5,7 +5,8 @@ its parts, from a :data:`Step` and the transform's numbers. The formula uses pla
 arithmetic and the selections of :mod:`ttr_core.elementwise`, and is ``register_jitable``,
 so the one definition runs
 
-* on Python floats: :meth:`FormulaTransform.single`, the single-env wrapper's path;
+* on Python floats: :meth:`FormulaTransform.single`, the single-env wrapper's path, as
+  its scalar version (:mod:`ttr_core.scalar_formula`: the same source, selections written out);
 * on numpy arrays or torch tensors on their device: :meth:`FormulaTransform.__call__`;
 * compiled, one element at a time, inside the fused kernel of
   :mod:`ttr_plugins.transforms.fused` (rsl-rl on the CPU).
@@ -32,6 +33,7 @@ from numba.extending import register_jitable
 
 from ttr_core.arrays import namespace
 from ttr_core.elementwise import where
+from ttr_core.scalar_formula import scalar_formula
 from ttr_core.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
 
 #: The inputs of one step (scalars, or arrays ``(N,)`` of one batch). ``prev_phi`` and
@@ -39,6 +41,8 @@ from ttr_core.transform import RewardOutput, RewardTransform, Transition, Transi
 #: ``dist`` and ``prev_dist`` are only filled for the distance transforms.
 Step = namedtuple("Step", "phi prev_phi valid_prev reached_goal collided terminated outside env_reward dist "
                           "prev_dist gamma")  # fmt: skip
+
+_new_step = tuple.__new__  # Step(...) without namedtuple's Python-level __new__ (0.6 us less per step)
 
 NONE = math.nan  # how an optional number that is None (goal_reward: null) enters a formula
 
@@ -93,23 +97,27 @@ class FormulaTransform(RewardTransform):
     def _numbers(self) -> tuple[float, ...]:
         return tuple(float(v) for v in self.numbers())
 
+    @cached_property
+    def _scalar(self) -> Callable[..., tuple]:
+        return scalar_formula(type(self).formula)  # the formula with its selections written out
+
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
         reward, *values = type(self).formula(self._batch_step(batch, gamma), *self._numbers)
         return RewardOutput(reward, dict(zip(self.parts, values, strict=True)))
 
     def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
+        # the single-env wrapper's path, once per env step: Python floats make the formula's arithmetic cheap
         phi = float(step.ttr)
         previous = step.prev_state if self.uses_distance else step.prev_ttr
-        valid = previous is not None
         dist = prev_dist = 0.0
         if self.uses_distance:
             dist = self.distance_one(step.state)
-            prev_dist = self.distance_one(step.prev_state) if valid else dist
-        x = Step(phi, float(step.prev_ttr) if step.prev_ttr is not None else phi, valid, bool(step.reached_goal),
-                 bool(step.collided), bool(step.terminated), bool(step.outside), float(step.env_reward), dist,
-                 prev_dist, float(gamma))  # fmt: skip
-        reward, *values = type(self).formula(x, *self._numbers)
-        return float(reward), {name: float(v) for name, v in zip(self.parts, values, strict=True)}
+            prev_dist = dist if previous is None else self.distance_one(previous)
+        x = _new_step(Step, (phi, phi if step.prev_ttr is None else float(step.prev_ttr), previous is not None,
+                             step.reached_goal, step.collided, step.terminated, step.outside,
+                             float(step.env_reward), dist, prev_dist, gamma))  # fmt: skip
+        out = self._scalar(x, *self._numbers)  # Python floats in, Python floats out
+        return out[0], dict(zip(self.parts, out[1:]))
 
     def _batch_step(self, batch: TransitionBatch, gamma: float) -> Step:
         """The :data:`Step` of a batch, as arrays ``(N,)`` of its namespace."""
