@@ -42,8 +42,6 @@ from ttr_core.transform import RewardOutput, RewardTransform, Transition, Transi
 Step = namedtuple("Step", "phi prev_phi valid_prev reached_goal collided terminated outside env_reward dist "
                           "prev_dist gamma")  # fmt: skip
 
-_new_step = tuple.__new__  # Step(...) without namedtuple's Python-level __new__ (0.6 us less per step)
-
 NONE = math.nan  # how an optional number that is None (goal_reward: null) enters a formula
 
 
@@ -99,7 +97,8 @@ class FormulaTransform(RewardTransform):
 
     @cached_property
     def _scalar(self) -> Callable[..., tuple]:
-        return scalar_formula(type(self).formula)  # the formula with its selections written out
+        # the formula with its selections written out, the Step's fields as arguments
+        return scalar_formula(type(self).formula, self.parts, Step._fields)
 
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:
         reward, *values = type(self).formula(self._batch_step(batch, gamma), *self._numbers)
@@ -108,16 +107,18 @@ class FormulaTransform(RewardTransform):
     def single(self, step: Transition, gamma: float = 1.0) -> tuple[float, dict[str, float]]:
         # the single-env wrapper's path, once per env step: Python floats make the formula's arithmetic cheap
         phi = float(step.ttr)
-        previous = step.prev_state if self.uses_distance else step.prev_ttr
-        dist = prev_dist = 0.0
+        prev_ttr = step.prev_ttr
         if self.uses_distance:
+            previous = step.prev_state
             dist = self.distance_one(step.state)
             prev_dist = dist if previous is None else self.distance_one(previous)
-        x = _new_step(Step, (phi, phi if step.prev_ttr is None else float(step.prev_ttr), previous is not None,
-                             step.reached_goal, step.collided, step.terminated, step.outside,
-                             float(step.env_reward), dist, prev_dist, gamma))  # fmt: skip
-        out = self._scalar(x, *self._numbers)  # Python floats in, Python floats out
-        return out[0], dict(zip(self.parts, out[1:]))
+            valid = previous is not None
+        else:
+            dist = prev_dist = 0.0
+            valid = prev_ttr is not None
+        return self._scalar(phi, phi if prev_ttr is None else float(prev_ttr), valid, step.reached_goal,
+                            step.collided, step.terminated, step.outside, float(step.env_reward), dist, prev_dist,
+                            gamma, *self._numbers)  # (reward, {part: value})
 
     def _batch_step(self, batch: TransitionBatch, gamma: float) -> Step:
         """The :data:`Step` of a batch, as arrays ``(N,)`` of its namespace."""
