@@ -54,13 +54,14 @@ class TaskSpec(_Strict):
     ``ttr_from_env`` (for envs whose layout is data, such as the car's generated layouts):
     the model, grid, goal, obstacles and solver come from the env's own ``ttr_config(**it)``
     (for example ``{shape: [161, 161, 48], inflate: 0.17}``), and only the state and event
-    sections from ``ttr_config``. ``stratum`` labels the task in the results (``open`` or
+    sections from ``ttr_config``. ``ttr_config`` may also be the config itself, inline (as runs
+    shipped to a cluster carry it: :mod:`ttr_experiments.portable`). ``stratum`` labels the task in the results (``open`` or
     ``blocked``); left out, it is the env's ``stratum`` attribute where it has one.
     """
 
     env: str
     kwargs: dict[str, Any] = {}
-    ttr_config: str
+    ttr_config: str | dict[str, Any]
     n_envs: PositiveInt = 16
     rescale_actions: bool = True
     success: str = "is_success"
@@ -169,7 +170,7 @@ class ExperimentConfig(_Strict):
                         raise ValueError(f"grid[{i}].{section} names {name!r}, which is not in {section} "
                                          f"(known: {sorted(table)})")
         for name, task in self.tasks.items():
-            if not Path(task.ttr_config).is_file():
+            if isinstance(task.ttr_config, str) and not Path(task.ttr_config).is_file():
                 raise ValueError(f"tasks.{name}.ttr_config: no file {task.ttr_config!r} (paths are relative to the "
                                  "folder you run `ttr experiment` from)")
         if self.tuning is not None:

@@ -6,6 +6,8 @@
 
 from __future__ import annotations
 
+import copy
+
 from typing import Any
 
 import gymnasium as gym
@@ -82,8 +84,11 @@ def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:
 
 def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float | None = None) -> dict:
     """The task's TTR config with the run's transform and discount in place."""
-    with open(task.ttr_config) as handle:
-        config = yaml.safe_load(handle)
+    if isinstance(task.ttr_config, dict):  # inline (ttr_experiments.portable)
+        config = copy.deepcopy(task.ttr_config)
+    else:
+        with open(task.ttr_config) as handle:
+            config = yaml.safe_load(handle)
     config.pop("env", None)
     if task.ttr_from_env is not None:
         env = _one_env(task)
@@ -105,14 +110,14 @@ def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float
     return config
 
 
-def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: int = 256) -> float:
+def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: int = 256, ttr: Any = None) -> float:
     """The mean potential of the reward (phi, or the distance of a distance transform) over
-    ``samples`` start states of the task (fixed seeds)."""
+    ``samples`` start states of the task (fixed seeds); ``ttr`` a solved TTR to use."""
     from ttr_adapters.batch import TTRRewardFunction
     from ttr_adapters.extract import StateExtractor
 
     config = reward_config(task, reward, gamma)
-    function = TTRRewardFunction(config)
+    function = TTRRewardFunction(config, ttr=ttr)
     extract = StateExtractor(function.config.state, function.problem.model.state_dim)
     n_envs = min(samples, 32)
     venv = base_vec_env(task, n_envs)
@@ -129,8 +134,8 @@ def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: i
 
 
 def training_vec_env(task: TaskSpec, reward: RewardSpec, n_envs: int, seed: int, gamma: float,
-                     scale: float | None = None) -> VecEnv:
-    """Task envs with the run's reward (not yet normalized), seeded."""
-    venv = VecTTRReward(base_vec_env(task, n_envs), reward_config(task, reward, gamma, scale))
+                     scale: float | None = None, ttr: Any = None) -> VecEnv:
+    """Task envs with the run's reward (not yet normalized), seeded; ``ttr`` a solved TTR to use."""
+    venv = VecTTRReward(base_vec_env(task, n_envs), reward_config(task, reward, gamma, scale), ttr=ttr)
     venv.seed(seed)
     return venv

@@ -1,8 +1,14 @@
 """Run the pending runs of an experiment: in this process, in a local process pool, or on Ray.
 
-Every run is independent: a worker gets the config and one :class:`RunSpec`, trains and
-writes its own files (:mod:`ttr_experiments.store`); the parent merges ``results.csv``
-after each run and shows runs done and remaining with an ETA.
+Every run is independent: a local worker gets the config and one :class:`RunSpec`, trains
+and writes its own files (:mod:`ttr_experiments.store`); the parent merges ``results.csv``
+after each run and shows runs done and remaining with an ETA. On Ray the runs carry the
+contents of the experiment's files, share each TTR through the object store, and return
+their files for the driver to write (:mod:`ttr_experiments.portable`), so the cluster's
+nodes need only the installed package.
+
+The worker processes run single-threaded (:data:`SINGLE_THREAD`); the calling process's
+environment is restored when the experiment ends.
 """
 
 from __future__ import annotations
@@ -87,10 +93,11 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
     bar = _progress(total, done)
     data = config.model_dump(by_alias=True)
     started, ran, failed = time.perf_counter(), 0, []
+    saved = {name: os.environ.get(name) for name in SINGLE_THREAD}
     try:
         if tuning_runs:
             todo = tuning_todo[:limit]
-            failed += _execute(data, todo, tuning_out, workers, ray_address, bar)
+            failed += _execute(config, data, todo, tuning_out, workers, ray_address, bar)
             ran += len(todo)
             if pending_runs(tuning_out, tuning_runs):
                 bar.write(f"tuning: {len(pending_runs(tuning_out, tuning_runs))} runs still pending; the evaluation "
@@ -103,10 +110,11 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
                 bar.write(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
                 specs = tuning.with_factors(specs, tuning.choose_factors(rows))
         todo = pending_runs(out, specs)[: None if limit is None else max(limit - ran, 0)]
-        failed += _execute(data, todo, out, workers, ray_address, bar)
+        failed += _execute(config, data, todo, out, workers, ray_address, bar)
         ran += len(todo)
     finally:
         bar.close()
+        _restore(saved)
     merge(out)
     print(f"experiment {config.name!r}: {ran - len(failed)} runs in {time.perf_counter() - started:.0f} s",
           file=sys.stderr)
@@ -118,8 +126,17 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
     return out
 
 
-def _execute(data: dict, todo: list[RunSpec], out: Path, workers: int | None, ray_address: str | None,
-             bar) -> list[str]:  # noqa: ANN001
+def _restore(saved: dict[str, str | None]) -> None:
+    """Put the environment variables ``saved`` back as they were (unset where they were unset)."""
+    for name, value in saved.items():
+        if value is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = value
+
+
+def _execute(config: ExperimentConfig, data: dict, todo: list[RunSpec], out: Path, workers: int | None,
+             ray_address: str | None, bar) -> list[str]:  # noqa: ANN001
     """Run ``todo`` into ``out`` (merging ``results.csv`` after each); returns the failures, one line each."""
     failed: list[str] = []
     if not todo:
@@ -136,7 +153,7 @@ def _execute(data: dict, todo: list[RunSpec], out: Path, workers: int | None, ra
         bar.update(1)
 
     if ray_address is not None:
-        _run_on_ray(data, todo, out, ray_address, finished)
+        _run_on_ray(config, todo, out, ray_address, finished, bar)
     elif (workers or os.cpu_count() or 1) <= 1 or len(todo) <= 1:
         _worker_init()
         for spec in todo:
@@ -158,23 +175,32 @@ def _execute(data: dict, todo: list[RunSpec], out: Path, workers: int | None, ra
     return failed
 
 
-def _run_on_ray(data: dict, todo: list[RunSpec], out: Path, address: str, finished) -> None:  # noqa: ANN001
+def _run_on_ray(config: ExperimentConfig, todo: list[RunSpec], out: Path, address: str, finished,
+                bar) -> None:  # noqa: ANN001
+    """The runs on Ray: shipped whole, each distinct TTR solved here once and shared, the files written here."""
     try:
         import ray
     except ImportError as exc:
         from ttr_core.errors import ConfigError
 
         raise ConfigError('--ray needs Ray: pip install "ttr-shaping[ray]"', field="--ray", value=address) from exc
+    from ttr_experiments.portable import portable_config, run_portable, shared_ttrs, ttr_key, write_files
+
     ray.init(address=None if address == "local" else address, ignore_reinit_error=True,
              runtime_env={"env_vars": SINGLE_THREAD})
-    remote = ray.remote(num_cpus=1)(_run)
-    pending = {remote.remote(data, spec, str(out.resolve())): spec for spec in todo}
+    bar.write(f"ray: {len(todo)} runs on {ray.cluster_resources().get('CPU', 0):.0f} CPUs; solving or loading "
+              "each distinct TTR once on the driver", file=sys.stderr)
+    keys = {(spec.task, spec.reward): ttr_key(config, spec) for spec in todo}
+    ttrs = {key: ray.put(ttr) for key, ttr in shared_ttrs(config, todo).items()}
+    data = ray.put(portable_config(config))
+    remote = ray.remote(num_cpus=1)(run_portable)
+    pending = {remote.remote(data, spec, ttrs.get(keys[spec.task, spec.reward])): spec for spec in todo}
     while pending:
         done, _ = ray.wait(list(pending), num_returns=1)
         for ref in done:
             spec = pending.pop(ref)
             try:
-                ray.get(ref)
+                write_files(out, ray.get(ref))
             except Exception as exc:  # noqa: BLE001 - reported per run
                 finished(spec, exc)
             else:

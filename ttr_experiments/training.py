@@ -13,6 +13,7 @@ import time
 import warnings
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -71,8 +72,11 @@ class EvalAndLog(BaseCallback):
         return True
 
 
-def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
+def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path, ttr: Any = None) -> Path:
     """Train one run and write its CSV rows, visited states and a done marker.
+
+    ``ttr``: the run's TTR, solved elsewhere (a cluster's driver shares it); None solves it or
+    loads it from the cache.
 
     Returns:
         The run's CSV path.
@@ -94,12 +98,12 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path) -> Path:
     scale = None
     if reward.scale_to_goal:
         goal_reward = float(reward.params.get("goal_reward", 1000.0))
-        scale = goal_reward / start_potential(task, reward, config.gamma)
+        scale = goal_reward / start_potential(task, reward, config.gamma, ttr=ttr)
     elif spec.scale_factor != 1.0:
         scale = float(reward.params.get("scale", 1.0))
     if scale is not None:
         scale *= spec.scale_factor  # the tuned factor (ttr_experiments.tuning)
-    venv = training_vec_env(task, reward, n_envs, spec.seed, config.gamma, scale)
+    venv = training_vec_env(task, reward, n_envs, spec.seed, config.gamma, scale, ttr=ttr)
     venv_config = venv.config
     state_indices = list(venv_config.state.indices or range(venv.reward_fn.problem.model.state_dim))
     normalizer = None
