@@ -135,6 +135,12 @@ def _restore(saved: dict[str, str | None]) -> None:
             os.environ[name] = value
 
 
+def _torch_threads() -> int | None:
+    """torch's intra-op thread count where torch is loaded, else None."""
+    torch = sys.modules.get("torch")
+    return torch.get_num_threads() if torch is not None else None
+
+
 def _execute(config: ExperimentConfig, data: dict, todo: list[RunSpec], out: Path, workers: int | None,
              ray_address: str | None, bar) -> list[str]:  # noqa: ANN001
     """Run ``todo`` into ``out`` (merging ``results.csv`` after each); returns the failures, one line each."""
@@ -156,13 +162,20 @@ def _execute(config: ExperimentConfig, data: dict, todo: list[RunSpec], out: Pat
         _run_on_ray(config, todo, out, ray_address, finished, bar)
     elif (workers or os.cpu_count() or 1) <= 1 or len(todo) <= 1:
         _worker_init()
-        for spec in todo:
-            try:
-                _run(data, spec, str(out))
-            except Exception as exc:  # noqa: BLE001 - reported per run, then raised by the caller
-                finished(spec, exc)
-            else:
-                finished(spec)
+        threads = _torch_threads()
+        try:
+            for spec in todo:
+                try:
+                    _run(data, spec, str(out))
+                except Exception as exc:  # noqa: BLE001 - reported per run, then raised by the caller
+                    finished(spec, exc)
+                else:
+                    finished(spec)
+        finally:
+            if threads is not None:  # training in this process set torch to one thread: the caller gets its own back
+                import torch
+
+                torch.set_num_threads(threads)
     else:
         os.environ.update(SINGLE_THREAD)  # read by the BLAS and numba of the spawned workers at import
         context = multiprocessing.get_context("spawn")
@@ -186,7 +199,7 @@ def _run_on_ray(config: ExperimentConfig, todo: list[RunSpec], out: Path, addres
         raise ConfigError('--ray needs Ray: pip install "ttr-shaping[ray]"', field="--ray", value=address) from exc
     from ttr_experiments.portable import portable_config, run_portable, shared_ttrs, ttr_key, write_files
 
-    ray.init(address=None if address == "local" else address, ignore_reinit_error=True,
+    ray.init(address=address, ignore_reinit_error=True,  # "local": a new local instance, never a running cluster
              runtime_env={"env_vars": SINGLE_THREAD})
     bar.write(f"ray: {len(todo)} runs on {ray.cluster_resources().get('CPU', 0):.0f} CPUs; solving or loading "
               "each distinct TTR once on the driver", file=sys.stderr)

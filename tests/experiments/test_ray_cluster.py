@@ -13,6 +13,8 @@ import shutil
 import socket
 import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 import pytest
@@ -52,7 +54,8 @@ def _rows(path: Path) -> list[dict]:
 
 def test_portable_runs_carry_their_files_and_return_their_results(tmp_path, monkeypatch):
     """Smoke of the cluster path without a cluster: the shipped config has the TTR config inline and no driver
-    paths; a run trained from it in another folder returns files that, written by the driver, equal a local run's."""
+    paths; a run trained from it in another folder returns files that, written by the driver, equal a local run's.
+    The local run (in this process) leaves the caller's thread settings as they were."""
     driver = _driver_folder(tmp_path)
     monkeypatch.chdir(driver)
     config = load_experiment("sweep.yaml")
@@ -67,9 +70,16 @@ def test_portable_runs_carry_their_files_and_return_their_results(tmp_path, monk
     with pytest.raises(ValueError, match="outside the output folder"):
         write_files(tmp_path / "shipped", {"../escape.csv": b""})
     monkeypatch.chdir(driver)
-    from ttr_experiments.executors import run_experiment
+    import torch
 
+    from ttr_experiments.executors import SINGLE_THREAD, run_experiment
+
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    monkeypatch.delenv("NUMBA_NUM_THREADS", raising=False)
+    before, threads = {name: os.environ.get(name) for name in SINGLE_THREAD}, torch.get_num_threads()
     local = run_experiment(config, workers=1, limit=1)
+    # the caller's process is left as it was: thread variables and torch's thread count
+    assert {name: os.environ.get(name) for name in SINGLE_THREAD} == before and torch.get_num_threads() == threads
     assert _rows(tmp_path / "shipped" / "runs" / f"{spec.run_id}.csv") == _rows(local / "runs" / f"{spec.run_id}.csv")
 
 
@@ -86,13 +96,14 @@ def test_a_sweep_on_a_two_node_cluster_whose_worker_cannot_see_the_driver(tmp_pa
     env = {**os.environ, "HOME": str(home), "RAY_USAGE_STATS_ENABLED": "0", "TTR_CACHE_DIR": str(driver / "cache"),
            "PYTHONPATH": str(ROOT)}
     port = _free_port()
+    ray_temp = tempfile.mkdtemp(prefix="ttr-ray-", dir="/tmp")  # Ray's socket paths must stay under 108 bytes
     ray_bin = str(Path(sys.executable).with_name("ray"))
     run = lambda args, **kw: subprocess.run(args, env=env, capture_output=True, text=True, timeout=240, **kw)  # noqa: E731
     token = run([ray_bin, "get-auth-token", "--generate"], cwd=head_dir)
     assert token.returncode == 0, token.stderr[-2000:]
     try:
         head = run([ray_bin, "start", "--head", "--num-cpus=0", f"--port={port}", "--node-ip-address=127.0.0.1",
-                    "--include-dashboard=false", "--disable-usage-stats"], cwd=head_dir)
+                    "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={ray_temp}"], cwd=head_dir)
         assert head.returncode == 0, head.stderr[-3000:]
         hide = (f"mount -t tmpfs none {driver} && exec {ray_bin} start --address=127.0.0.1:{port} --num-cpus=2 "
                 "--node-ip-address=127.0.0.1 --disable-usage-stats")
@@ -110,8 +121,11 @@ def test_a_sweep_on_a_two_node_cluster_whose_worker_cannot_see_the_driver(tmp_pa
                     cwd=driver)
         assert sweep.returncode == 0, sweep.stderr[-4000:]
         assert "ray: 2 runs on 2 CPUs" in sweep.stderr
-    finally:
-        run([ray_bin, "stop", "--force"], cwd=head_dir)
+    finally:  # this cluster's processes only (`ray stop` would also stop another test's local Ray)
+        for signal_name in ("-TERM", "-KILL"):
+            subprocess.run(["pkill", signal_name, "-f", ray_temp], capture_output=True)
+            time.sleep(1.0)
+        shutil.rmtree(ray_temp, ignore_errors=True)
     assert not any(worker_cache.iterdir()), "the worker node solved a TTR the driver should have shared"
     ray_rows = _rows(driver / "out" / "results.csv")
     config = yaml.safe_load(open(driver / "sweep.yaml"))
