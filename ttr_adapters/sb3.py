@@ -100,6 +100,7 @@ class VecTTRReward(VecEnvWrapper):
         self._prev_states: np.ndarray | None = None
         self._prev_ttr: np.ndarray | None = None
         self._episode = EpisodeSums(venv.num_envs)
+        self._vector_venv = isinstance(venv, VectorEnvToSB3)  # its step's info arrays can be read whole
 
     # -- helpers -----------------------------------------------------------------------------
     def _states(self, obs: Any, infos: list[dict] | None) -> np.ndarray:
@@ -116,7 +117,11 @@ class VecTTRReward(VecEnvWrapper):
             if detector.watching:
                 for info in infos:
                     detector.watch(info)
-            return np.array([bool(info.get(spec.key, False)) for info in infos])
+            key = spec.key
+            column = self._vector_column(key)
+            if column is not None:
+                return column
+            return np.fromiter((bool(info.get(key, False)) for info in infos), dtype=bool, count=len(infos))
         if spec.source == "terminated":
             return terminated & ~other if other is not None else terminated.copy()
         if spec.source == "none":
@@ -125,6 +130,14 @@ class VecTTRReward(VecEnvWrapper):
             return np.asarray(self.reward_fn.in_set("goal" if spec.source == "ttr_goal" else "obstacles", states))
         raise ConfigError(f"{which}.source={spec.source!r} is not supported on an SB3 VecEnv",
                           field=f"{which}.source", value=spec.source)
+
+    def _vector_column(self, key: str) -> np.ndarray | None:
+        """Flags ``(N,)`` of ``key`` from the wrapped :class:`VectorEnvToSB3`'s arrays, where it is the env
+        directly below and has the key (no per-env loop); None otherwise."""
+        if not self._vector_venv or self.venv.vector_info is None or key not in self.venv.vector_info:
+            return None
+        column = np.asarray(self.venv.vector_info[key])
+        return column.astype(bool) if column.shape == (self.num_envs,) else None
 
     # -- VecEnv API ---------------------------------------------------------------------------
     def reset(self) -> Any:
@@ -139,7 +152,10 @@ class VecTTRReward(VecEnvWrapper):
         done_index = np.flatnonzero(dones)
         last_obs = _with_terminal_observations(obs, infos, done_index) if len(done_index) else obs
         states = self._states(last_obs, infos)
-        truncated = np.array([bool(info.get("TimeLimit.truncated", False)) for info in infos])
+        truncated = self.venv.time_limit if self._vector_venv else None
+        if truncated is None:
+            truncated = np.fromiter((bool(info.get("TimeLimit.truncated", False)) for info in infos), dtype=bool,
+                                    count=len(infos))
         terminated = np.asarray(dones, dtype=bool) & ~truncated
         collided = self._flags("collision_detection", states, infos, terminated)
         goal = self._flags("goal_detection", states, infos, terminated, other=collided)
@@ -152,11 +168,11 @@ class VecTTRReward(VecEnvWrapper):
         parts = {name: np.asarray(value, dtype=float) for name, value in out.parts.items()}
         parts.setdefault("reward_original", env_reward)
         self._episode.add(shaped.astype(float), env_reward, parts)
-        for i, info in enumerate(infos):
-            info["ttr"] = float(parts["ttr"][i])
-            info["reward_original"] = float(env_reward[i])
-            for name, value in parts.items():
-                info[f"ttr/{name}"] = float(value[i])
+        # one info dict per env is SB3's API; fill them from Python lists (one C loop per column)
+        keys = ["ttr", "reward_original", *(f"ttr/{name}" for name in parts)]
+        columns = [parts["ttr"].tolist(), env_reward.tolist(), *(value.tolist() for value in parts.values())]
+        for info, row in zip(infos, zip(*columns), strict=True):
+            info.update(zip(keys, row))
         if len(done_index):
             done = np.asarray(dones, dtype=bool)
             totals = self._episode.pop_done(done)
@@ -205,6 +221,8 @@ class VectorEnvToSB3(VecEnv):
         self.env = env
         super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
         self._actions: Any = None
+        self.vector_info: dict | None = None
+        self.time_limit: np.ndarray | None = None
 
     def reset(self) -> np.ndarray:
         seed = self._seeds[0] if self._seeds and self._seeds[0] is not None else None
@@ -224,12 +242,16 @@ class VectorEnvToSB3(VecEnv):
             if key.startswith("_") or key == "final_obs":
                 continue
             value = np.asarray(value)
-            for i in range(self.num_envs):
-                infos[i][key] = value[i].item() if value[i].ndim == 0 else value[i]
+            column = value.tolist() if value.ndim == 1 else value  # Python scalars, or one row per env
+            for entry, item in zip(infos, column, strict=True):
+                entry[key] = item
         final = info.get("final_obs")
+        time_limit = np.asarray(truncated) & ~np.asarray(terminated)
         for i in np.flatnonzero(dones):
             infos[i]["terminal_observation"] = final[i]
-            infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+            infos[i]["TimeLimit.truncated"] = bool(time_limit[i])
+        # the same step as arrays, for a wrapper directly around this one that reads whole columns (VecTTRReward)
+        self.vector_info, self.time_limit = info, time_limit
         return obs, np.asarray(rewards, dtype=np.float32), dones, infos
 
     def close(self) -> None:

@@ -11,7 +11,7 @@ pytest.importorskip("stable_baselines3")
 pytest.importorskip("torch")
 
 from stable_baselines3 import PPO  # noqa: E402
-from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize  # noqa: E402
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnvWrapper, VecNormalize  # noqa: E402
 
 import ttr_plugins.envs  # noqa: E402, F401
 from ttr_adapters.sb3 import EPISODE_KEY, TTRLoggerCallback, VectorEnvToSB3, VecTTRReward  # noqa: E402
@@ -163,3 +163,40 @@ def test_dict_observations_and_their_goals_reach_the_reward_at_episode_ends():
             assert infos[i]["ttr"] == pytest.approx(phi, abs=1e-12)
             ends += 1
     assert ends == 4
+
+
+class _PassThrough(VecEnvWrapper):
+    """A VecEnv wrapper that changes nothing: VecTTRReward above it reads the per-env info dicts."""
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_wait(self):
+        return self.venv.step_wait()
+
+
+def test_whole_info_columns_give_the_per_env_dicts_rewards_and_infos():
+    """Directly over VectorEnvToSB3, VecTTRReward reads flags and truncations from the step's arrays; over
+    any other VecEnv from the per-env dicts. Both give the same rewards, dones and info entries."""
+    config = _car_config("progress", scale=100.0)
+    config["state"] = {"source": "obs", "indices": [0, 1, 2]}
+    direct = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=32, max_episode_steps=20)), config)
+    wrapped = VecTTRReward(_PassThrough(VectorEnvToSB3(BatchedCarEnv(num_envs=32, max_episode_steps=20))), config)
+    assert direct._vector_venv and not wrapped._vector_venv
+    for venv in (direct, wrapped):
+        venv.seed(4)
+        venv.reset()
+    rng = np.random.default_rng(0)
+    ended = 0
+    for _ in range(45):
+        actions = rng.uniform(-1, 1, (32, 2)).astype(np.float32)
+        _, r_direct, d_direct, i_direct = direct.step(actions)
+        _, r_wrapped, d_wrapped, i_wrapped = wrapped.step(actions)
+        np.testing.assert_array_equal(r_direct, r_wrapped)
+        np.testing.assert_array_equal(d_direct, d_wrapped)
+        for a, b in zip(i_direct, i_wrapped, strict=True):
+            assert sorted(a) == sorted(b)
+            for key in a:
+                assert np.array_equal(a[key], b[key]) if not isinstance(a[key], dict) else a[key] == b[key], key
+        ended += int(d_direct.sum())
+    assert ended > 0  # episode ends (time limits, collisions) were compared too
