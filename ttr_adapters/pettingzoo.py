@@ -32,7 +32,6 @@ Example:
 
 from __future__ import annotations
 
-import copy
 import os
 from typing import Any
 
@@ -46,19 +45,11 @@ from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
+from ttr_core.agents import agent_configs
 from ttr_core.config import read_yaml
 from ttr_core.errors import ConfigError
 
 __all__ = ["TTRRewardParallel", "agent_sections", "ttr_aec"]
-
-
-def _merge(base: dict, override: dict) -> dict:
-    """``base`` with ``override`` merged in, nested dicts key by key (lists replaced)."""
-    merged = copy.deepcopy(base)
-    for key, value in override.items():
-        merged[key] = _merge(merged[key], value) if isinstance(value, dict) and isinstance(merged.get(key), dict) \
-            else copy.deepcopy(value)
-    return merged
 
 
 def agent_sections(config: str | os.PathLike | dict, agents: list[str]) -> dict[str, dict]:
@@ -71,17 +62,13 @@ def agent_sections(config: str | os.PathLike | dict, agents: list[str]) -> dict[
         config = read_yaml(config)
     if "agents" not in config:
         return {agent: dict(config) for agent in agents}
-    per_agent = config["agents"] or {}
-    if not isinstance(per_agent, dict):
-        raise ConfigError("agents must map each agent's name to its config section", field="agents",
-                          value=type(per_agent).__name__)
-    unknown, missing = sorted(set(per_agent) - set(agents)), sorted(set(agents) - set(per_agent))
+    sections = agent_configs(config)
+    unknown, missing = sorted(set(sections) - set(agents)), sorted(set(agents) - set(sections))
     if unknown or missing:
         raise ConfigError(f"agents: the env's agents are {agents}; the config names unknown agents {unknown} and "
                           f"lacks {missing}. Give a section per agent, or drop 'agents' to share one config",
-                          field="agents", value=sorted(per_agent))
-    common = config.get("common") or {}
-    return {agent: _merge(common, per_agent[agent] or {}) for agent in agents}
+                          field="agents", value=sorted(sections))
+    return {agent: sections[agent] for agent in agents}
 
 
 class _AgentReward:

@@ -171,7 +171,7 @@ class VecTTRReward(VecEnvWrapper):
         # one info dict per env is SB3's API; fill them from Python lists (one C loop per column)
         keys = ["ttr", "reward_original", *(f"ttr/{name}" for name in parts)]
         columns = [parts["ttr"].tolist(), env_reward.tolist(), *(value.tolist() for value in parts.values())]
-        for key, column in zip(keys, columns):  # column by column: 3.5x faster than a dict update per env
+        for key, column in zip(keys, columns, strict=True):  # column by column: 3.5x faster than a dict update per env
             for info, value in zip(infos, column, strict=True):
                 info[key] = value
         if len(done_index):

@@ -69,14 +69,52 @@ def _solve(config: str, cache_dir: str | None, force: bool = False):  # noqa: AN
     return problem, cache, ttr, hit, time.perf_counter() - start
 
 
+def _per_agent(args: argparse.Namespace, command) -> int | None:  # noqa: ANN001
+    """Run ``command`` once per agent of a ``common`` / ``agents`` config (:mod:`ttr_core.agents`), each
+    under an ``agent NAME:`` header; None for a config of one system."""
+    from ttr_core.agents import agent_configs, is_per_agent
+    from ttr_core.config import read_yaml
+
+    data = read_yaml(args.config)
+    if not is_per_agent(data):
+        return None
+    from ttr_core.errors import ConfigError
+
+    sections = agent_configs(data)
+    print(f"{args.config}: {len(sections)} agents ({', '.join(sections)}), one TTR each")
+    for name, section in sections.items():
+        try:
+            command(args, section, f"agents.{name}")
+        except ConfigError as exc:  # name the agent whose section is wrong
+            field = f"agents.{name}" + (f".{exc.field}" if exc.field else "")
+            raise ConfigError(f"agents.{name} (common merged with its section): {exc}", field=field,
+                              value=exc.value) from None
+    return 0
+
+
 def _cmd_solve(args: argparse.Namespace) -> int:
-    problem, cache, ttr, hit, elapsed = _solve(args.config, args.cache_dir, force=args.force)
+    from ttr_core.agents import is_per_agent
+    from ttr_core.config import read_yaml
+
+    if args.output and is_per_agent(read_yaml(args.config)):  # before any solve
+        from ttr_core.errors import ConfigError
+
+        raise ConfigError("-o saves one TTR; a per-agent config has one per agent: solve each agent's section "
+                          "on its own to save it", field="--output", value=args.output)
+    done = _per_agent(args, _solve_one)
+    return done if done is not None else _solve_one(args, args.config, args.config)
+
+
+def _solve_one(args: argparse.Namespace, config, label: str) -> int:  # noqa: ANN001
+    problem, cache, ttr, hit, elapsed = _solve(config, args.cache_dir, force=args.force)
     source = "loaded from cache" if hit else "solved"
+    if label != args.config:  # one agent of a per-agent config
+        print(f"{label}:")
     values = np.concatenate([t.values.ravel() for _, t in getattr(ttr, "components", [((), ttr)])])
     finite = values[np.isfinite(values)]
     print(f"{source} in {elapsed:.3f} s: {cache.path(problem.key)}")
     print(f"  model: {type(problem.model).__name__} {problem.model.params()}")
-    print(f"  grid: {problem.grid.shape} points, solver: {problem.solver} {problem.settings}{_default_note(args.config)}")
+    print(f"  grid: {problem.grid.shape} points, solver: {problem.solver} {problem.settings}{_default_note(config)}")
     stats = ttr.metadata.get("solve_stats")
     if stats:
         print(f"  solver stats: {stats}")
@@ -117,11 +155,11 @@ def _plot_arguments(args: argparse.Namespace, ndim: int) -> tuple[tuple[int, int
     return dims, args.slice_dim, slices
 
 
-def _default_note(config: str) -> str:
+def _default_note(config: str | dict) -> str:
     """`` (the default ...)`` when the config names no solver."""
     from ttr_core.config import read_yaml
 
-    if "solver" in read_yaml(config):
+    if "solver" in (config if isinstance(config, dict) else read_yaml(config)):
         return ""
     return " (the default, as the config has no solver section: the fastest and most accurate built-in)"
 
@@ -204,14 +242,19 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
+    done = _per_agent(args, _check_one)
+    return done if done is not None else _check_one(args, args.config, args.config)
+
+
+def _check_one(args: argparse.Namespace, source, label: str) -> int:  # noqa: ANN001
     from ttr_core.cache import TTRCache
     from ttr_core.problem import TTRProblem, load_problem_config
 
-    config = load_problem_config(args.config)
+    config = load_problem_config(source)
     problem = TTRProblem.from_config(config)
     size = problem.size()
     cached = TTRCache(args.cache_dir).path(problem.key).exists()
-    print(f"{args.config}: valid")
+    print(f"{label}: valid")
     transform = getattr(config, "transform", None)  # env-wrapping schemas (a plugin's) have one
     if transform is not None:
         default = "" if "transform" in config.model_fields_set else " (the default: the config names no transform)"

@@ -28,6 +28,7 @@ from numba.extending import overload
 
 from ttr_core.arrays import is_tensor
 
+
 def where(condition: Any, a: Any, b: Any) -> Any:
     """``a`` where ``condition`` holds, else ``b``: element-wise on arrays and tensors."""
     if condition is True or condition is False or type(condition) is np.bool_:  # the one-step path, first

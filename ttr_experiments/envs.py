@@ -7,7 +7,6 @@
 from __future__ import annotations
 
 import copy
-
 from typing import Any
 
 import gymnasium as gym

@@ -197,7 +197,13 @@ def _run_on_ray(config: ExperimentConfig, todo: list[RunSpec], out: Path, addres
         from ttr_core.errors import ConfigError
 
         raise ConfigError('--ray needs Ray: pip install "ttr-shaping[ray]"', field="--ray", value=address) from exc
-    from ttr_experiments.portable import portable_config, run_portable, shared_ttrs, ttr_key, write_files
+    from ttr_experiments.portable import (
+        portable_config,
+        run_portable,
+        shared_ttrs,
+        ttr_key,
+        write_files,
+    )
 
     ray.init(address=address, ignore_reinit_error=True,  # "local": a new local instance, never a running cluster
              runtime_env={"env_vars": SINGLE_THREAD})

@@ -34,7 +34,7 @@ def portable_config(config: ExperimentConfig) -> dict:
     data = config.model_dump(mode="json", exclude_none=True)
     for field in DRIVER_ONLY:
         data.pop(field, None)
-    for name, task in data["tasks"].items():
+    for task in data["tasks"].values():
         if isinstance(task["ttr_config"], str):
             task["ttr_config"] = read_yaml(Path(task["ttr_config"]))
     return data

@@ -22,8 +22,8 @@ import yaml
 
 ray = pytest.importorskip("ray")
 
-from ttr_experiments.portable import portable_config, run_portable, write_files  # noqa: E402
 from ttr_experiments import load_experiment, run_specs  # noqa: E402
+from ttr_experiments.portable import portable_config, run_portable, write_files  # noqa: E402
 
 SMOKE = "examples/experiments/smoke.yaml"
 ROOT = Path(__file__).resolve().parents[2]
@@ -112,9 +112,9 @@ def test_a_sweep_on_a_two_node_cluster_whose_worker_cannot_see_the_driver(tmp_pa
                               timeout=240)
         assert node.returncode == 0, node.stderr[-3000:]
         probe = run([sys.executable, "-c", (
-            "import os, ray; ray.init(address='127.0.0.1:%d'); "
+            f"import os, ray; ray.init(address='127.0.0.1:{port}'); "
             "f = ray.remote(num_cpus=1)(lambda p: (os.path.exists(p), os.getcwd())); "
-            "print(ray.get(f.remote(%r)))" % (port, str(driver / "sweep.yaml")))], cwd=head_dir)
+            f"print(ray.get(f.remote({str(driver / 'sweep.yaml')!r})))")], cwd=head_dir)
         assert probe.returncode == 0, probe.stderr[-3000:]
         assert "(False," in probe.stdout, f"a worker sees the driver's folder: {probe.stdout}"
         sweep = run([sys.executable, "-m", "ttr_core.cli", "experiment", "sweep.yaml", "--ray", f"127.0.0.1:{port}"],
