@@ -16,7 +16,13 @@ after checking every node against a whitelist (the approach of the CasADi model'
 * ``info``: the step's info dict, read by key (``info["is_success"]``);
 * ``env``: attributes of ``env.unwrapped`` (``env.state[0]``);
 * the names in ``define`` (evaluated in order, each may use the earlier ones);
-* the constants ``pi``, ``e``, ``tau`` and the functions in :data:`FUNCTIONS`.
+* the constants ``pi``, ``e``, ``tau`` and the functions in :data:`FUNCTIONS`, with the
+  comparisons ``<``, ``<=``, ``>``, ``>=`` for ``where(condition, a, b)``, and ``argmin`` /
+  ``pick`` to select: the x offset to the nearer of two landmarks is
+  ``pick(argmin(hypot(obs[4], obs[5]), hypot(obs[6], obs[7])), obs[4], obs[6])``.
+
+A division by a constant zero is refused when the config loads, as is a constant
+expression that overflows.
 
 An integer subscript indexes the last axis, so one expression serves one env (an
 observation ``(k,)``) and a vector of envs (``(N, k)``) alike; values are read as float64.
@@ -46,16 +52,32 @@ def wrap_angle(angle: Any) -> Any:
     return np.mod(np.add(angle, math.pi), 2 * math.pi) - math.pi
 
 
+def argmin(*values: Any) -> Any:
+    """The position (0, 1, ...) of the smallest of ``values``, element-wise (the first on ties)."""
+    return np.argmin(np.stack(np.broadcast_arrays(*values)), axis=0)
+
+
+def pick(index: Any, *values: Any) -> Any:
+    """``values[index]``, element-wise: ``pick(argmin(d0, d1), x0, x1)`` is the ``x`` of the nearer one."""
+    stacked = np.stack(np.broadcast_arrays(*values))
+    index = np.clip(np.asarray(index).astype(np.int64), 0, len(values) - 1)
+    return np.take_along_axis(stacked, np.broadcast_to(index, stacked.shape[1:])[None], axis=0)[0]
+
+
 #: Functions an expression may call, by name (elementwise over numpy arrays).
 FUNCTIONS: dict[str, Callable[..., Any]] = {
     "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos, "atan": np.arctan,
     "atan2": np.arctan2, "hypot": np.hypot, "sqrt": np.sqrt, "exp": np.exp, "log": np.log, "abs": np.abs,
     "sign": np.sign, "floor": np.floor, "ceil": np.ceil, "min": np.minimum, "max": np.maximum, "clip": np.clip,
-    "wrap_angle": wrap_angle,
+    "wrap_angle": wrap_angle, "where": np.where, "argmin": argmin, "pick": pick,
 }  # fmt: skip
 
-#: How many arguments each function takes.
-ARITY: dict[str, int] = {name: getattr(fn, "nin", 1) for name, fn in FUNCTIONS.items()} | {"clip": 3}
+VARIADIC = -2
+"""The arity of ``argmin`` (two or more values) and ``pick`` (an index and two or more values)."""
+
+#: How many arguments each function takes (:data:`VARIADIC`: at least two values).
+ARITY: dict[str, int] = ({name: getattr(fn, "nin", 1) for name, fn in FUNCTIONS.items()}
+                         | {"clip": 3, "where": 3, "argmin": VARIADIC, "pick": VARIADIC})
 
 #: Named constants an expression may use.
 CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e, "tau": math.tau}
@@ -67,6 +89,8 @@ STEP_NAMES = ("obs", "info", "env")
 _BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
            ast.Pow: operator.pow}  # fmt: skip
 _UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
+# comparisons (for where's condition): element-wise on arrays, booleans on numbers
+_COMPARE = {ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt, ast.GtE: operator.ge}
 
 Scope = dict[str, Any]
 Compiled = Callable[[Scope], Any]
@@ -146,7 +170,7 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
     def refuse(what: str) -> ConfigError:
         return ConfigError(
             f"{field}: {what} is not allowed in {text!r}; expressions use numbers, names, [index] or ['key'], "
-            f".attribute on env, + - * / ** and the functions {', '.join(sorted(FUNCTIONS))}",
+            f".attribute on env, + - * / **, < <= > >= and the functions {', '.join(sorted(FUNCTIONS))}",
             field=field, value=text,
         )  # fmt: skip
 
@@ -165,7 +189,13 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
             raise refuse(f"the function {name!r} without a call")
         return lambda scope: scope[name]
     if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+        if isinstance(node.op, ast.Div) and _constant(node.right, text, field) == 0:
+            raise ConfigError(f"{field}: {text!r} divides by zero ({ast.unparse(node)!r}) at every step",
+                              field=field, value=text)
         op, left, right = _BINARY[type(node.op)], sub(node.left), sub(node.right)
+        return lambda scope: op(left(scope), right(scope))
+    if isinstance(node, ast.Compare) and len(node.ops) == 1 and type(node.ops[0]) in _COMPARE:
+        op, left, right = _COMPARE[type(node.ops[0])], sub(node.left), sub(node.comparators[0])
         return lambda scope: op(left(scope), right(scope))
     if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
         op, operand = _UNARY[type(node.op)], sub(node.operand)
@@ -173,10 +203,7 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
     if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and not node.keywords:
         if node.func.id not in FUNCTIONS:
             raise refuse(f"the function {node.func.id!r}")
-        arity = ARITY[node.func.id]
-        if len(node.args) != arity or any(isinstance(a, ast.Starred) for a in node.args):
-            raise ConfigError(f"{field}: {node.func.id}() takes {arity} argument{'s' if arity > 1 else ''}; "
-                              f"{text!r} gives it {len(node.args)}", field=field, value=text)
+        _check_arity(node, text, field)
         fn, args = FUNCTIONS[node.func.id], [sub(a) for a in node.args]
         return lambda scope: fn(*(a(scope) for a in args))
     if isinstance(node, ast.Subscript):
@@ -185,6 +212,19 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
         base, attr = sub(node.value), node.attr
         return lambda scope: _attribute(base(scope), attr)
     raise refuse(f"{type(node).__name__} ({ast.unparse(node)!r})")
+
+
+def _check_arity(node: ast.Call, text: str, field: str) -> None:
+    """A call's argument count against :data:`ARITY`.
+
+    Raises:
+        ConfigError: naming the function, what it takes and what ``text`` gives it.
+    """
+    name, count, arity = node.func.id, len(node.args), ARITY[node.func.id]
+    least = 3 if name == "pick" else 2
+    if any(isinstance(a, ast.Starred) for a in node.args) or (count < least if arity == VARIADIC else count != arity):
+        takes = f"{least} or more arguments" if arity == VARIADIC else f"{arity} argument{'s' if arity > 1 else ''}"
+        raise ConfigError(f"{field}: {name}() takes {takes}; {text!r} gives it {count}", field=field, value=text)
 
 
 def _constant(node: ast.AST, text: str, field: str) -> float | None:
@@ -209,7 +249,7 @@ def _constant(node: ast.AST, text: str, field: str) -> float | None:
             operand = value(n.operand)
             return None if operand is None else _UNARY[type(n.op)](operand)
         if (isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in FUNCTIONS and not n.keywords
-                and len(n.args) == ARITY[n.func.id]):
+                and len(n.args) == ARITY[n.func.id] and n.func.id != "where"):
             args = [value(a) for a in n.args]
             if any(a is None for a in args):
                 return None

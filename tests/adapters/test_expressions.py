@@ -108,3 +108,39 @@ def test_wrap_angle_is_in_minus_pi_to_pi():
     wrapped = wrap_angle(angles)
     assert np.all((wrapped >= -math.pi) & (wrapped < math.pi))
     assert np.allclose(np.cos(wrapped), np.cos(angles)) and np.allclose(np.sin(wrapped), np.sin(angles))
+
+
+def test_where_and_comparisons_select_element_wise_for_one_env_and_a_vector():
+    from ttr_adapters.expressions import compile_expression
+
+    fn = compile_expression("where(obs[0] >= 0, obs[1], -obs[1])", "state.components[0]")
+    assert float(fn({"obs": np.array([1.0, 2.0])})) == 2.0
+    np.testing.assert_array_equal(fn({"obs": np.array([[1.0, 2.0], [-1.0, 2.0], [0.0, 3.0]])}), [2.0, -2.0, 3.0])
+
+
+def test_the_offset_to_the_nearest_of_three_landmarks_is_one_expression():
+    """pick(argmin(distances), offsets) gives each row the offset of its nearest landmark (first on ties)."""
+    from ttr_adapters.expressions import compile_expression
+
+    d = "hypot(obs[0], obs[1]), hypot(obs[2], obs[3]), hypot(obs[4], obs[5])"
+    dx = compile_expression(f"pick(argmin({d}), obs[0], obs[2], obs[4])", "state.components[0]")
+    dy = compile_expression(f"pick(argmin({d}), obs[1], obs[3], obs[5])", "state.components[1]")
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(200, 6))
+    nearest = np.argmin(np.hypot(obs[:, 0::2], obs[:, 1::2]), axis=1)
+    np.testing.assert_array_equal(dx({"obs": obs}), obs[np.arange(200), 2 * nearest])
+    np.testing.assert_array_equal(dy({"obs": obs}), obs[np.arange(200), 2 * nearest + 1])
+    one = obs[7]
+    assert float(dx({"obs": one})) == one[2 * nearest[7]]
+
+
+@pytest.mark.parametrize("text, match", [
+    ("obs[0] / 0", "divides by zero"), ("obs[0] / (2 - 2)", "divides by zero"),
+    ("argmin(obs[0])", "2 or more"), ("pick(0, obs[0])", "3 or more"), ("where(obs[0] > 0, 1)", "3 arguments"),
+    ("obs[0] == 1", "Compare"), ("0 < obs[0] < 1", "Compare"),
+])
+def test_selection_mistakes_are_refused_when_the_config_loads(text, match):
+    from ttr_adapters.expressions import compile_expression
+
+    with pytest.raises(ConfigError, match=match):
+        compile_expression(text, "state.components[0]")
