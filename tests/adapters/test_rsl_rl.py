@@ -168,3 +168,35 @@ def test_on_policy_runner_trains_and_tensorboard_shows_the_ttr_terms(tmp_path):
     assert any(tag.endswith("/ttr/ep_shaped") for tag in tags), tags
     assert any(tag.endswith("/ttr/ep_original") for tag in tags)
     assert list(tmp_path.glob("model_*.pt"))
+
+
+def test_a_tensor_env_missing_requirements_gets_one_error_naming_each_and_its_use():
+    """An env with only step_tensors and num_envs: one ConfigError names all five missing attributes."""
+    from ttr_adapters.rsl_rl_vecenv import REQUIREMENTS, TensorEnv, check_tensor_env
+
+    class Half:
+        num_envs = 4
+
+        def step_tensors(self, actions):
+            return None
+
+    with pytest.raises(ConfigError) as info:
+        TensorEnvToRslRl(Half())
+    missing = ["single_action_space", "max_episode_steps", "device", "episode_length", "reset_tensors"]
+    assert info.value.field == "env" and info.value.value == missing
+    for name in missing:
+        assert name in str(info.value) and REQUIREMENTS[name].split(" (")[0] in str(info.value)
+    assert isinstance(BatchedCarEnv(num_envs=2), TensorEnv)
+    check_tensor_env(BatchedCarEnv(num_envs=2))  # the project's own tensor env has everything
+
+
+def test_a_step_without_final_obs_is_named_at_the_first_step():
+    class NoFinal(BatchedCarEnv):
+        def step_tensors(self, actions):
+            obs, reward, terminated, truncated, info = super().step_tensors(actions)
+            info.pop("final_obs")
+            return obs, reward, terminated, truncated, info
+
+    env = TensorEnvToRslRl(NoFinal(num_envs=2))
+    with pytest.raises(ConfigError, match="final_obs"):
+        env.step(torch.zeros(2, 2))
