@@ -132,11 +132,16 @@ class GoalConditionSpec(_Strict):
     rotation: list[int] | None = None
     resolution: Number | list[Number] = 0.0
     max_goals: int = 64
+    achieved_state: list[str] | None = None
+    """How hindsight relabelling (``compute_reward``) reads the state from ``achieved_goal``: one
+    expression per state component; None: the achieved goal itself (:mod:`ttr_adapters.relabel`)."""
 
     @model_validator(mode="after")
     def _consistent(self) -> GoalConditionSpec:
         for i, text in enumerate(self.goal):
             compile_expression(text, f"goal_conditioned.goal[{i}]")
+        for i, text in enumerate(self.achieved_state or []):
+            compile_expression(text, f"goal_conditioned.achieved_state[{i}]")
         axes = self.goal_axes
         if len(axes) != len(self.goal) or len(set(axes)) != len(axes) or min(axes, default=0) < 0:
             raise ValueError(f"goal_conditioned.axes must be {len(self.goal)} distinct state axes, one per goal "

@@ -40,6 +40,7 @@ from ttr_adapters.extract import (
     check_expression_names,
     check_observation_indices,
 )
+from ttr_adapters.relabel import PREV_KEY, GoalRelabeller
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform, Transition
 
@@ -120,9 +121,24 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         self._prev_state: np.ndarray | None = None
         self._episode = EpisodeSums()
         self._part_keys: dict[str, str] = {}
+        spaces = getattr(env.observation_space, "spaces", {})
+        # a goal env's previous achieved goal goes into each info, for hindsight relabelling (ttr_adapters.relabel)
+        self._track_achieved = self.config.goal_conditioned is not None and "achieved_goal" in spaces
+        self._achieved: np.ndarray | None = None
         self._bind_step()
 
-    _STEP_FUNCTIONS = ("_read_state", "_phi", "_collided", "_reached_goal", "_reward_one", "_record")
+    _STEP_FUNCTIONS = ("_read_state", "_phi", "_collided", "_reached_goal", "_reward_one", "_record", "_relabel")
+
+    def compute_reward(self, achieved_goal: Any, desired_goal: Any, info: Any) -> Any:
+        """The TTR reward of relabelled goals, as ``GoalEnv.compute_reward`` (batches of goals too): what
+        SB3's ``HerReplayBuffer`` calls. See :mod:`ttr_adapters.relabel`.
+
+        Raises:
+            ConfigError: the config is not goal-conditioned, or the state cannot be read from the achieved goal.
+        """
+        if self._relabel is None:
+            self._relabel = GoalRelabeller(self)
+        return self._relabel(achieved_goal, desired_goal, info)
 
     def _bind_step(self) -> None:
         """The step's functions, picked once for this config (each is tested against the batched path).
@@ -136,6 +152,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         self._reward_one = self.transform.single
         self._record = self._episode.recorder()
         self._count_nans = self.reward_fn.nan_policy.mode == "warn"
+        self._relabel = None  # built at the first compute_reward
 
     def __getstate__(self) -> dict:
         return {k: v for k, v in self.__dict__.items() if k not in self._STEP_FUNCTIONS}  # closures: rebuilt
@@ -153,6 +170,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
         self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr
+        if self._track_achieved:
+            self._achieved = np.array(obs["achieved_goal"], dtype=float)
         return obs, info
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict]:
@@ -176,6 +195,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
             key = keys.get(name) or keys.setdefault(name, f"ttr/{name}")
             if key not in info:
                 info[key] = value
+        if self._track_achieved:
+            info[PREV_KEY], self._achieved = self._achieved, np.array(obs["achieved_goal"], dtype=float)
         if self._count_nans:
             counts = self.reward_fn.nan_policy.counts
             info["ttr/nan_states"] = 0 if counts is None else int(counts[0])
@@ -230,6 +251,8 @@ class TTRRewardVector(VectorWrapper, _TTRLogic):
         self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr
+        if self._track_achieved:
+            self._achieved = np.array(obs["achieved_goal"], dtype=float)
         return obs, info
 
     def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
