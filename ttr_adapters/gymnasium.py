@@ -251,8 +251,6 @@ class TTRRewardVector(VectorWrapper, _TTRLogic):
         self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr
-        if self._track_achieved:
-            self._achieved = np.array(obs["achieved_goal"], dtype=float)
         return obs, info
 
     def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
