@@ -338,11 +338,21 @@ def _add_plugin_commands(subparsers: argparse._SubParsersAction) -> None:
             warnings.warn(f"{message} (set {STRICT_ENV}=1 to make this an error)", PluginWarning, stacklevel=2)
 
 
+def _logged_packages() -> list[str]:
+    """``ttr_core`` and the top-level package of every registered plugin (built-in or installed)."""
+    from ttr_core.registry import get_registry
+
+    packages = {"ttr_core"}
+    for _, plugin in get_registry().pm.list_name_plugin():
+        packages.add(getattr(plugin, "__name__", type(plugin).__module__).split(".")[0])
+    return sorted(packages)
+
+
 def _log_to_stderr() -> None:
     """Show the library's INFO records on stderr (``-v``), once per process."""
     handler = logging.StreamHandler()  # the current sys.stderr
     handler.setFormatter(logging.Formatter("ttr: %(name)s: %(message)s"))
-    for name in ("ttr_core", "ttr_plugins", "ttr_adapters", "ttr_experiments"):
+    for name in _logged_packages():
         log = logging.getLogger(name)
         log.handlers = [h for h in log.handlers if not getattr(h, "_ttr_cli", False)]
         handler._ttr_cli = True  # type: ignore[attr-defined]

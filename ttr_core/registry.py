@@ -3,9 +3,11 @@
 Loading order, as in pytest and pluggy's eggsample host:
 
 1. add the hookspecs of :mod:`ttr_core.hookspecs`;
-2. register the built-in plugins of :data:`BUILTIN_PLUGINS` (module names, as pytest's
-   ``default_plugins``), with ``check_pending()``, so a misspelt hook name fails loudly;
-3. load the ``ttr`` entry-point group through pluggy's
+2. register the built-in plugins: the entry points of the ``ttr`` group that ttr-shaping
+   itself declares (``pyproject.toml``), loaded as a third-party package's are, even when
+   autoloading is off, with ``check_pending()``, so a misspelt hook name fails loudly. The
+   core names no module of the layers above it;
+3. load the other entry points of the ``ttr`` group through pluggy's
    ``load_setuptools_entrypoints``, one entry point at a time, unless
    ``TTR_DISABLE_PLUGIN_AUTOLOAD`` is set. pluggy records each plugin's distribution
    (``list_plugin_distributions()``), and the registry reads it from there.
@@ -27,7 +29,6 @@ import os
 import warnings
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import import_module
 from importlib import metadata as importlib_metadata
 from typing import Any
 
@@ -50,13 +51,8 @@ from ttr_core.transform import RewardTransform
 
 logger = logging.getLogger(__name__)
 
-BUILTIN_PLUGINS: tuple[str, ...] = (
-    "ttr_plugins.models", "ttr_plugins.solvers", "ttr_plugins.transforms",
-    "ttr_adapters.config", "ttr_experiments.cli",
-)
-"""Modules registered as plugins on every plugin manager, before the entry points."""
-
-BUILTIN_DISTRIBUTION = f"ttr-shaping {__version__}"
+DISTRIBUTION = "ttr-shaping"
+BUILTIN_DISTRIBUTION = f"{DISTRIBUTION} {__version__}"
 DISABLE_AUTOLOAD_ENV = "TTR_DISABLE_PLUGIN_AUTOLOAD"
 STRICT_ENV = "TTR_STRICT_PLUGINS"
 BASES: dict[str, type] = {"model": Dynamics, "solver": Solver, "transform": RewardTransform}
@@ -76,10 +72,31 @@ def _fail(error: PluginError, builtin: bool) -> None:
                   PluginWarning, stacklevel=4)
 
 
+def _is_builtin(ep: Any) -> bool:
+    return ep.dist is not None and ep.dist.name == DISTRIBUTION
+
+
+@lru_cache(maxsize=1)
+def builtin_plugins() -> tuple[str, ...]:
+    """The names of the built-in plugins: the ``ttr`` entry points ttr-shaping declares.
+
+    Raises:
+        PluginLoadError: the package's metadata declares none (it is not installed).
+    """
+    names = tuple(ep.name for ep in importlib_metadata.entry_points(group=hookspecs.ENTRY_POINT_GROUP)
+                  if _is_builtin(ep))
+    if not names:
+        raise PluginLoadError(f"{DISTRIBUTION} declares its built-in plugins as entry points of the "
+                              f"{hookspecs.ENTRY_POINT_GROUP!r} group, and none is installed: install the package "
+                              "(pip install -e . in a checkout) rather than importing it from a bare source tree",
+                              plugin=DISTRIBUTION)
+    return names
+
+
 def _load_entry_points(pm: pluggy.PluginManager) -> None:
     group = hookspecs.ENTRY_POINT_GROUP
     for ep in importlib_metadata.entry_points(group=group):
-        if ep.value.split(":")[0] in BUILTIN_PLUGINS or pm.has_plugin(ep.name):
+        if _is_builtin(ep) or pm.has_plugin(ep.name):
             continue
         dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist else "unknown distribution"
         try:
@@ -103,11 +120,14 @@ def get_plugin_manager(autoload: bool | None = None) -> pluggy.PluginManager:
     """
     pm = pluggy.PluginManager(hookspecs.PROJECT_NAME)
     pm.add_hookspecs(hookspecs)
-    for modname in BUILTIN_PLUGINS:
+    builtins = set(builtin_plugins())
+    for ep in importlib_metadata.entry_points(group=hookspecs.ENTRY_POINT_GROUP):
+        if ep.name not in builtins or pm.has_plugin(ep.name):
+            continue
         try:
-            pm.register(import_module(modname), name=modname)
+            pm.register(ep.load(), name=ep.name)
         except pluggy.PluginValidationError as exc:
-            raise PluginLoadError(f"built-in plugin {modname!r} is invalid: {exc}", plugin=modname) from exc
+            raise PluginLoadError(f"built-in plugin {ep.name!r} is invalid: {exc}", plugin=ep.name) from exc
     pm.check_pending()
     if autoload is None:
         autoload = not os.environ.get(DISABLE_AUTOLOAD_ENV)
@@ -174,7 +194,9 @@ class Registry:
 
     def _plugins_builtins_first(self) -> list[tuple[str, object]]:
         plugins = self.pm.list_name_plugin()
-        return sorted(plugins, key=lambda item: item[0] not in BUILTIN_PLUGINS)
+        builtins = builtin_plugins()
+        return sorted(plugins, key=lambda item: (item[0] not in builtins,
+                                                 builtins.index(item[0]) if item[0] in builtins else 0))
 
     def _call(self, hook_name: str, plugin: object) -> list:
         """Call ``hook_name`` through pluggy on ``plugin`` alone."""
@@ -183,7 +205,7 @@ class Registry:
 
     def _read_plugin(self, plugin_name: str, plugin: object) -> None:
         """Collect one plugin's entries, all or none, so a bad plugin leaves nothing half-registered."""
-        dist, builtin = self.distributions.get(plugin_name, "?"), plugin_name in BUILTIN_PLUGINS
+        dist, builtin = self.distributions.get(plugin_name, "?"), plugin_name in builtin_plugins()
         found: dict[str, dict[str, PluginEntry]] = {kind: {} for kind in self.entries}
         schemas: list[type] = []
         try:
