@@ -242,6 +242,7 @@ def test_a_2d_ttr_has_no_slice_figure(tmp_path):
     assert not (tmp_path / "ttr_car.png").exists()
 
 
+@pytest.mark.slow  # in make test-all; the default run keeps a faster test of the same capability
 def test_two_runs_of_the_same_config_give_the_same_csv(tmp_path):
     """Seeded runs repeat on one machine: the same CSV (wall time aside) and the same visited states."""
     import numpy as np
@@ -292,6 +293,7 @@ def test_a_generated_layout_trains_with_the_envs_own_ttr_and_its_stratum(tmp_pat
     assert rows and {row["stratum"] for row in rows} == {expected.stratum}
 
 
+@pytest.mark.slow  # in make test-all; the default run keeps a faster test of the same capability
 def test_tuning_runs_first_on_its_own_tasks_and_sets_each_rewards_scale(tmp_path):
     """With a tuning section, every scaled reward trains at each factor on the tuning task only
     (tuning/results.csv, reward column name@factor), choice.md records the budget, and the

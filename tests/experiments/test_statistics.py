@@ -43,6 +43,7 @@ def test_matrices_compare_rewards_on_the_same_runs_only():
     assert {r: m.shape for r, m in matrices[("PPO", "open")].items()} == {"a": (2, 1), "b": (2, 1)}
 
 
+@pytest.mark.slow  # in make test-all; the default run keeps a faster test of the same capability
 def test_a_reward_that_learns_sooner_everywhere_is_separated_with_its_interval():
     """Recipe reaches 90 % at 20-40 % of the budget on 6 tasks x 3 seeds, the other at 60-80 % or never."""
     rng = np.random.default_rng(0)

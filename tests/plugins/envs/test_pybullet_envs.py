@@ -188,6 +188,7 @@ def test_ttr_controller_reaches_the_car_goal_in_most_episodes(car):
     assert rate >= 0.8
 
 
+@pytest.mark.slow  # in make test-all; the default run keeps a faster test of the same capability
 def test_ttr_controller_reaches_the_quad_goal_where_distance_descent_never_does(quad):
     """Greedy descent of the decomposed quadrotor TTR over thrust pairs reaches S_g in at least 30 % of 20 seeds
     (measured: 40 %), and the same controller descending the distance to the goal's centre, with or without a
