@@ -5,7 +5,8 @@
   ``info["reward_original"]`` and adds ``info["ttr"]``, ``info["reward_shaped"]``,
   ``info["ttr/<part>"]`` for every part of the transform and, at an episode's end,
   ``info["ttr_episode"]`` (:mod:`ttr_adapters.episodes`).
-* :class:`TTRRewardVector`: the batched version for ``gymnasium.vector`` envs,
+* :class:`~ttr_adapters.gymnasium_vector.TTRRewardVector` (re-exported here): the batched
+  version for ``gymnasium.vector`` envs,
   correct under both autoreset modes, with the same keys as arrays. Both wrappers give
   the same rewards (tested bit for bit for every transform, state source and event source).
 * :func:`make`, :func:`wrap`, :func:`wrapper_spec`: build from a config.
@@ -28,59 +29,21 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.envs.registration import WrapperSpec
 from gymnasium.utils import RecordConstructorArgs
-from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
+from gymnasium.vector import VectorEnv
 from pydantic import BaseModel
 
-from ttr_adapters.batch import TTRRewardFunction
-from ttr_adapters.config import EnvTTRConfig, config_source, load_env_config
+from ttr_adapters.config import config_source, load_env_config
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
-from ttr_adapters.events import EventDetector
-from ttr_adapters.extract import (
-    StateExtractor,
-    check_expression_names,
-    check_observation_indices,
-)
+from ttr_adapters.gymnasium_vector import TTRRewardVector
 from ttr_adapters.relabel import PREV_KEY, GoalRelabeller
+from ttr_adapters.wrapper_logic import WrapperLogic
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform, Transition
 
-
-class _TTRLogic:
-    """Config resolution and event detection shared by both wrappers; rewards come from
-    :class:`~ttr_adapters.batch.TTRRewardFunction`."""
-
-    def _setup(self, config: Any, ttr: Any, transform: RewardTransform | None, observation_space: Any) -> None:
-        self.reward_fn = TTRRewardFunction(config, ttr=ttr, transform=transform)
-        self.config: EnvTTRConfig = self.reward_fn.config
-        self.problem, self.ttr, self.transform = self.reward_fn.problem, self.reward_fn.ttr, self.reward_fn.transform
-        self.gamma = self.reward_fn.gamma
-        problem, strict = self.problem, self.config.strict
-        check_observation_indices(self.config.state, observation_space)
-        check_expression_names(self.config.state, self.config.goal_conditioned, observation_space)
-        self.extract = StateExtractor(self.config.state, problem.model.state_dim, self.config.goal_conditioned)
-        self.detect_goal = EventDetector(self.config.goal_detection, self.reward_fn.goal_set, problem.grid,
-                                         "goal_detection", strict)
-        self.detect_collision = EventDetector(
-            self.config.collision_detection, problem.obstacles, problem.grid, "collision_detection", strict
-        )
-
-    def _episode_ended(self) -> None:
-        """Report event keys that never appeared during the first episode."""
-        self.detect_goal.episode_ended()
-        self.detect_collision.episode_ended()
-
-    def _reward(self, env: Any, obs: Any, info: dict, states: np.ndarray, env_reward: np.ndarray,
-                terminated: np.ndarray, prev_states: Any, prev_ttr: Any, valid_prev: Any) -> tuple[Any, Any]:
-        collided = self.detect_collision(env, obs, info, states, terminated)
-        goal = self.detect_goal(env, obs, info, states, terminated, other=collided)
-        out = self.reward_fn(
-            states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
-            prev_states=prev_states, prev_ttr=prev_ttr, valid_prev=valid_prev,
-        )  # fmt: skip
-        return out, out.parts["ttr"]
+__all__ = ["TTRReward", "TTRRewardVector", "make", "wrap", "wrapper_spec"]
 
 
-class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
+class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
     """Replace an env's reward with a TTR-based reward (Eq. (approx_r) by default).
 
     A vector version of the wrapper exists: :class:`TTRRewardVector`.
@@ -205,105 +168,6 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, _TTRLogic):
             info[EPISODE_KEY] = self._episode.pop()
             self._episode_ended()
         return obs, shaped, terminated, truncated, info
-
-
-class TTRRewardVector(VectorWrapper, _TTRLogic):
-    """Batched TTR reward for a ``gymnasium.vector.VectorEnv``.
-
-    It reads ``env.metadata["autoreset_mode"]``:
-
-    * ``NEXT_STEP`` (default): the step after an episode ends only resets that sub-env;
-      its reward is the env's own (0) and no shaping is applied.
-    * ``SAME_STEP``: the step that ends an episode returns the reset observation; the
-      reward uses the real last observation ``info["final_obs"]``.
-
-    Example:
-        >>> import gymnasium as gym, ttr_plugins.envs
-        >>> envs = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2)
-        >>> envs = TTRRewardVector(envs, "examples/point_ttr.yaml")
-        >>> _ = envs.reset(seed=0)
-        >>> _, rewards, *_, infos = envs.step(envs.action_space.sample())
-        >>> bool(np.allclose(rewards, -infos["ttr"]))
-        True
-    """
-
-    def __init__(self, env: VectorEnv, config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, transform: RewardTransform | None = None) -> None:
-        super().__init__(env)
-        self._setup(config, ttr, transform, env.single_observation_space)
-        self.autoreset_mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
-        source = self.config.state.source
-        if self.autoreset_mode == AutoresetMode.SAME_STEP and source in ("attr", "callable"):
-            raise ConfigError(
-                f"state.source={source!r} cannot read the last state of an episode under SAME_STEP autoreset (the env "
-                "has already reset when the step returns); use source 'obs' or 'info', or a NEXT_STEP vector env",
-                field="state.source", value=source,
-            )  # fmt: skip
-        self._prev_state = None
-        self._prev_ttr = None
-        self._needs_reset = np.zeros(env.num_envs, dtype=bool)
-        self._episode = EpisodeSums(env.num_envs)
-
-    def reset(self, *, seed: Any = None, options: dict | None = None) -> tuple[Any, dict]:
-        obs, info = self.env.reset(seed=seed, options=options)
-        self._prev_state = self.extract(self.env, obs, info, batched=True)
-        self._prev_ttr = self.ttr.evaluate(self._prev_state)[0]
-        self._needs_reset[:] = False
-        self._episode.reset()
-        info = dict(info)
-        info["ttr"] = self._prev_ttr
-        return obs, info
-
-    def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
-        obs, rewards, terminated, truncated, info = self.env.step(actions)
-        states = self.extract(self.env, obs, info, batched=True)
-        done = np.asarray(terminated) | np.asarray(truncated)
-        last_states, last_info = states, info
-        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
-            # the returned obs and info are the reset ones: read the step's from final_obs and final_info
-            last_states, last_info = states.copy(), _last_info(info, done)
-            final = info["final_obs"]
-            for j in np.flatnonzero(done):
-                info_j = {k: v[j] for k, v in last_info.items() if isinstance(v, np.ndarray) and v.shape[:1] == done.shape}
-                last_states[j] = self.extract(self.env, final[j], info_j, batched=False)
-        valid = ~self._needs_reset
-        out, phi = self._reward(
-            self.env, obs, last_info, last_states, np.asarray(rewards, dtype=float), np.asarray(terminated),
-            self._prev_state, self._prev_ttr, valid,
-        )
-        original = np.asarray(rewards, dtype=float)
-        shaped = np.where(valid, out.reward, original)
-        info = dict(info)
-        info["ttr"], info["reward_original"], info["reward_shaped"] = phi, original, shaped
-        parts = {name: np.where(valid, np.asarray(value, dtype=float), 0.0) for name, value in out.parts.items()}
-        for name, value in parts.items():
-            info[f"ttr/{name}"] = value
-        # a NEXT_STEP reset step belongs to no episode: it adds nothing to the sums
-        self._episode.add(np.where(valid, shaped, 0.0), np.where(valid, original, 0.0), parts)
-        if done.any():
-            info[EPISODE_KEY], info[f"_{EPISODE_KEY}"] = self._episode.pop_done(done), done.copy()
-            self._episode_ended()
-        # the next step's previous state: the reset state where this step ended an episode (SAME_STEP)
-        self._prev_state = states
-        self._prev_ttr = self.ttr.evaluate(states)[0] if self.autoreset_mode == AutoresetMode.SAME_STEP else phi
-        self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
-        return obs, shaped, terminated, truncated, info
-
-
-def _last_info(info: dict, done: np.ndarray) -> dict:
-    """``info`` with the values of ``info["final_info"]`` for the envs that are ``done`` (SAME_STEP)."""
-    final = info.get("final_info")
-    if not isinstance(final, dict):
-        return info
-    merged = dict(info)
-    for key, value in final.items():
-        if key.startswith("_"):
-            continue
-        value = np.asarray(value)
-        mask = done & np.asarray(final.get(f"_{key}", done), dtype=bool)
-        base = np.array(info[key], copy=True) if key in info else np.zeros_like(value)
-        base[mask] = value[mask]
-        merged[key] = base
-    return merged
 
 
 def _make_env(spec: Any, **overrides: Any) -> gym.Env:

@@ -1,0 +1,118 @@
+"""The TTR reward on a ``gymnasium.vector`` env, under both autoreset modes (re-exported by :mod:`ttr_adapters.gymnasium`).
+
+It gives the same rewards as the single-env :class:`~ttr_adapters.gymnasium.TTRReward`, as arrays
+(tested bit for bit for every transform, state source and event source).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
+from pydantic import BaseModel
+
+from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.wrapper_logic import WrapperLogic
+from ttr_core.errors import ConfigError
+from ttr_core.transform import RewardTransform
+
+
+class TTRRewardVector(VectorWrapper, WrapperLogic):
+    """Batched TTR reward for a ``gymnasium.vector.VectorEnv``.
+
+    It reads ``env.metadata["autoreset_mode"]``:
+
+    * ``NEXT_STEP`` (default): the step after an episode ends only resets that sub-env;
+      its reward is the env's own (0) and no shaping is applied.
+    * ``SAME_STEP``: the step that ends an episode returns the reset observation; the
+      reward uses the real last observation ``info["final_obs"]``.
+
+    Example:
+        >>> import gymnasium as gym, ttr_plugins.envs
+        >>> envs = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2)
+        >>> envs = TTRRewardVector(envs, "examples/point_ttr.yaml")
+        >>> _ = envs.reset(seed=0)
+        >>> _, rewards, *_, infos = envs.step(envs.action_space.sample())
+        >>> bool(np.allclose(rewards, -infos["ttr"]))
+        True
+    """
+
+    def __init__(self, env: VectorEnv, config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, transform: RewardTransform | None = None) -> None:
+        super().__init__(env)
+        self._setup(config, ttr, transform, env.single_observation_space)
+        self.autoreset_mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        source = self.config.state.source
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and source in ("attr", "callable"):
+            raise ConfigError(
+                f"state.source={source!r} cannot read the last state of an episode under SAME_STEP autoreset (the env "
+                "has already reset when the step returns); use source 'obs' or 'info', or a NEXT_STEP vector env",
+                field="state.source", value=source,
+            )  # fmt: skip
+        self._prev_state = None
+        self._prev_ttr = None
+        self._needs_reset = np.zeros(env.num_envs, dtype=bool)
+        self._episode = EpisodeSums(env.num_envs)
+
+    def reset(self, *, seed: Any = None, options: dict | None = None) -> tuple[Any, dict]:
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._prev_state = self.extract(self.env, obs, info, batched=True)
+        self._prev_ttr = self.ttr.evaluate(self._prev_state)[0]
+        self._needs_reset[:] = False
+        self._episode.reset()
+        info = dict(info)
+        info["ttr"] = self._prev_ttr
+        return obs, info
+
+    def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
+        obs, rewards, terminated, truncated, info = self.env.step(actions)
+        states = self.extract(self.env, obs, info, batched=True)
+        done = np.asarray(terminated) | np.asarray(truncated)
+        last_states, last_info = states, info
+        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
+            # the returned obs and info are the reset ones: read the step's from final_obs and final_info
+            last_states, last_info = states.copy(), _last_info(info, done)
+            final = info["final_obs"]
+            for j in np.flatnonzero(done):
+                info_j = {k: v[j] for k, v in last_info.items() if isinstance(v, np.ndarray) and v.shape[:1] == done.shape}
+                last_states[j] = self.extract(self.env, final[j], info_j, batched=False)
+        valid = ~self._needs_reset
+        out, phi = self._reward(
+            self.env, obs, last_info, last_states, np.asarray(rewards, dtype=float), np.asarray(terminated),
+            self._prev_state, self._prev_ttr, valid,
+        )
+        original = np.asarray(rewards, dtype=float)
+        shaped = np.where(valid, out.reward, original)
+        info = dict(info)
+        info["ttr"], info["reward_original"], info["reward_shaped"] = phi, original, shaped
+        parts = {name: np.where(valid, np.asarray(value, dtype=float), 0.0) for name, value in out.parts.items()}
+        for name, value in parts.items():
+            info[f"ttr/{name}"] = value
+        # a NEXT_STEP reset step belongs to no episode: it adds nothing to the sums
+        self._episode.add(np.where(valid, shaped, 0.0), np.where(valid, original, 0.0), parts)
+        if done.any():
+            info[EPISODE_KEY], info[f"_{EPISODE_KEY}"] = self._episode.pop_done(done), done.copy()
+            self._episode_ended()
+        # the next step's previous state: the reset state where this step ended an episode (SAME_STEP)
+        self._prev_state = states
+        self._prev_ttr = self.ttr.evaluate(states)[0] if self.autoreset_mode == AutoresetMode.SAME_STEP else phi
+        self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
+        return obs, shaped, terminated, truncated, info
+
+
+def _last_info(info: dict, done: np.ndarray) -> dict:
+    """``info`` with the values of ``info["final_info"]`` for the envs that are ``done`` (SAME_STEP)."""
+    final = info.get("final_info")
+    if not isinstance(final, dict):
+        return info
+    merged = dict(info)
+    for key, value in final.items():
+        if key.startswith("_"):
+            continue
+        value = np.asarray(value)
+        mask = done & np.asarray(final.get(f"_{key}", done), dtype=bool)
+        base = np.array(info[key], copy=True) if key in info else np.zeros_like(value)
+        base[mask] = value[mask]
+        merged[key] = base
+    return merged
