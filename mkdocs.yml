@@ -85,6 +85,7 @@ nav:
       - Stable-Baselines3: sb3.md
       - rl-zoo3: rl-zoo3.md
       - rsl-rl: rsl-rl.md
+      - skrl: skrl.md
       - PettingZoo: pettingzoo.md
   - Results:
       - Experiments: experiments.md
