@@ -86,6 +86,7 @@ nav:
       - rl-zoo3: rl-zoo3.md
       - rsl-rl: rsl-rl.md
       - skrl: skrl.md
+      - TorchRL: torchrl.md
       - PettingZoo: pettingzoo.md
   - Results:
       - Experiments: experiments.md
