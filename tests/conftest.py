@@ -38,7 +38,12 @@ def _allowed(report) -> bool:
     return "gpu" in getattr(report, "keywords", {})
 
 
+_GPU_SKIPPED: list[str] = []
+
+
 def _record_skip(report) -> None:
+    if report.skipped and not getattr(report, "wasxfail", None) and _allowed(report):
+        _GPU_SKIPPED.append(report.nodeid)
     if report.skipped and not getattr(report, "wasxfail", None) and not _allowed(report):
         reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
         _SKIPPED.append(f"{report.nodeid}: {reason}")
@@ -58,6 +63,9 @@ def pytest_sessionfinish(session, exitstatus):
 
 
 def pytest_terminal_summary(terminalreporter):
+    if _GPU_SKIPPED:
+        terminalreporter.line(f"note: {len(set(_GPU_SKIPPED))} GPU tests skipped, no CUDA device here (they run on a "
+                              "GPU machine: pytest -m gpu tests/gpu)")
     if os.environ.get("TTR_NO_SKIPS") == "1" and _SKIPPED:
         terminalreporter.section("skipped tests fail this run (TTR_NO_SKIPS=1)", red=True)
         for line in _SKIPPED:
