@@ -84,6 +84,7 @@ def test_a_state_that_cannot_be_read_from_the_achieved_goal_is_named():
     assert info.value.field == "goal_conditioned.achieved_state"
 
 
+@pytest.mark.slow  # in make test-all; the relabelling itself is checked above in the default run
 def test_sac_with_her_relabels_through_the_wrappers_compute_reward(monkeypatch):
     """SB3's SAC with HerReplayBuffer(copy_info_dict=True) trains on the wrapped PointMaze; every relabelled
     reward comes from the TTR (GoalRelabeller), with the previous achieved goal from the stored infos."""

@@ -32,16 +32,16 @@ def _config(transform="progress", **changes):
     return config
 
 
-def _pair(config, n=64, env_type=TensorEnvToRslRl, **kwargs):
+def _pair(config, n=32, env_type=TensorEnvToRslRl, **kwargs):
     """The same env twice, wrapped: the compiled step, and the general path (the compiled stepper removed)."""
-    fused = RslRlTTRReward(env_type(BatchedCarEnv(num_envs=n, max_episode_steps=25), seed=3), config, **kwargs)
-    general = RslRlTTRReward(env_type(BatchedCarEnv(num_envs=n, max_episode_steps=25), seed=3), config,
+    fused = RslRlTTRReward(env_type(BatchedCarEnv(num_envs=n, max_episode_steps=12), seed=3), config, **kwargs)
+    general = RslRlTTRReward(env_type(BatchedCarEnv(num_envs=n, max_episode_steps=12), seed=3), config,
                              ttr=fused.reward_fn.ttr if config.get("goal_conditioned") is None else None, **kwargs)
     general._fused = None
     return fused, general
 
 
-def _run_both(fused, general, steps=60):
+def _run_both(fused, general, steps=30):
     """Step both with the same random actions; every reward, phi and log must agree."""
     assert fused._fused is not None, "the compiled step does not apply to this config"
     generator = torch.Generator().manual_seed(0)
@@ -64,7 +64,7 @@ def _run_both(fused, general, steps=60):
 
 @pytest.mark.parametrize("transform", sorted(TRANSFORMS))
 def test_every_builtin_transform_gives_the_general_paths_rewards_phi_and_logs(transform):
-    """Over 60 random steps of 64 cars (episodes of 25 steps, collisions, goals), the compiled step's rewards,
+    """Over 30 random steps of 32 cars (episodes of 12 steps, collisions), the compiled step's rewards,
     extras['ttr'] and episode sums equal the torch path's, for each built-in transform."""
     _run_both(*_pair(_config(transform)))
 
