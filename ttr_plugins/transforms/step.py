@@ -23,6 +23,7 @@ Example:
 from __future__ import annotations
 
 import math
+from abc import abstractmethod
 from collections import namedtuple
 from collections.abc import Callable
 from functools import cached_property
@@ -87,9 +88,9 @@ class FormulaTransform(RewardTransform):
     kind: ClassVar[int]
     uses_distance: ClassVar[bool] = False
 
+    @abstractmethod
     def numbers(self) -> tuple[float, ...]:
         """The formula's arguments after the step, as floats (None as :data:`NONE` or ``inf``)."""
-        raise NotImplementedError
 
     @cached_property
     def _numbers(self) -> tuple[float, ...]:
