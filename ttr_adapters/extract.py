@@ -39,6 +39,20 @@ def _follow(target: Any, path: list[str]) -> Any:
     return target() if callable(target) else target
 
 
+def state_columns(spec: StateSpec) -> slice | list[int] | None:
+    """The observation columns of ``state.indices`` / ``state.slice``: a slice where they are a
+    contiguous run (a view, several times cheaper than fancy indexing), else the list of indices;
+    None for the whole observation. Every adapter reads the state's columns through this."""
+    if spec.indices is not None:
+        indices = list(spec.indices)
+        if indices == list(range(indices[0], indices[0] + len(indices))) and indices[0] >= 0:
+            return slice(indices[0], indices[0] + len(indices))
+        return indices
+    if spec.slice is not None:
+        return slice(*[int(p) if p.strip() else None for p in spec.slice.split(":")])
+    return None
+
+
 class StateExtractor:
     """Turns ``(env, obs, info)`` into s~ of shape ``(n,)`` (or ``(N, n)`` when batched).
 
@@ -54,15 +68,8 @@ class StateExtractor:
                             for i, text in enumerate(spec.components or [])]
         self._goal = [compile_expression(text, f"goal_conditioned.goal[{i}]") for i, text in enumerate(goal.goal)] \
             if goal is not None else []
-        self._index: Any = None
-        if spec.indices is not None:
-            indices = list(spec.indices)
-            contiguous = indices == list(range(indices[0], indices[0] + len(indices))) and indices[0] >= 0
-            # a contiguous run is a slice: a view, several times cheaper than fancy indexing
-            self._index = slice(indices[0], indices[0] + len(indices)) if contiguous else np.asarray(indices)
-        elif spec.slice is not None:
-            parts = [int(p) if p.strip() else None for p in spec.slice.split(":")]
-            self._index = slice(*parts)
+        columns = state_columns(spec)
+        self._index: Any = np.asarray(columns) if isinstance(columns, list) else columns
         self._fn = import_callable(spec.fn, "state.fn") if spec.source == "callable" else None
         self._plain_obs = spec.source == "obs" and goal is None  # the single-env fast path applies
 

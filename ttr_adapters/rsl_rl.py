@@ -46,6 +46,7 @@ from tensordict import TensorDict
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import load_env_config
+from ttr_adapters.extract import state_columns
 from ttr_adapters.rsl_rl_fused import fused_stepper
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
 from ttr_core.errors import ConfigError
@@ -92,7 +93,8 @@ class RslRlTTRReward(VecEnv):
         self.num_envs, self.num_actions = env.num_envs, env.num_actions
         self.max_episode_length, self.device, self.cfg = env.max_episode_length, env.device, env.cfg
         self._state_dim = self.reward_fn.problem.model.state_dim
-        self._index = _state_index(self.config.state)
+        columns = state_columns(self.config.state)
+        self._index = torch.as_tensor(columns, dtype=torch.long) if isinstance(columns, list) else columns
         self._prev_states = self._check_source(self.env.get_observations())
         self._prev_ttr = self._phi(self._prev_states)
         self._prev_valid = torch.full((self.num_envs,), self.config.state.source == "obs", dtype=torch.bool,
@@ -276,15 +278,3 @@ class RslRlTTRReward(VecEnv):
         target = extras.setdefault("episode" if "episode" in extras else "log", {})
         for name, total in zip(self._sum_names, ended, strict=True):
             target[f"/ttr/ep_{name}"] = total
-
-
-def _state_index(spec: Any) -> Any:
-    """The column index of ``state.indices`` / ``state.slice``: a slice where contiguous, else a long tensor."""
-    if spec.indices is not None:
-        indices = list(spec.indices)
-        if indices == list(range(indices[0], indices[0] + len(indices))) and indices[0] >= 0:
-            return slice(indices[0], indices[0] + len(indices))
-        return torch.as_tensor(indices, dtype=torch.long)
-    if spec.slice is not None:
-        return slice(*[int(p) if p.strip() else None for p in spec.slice.split(":")])
-    return None

@@ -20,9 +20,9 @@ import numpy as np
 import torch
 
 from ttr_core.errors import ConfigError
-from ttr_plugins.transforms.fused import fused_reward
+from ttr_plugins.transforms.fused import FLAG_ARRAY, FLAG_NONE, FLAG_TERMINATED, fused_reward
 
-_FLAG_MODES = {"info": 0, "terminated": 1, "none": 2}
+_FLAG_MODES = {"info": FLAG_ARRAY, "terminated": FLAG_TERMINATED, "none": FLAG_NONE}
 
 
 def fused_stepper(wrapper: Any) -> FusedStepper | None:
@@ -77,7 +77,7 @@ class FusedStepper:
 
     def _flag(self, which: int, extras: dict) -> tuple[int, np.ndarray]:
         mode, key = self._flags[which]
-        if mode != 0:
+        if mode != FLAG_ARRAY:
             return mode, self._no_flags
         value = extras.get(key)
         if value is None:

@@ -29,6 +29,7 @@ from pydantic import BaseModel
 from torchrl.envs import Transform
 
 from ttr_adapters.batch import TTRRewardFunction
+from ttr_adapters.extract import state_columns
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform
 
@@ -67,7 +68,7 @@ class TTRRewardTransform(Transform):
                 raise ConfigError(f"{which}.source={source!r} cannot be read from a TensorDict; use one of "
                                   f"{_FLAG_SOURCES}", field=f"{which}.source", value=source)
         self.obs_key, self.keep_original = obs_key, keep_original
-        self._columns = _columns(state)
+        self._columns = state_columns(state)
 
     def _state(self, observation: torch.Tensor) -> torch.Tensor:
         flat = observation.reshape(-1, observation.shape[-1])
@@ -116,12 +117,3 @@ class TTRRewardTransform(Transform):
         if self.keep_original and "reward" in reward_spec.keys():
             reward_spec["reward_original"] = reward_spec["reward"].clone()
         return reward_spec
-
-
-def _columns(spec: Any) -> Any:
-    """The state's columns of the observation: a slice, a list of indices, or None (all)."""
-    if spec.indices is not None:
-        return list(spec.indices)
-    if spec.slice is not None:
-        return slice(*[int(p) if p.strip() else None for p in spec.slice.split(":")])
-    return None

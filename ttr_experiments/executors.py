@@ -209,8 +209,8 @@ def _run_on_ray(config: ExperimentConfig, todo: list[RunSpec], out: Path, addres
              runtime_env={"env_vars": SINGLE_THREAD})
     bar.write(f"ray: {len(todo)} runs on {ray.cluster_resources().get('CPU', 0):.0f} CPUs; solving or loading "
               "each distinct TTR once on the driver", file=sys.stderr)
-    keys = {(spec.task, spec.reward): ttr_key(config, spec) for spec in todo}
-    ttrs = {key: ray.put(ttr) for key, ttr in shared_ttrs(config, todo).items()}
+    keys = {pair: ttr_key(config, *pair) for pair in dict.fromkeys((spec.task, spec.reward) for spec in todo)}
+    ttrs = {key: ray.put(ttr) for key, ttr in shared_ttrs(config, keys).items()}
     data = ray.put(portable_config(config))
     remote = ray.remote(num_cpus=1)(run_portable)
     pending = {remote.remote(data, spec, ttrs.get(keys[spec.task, spec.reward])): spec for spec in todo}

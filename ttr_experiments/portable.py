@@ -40,29 +40,29 @@ def portable_config(config: ExperimentConfig) -> dict:
     return data
 
 
-def ttr_key(config: ExperimentConfig, spec: RunSpec) -> str | None:
-    """The content hash of the run's TTR problem (its task and reward), or None where it cannot be pinned
+def ttr_key(config: ExperimentConfig, task_name: str, reward_name: str) -> str | None:
+    """The content hash of the TTR problem of a task and reward, or None where it cannot be pinned
     (one TTR per goal)."""
     from ttr_core.problem import TTRProblem
     from ttr_experiments.envs import reward_config
 
-    task, reward = config.tasks[spec.task], config.rewards[spec.reward]
+    task, reward = config.tasks[task_name], config.rewards[reward_name]
     problem_config = reward_config(task, reward, config.gamma)
     if problem_config.get("goal_conditioned", {}).get("mode") == "per_goal":
         return None
     return TTRProblem.from_config(problem_config).key
 
 
-def shared_ttrs(config: ExperimentConfig, specs: list[RunSpec]) -> dict[str, Any]:
-    """Each distinct TTR of ``specs``, solved or loaded once here: ``{content hash: artifact}``."""
+def shared_ttrs(config: ExperimentConfig, keys: dict[tuple[str, str], str | None]) -> dict[str, Any]:
+    """Each distinct TTR of the ``(task, reward)`` pairs of ``keys`` (their :func:`ttr_key`), solved or loaded
+    once here: ``{content hash: artifact}``."""
     from ttr_adapters.batch import TTRRewardFunction
     from ttr_experiments.envs import reward_config
 
     found: dict[str, Any] = {}
-    for task_name, reward_name in dict.fromkeys((spec.task, spec.reward) for spec in specs):
-        task, reward = config.tasks[task_name], config.rewards[reward_name]
-        key = ttr_key(config, RunSpec(task=task_name, reward=reward_name, algorithm="", seed=0, total_steps=1))
+    for (task_name, reward_name), key in keys.items():
         if key is not None and key not in found:
+            task, reward = config.tasks[task_name], config.rewards[reward_name]
             found[key] = TTRRewardFunction(reward_config(task, reward, config.gamma)).ttr
     return found
 
