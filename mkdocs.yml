@@ -65,6 +65,7 @@ nav:
       - The TTR artifact: ttr-artifact.md
       - Config reference: config.md
       - Command line: cli.md
+      - Fitting a model to an env: fit.md
       - Reward transforms: transforms.md
       - Registry and hooks: registry.md
       - Writing a plugin: writing-a-plugin.md

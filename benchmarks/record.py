@@ -81,10 +81,8 @@ def save(args: argparse.Namespace, name: str, figures: dict[str, Any], tables: d
         "figures": figures,
         "tables": tables,
     }
-    path = Path(args.output)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(data, indent=1, default=_plain) + "\n")
-    os.replace(tmp, path)
+    from ttr_core.files import atomic_write_text
+
+    path = atomic_write_text(args.output, json.dumps(data, indent=1, default=_plain) + "\n")
     print(f"stored in {path}")
     return path

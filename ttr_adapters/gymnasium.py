@@ -170,7 +170,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         return obs, shaped, terminated, truncated, info
 
 
-def _make_env(spec: Any, **overrides: Any) -> gym.Env:
+def make_env_from_spec(spec: Any, **overrides: Any) -> gym.Env:
+    """The env of a config's ``env`` section (a gymnasium id, ``module:Env-v0`` or ``module:Class``)."""
     env_id = spec.id
     kwargs = {**spec.kwargs, **overrides}
     module, _, name = env_id.partition(":")
@@ -202,7 +203,7 @@ def make(config: str | os.PathLike | dict | BaseModel, *, ttr: Any = None, trans
     cfg = load_env_config(config)
     if cfg.env is None:
         raise ConfigError("config has no 'env' section; add env: {id: ...} or use wrap(env, config)", field="env", value=None)
-    return TTRReward(_make_env(cfg.env, **env_kwargs), config, ttr=ttr, transform=transform)
+    return TTRReward(make_env_from_spec(cfg.env, **env_kwargs), config, ttr=ttr, transform=transform)
 
 
 def wrapper_spec(config: str | os.PathLike | dict | BaseModel) -> WrapperSpec:

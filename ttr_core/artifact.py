@@ -14,7 +14,6 @@ import json
 import math
 import os
 import stat
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Literal
@@ -23,6 +22,7 @@ import numpy as np
 
 from ttr_core.arrays import is_tensor as _is_tensor
 from ttr_core.errors import CacheError, ConfigError, StateShapeError
+from ttr_core.files import replacing
 from ttr_core.hashing import canonical_json
 
 OutsidePolicy = Literal["clamp", "cap", "nan", "raise"]
@@ -176,22 +176,11 @@ def has_marker(path: Path) -> bool:
 
 
 def atomic_savez(path: Path, arrays: dict[str, np.ndarray], metadata: dict) -> Path:
-    """Write an ``.npz`` opening with :data:`MARKER` through a temporary file in the same folder, then rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # a unique temporary name per call: threads and processes writing the same key never share one
-    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    tmp = Path(name)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            members = {MARKER: np.array(FORMAT_VERSION), "metadata": np.array(json.dumps(metadata, sort_keys=True)),
-                       "format_version": np.array(FORMAT_VERSION)}
-            np.savez(fh, **members, **arrays)  # the marker first: its header opens the file
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    """Write an ``.npz`` opening with :data:`MARKER`, whole or not at all (:func:`ttr_core.files.replacing`)."""
+    with replacing(path) as fh:
+        members = {MARKER: np.array(FORMAT_VERSION), "metadata": np.array(json.dumps(metadata, sort_keys=True)),
+                   "format_version": np.array(FORMAT_VERSION)}
+        np.savez(fh, **members, **arrays)  # the marker first: its header opens the file
     return path
 
 

@@ -24,11 +24,12 @@ page), and :func:`stale_blocks` lists those that differ, which the tests check f
 from __future__ import annotations
 
 import json
-import os
 import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+
+from ttr_core.files import atomic_write_text
 
 BEGIN = re.compile(r"^<!-- generated from (?P<source>\S+) -->\n", re.M)
 END = "<!-- end generated -->"
@@ -125,9 +126,7 @@ def refresh_page(page: Path, root: Path) -> bool:
     updated = "".join(new)
     if updated == text:
         return False
-    tmp = page.with_name(f".{page.name}.tmp")
-    tmp.write_text(updated)
-    os.replace(tmp, page)
+    atomic_write_text(page, updated)
     return True
 
 

@@ -14,12 +14,12 @@ interrupted experiment resumes where it stopped.
 from __future__ import annotations
 
 import csv
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ttr_core.files import replacing
 from ttr_experiments.config import RunSpec
 
 COLUMNS = ["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate", "mean_length",
@@ -53,9 +53,8 @@ class RunWriter:
     def finish(self, states: np.ndarray) -> None:
         """Save the visited states, close the CSV and mark the run done."""
         (self.out_dir / "states").mkdir(exist_ok=True)
-        tmp = self.out_dir / "states" / f".{self.spec.run_id}.tmp.npz"
-        np.savez_compressed(tmp, states=states)
-        os.replace(tmp, self.out_dir / "states" / f"{self.spec.run_id}.npz")
+        with replacing(self.out_dir / "states" / f"{self.spec.run_id}.npz") as handle:
+            np.savez_compressed(handle, states=states)
         self._file.close()
         (self.out_dir / "runs" / f"{self.spec.run_id}.done").write_text("done\n")
 
@@ -77,12 +76,10 @@ def merge(out_dir: Path) -> Path:
     for done in sorted((out_dir / "runs").glob("*.done")):
         with open(done.with_suffix(".csv"), newline="") as handle:
             rows.extend(csv.DictReader(handle))
-    tmp = out_dir / ".results.csv.tmp"
-    with open(tmp, "w", newline="") as handle:
+    with replacing(out_dir / "results.csv", "w") as handle:
         writer = csv.DictWriter(handle, fieldnames=COLUMNS)
         writer.writeheader()
         writer.writerows(rows)
-    os.replace(tmp, out_dir / "results.csv")
     return out_dir / "results.csv"
 
 

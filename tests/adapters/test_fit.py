@@ -1,0 +1,141 @@
+"""`ttr fit` on real envs: the gallery's MountainCar and Pendulum constants and the batched car's limits come
+back from random rollouts, started from wrong values; the fitted phi guides a greedy controller as well."""
+
+import numpy as np
+import pytest
+import yaml
+
+from ttr_adapters.fit import collect_transitions, model_snippet
+from ttr_core.cli import main
+from ttr_core.errors import ConfigError
+from ttr_core.model_fit import fit_model
+
+MOUNTAIN_CAR = "examples/gallery/mountain_car_ttr.yaml"
+PENDULUM = "examples/gallery/pendulum_ttr.yaml"
+
+
+def with_model_params(path, **params):
+    config = yaml.safe_load(open(path))
+    for key, value in params.items():
+        target = config["model"]["params"]
+        *parents, last = key.split(".")
+        for part in parents:
+            target = target[part]
+        target[last] = value
+    return config
+
+
+def fit(config, **kwargs):
+    data, used = collect_transitions(config, steps=kwargs.pop("steps", 3000), seed=0, dt=kwargs.pop("dt", None))
+    return fit_model(config["model"]["name"], config["model"]["params"], data, **kwargs), used
+
+
+def test_mountain_car_power_within_half_a_percent():
+    """From power 0.003 (twice the env's) to gymnasium's 0.0015; the force bounds +-1 from the steps."""
+    result, used = fit(with_model_params(MOUNTAIN_CAR, **{"constants.power": 0.003}), dt=1.0)
+    assert used["dt_from"] == "--dt" and result.controls == "action"
+    assert result.params["constants"]["power"] == pytest.approx(0.0015, rel=5e-3)
+    assert result.params["control_lower"][0] == pytest.approx(-1.0, rel=1e-2)
+    assert result.params["control_upper"][0] == pytest.approx(1.0, rel=1e-2)
+
+
+def test_pendulum_gravity_within_half_a_percent():
+    """From g = 5 to gymnasium's 10, with dt = 0.05 read from the env; the speed clip at 8 rad/s is
+    what the model lacks, so not every step is explained."""
+    result, used = fit(with_model_params(PENDULUM, **{"constants.g": 5.0}))
+    assert used["dt"] == 0.05 and used["dt_from"] == "PendulumEnv.dt"
+    assert result.params["constants"]["g"] == pytest.approx(10.0, rel=5e-3)
+    assert result.params["control_upper"][0] == pytest.approx(2.0, rel=1e-2)
+    assert 0.8 < result.explained_share < 1.0
+
+
+def car_config(max_speed=0.6, max_turn_rate=1.5):
+    return {
+        "env": {"id": "ttr_plugins.envs.batched_car:BatchedCarEnv", "kwargs": {"num_envs": 32}},
+        "state": {"source": "obs", "indices": [0, 1, 2]},
+        "goal_detection": {"source": "info", "key": "is_success"},
+        "collision_detection": {"source": "info", "key": "collision"},
+        "model": {"name": "diff_drive", "params": {"max_speed": max_speed, "max_turn_rate": max_turn_rate}},
+        "grid": {"lower": [-5, -5, "-pi"], "upper": [5, 5, "pi"], "shape": [61, 61, 36], "periodic": [2]},
+        "goal": {"type": "box", "lower": [3.7, 3.7, 0.45], "upper": [4.3, 4.3, 1.05]},
+    }
+
+
+def test_batched_car_speed_and_turn_rate_within_one_percent():
+    """The env lags its commands (first-order, 0.1 s), so the limits are read from what the car did
+    (inferred controls, held actions), not from the commands: 1.0 m/s, 1.0 rad/s, min speed 0."""
+    result, used = fit(car_config())
+    assert used["dt_from"] == "BatchedCarEnv.dt" and result.controls == "inferred"
+    assert result.params["max_speed"] == pytest.approx(1.0, rel=1e-2)
+    assert result.params["max_turn_rate"] == pytest.approx(1.0, rel=1e-2)
+    assert 0.0 <= result.params["min_speed"] < 0.02
+
+
+@pytest.fixture(scope="module")
+def mountain_car_phis():
+    """The hand-written config's TTR and the one fitted from power 0.003."""
+    from ttr_core.problem import TTRProblem
+
+    start = with_model_params(MOUNTAIN_CAR, **{"constants.power": 0.003})
+    result, _ = fit(start, dt=1.0)
+    fitted = {**start, **model_snippet(result, start)}
+    return {name: TTRProblem.from_config(cfg).solve() for name, cfg in
+            (("hand-written", yaml.safe_load(open(MOUNTAIN_CAR))), ("fitted", fitted))}
+
+
+def greedy_steps(phi, seed):
+    """Steps for one-step greedy descent of phi (the env's own update as the lookahead) to reach the goal."""
+    import gymnasium as gym
+
+    env = gym.make("MountainCarContinuous-v0")
+    env.reset(seed=seed)
+    for step in range(1, 400):
+        p, v = env.unwrapped.state
+        options = []
+        for u in (-1.0, 1.0):
+            v2 = np.clip(v + 0.0015 * u - 0.0025 * np.cos(3 * p), -0.07, 0.07)
+            options.append((float(phi(np.array([np.clip(p + v2, -1.2, 0.6), v2]))), u))
+        _, _, terminated, truncated, _ = env.step(np.array([min(options)[1]], dtype=np.float32))
+        if terminated:
+            return step
+        if truncated:
+            return None
+    return None
+
+
+def test_the_fitted_phi_guides_greedy_descent_as_well_as_the_hand_written_one(mountain_car_phis):
+    """Both reach the goal from every start, in the same number of steps (+-2)."""
+    for seed in range(4):
+        hand, fitted = (greedy_steps(mountain_car_phis[k], seed) for k in ("hand-written", "fitted"))
+        assert hand is not None and fitted is not None
+        assert abs(hand - fitted) <= 2, (seed, hand, fitted)
+
+
+def test_cli_prints_the_fit_and_writes_the_fitted_config(tmp_path, capsys):
+    source = tmp_path / "pendulum.yaml"
+    source.write_text(yaml.safe_dump(with_model_params(PENDULUM, **{"constants.g": 7.0})))
+    before = source.read_text()
+    out = tmp_path / "fitted.yaml"
+    assert main(["fit", str(source), "--steps", "2000", "--params", "constants.g", "--write", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "dt = 0.05 (PendulumEnv.dt)" in printed and "| constants.g | dynamics | 7 |" in printed
+    snippet = yaml.safe_load(printed.split("# the fitted model section, for the config:")[1].split("\nwrote ")[0])
+    assert snippet["model"]["params"]["constants"]["g"] == pytest.approx(10.0, rel=5e-3)
+    written = yaml.safe_load(out.read_text())
+    assert written["model"] == snippet["model"] and written["env"] == {"id": "Pendulum-v1"}
+    assert written["model"]["params"]["control_upper"] == [2.0]  # not fitted: --params named g alone
+    assert source.read_text() == before
+
+
+def test_without_a_dt_the_error_says_to_give_one(capsys):
+    with pytest.raises(ConfigError, match="give --dt"):
+        collect_transitions(MOUNTAIN_CAR, steps=100)
+    assert main(["fit", MOUNTAIN_CAR, "--steps", "100"]) == 2
+    assert "give --dt" in capsys.readouterr().err
+
+
+def test_a_config_without_env_is_refused():
+    config = yaml.safe_load(open(MOUNTAIN_CAR))
+    del config["env"]
+    with pytest.raises(ConfigError, match="no 'env' section"):
+        collect_transitions(config, steps=100, dt=1.0)
