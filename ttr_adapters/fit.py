@@ -54,6 +54,41 @@ class _HeldActions:
         return self.current.copy()
 
 
+class _TensorSteps:
+    """A tensor-stepped env (:class:`~ttr_adapters.rsl_rl_vecenv.TensorEnv`, as rsl-rl and skrl step it)
+    seen as a ``SAME_STEP`` vector env of numpy arrays, for the rollout. With ``state.key`` set the
+    observation is ``{key: obs}``, as :class:`~ttr_adapters.rsl_rl_vecenv.TensorEnvToRslRl` groups it."""
+
+    metadata = {"autoreset_mode": "SAME_STEP"}
+
+    def __init__(self, env: Any, key: str | None) -> None:
+        import torch
+
+        self.env, self.key, self.torch = env, key, torch
+        self.num_envs, self.single_action_space = env.num_envs, env.single_action_space
+        self.single_observation_space = getattr(env, "single_observation_space", None)
+        self.unwrapped = env
+
+    def _numpy(self, value: Any) -> Any:
+        if isinstance(value, self.torch.Tensor):
+            return value.detach().cpu().numpy()
+        if isinstance(value, dict):
+            return {k: self._numpy(v) for k, v in value.items()}
+        return value
+
+    def _obs(self, obs: Any) -> Any:
+        obs = self._numpy(obs)
+        return {self.key: obs} if self.key is not None and not isinstance(obs, dict) else obs
+
+    def reset(self, seed: int | None = None) -> tuple[Any, dict]:
+        return self._obs(self.env.reset_tensors(seed=seed)), {}
+
+    def step(self, actions: np.ndarray) -> tuple:
+        tensor = self.torch.as_tensor(actions, dtype=self.torch.float32, device=getattr(self.env, "device", "cpu"))
+        obs, reward, terminated, truncated, info = self.env.step_tensors(tensor)
+        return self._obs(obs), self._numpy(reward), self._numpy(terminated), self._numpy(truncated), self._numpy(info)
+
+
 def _env_dt(env: Any) -> tuple[float, str] | None:
     """The env's ``dt`` attribute (gymnasium's classic and MuJoCo envs have one), else that of an
     env the unwrapped env holds (gymnasium-robotics' mazes keep their MuJoCo env in an attribute)."""
@@ -80,12 +115,14 @@ def collect_transitions(config: Any, steps: int = 4000, seed: int = 0, hold: flo
         hold: mean number of steps an action is held.
         dt: the time one step takes in the model's time unit; None takes the transform's
             ``dt``, else the env's ``dt`` attribute.
-        env: an env (single or vector) to use instead of building the config's.
+        env: an env to use instead of building the config's: a gymnasium env, a vector env,
+            or a tensor-stepped env (``reset_tensors`` / ``step_tensors``, as for rsl-rl).
 
     Returns:
         The :class:`~ttr_core.model_fit.Transitions` (with the actions when the action space
         is a box of the model's control shape) and ``{"dt": ..., "dt_from": ..., "env": ...}``.
     """
+    import gymnasium as gym
     from gymnasium import spaces
     from gymnasium.vector import VectorEnv
 
@@ -98,10 +135,14 @@ def collect_transitions(config: Any, steps: int = 4000, seed: int = 0, hold: flo
         if cfg.env is None:
             raise ConfigError("ttr fit: the config has no 'env' section; add env: {id: ...}", field="env", value=None)
         env = make_env_from_spec(cfg.env)
+    if not isinstance(env, (gym.Env, VectorEnv)) and callable(getattr(env, "step_tensors", None)):
+        env = _TensorSteps(env, cfg.state.key)
     model = build_model(cfg.model.name, cfg.model.params)
-    vector = isinstance(env, VectorEnv)
+    vector = not isinstance(env, gym.Env)
     space = env.single_action_space if vector else env.action_space
-    check_observation_indices(cfg.state, env.single_observation_space if vector else env.observation_space)
+    observation_space = env.single_observation_space if vector else env.observation_space
+    if observation_space is not None and not isinstance(env, _TensorSteps):
+        check_observation_indices(cfg.state, observation_space)
     extract = StateExtractor(cfg.state, model.state_dim)
     dt_from = "--dt"
     if dt is None:

@@ -139,3 +139,65 @@ def test_a_config_without_env_is_refused():
     del config["env"]
     with pytest.raises(ConfigError, match="no 'env' section"):
         collect_transitions(config, steps=100, dt=1.0)
+
+
+class PointMassTensorEnv:
+    """An outside tensor env, written from docs/rsl-rl.md alone: a 2-D point mass, a = 2.5 * action,
+    |action| <= 1 per axis, dt 0.05 s, SAME_STEP autoreset after 100 steps or leaving the 4 m square."""
+
+    def __init__(self, num_envs=16, accel=2.5):
+        import gymnasium as gym
+        import torch
+
+        self.num_envs, self.accel, self.dt, self.max_episode_steps, self.device = num_envs, accel, 0.05, 100, "cpu"
+        self.single_action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        self.state = torch.zeros(num_envs, 4)
+        self.episode_length = torch.zeros(num_envs, dtype=torch.long)
+        self.generator = torch.Generator().manual_seed(0)
+
+    def _reset(self, which):
+        import torch
+
+        self.state[which] = torch.cat([torch.rand(int(which.sum()), 2, generator=self.generator) * 2 - 1,
+                                       torch.zeros(int(which.sum()), 2)], 1)
+        self.episode_length[which] = 0
+
+    def reset_tensors(self, seed=None):
+        import torch
+
+        if seed is not None:
+            self.generator.manual_seed(seed)
+        self._reset(torch.ones(self.num_envs, dtype=torch.bool))
+        return self.state.clone()
+
+    def step_tensors(self, actions):
+        import torch
+
+        a = self.accel * actions.clamp(-1, 1)
+        self.state[:, 2:] += self.dt * a          # semi-implicit Euler
+        self.state[:, :2] += self.dt * self.state[:, 2:]
+        self.episode_length += 1
+        terminated = (self.state[:, :2].abs() > 2).any(1)
+        truncated = (self.episode_length >= self.max_episode_steps) & ~terminated
+        final = self.state.clone()
+        self._reset(terminated | truncated)
+        return self.state.clone(), torch.zeros(self.num_envs), terminated, truncated, {"final_obs": final}
+
+
+def test_a_tensor_env_for_rsl_rl_gets_its_acceleration_fitted():
+    """The review's outside task without a hand-measured parameter: a CasADi point mass with a wrong
+    accel 1.0 fitted on a tensor env (numpy actions become tensors, the observation group as state.key)."""
+    config = {
+        "state": {"source": "obs", "key": "policy", "indices": [0, 1, 2, 3]},
+        "model": {"name": "casadi", "params": {
+            "states": ["x", "y", "vx", "vy"], "controls": ["ax", "ay"],
+            "f": ["vx", "vy", "accel*ax", "accel*ay"], "constants": {"accel": 1.0},
+            "control_lower": [-1, -1], "control_upper": [1, 1]}},
+        "grid": {"lower": [-2, -2, -3, -3], "upper": [2, 2, 3, 3], "shape": [11, 11, 11, 11]},
+        "goal": {"type": "ball", "center": [0, 0], "radius": 0.3, "dims": [0, 1]},
+    }
+    data, used = collect_transitions(config, steps=3000, env=PointMassTensorEnv())
+    assert used["dt"] == 0.05 and used["dt_from"] == "PointMassTensorEnv.dt"
+    result = fit_model("casadi", config["model"]["params"], data, names=["constants.accel"])
+    assert result.controls == "action"
+    assert result.params["constants"]["accel"] == pytest.approx(2.5, rel=1e-3)
