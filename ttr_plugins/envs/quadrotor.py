@@ -38,7 +38,11 @@ OBSTACLES = (
 BLOCKING_SLAB = BoxObstacle((4.3, 0.0, 7.0), (1.7, 0.5, 0.2))
 """x in [2.6, 6.0], z in [6.8, 7.2]: closes the straight line from the start area to S_g, leaving
 a 2.6 m gap on the left, above the first box."""
-LAYOUTS = {"paper": OBSTACLES, "blocked": OBSTACLES + (BLOCKING_SLAB,)}
+PASSABLE_SLAB = BoxObstacle((3.2, 0.0, 7.0), (1.2, 0.5, 0.2))
+"""x in [2.0, 4.4], z in [6.8, 7.2]: closes the straight line from the start area to S_g as
+``BLOCKING_SLAB`` does, but leaves a 1.6 m gap on the right (the 1 m wide body fits level),
+with 1.8 m between the second box's top and the slab to move over to it."""
+LAYOUTS = {"paper": OBSTACLES, "blocked": OBSTACLES + (BLOCKING_SLAB,), "slab": OBSTACLES + (PASSABLE_SLAB,)}
 GOAL_LOWER, GOAL_UPPER = (3.5, 8.5, 0.45), (4.5, 9.5, 1.05)  # on (x, z, psi)
 START_LOWER, START_UPPER = (2.5, 2.5), (3.5, 3.5)
 
@@ -52,8 +56,10 @@ class TTRPlanarQuadEnv(ArenaTask):
         dt: control period (s).
         substeps: physics steps per control step.
         lidar_range: maximum lidar range (m).
-        layout: ``"paper"`` (the paper's two boxes) or ``"blocked"`` (plus a slab across the
-            straight line to the goal, which the decomposed TTR cannot see either).
+        layout: ``"paper"`` (the paper's two boxes), ``"blocked"`` (plus a slab across the
+            straight line to the goal whose only ways round are narrower than the body) or
+            ``"slab"`` (a slab across the straight line with a 1.6 m gap on the right, which
+            the body fits through level). The decomposed TTR sees none of them.
 
     Attributes:
         goal_lower, goal_upper: the goal region on ``(x, z, psi)``.

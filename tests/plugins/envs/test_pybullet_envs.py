@@ -101,9 +101,9 @@ def test_car_goal_region_terminates_with_success(car):
     assert terminated and info["is_success"] and reward == 1000.0
 
 
-@pytest.mark.parametrize(("layout", "collides"), [("paper", False), ("blocked", True)])
+@pytest.mark.parametrize(("layout", "collides"), [("paper", False), ("blocked", True), ("slab", True)])
 def test_quad_blocked_layout_closes_the_straight_line(layout, collides):
-    """Hovering at (4, 7), on the straight line from the start to S_g, collides only with the blocking slab."""
+    """Hovering at (4, 7), on the straight line from the start to S_g, collides only with a slab."""
     env = gym.make(IDS[1], layout=layout)
     env.reset(seed=0)
     base = env.unwrapped
