@@ -17,7 +17,6 @@ Example:
 
 from __future__ import annotations
 
-import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -171,9 +170,30 @@ class Box(Set):
         centre, half = self._centre_half(grid.periods if grid is not None else None)
         return np.abs(_wrapped_difference(states, centre, self.dims, grid)) - half
 
+    def _terms(self, periods: tuple | None) -> tuple:
+        """``(dim, centre, half, period)`` per constrained dimension, in Python floats."""
+        centre, half = self._centre_half(periods)
+        return tuple((d, float(centre[j]), float(half[j]), periods[d] if periods is not None else None)
+                     for j, d in enumerate(self.dims))
+
+    @staticmethod
+    def _inside(values: Any, terms: tuple) -> Any:
+        """The one membership formula, ``|s_d - centre| <= half`` on every constrained dimension (the
+        periodic difference wrapped): on one state's Python floats a bool, on a batch's columns
+        ``(N,)`` arrays a boolean array, the same arithmetic either way."""
+        inside: Any = True
+        for d, centre, half, period in terms:
+            diff = values[d] - centre
+            if period is not None:
+                diff = (diff + period / 2) % period - period / 2
+            inside = inside & (abs(diff) - half <= 0.0)
+        return inside
+
     def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
-        """Membership of states ``(N, n)``, shape ``(N,)``: ``signed_distance <= 0`` without the distance."""
-        return (self._excess(states, grid) <= 0.0).all(axis=1)
+        """Membership of states ``(N, n)``, shape ``(N,)``: :meth:`_inside` on the columns."""
+        states = self._states(states, self.dims)
+        inside = self._inside(states.T, self._terms(grid.periods if grid is not None else None))
+        return np.broadcast_to(inside, (len(states),)).copy() if np.ndim(inside) == 0 else inside
 
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
         return _cached_membership(self, grid, self._member)(state)
@@ -182,19 +202,10 @@ class Box(Set):
         return _cached_membership(self, grid, self._member)
 
     def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
-        centre, half = self._centre_half(periods)
-        terms = tuple((d, float(centre[j]), float(half[j]), periods[d] if periods is not None else None)
-                      for j, d in enumerate(self.dims))
+        terms, inside = self._terms(periods), self._inside
 
-        def member(state: np.ndarray) -> bool:  # _excess <= 0 on every dimension, in Python floats
-            values = state.tolist() if type(state) is np.ndarray else _floats(state)  # inline: one call less per step
-            for d, centre, half, period in terms:
-                diff = values[d] - centre
-                if period is not None:
-                    diff = (diff + period / 2) % period - period / 2
-                if not abs(diff) - half <= 0.0:
-                    return False
-            return True
+        def member(state: np.ndarray) -> bool:  # _inside on one state's Python floats
+            return bool(inside(state.tolist() if type(state) is np.ndarray else _floats(state), terms))
 
         return member
 
@@ -254,6 +265,28 @@ class Ball(Set):
         diff = _wrapped_difference(states, centre, self.dims, grid)
         return np.sqrt(np.einsum("ij,ij->i", diff, diff)) - self.radius
 
+    def _terms(self, periods: tuple | None) -> tuple:
+        """``(dim, centre, period)`` per measured dimension."""
+        return tuple((d, self.center[j], periods[d] if periods is not None else None) for j, d in enumerate(self.dims))
+
+    @staticmethod
+    def _inside(values: Any, terms: tuple, radius: float) -> Any:
+        """The one membership formula, ``sqrt(sum_d (s_d - c_d)^2) - radius <= 0`` (periodic differences
+        wrapped): a bool on one state's floats, a boolean array on a batch's columns."""
+        total: Any = 0.0
+        for d, centre, period in terms:
+            diff = values[d] - centre
+            if period is not None:
+                diff = (diff + period / 2) % period - period / 2
+            total = total + diff * diff
+        return total**0.5 - radius <= 0.0
+
+    def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        """Membership of states ``(N, n)``, shape ``(N,)``: :meth:`_inside` on the columns."""
+        states = self._states(states, self.dims)
+        inside = self._inside(states.T, self._terms(grid.periods if grid is not None else None), self.radius)
+        return np.broadcast_to(inside, (len(states),)).copy() if np.ndim(inside) == 0 else inside
+
     def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
         return _cached_membership(self, grid, self._member)(state)
 
@@ -261,18 +294,10 @@ class Ball(Set):
         return _cached_membership(self, grid, self._member)
 
     def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
-        terms = tuple((d, self.center[j], periods[d] if periods is not None else None) for j, d in enumerate(self.dims))
-        radius = self.radius
+        terms, radius, inside = self._terms(periods), self.radius, self._inside
 
-        def member(state: np.ndarray) -> bool:  # signed_distance <= 0, in Python floats
-            values = state.tolist() if type(state) is np.ndarray else _floats(state)  # inline: one call less per step
-            total = 0.0
-            for d, centre, period in terms:
-                diff = values[d] - centre
-                if period is not None:
-                    diff = (diff + period / 2) % period - period / 2
-                total += diff * diff
-            return math.sqrt(total) - radius <= 0.0
+        def member(state: np.ndarray) -> bool:  # _inside on one state's Python floats
+            return bool(inside(state.tolist() if type(state) is np.ndarray else _floats(state), terms, radius))
 
         return member
 
