@@ -7,6 +7,8 @@
 # cannot see the slab; this one has the arena's walls, the ground, the paper's boxes and
 # the slab, grown by 0.35 m for the body. phi ignores the pitch, so it
 # is optimistic where the quadrotor must first turn. The goal is S_g on (x, z), any speed.
+# The velocity axes reach +-8 m/s (examples/quad_slab_pointmass_narrow_ttr.yaml stopped at 4,
+# below the speeds the quadrotor reaches, and the clamped phi rewarded climbing into the slab).
 env:
   id: ttr_plugins.envs:TTRPlanarQuad-v0
   kwargs: {layout: slab}
@@ -29,9 +31,9 @@ model:
     control_lower: [-5.0, 0.0]
     control_upper: [5.0, 19.62]
 grid:
-  lower: [0.0, -4.0, 0.0, -4.0]
-  upper: [6.0, 4.0, 11.0, 4.0]
-  shape: [31, 17, 51, 17]
+  lower: [0.0, -8.0, 0.0, -8.0]     # speeds to 8 m/s: the quadrotor climbs faster than 4
+  upper: [6.0, 8.0, 11.0, 8.0]
+  shape: [31, 33, 51, 33]
 goal:
   type: box
   lower: [3.5, 8.5]

@@ -4,7 +4,10 @@
 # level (the `blocked` layout's ways round are narrower than the body: docs/results.md,
 # finding 9). The TTR is the 4-D point mass (x, v_x, z, v_z) of
 # examples/quad_slab_pointmass_ttr.yaml, which has the slab; the decomposed quadrotor TTR
-# cannot have it.
+# cannot have it. `quad_slab_narrow` is the first try, kept for the record: its TTR grid's
+# velocities stopped at 4 m/s, below what the quadrotor reaches, and the recipe learned to
+# climb into the slab (docs/results.md); only the recipe reads phi, so the other rewards
+# run on `quad_slab` alone.
 #
 # Rewards, fixed before any run on this layout: the recipe (TTR progress, at most
 # dt (1 + margin) of TTR per step, the env's +1000 / -400), the distance shaping in the same
@@ -21,6 +24,8 @@ eval_episodes: 20
 tasks:
   quad_slab: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
               ttr_config: examples/quad_slab_pointmass_ttr.yaml, n_envs: 8, stratum: blocked}
+  quad_slab_narrow: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
+                     ttr_config: examples/quad_slab_pointmass_narrow_ttr.yaml, n_envs: 8, stratum: blocked}
 rewards:
   recipe: {transform: progress, params: {dt: 0.05, margin: 0.5}, scale_to_goal: true}
   distance_progress: {transform: distance_progress, params: {target: [4.0, 9.0], dims: [0, 2], weights: [1, 1]},
@@ -30,5 +35,6 @@ algorithms:
   PPO: {kwargs: {n_steps: 64, batch_size: 256}}
 seeds: [0, 1, 2]
 grid:
-  - {rewards: [recipe, distance_progress, sparse], seeds: [0]}
-  - {rewards: [recipe, distance_progress, sparse], seeds: [1, 2]}
+  - {tasks: [quad_slab_narrow], rewards: [recipe], seeds: [0]}
+  - {tasks: [quad_slab], rewards: [recipe, distance_progress, sparse], seeds: [0]}
+  - {tasks: [quad_slab], rewards: [recipe, distance_progress, sparse], seeds: [1, 2]}
