@@ -37,6 +37,10 @@ _LAZY = {
     "TensorEnvToRslRl": "ttr_adapters.rsl_rl_vecenv",
     "TTRRewardParallel": "ttr_adapters.pettingzoo",
     "ttr_aec": "ttr_adapters.pettingzoo",
+    "TTRRewardTransform": "ttr_adapters.torchrl",
+    "SkrlTTREnv": "ttr_adapters.skrl",
+    "collect_transitions": "ttr_adapters.fit",
+    "OutsideGridWarning": "ttr_adapters.grid_watch",
 }
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _LAZY)

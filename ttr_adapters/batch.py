@@ -24,6 +24,7 @@ from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, load_env_config
 from ttr_adapters.goals import PerGoalRegion, PerGoalTTR, check_goal_frame
+from ttr_adapters.grid_watch import GridWatch
 from ttr_adapters.nan_policy import NaNPolicy
 from ttr_core.arrays import is_tensor, namespace
 from ttr_core.cache import TTRCache
@@ -145,6 +146,7 @@ class TTRRewardFunction:
         self.gamma = self.config.gamma
         state = self.config.state
         self.nan_policy = NaNPolicy(state.nan, f"state (source {state.source!r})", getattr(ttr, "cap", 0.0))
+        self.grid_watch = GridWatch(self.problem.grid, self.problem.model.state_names)
 
     def in_set(self, which: str, states: Any) -> Any:
         """Membership of ``states`` ``(N, n)`` in the config's ``"goal"`` or ``"obstacles"`` set, bool ``(N,)``.
@@ -189,6 +191,7 @@ class TTRRewardFunction:
         """
         xp = namespace(states)
         phi, outside = self.ttr.evaluate(states)
+        self.grid_watch.check(states, outside)
         states, phi, nan_counts = self.nan_policy.batch(states, phi, prev_states, prev_ttr, valid_prev)
         collided = self.in_set("obstacles", states) if collided is None else xp.asarray(collided, xp.bool)
         if reached_goal is None:

@@ -142,6 +142,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         obs, reward, terminated, truncated, info = env.step(action)
         state = self._read_state(env, obs, info)
         phi, outside = self._phi(state)
+        if outside:
+            self.reward_fn.grid_watch.check_one(state, outside)
         if phi != phi:  # no value (ttr_adapters.nan_policy): raise, or read as the previous state
             state, phi = self.reward_fn.nan_policy.one(state, phi, self._prev_state, self._prev_ttr)
         collided = self._collided is not None and self._collided(env, obs, info, state, terminated)

@@ -97,6 +97,7 @@ class FusedStepper:
         goal_mode, goal = self._flag(0, extras)
         collision_mode, collided = self._flag(1, extras)
         self.fused.lookup(states, self._phi_obs, self._outside_obs)
+        wrapper.reward_fn.grid_watch.check(states, self._outside_obs)
         sums = wrapper._sums
         if sums is None or wrapper._sum_names != self.sum_names or sums.shape[1] != n:
             sums = wrapper._sums = torch.zeros((len(self.sum_names), n))

@@ -6,8 +6,8 @@ import pytest
 from ttr_core.errors import ConfigError
 from ttr_core.model_fit import fit_model, inferred_controls
 from ttr_core.model_params import classify
-from ttr_core.transitions import Transitions, robust_sigma
 from ttr_core.problem import build_model
+from ttr_core.transitions import Transitions, robust_sigma
 
 
 def car_steps(speed, turn, n=2000, seed=0, dt=0.1):

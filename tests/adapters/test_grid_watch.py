@@ -1,0 +1,50 @@
+"""A state beyond the TTR grid gets one OutsideGridWarning per wrapper, naming the dimension and the range."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+
+import ttr_plugins.envs  # noqa: F401 (registers TTRPoint-v0)
+from ttr_adapters.batch import TTRRewardFunction
+from ttr_adapters.grid_watch import OutsideGridWarning
+from ttr_adapters.gymnasium import TTRReward
+
+POINT = "examples/point_ttr.yaml"
+
+
+def small_grid_config():
+    """The point env's config with a grid that stops at y = 0.2: the env's start area lies partly beyond it."""
+    config = yaml.safe_load(open(POINT))
+    config["grid"] = {"lower": [-1, -1], "upper": [1, 0.2], "shape": [41, 25]}
+    config["goal"] = {"type": "ball", "center": [0.6, 0.0], "radius": 0.15}
+    return config
+
+
+def test_the_batched_path_warns_once_naming_dimension_value_and_range():
+    reward = TTRRewardFunction(small_grid_config())
+    inside = np.array([[0.0, 0.0], [0.1, -0.5]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutsideGridWarning)
+        reward(inside, env_reward=np.zeros(2), terminated=np.zeros(2, bool))  # no warning inside
+    with pytest.warns(OutsideGridWarning, match=r"1 of 2 state\(s\) .*x1 \(dimension 1\) = 0.7, outside the grid's \[-1, 0.2\]"):
+        reward(np.array([[0.0, 0.0], [0.3, 0.7]]), env_reward=np.zeros(2), terminated=np.zeros(2, bool))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutsideGridWarning)
+        reward(np.array([[0.0, 0.9]]), env_reward=np.zeros(1), terminated=np.zeros(1, bool))  # once only
+
+
+def test_the_single_env_wrapper_warns_once_when_the_robot_leaves_the_grid():
+    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), small_grid_config())
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env.reset(seed=0)
+        for _ in range(40):  # straight up, out of the grid at y = 0.2
+            _, _, terminated, truncated, _ = env.step(np.array([0.0, 1.0], dtype=np.float32))
+            if terminated or truncated:
+                env.reset()
+    outside = [w for w in caught if issubclass(w.category, OutsideGridWarning)]
+    assert len(outside) == 1 and "x1 (dimension 1)" in str(outside[0].message)
+    assert "widen grid.lower / grid.upper" in str(outside[0].message)
