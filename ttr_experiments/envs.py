@@ -55,15 +55,21 @@ def _one_env(task: TaskSpec) -> Any:
     return gym.make(task.env, **task.kwargs).unwrapped
 
 
+def task_attribute(task: TaskSpec, name: str, default: Any = None) -> Any:
+    """The attribute ``name`` of one unwrapped instance of the task's env (``stratum``,
+    ``start_area``), else ``default``: the env says what it is, no one guesses from its name."""
+    env = _one_env(task)
+    try:
+        return getattr(env, name, default)
+    finally:
+        env.close()
+
+
 def task_stratum(task: TaskSpec) -> str:
     """The task's stratum: its ``stratum`` field, else the env's ``stratum`` attribute, else ``""``."""
     if task.stratum is not None:
         return task.stratum
-    env = _one_env(task)
-    try:
-        return str(getattr(env, "stratum", ""))
-    finally:
-        env.close()
+    return str(task_attribute(task, "stratum", ""))
 
 
 def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:

@@ -174,14 +174,11 @@ def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:
     ttr, _ = problem.solve_cached()
     px, py, angle, _ = _plot_dims(spec.ttr_config)
     regions = []
-    if spec.env == "batched_car" or "Car" in spec.env:
-        from ttr_plugins.envs.car_layout import START_LOWER, START_UPPER
+    from ttr_experiments.envs import task_attribute
 
-        regions.append((list(START_LOWER), list(START_UPPER), "start"))
-    elif "Quad" in spec.env:
-        from ttr_plugins.envs.quadrotor import START_LOWER, START_UPPER
-
-        regions.append((list(START_LOWER), list(START_UPPER), "start"))
+    start = task_attribute(spec, "start_area")  # ((lower), (upper)) in the plotted plane, where the env has one
+    if start is not None:
+        regions.append((list(start[0]), list(start[1]), "start"))
     goal = problem.goal.to_dict()
     if goal.get("type") == "box":
         dims = list(goal.get("dims") or range(problem.grid.ndim))

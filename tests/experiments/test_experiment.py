@@ -343,3 +343,20 @@ def test_a_tuning_task_in_the_evaluation_grid_is_refused():
     config["grid"], config["tuning"] = None, {"tasks": ["nope"]}
     with pytest.raises(ConfigError, match="tuning.tasks names 'nope'"):
         load_experiment(config)
+
+
+def test_the_ttr_figure_marks_the_start_area_the_env_states(tmp_path):
+    """Fig. 1's start region comes from the env's start_area attribute, not from its name: a task whose env id
+    names neither a car nor a quadrotor still gets it, and an env without one gets none."""
+    import gymnasium as gym
+
+    from ttr_experiments.config import TaskSpec
+    from ttr_experiments.envs import task_attribute
+    from ttr_plugins.envs.quadrotor import START_LOWER, START_UPPER
+
+    if "HoverSomewhere-v0" not in gym.registry:
+        gym.register(id="HoverSomewhere-v0", entry_point="ttr_plugins.envs.quadrotor:TTRPlanarQuadEnv")
+    quad = TaskSpec(env="HoverSomewhere-v0", ttr_config="examples/quad_ttr.yaml")
+    assert task_attribute(quad, "start_area") == (tuple(START_LOWER), tuple(START_UPPER))
+    point = TaskSpec(env="ttr_plugins.envs:TTRPoint-v0", ttr_config="examples/point_ttr.yaml")
+    assert task_attribute(point, "start_area") is None

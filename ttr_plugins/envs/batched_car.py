@@ -89,6 +89,8 @@ class BatchedCarEnv(VectorEnv):
     """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
+    start_area = (tuple(START_LOWER[:2]), tuple(START_UPPER[:2]))
+    """Where episodes start: ``(lower, upper)`` of the positions ((x, y) for the cars, (x, z) for the quadrotor)."""
 
     def __init__(
         self,

@@ -63,6 +63,8 @@ class TTRCarEnv(ArenaTask):
 
     camera = dict(eye=(0, 0, 30), target=(0, 0, 0), up=(0, 1, 0), extent=11.0)
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    start_area = (tuple(START_LOWER[:2]), tuple(START_UPPER[:2]))
+    """Where episodes start: ``(lower, upper)`` of the positions ((x, y) for the cars, (x, z) for the quadrotor)."""
 
     def __init__(
         self,

@@ -68,6 +68,8 @@ class TTRPlanarQuadEnv(ArenaTask):
 
     camera = dict(eye=(3.0, -30.0, 5.5), target=(3.0, 0.0, 5.5), up=(0, 0, 1), extent=12.0)
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+    start_area = (tuple(START_LOWER[:2]), tuple(START_UPPER[:2]))
+    """Where episodes start: ``(lower, upper)`` of the positions ((x, y) for the cars, (x, z) for the quadrotor)."""
 
     def __init__(
         self,
