@@ -26,6 +26,7 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from tests.references import mountain_car_greedy_steps, with_model_params  # noqa: E402
 from ttr_adapters.fit import collect_transitions, model_snippet  # noqa: E402
 from ttr_core.model_fit import fit_model  # noqa: E402
 from ttr_core.problem import TTRProblem  # noqa: E402
@@ -48,17 +49,6 @@ def car_config(**params: float) -> dict:
     return config
 
 
-def with_params(config: dict, **params: float) -> dict:
-    config = yaml.safe_load(yaml.safe_dump(config))
-    for key, value in params.items():
-        *parents, last = key.split(".")
-        target = config["model"]["params"]
-        for part in parents:
-            target = target[part]
-        target[last] = value
-    return config
-
-
 CASES = [  # env, config file or dict, the wrong start, the true values, --dt
     ("MountainCarContinuous-v0", "examples/gallery/mountain_car_ttr.yaml", {"constants.power": 0.003},
      {"constants.power": 0.0015, "control_lower[0]": -1.0, "control_upper[0]": 1.0}, 1.0),
@@ -70,23 +60,9 @@ CASES = [  # env, config file or dict, the wrong start, the true values, --dt
 
 
 def mountain_car_greedy(phi, seeds: range) -> tuple[float, float]:
-    import gymnasium as gym
-
-    env, reached, steps = gym.make("MountainCarContinuous-v0"), 0, []
-    for seed in seeds:
-        env.reset(seed=seed)
-        for step in range(1, 1000):
-            p, v = env.unwrapped.state
-            options = []
-            for u in (-1.0, 1.0):
-                v2 = np.clip(v + 0.0015 * u - 0.0025 * np.cos(3 * p), -0.07, 0.07)
-                options.append((float(phi(np.array([np.clip(p + v2, -1.2, 0.6), v2]))), u))
-            _, _, terminated, truncated, _ = env.step(np.array([min(options)[1]], dtype=np.float32))
-            if terminated or truncated:
-                reached += bool(terminated)
-                steps += [step] if terminated else []
-                break
-    return reached / len(seeds), float(np.mean(steps)) if steps else float("nan")
+    steps = [mountain_car_greedy_steps(phi, seed) for seed in seeds]
+    reached = [s for s in steps if s is not None]
+    return len(reached) / len(seeds), float(np.mean(reached)) if reached else float("nan")
 
 
 def car_greedy(phi, params: dict, cars: int = 64) -> tuple[float, float]:
@@ -122,7 +98,7 @@ def main() -> None:
     param_rows, greedy_rows, figures = [], [], {}
     for env_name, source, start, truth, dt in CASES:
         base = yaml.safe_load(open(source)) if source else car_config(max_speed=1.0, max_turn_rate=1.0)
-        wrong = with_params(base, **start)
+        wrong = with_model_params(base, **start)
         began = time.perf_counter()
         data, used = collect_transitions(wrong, steps=4000, seed=0, dt=dt)
         fit = fit_model(wrong["model"]["name"], wrong["model"]["params"], data)

@@ -109,3 +109,39 @@ def double_integrator_band_fraction(values: np.ndarray, states: np.ndarray, radi
     mask = (np.linalg.norm(states, axis=1) > 0.3) & (np.abs(states[:, 1]) < 0.6) & (np.abs(states[:, 0]) < 0.6)
     got = values[mask]
     return float(((got >= exact[mask] - slack - band) & (got <= exact[mask] + band)).mean())
+
+
+def mountain_car_greedy_steps(phi, seed: int, max_steps: int = 999) -> int | None:
+    """Steps for one-step greedy descent of ``phi`` on gymnasium's MountainCarContinuous-v0 to reach the
+    flag, the env's own update (v += 0.0015 u - 0.0025 cos 3p, clipped) as the lookahead; None if the
+    episode ends first. The reference controller of tests/adapters/test_fit.py and benchmarks/fit_gallery.py."""
+    import gymnasium as gym
+
+    env = gym.make("MountainCarContinuous-v0")
+    env.reset(seed=seed)
+    for step in range(1, max_steps + 1):
+        p, v = env.unwrapped.state
+        options = []
+        for u in (-1.0, 1.0):
+            v2 = np.clip(v + 0.0015 * u - 0.0025 * np.cos(3 * p), -0.07, 0.07)
+            options.append((float(phi(np.array([np.clip(p + v2, -1.2, 0.6), v2]))), u))
+        _, _, terminated, truncated, _ = env.step(np.array([min(options)[1]], dtype=np.float32))
+        if terminated:
+            return step
+        if truncated:
+            return None
+    return None
+
+
+def with_model_params(config: dict, **params: float) -> dict:
+    """A copy of an env config with ``model.params`` entries replaced, by dotted path (``constants.power=0.003``)."""
+    import copy
+
+    config = copy.deepcopy(config)
+    for key, value in params.items():
+        *parents, last = key.split(".")
+        target = config["model"]["params"]
+        for part in parents:
+            target = target[part]
+        target[last] = value
+    return config

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import yaml
 
+from tests import references
 from ttr_adapters.fit import collect_transitions, model_snippet
 from ttr_core.cli import main
 from ttr_core.errors import ConfigError
@@ -15,14 +16,7 @@ PENDULUM = "examples/gallery/pendulum_ttr.yaml"
 
 
 def with_model_params(path, **params):
-    config = yaml.safe_load(open(path))
-    for key, value in params.items():
-        target = config["model"]["params"]
-        *parents, last = key.split(".")
-        for part in parents:
-            target = target[part]
-        target[last] = value
-    return config
+    return references.with_model_params(yaml.safe_load(open(path)), **params)
 
 
 def fit(config, **kwargs):
@@ -83,30 +77,10 @@ def mountain_car_phis():
             (("hand-written", yaml.safe_load(open(MOUNTAIN_CAR))), ("fitted", fitted))}
 
 
-def greedy_steps(phi, seed):
-    """Steps for one-step greedy descent of phi (the env's own update as the lookahead) to reach the goal."""
-    import gymnasium as gym
-
-    env = gym.make("MountainCarContinuous-v0")
-    env.reset(seed=seed)
-    for step in range(1, 400):
-        p, v = env.unwrapped.state
-        options = []
-        for u in (-1.0, 1.0):
-            v2 = np.clip(v + 0.0015 * u - 0.0025 * np.cos(3 * p), -0.07, 0.07)
-            options.append((float(phi(np.array([np.clip(p + v2, -1.2, 0.6), v2]))), u))
-        _, _, terminated, truncated, _ = env.step(np.array([min(options)[1]], dtype=np.float32))
-        if terminated:
-            return step
-        if truncated:
-            return None
-    return None
-
-
 def test_the_fitted_phi_guides_greedy_descent_as_well_as_the_hand_written_one(mountain_car_phis):
     """Both reach the goal from every start, in the same number of steps (+-2)."""
     for seed in range(4):
-        hand, fitted = (greedy_steps(mountain_car_phis[k], seed) for k in ("hand-written", "fitted"))
+        hand, fitted = (references.mountain_car_greedy_steps(mountain_car_phis[k], seed, 399) for k in ("hand-written", "fitted"))
         assert hand is not None and fitted is not None
         assert abs(hand - fitted) <= 2, (seed, hand, fitted)
 

@@ -13,8 +13,44 @@ from ttr_core.grid import Grid
 from ttr_core.sets.base import Set, _cached_membership, _floats, _wrapped_difference
 
 
+class _FormulaSet(Set):
+    """A set whose membership is one formula, ``_inside(values, terms)``, written once with Python
+    operators so that it runs on one state's floats (the single-env path, a bool) and on a
+    batch's columns ``(N,)`` (a boolean array) alike; ``_terms(periods)`` precomputes its
+    constants for a grid's periods."""
+
+    dims: tuple[int, ...]
+
+    def _terms(self, periods: tuple | None) -> tuple:
+        raise NotImplementedError
+
+    @staticmethod
+    def _inside(values: Any, terms: tuple) -> Any:
+        raise NotImplementedError
+
+    def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
+        """Membership of states ``(N, n)``, shape ``(N,)``: :meth:`_inside` on the columns."""
+        states = self._states(states, self.dims)
+        inside = self._inside(states.T, self._terms(grid.periods if grid is not None else None))
+        return np.broadcast_to(inside, (len(states),)).copy() if np.ndim(inside) == 0 else inside
+
+    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
+        return _cached_membership(self, grid, self._member)(state)
+
+    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
+        return _cached_membership(self, grid, self._member)
+
+    def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
+        terms, inside = self._terms(periods), self._inside
+
+        def member(state: np.ndarray) -> bool:  # _inside on one state's Python floats
+            return bool(inside(state.tolist() if type(state) is np.ndarray else _floats(state), terms))
+
+        return member
+
+
 @dataclass(frozen=True)
-class Box(Set):
+class Box(_FormulaSet):
     """The axis-aligned box ``lower <= s[dims] <= upper``; other dimensions are free.
 
     On a periodic dimension ``lower > upper`` means the interval wraps through the
@@ -84,26 +120,6 @@ class Box(Set):
             inside = inside & (abs(diff) - half <= 0.0)
         return inside
 
-    def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
-        """Membership of states ``(N, n)``, shape ``(N,)``: :meth:`_inside` on the columns."""
-        states = self._states(states, self.dims)
-        inside = self._inside(states.T, self._terms(grid.periods if grid is not None else None))
-        return np.broadcast_to(inside, (len(states),)).copy() if np.ndim(inside) == 0 else inside
-
-    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
-        return _cached_membership(self, grid, self._member)(state)
-
-    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
-        return _cached_membership(self, grid, self._member)
-
-    def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
-        terms, inside = self._terms(periods), self._inside
-
-        def member(state: np.ndarray) -> bool:  # _inside on one state's Python floats
-            return bool(inside(state.tolist() if type(state) is np.ndarray else _floats(state), terms))
-
-        return member
-
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         excess = self._excess(states, grid)
         outside = np.linalg.norm(np.maximum(excess, 0.0), axis=1)
@@ -123,7 +139,7 @@ class Box(Set):
 
 
 @dataclass(frozen=True)
-class Ball(Set):
+class Ball(_FormulaSet):
     """The Euclidean ball ``|s[dims] - center| <= radius``; a cylinder when ``dims``
     leaves some dimensions free.
 
@@ -161,40 +177,22 @@ class Ball(Set):
         return np.sqrt(np.einsum("ij,ij->i", diff, diff)) - self.radius
 
     def _terms(self, periods: tuple | None) -> tuple:
-        """``(dim, centre, period)`` per measured dimension."""
-        return tuple((d, self.center[j], periods[d] if periods is not None else None) for j, d in enumerate(self.dims))
+        """``(radius, (dim, centre, period), ...)``: the radius, then one term per measured dimension."""
+        return (self.radius, *((d, self.center[j], periods[d] if periods is not None else None)
+                               for j, d in enumerate(self.dims)))
 
     @staticmethod
-    def _inside(values: Any, terms: tuple, radius: float) -> Any:
+    def _inside(values: Any, terms: tuple) -> Any:
         """The one membership formula, ``sqrt(sum_d (s_d - c_d)^2) - radius <= 0`` (periodic differences
         wrapped): a bool on one state's floats, a boolean array on a batch's columns."""
+        radius, *dimensions = terms
         total: Any = 0.0
-        for d, centre, period in terms:
+        for d, centre, period in dimensions:
             diff = values[d] - centre
             if period is not None:
                 diff = (diff + period / 2) % period - period / 2
             total = total + diff * diff
         return total**0.5 - radius <= 0.0
-
-    def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
-        """Membership of states ``(N, n)``, shape ``(N,)``: :meth:`_inside` on the columns."""
-        states = self._states(states, self.dims)
-        inside = self._inside(states.T, self._terms(grid.periods if grid is not None else None), self.radius)
-        return np.broadcast_to(inside, (len(states),)).copy() if np.ndim(inside) == 0 else inside
-
-    def contains_one(self, state: np.ndarray, grid: Grid | None = None) -> bool:
-        return _cached_membership(self, grid, self._member)(state)
-
-    def membership(self, grid: Grid | None = None) -> Callable[[np.ndarray], bool]:
-        return _cached_membership(self, grid, self._member)
-
-    def _member(self, periods: tuple | None) -> Callable[[np.ndarray], bool]:
-        terms, radius, inside = self._terms(periods), self.radius, self._inside
-
-        def member(state: np.ndarray) -> bool:  # _inside on one state's Python floats
-            return bool(inside(state.tolist() if type(state) is np.ndarray else _floats(state), terms, radius))
-
-        return member
 
     def project(self, dims: tuple[int, ...]) -> Set:
         if not set(self.dims) <= set(dims):
