@@ -24,9 +24,6 @@ eval_episodes: 20
 tasks:
   quad_slab: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
               ttr_config: examples/quad_slab_pointmass_ttr.yaml, n_envs: 8, stratum: blocked}
-  # a diagnostic ablation added after the recipe failed on quad_slab: lateral acceleration <= 2 m/s^2
-  quad_slab_gentle: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
-                     ttr_config: examples/quad_slab_gentle_pointmass_ttr.yaml, n_envs: 8, stratum: blocked}
   quad_slab_narrow: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
                      ttr_config: examples/quad_slab_pointmass_narrow_ttr.yaml, n_envs: 8, stratum: blocked}
 rewards:
@@ -41,4 +38,3 @@ grid:
   - {tasks: [quad_slab_narrow], rewards: [recipe], seeds: [0]}
   - {tasks: [quad_slab], rewards: [recipe, distance_progress, sparse], seeds: [0]}
   - {tasks: [quad_slab], rewards: [recipe, distance_progress, sparse], seeds: [1, 2]}
-  - {tasks: [quad_slab_gentle], rewards: [recipe], seeds: [0, 1]}   # the ablation, after the grid above
