@@ -145,12 +145,15 @@ def plot_learning_curves(rows: list[dict], path: Path) -> Path:
 
 
 def _plot_dims(config_path: str) -> tuple[int, int, int, list[str]]:
-    """The position pair and the angle among the TTR state dimensions (the goal's dims)."""
+    """The position pair (the goal's first two dims) and a third dimension to slice and histogram:
+    the goal's third (the cars' heading), else the last state dimension outside the pair (the
+    point-mass quadrotor's vertical speed)."""
     from ttr_core.problem import TTRProblem
 
     problem = TTRProblem.from_config(_ttr_only(config_path))
     dims = list(problem.goal.to_dict().get("dims") or range(problem.grid.ndim))
-    return dims[0], dims[1], dims[2], list(problem.model.state_names)
+    third = dims[2] if len(dims) > 2 else [d for d in range(problem.grid.ndim) if d not in dims[:2]][-1]
+    return dims[0], dims[1], third, list(problem.model.state_names)
 
 
 def _ttr_only(config_path: str) -> dict:

@@ -118,8 +118,8 @@ def test_results_page_compute_times_are_the_csv_medians():
 
 def test_docs_result_figures_are_the_stored_ones():
     """docs/images/results/*.png are byte copies of results/paper's figures, docs/images/benchmark/*.png of
-    results/benchmark's (`ttr experiment plot`, then copy)."""
-    for folder, source, least in (("results", "paper", 5), ("benchmark", "benchmark", 2)):
+    results/benchmark's, docs/images/quad_slab/*.png of results/quad_slab's (`ttr experiment plot`, then copy)."""
+    for folder, source, least in (("results", "paper", 5), ("benchmark", "benchmark", 2), ("quad_slab", "quad_slab", 2)):
         figures = sorted((ROOT / "docs" / "images" / folder).glob("*.png"))
         assert len(figures) >= least
         for figure in figures:
@@ -137,6 +137,7 @@ DERIVED = {
     60.0: "degrees of pitch at which the quadrotor's 1 m body fits a 0.5 m gap (finding 9, geometry)",
     6.5: "the top of the quadrotor's first box: its centre z = 6.0 plus its half height 0.5 (finding 9)",
     2000.0: "phi / (1 - gamma) for phi = 20 s and gamma = 0.99 (finding 1, arithmetic)",
+    500.0: "max_sweeps of the semi_lagrangian solver, the limit the dropped quad_slab variant's solve hit",
 }
 """Numbers on docs/results.md that are derived in the text itself, each with its derivation."""
 
@@ -159,7 +160,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
         text = text[:block.start] + text[block.end:]
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
-    for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning"):
+    for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -171,7 +172,9 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/experiments/benchmark.yaml", "examples/experiments/layouts_pilot.yaml",
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_plugins/envs/car_layout.py",
-                   "ttr_plugins/envs/quadrotor.py", "ttr_plugins/envs/batched_car.py", "ttr_experiments/config.py"):
+                   "ttr_plugins/envs/quadrotor.py", "ttr_plugins/envs/batched_car.py", "ttr_experiments/config.py",
+                   "examples/experiments/quad_slab.yaml", "examples/quad_slab_pointmass_ttr.yaml",
+                   "examples/quad_slab_pointmass_narrow_ttr.yaml"):
         stored |= _numbers((ROOT / source).read_text())
     claims = re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "models" / "diff-drive.md").read_text())
     claims += re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "results.md").read_text())
