@@ -28,9 +28,9 @@ from ttr_adapters.grid_watch import GridWatch
 from ttr_adapters.nan_policy import NaNPolicy
 from ttr_core.arrays import is_tensor, namespace
 from ttr_core.cache import TTRCache
-from ttr_core.config import instantiate
 from ttr_core.errors import ConfigError
 from ttr_core.hashing import canonical_json
+from ttr_core.instantiate import instantiate
 from ttr_core.load import load_ttr
 from ttr_core.problem import TTRProblem
 from ttr_core.registry import get_registry

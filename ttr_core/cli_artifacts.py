@@ -18,8 +18,8 @@ def _plot_arguments(args: argparse.Namespace, ndim: int) -> tuple[tuple[int, int
     Raises:
         ConfigError: naming the option, the value and what it must be.
     """
-    from ttr_core.config import parse_number
     from ttr_core.errors import ConfigError
+    from ttr_core.numbers import parse_number
 
     try:
         dims = tuple(int(d) for d in args.dims.split(","))

@@ -2,7 +2,7 @@
 
 A config names a model plugin and its parameters, a grid, a goal, optional
 obstacles and a solver with settings. Numbers may be written as arithmetic on
-``pi``, ``e`` and ``tau`` (``"2*pi"``, ``"-pi/4"``); nothing else is evaluated.
+``pi``, ``e`` and ``tau`` (``"2*pi"``, ``"-pi/4"``; :mod:`ttr_core.numbers`); nothing else is evaluated.
 Every validation error is re-raised as one :class:`~ttr_core.errors.ConfigError`
 naming the field path and the rejected value.
 
@@ -18,14 +18,7 @@ Example:
 
 from __future__ import annotations
 
-import ast
-import dataclasses
-import difflib
-import inspect
-import math
-import operator
 import os
-import re
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -34,73 +27,15 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
-    TypeAdapter,
     ValidationError,
     model_validator,
 )
 
 from ttr_core.errors import ConfigError
 from ttr_core.grid import Grid
+from ttr_core.numbers import parse_number
 from ttr_core.yaml_reader import read_yaml  # noqa: F401 (re-exported)
 from ttr_core.yaml_reader import short_repr as _short
-
-_CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau}
-_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv, ast.Pow: operator.pow}
-_UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
-MAX_EXPRESSION_CHARS = 200
-"""The longest arithmetic string a numeric field accepts."""
-
-
-def _power(base: float, exponent: float) -> float:
-    """``base ** exponent``, refusing a result beyond float range before computing it (a tiny one is 0)."""
-    if base != 0 and exponent * math.log10(max(abs(base), 1e-300)) > 308:
-        raise OverflowError
-    return operator.pow(base, exponent)
-
-
-_BINOPS[ast.Pow] = _power
-
-
-def parse_number(value: Any) -> Any:
-    """Evaluate a numeric literal or an arithmetic string over ``pi``, ``e``, ``tau``.
-
-    Example:
-        >>> parse_number("-pi/2") == -math.pi / 2
-        True
-    """
-    if not isinstance(value, str):
-        return value
-
-    def walk(node: ast.AST) -> float:
-        if isinstance(node, ast.Expression):
-            return walk(node.body)
-        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
-            return float(node.value)
-        if isinstance(node, ast.Name) and node.id in _CONSTANTS:
-            return _CONSTANTS[node.id]
-        if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
-            return _BINOPS[type(node.op)](walk(node.left), walk(node.right))
-        if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
-            return _UNARY[type(node.op)](walk(node.operand))
-        raise ValueError(
-            f"{value!r} is not a number; write a number or arithmetic on pi, e and tau (e.g. '2*pi')"
-        )
-
-    if len(value) > MAX_EXPRESSION_CHARS:
-        raise ValueError(f"{value[:40]!r}... is {len(value):,} characters long; a number is at most "
-                         f"{MAX_EXPRESSION_CHARS}")
-    try:
-        result = walk(ast.parse(value.strip(), mode="eval"))
-    except SyntaxError as exc:
-        raise ValueError(f"{value!r} is not a number: {exc.msg}") from None
-    except ZeroDivisionError:
-        raise ValueError(f"{value!r} divides by zero") from None
-    except (OverflowError, RecursionError, MemoryError):
-        raise ValueError(f"{value!r} is too large a number") from None
-    if isinstance(result, complex) or not math.isfinite(result):
-        raise ValueError(f"{value!r} is not a finite real number")
-    return result
-
 
 Number = Annotated[float, BeforeValidator(parse_number)]
 
@@ -246,92 +181,6 @@ def format_validation_error(exc: ValidationError, source: str) -> ConfigError:
             break
     message = f"invalid config {source}:\n" + "\n".join(lines)
     return ConfigError(message, field=first[0] if first else None, value=first[1] if first else None)
-
-
-def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) -> Any:
-    """``cls(**params)`` with the parameters validated: a dataclass's fields by type (numeric
-    strings such as ``"1e-3"`` become numbers), an unknown name named with the valid ones.
-
-    Args:
-        cls: a dataclass (validated field by field) or any callable.
-        params: the keyword parameters from the config.
-        field_path: where they sit in the config, e.g. ``"transform.params"``.
-        what: what is built, for the message, e.g. ``"transform 'ttr'"``.
-
-    Raises:
-        ConfigError: naming ``field_path.<name>``, the value and the valid parameters.
-    """
-    if dataclasses.is_dataclass(cls):
-        names = sorted(f.name for f in dataclasses.fields(cls) if f.init)
-        unknown = sorted(set(params) - set(names))
-        if unknown:
-            close = difflib.get_close_matches(unknown[0], names, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConfigError(f"{field_path}.{unknown[0]}: {what} has no parameter {unknown[0]!r}{hint}; "
-                              f"its parameters are {names}", field=f"{field_path}.{unknown[0]}",
-                              value=params[unknown[0]])
-        try:
-            params = {name: _numbers(value) for name, value in params.items()}
-        except ValueError as exc:
-            raise ConfigError(f"{field_path}: {exc} for {what}", field=field_path, value=params) from None
-        try:
-            built = TypeAdapter(cls).validate_python(params)
-        except ValidationError as exc:
-            err = exc.errors()[0]
-            loc = ".".join(str(p) for p in err["loc"])
-            value = err.get("input")
-            if not loc:  # a check across fields (__post_init__): name the parameter its message names
-                named = [n for n in params if re.search(rf"\b{re.escape(n)}\b", err["msg"])]
-                loc = named[0] if named else next(iter(params), "")
-                value = params.get(loc, value)
-            raise ConfigError(f"{field_path}.{loc}: {err['msg']} (got {_short(value)}) for {what}",
-                              field=f"{field_path}.{loc}", value=value) from None
-        for name in params:
-            value = getattr(built, name, None)
-            if any(isinstance(v, float) and not math.isfinite(v) for v in _flat(value)):
-                raise ConfigError(f"{field_path}.{name}: {value!r} is not finite; write a finite number for {what}",
-                                  field=f"{field_path}.{name}", value=value)
-        return built
-    try:
-        params = {name: _numbers(value) if name in _numeric_parameters(cls) else value for name, value in params.items()}
-    except ValueError as exc:
-        raise ConfigError(f"{field_path}: {exc} for {what}", field=field_path, value=params) from None
-    try:
-        return cls(**params)
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(f"{field_path}: {exc} ({what})", field=field_path, value=params) from exc
-
-
-_ARITHMETIC = re.compile(r"^[\s\d.+\-*/()eE]*(?:(?:pi|tau)[\s\d.+\-*/()eE]*)*$")
-
-
-def _numeric_parameters(fn: Any) -> set[str]:
-    """The parameters of a callable whose annotation names ``float`` or ``int`` (read as numbers)."""
-    try:
-        parameters = inspect.signature(fn).parameters.values()
-    except (TypeError, ValueError):
-        return set()
-    return {p.name for p in parameters if re.search(r"\b(float|int)\b", str(p.annotation))}
-
-
-def _numbers(value: Any) -> Any:
-    """``value`` with arithmetic strings (``"-pi/4"``, ``"2*pi"``, ``"1e-3"``) read as numbers, in lists too."""
-    if isinstance(value, str) and any(c.isdigit() for c in value) and _ARITHMETIC.match(value):
-        return parse_number(value)
-    if isinstance(value, str) and value.strip() in ("pi", "tau", "-pi", "-tau"):
-        return parse_number(value)
-    if isinstance(value, (list, tuple)):
-        return type(value)(_numbers(v) for v in value)
-    if isinstance(value, dict):
-        return {k: _numbers(v) for k, v in value.items()}
-    return value
-
-
-def _flat(value: Any) -> list:
-    """The scalars of a scalar, a list or a tuple (nested)."""
-    if isinstance(value, (list, tuple)):
-        return [x for v in value for x in _flat(v)]
-    return [value]
 
 
 def load_config(source: str | os.PathLike | dict | BaseModel, schema: type[BaseModel] = TTRConfig) -> Any:

@@ -26,12 +26,13 @@ import numpy as np
 from pydantic import BaseModel
 
 from ttr_core.cache import CACHE_DIR_ENV, CacheWriteWarning, TTRCache, cache_key
-from ttr_core.config import TTRConfig, instantiate, load_config
+from ttr_core.config import TTRConfig, load_config
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.dynamics import Dynamics, check_control_samples
 from ttr_core.errors import ConfigError, ProblemError, SolverError, StateShapeError
 from ttr_core.estimate import SolveSize, check_solve_size
 from ttr_core.grid import Grid
+from ttr_core.instantiate import instantiate
 from ttr_core.registry import Registry, get_registry
 from ttr_core.sets import Set, Union, set_from_dict
 from ttr_core.solver import ProgressCallback

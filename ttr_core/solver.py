@@ -23,12 +23,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ttr_core.cells import cell_status, final_values
-from ttr_core.config import instantiate
 from ttr_core.decomposed_model import Decomposed
 from ttr_core.decomposed_solve import solve_decomposed
 from ttr_core.dynamics import Dynamics
 from ttr_core.errors import ConfigError, NotConvergedWarning, SettingsError, SolverError
 from ttr_core.grid import Grid
+from ttr_core.instantiate import instantiate
 from ttr_core.jit import compile_notice
 from ttr_core.progress import ProgressCallback, SolveProgress
 from ttr_core.sets import Set

@@ -7,8 +7,9 @@ import pytest
 import yaml
 
 from ttr_core.cli import main
-from ttr_core.config import MAX_EXPRESSION_CHARS, load_config, parse_number
+from ttr_core.config import load_config
 from ttr_core.errors import ConfigError, ProblemError, SettingsError, SolverError
+from ttr_core.numbers import MAX_EXPRESSION_CHARS, parse_number
 from ttr_core.problem import TTRProblem
 
 BASE = {"model": {"name": "dubins"}, "goal": {"type": "ball", "center": [0, 0], "radius": 0.5, "dims": [0, 1]},
