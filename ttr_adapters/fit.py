@@ -23,7 +23,8 @@ from typing import Any
 import numpy as np
 
 from ttr_adapters.config import load_env_config
-from ttr_adapters.extract import StateExtractor, check_observation_indices
+from ttr_adapters.extract import StateExtractor
+from ttr_adapters.state_checks import check_observation_indices
 from ttr_core.errors import ConfigError
 from ttr_core.files import atomic_write_text
 from ttr_core.hookspecs import hookimpl

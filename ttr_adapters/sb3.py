@@ -34,11 +34,8 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.events import EventDetector
-from ttr_adapters.extract import (
-    StateExtractor,
-    check_expression_names,
-    check_observation_indices,
-)
+from ttr_adapters.extract import StateExtractor
+from ttr_adapters.state_checks import check_expression_names, check_observation_indices
 from ttr_core.errors import ConfigError
 from ttr_core.transform import RewardTransform
 

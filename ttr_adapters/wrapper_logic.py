@@ -14,7 +14,8 @@ import numpy as np
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import EnvTTRConfig
 from ttr_adapters.events import EventDetector
-from ttr_adapters.extract import StateExtractor, check_expression_names, check_observation_indices
+from ttr_adapters.extract import StateExtractor
+from ttr_adapters.state_checks import check_expression_names, check_observation_indices
 from ttr_core.transform import RewardTransform
 
 

@@ -9,7 +9,8 @@ import pytest
 import ttr_adapters
 from ttr_adapters.config import StateSpec, load_env_config
 from ttr_adapters.expressions import compile_expression, wrap_angle
-from ttr_adapters.extract import StateExtractor, check_expression_names
+from ttr_adapters.extract import StateExtractor
+from ttr_adapters.state_checks import check_expression_names
 from ttr_core.errors import ConfigError
 
 POINT = {
