@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 
+from ttr_adapters.step_scope import Scope, read_attribute
 from ttr_core.errors import ConfigError
 
 
@@ -92,7 +93,6 @@ _UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
 # comparisons (for where's condition): element-wise on arrays, booleans on numbers
 _COMPARE = {ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt, ast.GtE: operator.ge}
 
-Scope = dict[str, Any]
 Compiled = Callable[[Scope], Any]
 
 
@@ -210,7 +210,7 @@ def _compile(node: ast.AST, text: str, field: str) -> Compiled:
         return _subscript(node, sub(node.value), refuse)
     if isinstance(node, ast.Attribute) and not node.attr.startswith("_") and _rooted_at_env(node):
         base, attr = sub(node.value), node.attr
-        return lambda scope: _attribute(base(scope), attr)
+        return lambda scope: read_attribute(base(scope), attr)
     raise refuse(f"{type(node).__name__} ({ast.unparse(node)!r})")
 
 
@@ -291,44 +291,3 @@ def _rooted_at_env(node: ast.AST) -> bool:
     while isinstance(node, ast.Attribute):
         node = node.value
     return isinstance(node, ast.Name) and node.id == "env"
-
-
-def _attribute(target: Any, name: str) -> Any:
-    """``target.name``, on each sub-env of a vector env (stacked); a method is refused."""
-    if isinstance(target, _EnvView):
-        return target.get(name)
-    return _not_a_method(getattr(target, name), name)
-
-
-def _not_a_method(value: Any, name: str) -> Any:
-    """``value``, unless it is a method: an expression reads state, it never calls the env (``env.reset``)."""
-    if callable(value):
-        raise ConfigError(f"env.{name} is a method; a state expression reads attributes only (use state.source: "
-                          "callable to call code)", field="state", value=name)
-    return value
-
-
-class _EnvView:
-    """``env`` in an expression: attributes of ``env.unwrapped``, or of each sub-env of a vector env."""
-
-    __slots__ = ("env", "batched")
-
-    def __init__(self, env: Any, batched: bool) -> None:
-        self.env, self.batched = env, batched
-
-    def get(self, name: str) -> Any:
-        if self.batched and hasattr(self.env, "get_attr"):
-            return np.stack([np.asarray(_not_a_method(v, name), dtype=float) for v in self.env.get_attr(name)])
-        return _not_a_method(getattr(self.env.unwrapped, name), name)
-
-
-def step_scope(env: Any, obs: Any, info: dict, batched: bool) -> Scope:
-    """The names of one step: ``obs``, ``info``, ``env`` and a Dict observation's keys (arrays
-    read as float64 once here, not at every subscript)."""
-    scope: Scope = {key: _float64(value) for key, value in obs.items()} if isinstance(obs, dict) else {}
-    scope.update(obs=obs if isinstance(obs, dict) else _float64(obs), info=info, env=_EnvView(env, batched))
-    return scope
-
-
-def _float64(value: Any) -> Any:
-    return value.astype(np.float64) if type(value) is np.ndarray and value.dtype != np.float64 else value

@@ -9,13 +9,9 @@ from typing import Any
 import numpy as np
 
 from ttr_adapters.config import GoalConditionSpec, StateSpec
-from ttr_adapters.expressions import (
-    compile_expression,
-    names_in,
-    obs_positions,
-    step_scope,
-)
+from ttr_adapters.expressions import compile_expression, names_in, obs_positions
 from ttr_adapters.goals import to_goal_frame
+from ttr_adapters.step_scope import step_scope
 from ttr_core.errors import ConfigError, StateShapeError
 
 
