@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from abc import abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -21,12 +22,14 @@ class _FormulaSet(Set):
 
     dims: tuple[int, ...]
 
+    @abstractmethod
     def _terms(self, periods: tuple | None) -> tuple:
-        raise NotImplementedError
+        """The formula's constants for a grid's ``periods`` (None: no grid), in Python floats."""
 
     @staticmethod
+    @abstractmethod
     def _inside(values: Any, terms: tuple) -> Any:
-        raise NotImplementedError
+        """Membership of ``values`` (one state's floats, or a batch's columns) given ``terms``."""
 
     def contains(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         """Membership of states ``(N, n)``, shape ``(N,)``: :meth:`_inside` on the columns."""
