@@ -8,6 +8,8 @@ starting guess's, on the same starts:
 * MountainCar: the env's own update as the lookahead, 20 starts;
 * the batched car (paper layout): the model's own update over one control period, 64 cars.
 
+PointMaze is fitted too, from the gallery config's guess, with no true value to compare.
+
 Stores ``results/bench/fit_gallery.json`` (tables ``params`` and ``greedy``, on ``docs/fit.md``).
 
 Run: python benchmarks/fit_gallery.py [--no-save]
@@ -56,6 +58,8 @@ CASES = [  # env, config file or dict, the wrong start, the true values, --dt
      {"constants.g": 10.0, "control_lower[0]": -2.0, "control_upper[0]": 2.0}, None),
     ("BatchedCarEnv", None, {"max_speed": 0.6, "max_turn_rate": 1.5},
      {"max_speed": 1.0, "min_speed": 0.0, "max_turn_rate": 1.0}, None),
+    # no true value: the config's 2 m/s was a guess; the ball's velocity is clipped at 5 m/s per axis
+    ("PointMaze_UMaze-v3", "examples/gallery/point_maze_ttr.yaml", {}, {}, None),
 ]
 
 
@@ -111,10 +115,10 @@ def main() -> None:
                                               f"{abs(p.value / true - 1):.2%}")
             print(f"  {p.name}: start {p.initial:.4g}, fitted {p.value:.4g}, true {true}, error {error}")
             param_rows.append([env_name, p.name, p.kind, f"{p.initial:.4g}", f"{p.value:.4g}",
-                               "-" if true is None else f"{true:g}", error])
+                               "-" if true is None else f"{true:g}", error, f"{fit.explained_share:.1%}"])
         figures[env_name] = {"params": {p.name: p.value for p in fit.parameters}, "seconds": seconds,
                              "explained_share": fit.explained_share, "dt_from": used["dt_from"]}
-        if env_name == "Pendulum-v1":
+        if env_name in ("Pendulum-v1", "PointMaze_UMaze-v3"):
             continue  # no goal the greedy controller reaches in an episode without swinging up
         fitted = {**wrong, **model_snippet(fit, wrong)}
         for label, config in (("hand-written", base), ("fitted", fitted), ("wrong start", wrong)):
@@ -129,7 +133,8 @@ def main() -> None:
             greedy_rows.append([env_name, label, starts, f"{rate:.0%}", f"{mean_steps:.1f}"])
             figures[env_name][f"greedy_{label}"] = {"success": rate, "steps": mean_steps}
     record.save(args, "fit_gallery", figures, {
-        "params": record.table(["env", "parameter", "kind", "start", "fitted", "true", "error"], param_rows),
+        "params": record.table(["env", "parameter", "kind", "start", "fitted", "true", "error", "steps explained"],
+                               param_rows),
         "greedy": record.table(["env", "phi from", "starts", "reach the goal", "mean steps"], greedy_rows),
     })
 

@@ -175,3 +175,31 @@ def test_a_tensor_env_for_rsl_rl_gets_its_acceleration_fitted():
     result = fit_model("casadi", config["model"]["params"], data, names=["constants.accel"])
     assert result.controls == "action"
     assert result.params["constants"]["accel"] == pytest.approx(2.5, rel=1e-3)
+
+
+ENV_FACTS = {
+    8.0: "gymnasium's Pendulum-v1 clips its speed at max_speed = 8 rad/s",
+    5.0: "gymnasium-robotics' PointMaze clips the ball's velocity at 5 m/s per axis",
+}
+"""Numbers docs/fit.md quotes from the envs' own code, each with where it stands."""
+
+
+def test_the_fit_page_quotes_only_stored_numbers():
+    """Outside its generated tables and code examples, each number of docs/fit.md is in
+    results/bench/fit_gallery.json, in the code and configs it describes (defaults, tolerances), or an env fact."""
+    import re
+    from pathlib import Path
+
+    from tests.experiments.test_pages import _numbers
+    from ttr_experiments.pages import blocks
+
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "docs" / "fit.md").read_text()
+    for block in reversed(blocks(text)):
+        text = text[:block.start] + text[block.end:]
+    text = re.sub(r"```.*?```", "", text, flags=re.S)
+    stored = _numbers((root / "results" / "bench" / "fit_gallery.json").read_text())
+    for source in ("ttr_adapters/fit.py", "ttr_core/model_fit.py", "ttr_core/transitions.py",
+                   "benchmarks/fit_gallery.py", "tests/adapters/test_fit.py", "examples/gallery/point_maze_ttr.yaml"):
+        stored |= _numbers((root / source).read_text())
+    assert sorted(_numbers(text) - stored - set(ENV_FACTS)) == []
