@@ -2,7 +2,9 @@
 
 Sources: an ``info`` key, the step's ``terminated`` flag, ``none``, a ``callable``, or
 membership of the state in the TTR's goal set (``ttr_goal``) or its obstacles
-(``obstacles``). :meth:`EventDetector.single` picks the one-env function once per config.
+(``obstacles``). Each source is one small class with a one-env path (``one``) and a batch
+path (``batch``); :class:`EventDetector` picks the class once, from :data:`SOURCES`, and every
+wrapper (single, vector, SB3, rsl-rl, PettingZoo) asks it.
 """
 
 from __future__ import annotations
@@ -17,6 +19,121 @@ from ttr_adapters.config import EventSpec
 from ttr_adapters.extract import import_callable
 from ttr_core.errors import ConfigError, ConfigWarning
 
+OneFlag = Callable[[Any, Any, dict, np.ndarray, bool], bool]
+"""``(env, obs, info, state (n,), terminated) -> flag`` for one env."""
+
+
+class _Never:
+    """``source: none``: the event never happens.
+
+    The base of every source: ``one`` is a closure built by ``_build`` (a closure is cheaper to
+    call per step than a method's attribute lookups), rebuilt after unpickling.
+    """
+
+    excludes_other = False
+
+    def __init__(self, detector: EventDetector) -> None:
+        self._build()
+
+    def _build(self) -> None:
+        self.one: OneFlag = lambda env, obs, info, state, terminated: False
+
+    def __getstate__(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k != "one"}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._build()
+
+    def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
+        return np.zeros(states.shape[0], dtype=bool)
+
+
+class _Terminated(_Never):
+    """``source: terminated``: the step's own flag, except where the other event explains it."""
+
+    excludes_other = True
+
+    def _build(self) -> None:
+        self.one = lambda env, obs, info, state, terminated: bool(terminated)
+
+    def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
+        return np.asarray(terminated, dtype=bool).reshape(states.shape[0])
+
+
+class _InfoKey(_Never):
+    """``source: info``: ``info[key]``, the key watched until it first appears."""
+
+    def __init__(self, detector: EventDetector) -> None:
+        self._key, self._detector = detector.spec.key, detector
+        self._build()
+
+    def _build(self) -> None:
+        key, detector = self._key, self._detector
+
+        def one(env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool) -> bool:
+            if detector.watching:
+                detector.watch(info)
+            return bool(info.get(key, False))
+
+        self.one = one
+
+    def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
+        if self._detector.watching:
+            self._detector.watch(info)
+        return np.broadcast_to(np.asarray(info.get(self._key, False), dtype=bool), (states.shape[0],)).copy()
+
+
+class _Callable(_Never):
+    """``source: callable``: ``fn(env, obs, info)``, a flag or one per env."""
+
+    def __init__(self, detector: EventDetector) -> None:
+        self._fn = import_callable(detector.spec.fn, f"{detector.field}.fn")
+        self._build()
+
+    def _build(self) -> None:
+        self.one = lambda env, obs, info, state, terminated: bool(self.batch(env, obs, info, state[None], None)[0])
+
+    def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
+        return np.broadcast_to(np.asarray(self._fn(env, obs, info), dtype=bool), (states.shape[0],)).copy()
+
+
+class _InRegion(_Never):
+    """``source: ttr_goal`` or ``obstacles``: the state's membership of the TTR's set."""
+
+    def __init__(self, detector: EventDetector) -> None:
+        if detector.region is None:
+            source = detector.spec.source
+            raise ConfigError(f"{detector.field}.source={source!r} but the config defines no such set",
+                              field=f"{detector.field}.source", value=source)
+        self._region, self._grid = detector.region, detector.grid
+        self._build()
+
+    def _build(self) -> None:
+        grid = self._grid
+        member = self._region.membership(grid)
+        if not grid.periodic:  # wrapping changes nothing: skip its copy
+            self.one = lambda env, obs, info, state, terminated: member(state)
+            return
+        # Grid.wrap in Python floats: float % is numpy's mod (floor semantics, the same bits)
+        wraps = [(d, grid.lower[d], grid.upper[d] - grid.lower[d]) for d in grid.periodic]
+
+        def in_region(env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool) -> bool:
+            values = state.tolist()
+            for d, lo, period in wraps:
+                values[d] = lo + (values[d] - lo) % period
+            return member(values)
+
+        self.one = in_region
+
+    def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
+        return self._region.contains(self._grid.wrap(states), self._grid)
+
+
+#: The class behind each ``EventSpec.source``.
+SOURCES: dict[str, type[_Never]] = {"none": _Never, "terminated": _Terminated, "info": _InfoKey,
+                                    "callable": _Callable, "ttr_goal": _InRegion, "obstacles": _InRegion}
+
 
 class EventDetector:
     """Evaluates a goal or collision :class:`EventSpec` to booleans.
@@ -24,6 +141,9 @@ class EventDetector:
     An ``info`` key is watched: if it has not appeared in ``info`` by the end of the first
     episode (:meth:`episode_ended`), the detector warns naming the key and the keys that
     were there (``strict``: raises), since a misspelt key would silently never fire.
+
+    ``other`` (the other event's flags, the collision for the goal) matters to the
+    ``terminated`` source alone: a step that ended in a collision did not reach the goal.
     """
 
     def __init__(self, spec: EventSpec, region: Any = None, grid: Any = None, field: str = "goal_detection",
@@ -31,83 +151,24 @@ class EventDetector:
         self.spec, self.region, self.grid, self.field, self.strict = spec, region, grid, field, strict
         self.watching = spec.source == "info"
         self._keys_seen: set[str] = set()
-        self._fn = import_callable(spec.fn, f"{field}.fn") if spec.source == "callable" else None
-        if spec.source in ("ttr_goal", "obstacles") and region is None:
-            raise ConfigError(
-                f"{field}.source={spec.source!r} but the config defines no such set",
-                field=f"{field}.source",
-                value=spec.source,
-            )
+        self._source = SOURCES[spec.source](self)
 
-    def single(self) -> Callable[[Any, Any, dict, np.ndarray, bool], bool]:
-        """``(env, obs, info, state, terminated) -> flag`` for one env, picked once for the source.
-
-        The same flag as :meth:`one` with ``other=False`` (the wrappers only ask for the goal
-        when there was no collision).
-        """
-        src = self.spec.source
-        if src == "info":
-            key = self.spec.key
-
-            def from_info(env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool) -> bool:
-                if self.watching:
-                    self.watch(info)
-                return bool(info.get(key, False))
-
-            return from_info
-        if src == "terminated":
-            return lambda env, obs, info, state, terminated: bool(terminated)
-        if src == "none":
-            return lambda env, obs, info, state, terminated: False
-        if src in ("ttr_goal", "obstacles"):
-            grid = self.grid
-            member = self.region.membership(grid)
-            if not grid.periodic:  # wrapping changes nothing: skip its copy
-                return lambda env, obs, info, state, terminated: member(state)
-            # Grid.wrap in Python floats: float % is numpy's mod (floor semantics, the same bits)
-            wraps = [(d, grid.lower[d], grid.upper[d] - grid.lower[d]) for d in grid.periodic]
-
-            def in_region(env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool) -> bool:
-                values = state.tolist()
-                for d, lo, period in wraps:
-                    values[d] = lo + (values[d] - lo) % period
-                return member(values)
-
-            return in_region
-        return lambda env, obs, info, state, terminated: self.one(env, obs, info, state, terminated)
+    def single(self) -> OneFlag:
+        """``(env, obs, info, state, terminated) -> flag`` for one env: :meth:`one` with ``other=False``
+        (the wrappers only ask for the goal when there was no collision)."""
+        return self._source.one
 
     def one(self, env: Any, obs: Any, info: dict, state: np.ndarray, terminated: bool, other: bool = False) -> bool:
-        """The flag of one env's step, state ``(n,)``: the single-env fast path of :meth:`__call__`."""
-        src = self.spec.source
-        if src == "info":
-            if self.watching:
-                self.watch(info)
-            return bool(info.get(self.spec.key, False))
-        if src == "terminated":
-            return bool(terminated) and not other
-        if src == "none":
+        """The flag of one env's step, state ``(n,)``."""
+        if other and self._source.excludes_other:
             return False
-        if src in ("ttr_goal", "obstacles"):
-            return self.region.contains_one(self.grid.wrap(state), self.grid)
-        return bool(self(env, obs, info, state[None], np.array([terminated]), np.array([other]))[0])
+        return self._source.one(env, obs, info, state, terminated)
 
-    def __call__(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
+    def __call__(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray,
+                 other: np.ndarray | None = None) -> np.ndarray:
         """Flags of shape ``(N,)`` for states ``(N, n)``."""
-        n = states.shape[0]
-        src = self.spec.source
-        if src in ("ttr_goal", "obstacles"):
-            return self.region.contains(self.grid.wrap(states), self.grid)
-        if src == "info":
-            if self.watching:
-                self.watch(info)
-            value = info.get(self.spec.key, False)
-            return np.broadcast_to(np.asarray(value, dtype=bool), (n,)).copy()
-        if src == "terminated":
-            flags = np.asarray(terminated, dtype=bool).reshape(n)
-            return flags & ~other if other is not None else flags
-        if src == "callable":
-            return np.broadcast_to(np.asarray(self._fn(env, obs, info), dtype=bool), (n,)).copy()
-        return np.zeros(n, dtype=bool)
+        flags = self._source.batch(env, obs, info, states, terminated)
+        return flags & ~other if other is not None and self._source.excludes_other else flags
 
     def watch(self, info: dict) -> None:
         """Note whether the watched key is in ``info`` (one step of one env)."""

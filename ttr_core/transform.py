@@ -99,13 +99,12 @@ class RewardTransform(ABC):
     Attributes:
         name: registry name, e.g. ``"ttr"``.
         needs_previous: True for transforms (potential-based shaping) that use
-            the previous state and TTR value.
-        needs_ttr: False for transforms that never read phi (sparse, distance).
+            the previous state and TTR value (read by the HER relabeller (``ttr_adapters.relabel``),
+            which warns when a relabelled batch has no previous state).
     """
 
     name: ClassVar[str]
     needs_previous: ClassVar[bool] = False
-    needs_ttr: ClassVar[bool] = True
 
     @abstractmethod
     def __call__(self, batch: TransitionBatch, gamma: float = 1.0) -> RewardOutput:

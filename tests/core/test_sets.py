@@ -101,3 +101,16 @@ def test_occupancy_map_walls_are_the_cells_holding_one():
                           "inflate": 0.1}).contains(np.array([[8.5, 0.5], [11.0, 0.5]])).tolist() == [True, False]
     with pytest.raises(ConfigError, match="no wall"):
         occupancy_boxes([[0, 0], [0, "r"]])
+
+
+def test_a_set_pickles_after_its_membership_test_was_built():
+    """The cached one-state test (a closure) is dropped on pickling and rebuilt on use, with the same answers."""
+    import pickle
+
+    grid = Grid((-1.0, -np.pi), (1.0, np.pi), (5, 8), periodic=(1,))
+    box = Box(lower=(0.0, 3.0), upper=(0.5, -3.0))  # wraps through the seam
+    member = box.membership(grid)
+    restored = pickle.loads(pickle.dumps(box))
+    assert restored == box
+    for state in ([0.2, np.pi], [0.2, 0.0], [0.7, -np.pi]):
+        assert restored.membership(grid)(np.array(state)) is member(np.array(state))

@@ -74,9 +74,12 @@ class Set(ABC):
         (Box and Ball precompute their terms in Python floats)."""
         return lambda state: self.contains_one(state, grid)
 
-    def on_grid(self, grid: Grid) -> np.ndarray:
-        """Membership of every grid point, boolean array of shape ``grid.shape``."""
-        return self.contains(grid.states(), grid).reshape(grid.shape)
+    def __getstate__(self) -> dict:
+        # the membership tests cached by _cached_membership are closures: rebuilt, not pickled
+        return {k: v for k, v in self.__dict__.items() if k != "_membership_cache"}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
 
     @abstractmethod
     def to_dict(self) -> dict:

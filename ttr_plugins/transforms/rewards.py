@@ -82,7 +82,6 @@ class SparseReward(FormulaTransform):
     """
 
     name: ClassVar[str] = "sparse"
-    needs_ttr: ClassVar[bool] = False
     formula: ClassVar = sparse_step
     parts: ClassVar = ("reward_original",)
     kind: ClassVar[int] = SPARSE
@@ -165,7 +164,6 @@ class DistanceReward(FormulaTransform):
     """
 
     name: ClassVar[str] = "distance"
-    needs_ttr: ClassVar[bool] = False
     formula: ClassVar = distance_step
     parts: ClassVar = ("distance", "reward_original")
     kind: ClassVar[int] = DISTANCE

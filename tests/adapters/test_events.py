@@ -1,0 +1,67 @@
+"""The one event dispatch: every EventSpec source has one class, whose one-env and batch paths agree."""
+
+from __future__ import annotations
+
+import pickle
+import typing
+
+import numpy as np
+import pytest
+
+from ttr_adapters.config import EventSpec
+from ttr_adapters.events import SOURCES, EventDetector
+from ttr_core import Grid
+from ttr_core.sets import Ball
+
+GRID = Grid((-1.0, -1.0), (1.0, 1.0), (11, 11))
+STATES = np.random.default_rng(1).uniform(-1.0, 1.0, size=(64, 2))
+
+
+def hits(env, obs, info):
+    return info["hits"] > 0
+
+
+SPECS = {
+    "none": {"source": "none"},
+    "terminated": {"source": "terminated"},
+    "info": {"source": "info", "key": "is_success"},
+    "callable": {"source": "callable", "fn": f"{__name__}:hits"},
+    "ttr_goal": {"source": "ttr_goal"},
+    "obstacles": {"source": "obstacles"},
+}
+
+
+def test_every_source_of_the_config_has_one_class():
+    """The dispatch table names exactly the sources EventSpec accepts."""
+    allowed = set(typing.get_args(EventSpec.model_fields["source"].annotation))
+    assert set(SOURCES) == allowed == set(SPECS)
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_the_one_env_path_equals_the_batch_path_before_and_after_pickling(name):
+    """one() per state equals the batch flags, for every source, and a pickled detector gives the same."""
+    detector = EventDetector(EventSpec(**SPECS[name]), Ball(center=(0.2, 0.0), radius=0.5), GRID)
+    terminated = np.arange(len(STATES)) % 3 == 0
+    info = {"is_success": True, "hits": 1}
+    batch = detector(None, None, info, STATES, terminated)
+    one = np.array([detector.one(None, None, info, s, t) for s, t in zip(STATES, terminated, strict=True)])
+    np.testing.assert_array_equal(one, batch)
+    restored = pickle.loads(pickle.dumps(detector))
+    np.testing.assert_array_equal(restored(None, None, info, STATES, terminated), batch)
+    single = restored.single()
+    np.testing.assert_array_equal([single(None, None, info, s, t) for s, t in zip(STATES, terminated, strict=True)], one)
+
+
+def test_terminated_is_not_the_goal_where_the_step_collided():
+    """`other` (the collision) removes a terminated step from the goal's flags, on both paths."""
+    detector = EventDetector(EventSpec(source="terminated"))
+    terminated, collided = np.array([True, True, False]), np.array([False, True, False])
+    np.testing.assert_array_equal(detector(None, None, {}, np.zeros((3, 2)), terminated, collided), [True, False, False])
+    assert detector.one(None, None, {}, np.zeros(2), True, other=True) is False
+    info_goal = EventDetector(EventSpec(source="info", key="ok"))
+    assert info_goal.one(None, None, {"ok": True}, np.zeros(2), True, other=True) is True
+
+
+def test_a_set_source_without_the_set_is_refused_naming_the_field():
+    with pytest.raises(ValueError, match="collision_detection.source='obstacles'"):
+        EventDetector(EventSpec(source="obstacles"), None, GRID, "collision_detection")
