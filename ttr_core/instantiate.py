@@ -80,6 +80,8 @@ def instantiate(cls: Any, params: dict[str, Any], field_path: str, what: str) ->
     try:
         return cls(**params)
     except (TypeError, ValueError) as exc:
+        if isinstance(exc, ConfigError) and (exc.field or "").startswith(f"{field_path}."):
+            raise  # it names its field already (an expression of the model's params)
         raise ConfigError(f"{field_path}: {exc} ({what})", field=field_path, value=params) from exc
 
 

@@ -117,7 +117,7 @@ def test_non_finite_model_parameters_are_refused(params):
     assert info.value.field == f"model.params.{next(iter(params))}"
 
 
-@pytest.mark.parametrize("expression", ["sqrt(x) + u", "1e999*u", "log(x) + u"])
+@pytest.mark.parametrize("expression", ["sqrt(x) + u", "log(x) + u"])
 def test_a_model_that_is_not_finite_on_the_grid_is_refused(expression):
     """A CasADi model whose f is NaN or infinite somewhere on the grid is refused naming the state."""
     pytest.importorskip("casadi")
@@ -128,6 +128,18 @@ def test_a_model_that_is_not_finite_on_the_grid_is_refused(expression):
     with pytest.raises(ProblemError, match=r"model: .* is not finite at the state") as info:
         TTRProblem.from_config(config)
     assert info.value.field == "model"
+
+
+def test_a_constant_that_is_not_finite_is_refused_where_the_model_is_parsed():
+    """`1e999*u` is infinite whatever u: the core's evaluator refuses it naming the expression's field."""
+    pytest.importorskip("casadi")
+    config = {"model": {"name": "casadi", "params": {"states": ["x"], "controls": ["u"], "f": ["1e999*u"],
+                                                     "control_lower": [-1], "control_upper": [1]}},
+              "grid": {"lower": [-1], "upper": [1], "shape": [41]},
+              "goal": {"type": "ball", "center": [0.5], "radius": 0.1}}
+    with pytest.raises(ConfigError, match=r"f\[0\]: '1e999\*u' is not a finite real number") as info:
+        TTRProblem.from_config(config)
+    assert info.value.field.endswith("f[0]")
 
 
 def test_nested_yaml_anchors_give_a_short_error_fast(tmp_path):

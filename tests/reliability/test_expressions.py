@@ -24,7 +24,7 @@ def config(components, define=None):
 @pytest.mark.parametrize(("components", "message"), [
     (["obs[0] + 1/0", "obs[1]"], "divides by zero"),
     (["obs[0] * 9**9**9", "obs[1]"], "too large a number"),
-    (["obs[0] + 1e999", "obs[1]"], "is not a finite number"),
+    (["obs[0] + 1e999", "obs[1]"], "is not a finite real number"),
     (["atan2(obs[0])", "obs[1]"], "atan2() takes 2 arguments"),
     (["sin(obs[0], obs[1])", "obs[1]"], "sin() takes 1 argument"),
     ([" + ".join(["obs[0]"] * 20000), "obs[1]"], "characters long; at most"),
