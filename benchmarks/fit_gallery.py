@@ -30,8 +30,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from tests.references import mountain_car_greedy_steps, with_model_params  # noqa: E402
 from ttr_adapters.fit import collect_transitions, model_snippet  # noqa: E402
-from ttr_core.model_fit import fit_model  # noqa: E402
-from ttr_core.problem import TTRProblem  # noqa: E402
+from ttr_core.fit.model_fit import fit_model  # noqa: E402
+from ttr_core.pipeline import TTRProblem  # noqa: E402
 
 CAR = {
     "env": {"id": "ttr_plugins.envs.batched_car:BatchedCarEnv", "kwargs": {"num_envs": 64}},

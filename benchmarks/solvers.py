@@ -30,9 +30,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from tests.references import dubins_disk_ttr  # noqa: E402
 from ttr_core import Ball, Box, Grid  # noqa: E402
-from ttr_core.decomposed_model import Decomposed  # noqa: E402
 from ttr_core.errors import NotConvergedWarning  # noqa: E402
-from ttr_core.registry import get_registry  # noqa: E402
+from ttr_core.plugins.registry import get_registry  # noqa: E402
+from ttr_core.problem.decomposed_model import Decomposed  # noqa: E402
 from ttr_plugins.models.dubins import DubinsCar  # noqa: E402
 from ttr_plugins.models.quadrotor import PlanarQuadrotor  # noqa: E402
 

@@ -40,9 +40,9 @@ import torch  # noqa: E402,F401  (imported as in a training script: its thread p
 import ttr_plugins.envs  # noqa: E402,F401
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector  # noqa: E402
 from ttr_core import Grid, TTRFunction  # noqa: E402
-from ttr_core.interpolate import _multilinear_point, _scratch, grid_arrays  # noqa: E402
-from ttr_core.multilinear import serial3  # noqa: E402
-from ttr_core.registry import get_registry  # noqa: E402
+from ttr_core.artifact.interpolate import _multilinear_point, _scratch, grid_arrays  # noqa: E402
+from ttr_core.artifact.multilinear import serial3  # noqa: E402
+from ttr_core.plugins.registry import get_registry  # noqa: E402
 from ttr_plugins.envs.point import PointGoalEnv  # noqa: E402
 
 GOAL_US = 15.0

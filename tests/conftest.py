@@ -12,7 +12,7 @@ import os
 
 import pytest
 
-from ttr_core.registry import Registry, clear_registry_cache, get_plugin_manager
+from ttr_core.plugins.registry import Registry, clear_registry_cache, get_plugin_manager
 
 SEED = 42
 

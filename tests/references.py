@@ -67,7 +67,7 @@ def dubins_errors(solve, shapes) -> list[tuple[np.ndarray, np.ndarray]]:
         Per shape, ``(phi - exact) / exact`` and ``(decoy - exact) / exact`` on the annulus
         ``2.5 < |(x, y)|`` within ``[-3.5, 3.5]^2``, where :func:`dubins_disk_ttr` is exact.
     """
-    from ttr_core.grid import Grid
+    from ttr_core.problem.grid import Grid
 
     found = []
     for n, n_theta in shapes:

@@ -45,7 +45,7 @@ def test_installed_plugin_solves_through_the_cli(installed):
     env, tmp = installed
     out = ttr(env, "solve", str(PACKAGE / "unicycle.yaml"), "--output", str(tmp / "unicycle.npz"))
     assert out.returncode == 0, out.stderr
-    from ttr_core.load import load_ttr
+    from ttr_core.artifact.load import load_ttr
 
     phi = load_ttr(tmp / "unicycle.npz")
     assert phi.metadata["model"]["class"] == "ttr_unicycle.Unicycle"

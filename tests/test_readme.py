@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from ttr_core.cli import main
+from ttr_core.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -26,15 +26,15 @@ from ttr_adapters.config import EnvTTRConfig, load_env_config
 from ttr_adapters.goals import PerGoalRegion, PerGoalTTR, check_goal_frame
 from ttr_adapters.grid_watch import GridWatch
 from ttr_adapters.nan_policy import NaNPolicy
-from ttr_core.arrays import is_tensor, namespace
-from ttr_core.cache import TTRCache
+from ttr_core.artifact.cache import TTRCache
+from ttr_core.artifact.load import load_ttr
+from ttr_core.config.instantiate import instantiate
 from ttr_core.errors import ConfigError
 from ttr_core.hashing import canonical_json
-from ttr_core.instantiate import instantiate
-from ttr_core.load import load_ttr
-from ttr_core.problem import TTRProblem
-from ttr_core.registry import get_registry
-from ttr_core.transform import RewardOutput, RewardTransform, TransitionBatch
+from ttr_core.pipeline import TTRProblem
+from ttr_core.plugins.registry import get_registry
+from ttr_core.runtime.arrays import is_tensor, namespace
+from ttr_core.runtime.transform import RewardOutput, RewardTransform, TransitionBatch
 
 
 def load_reference(reference: str | os.PathLike) -> Any:
@@ -105,7 +105,7 @@ class TTRRewardFunction:
     TTR (:class:`~ttr_adapters.goals.PerGoalTTR`); ``goal_frame`` states are relative to the goal.
 
     Attributes:
-        problem: the :class:`~ttr_core.problem.TTRProblem` of the config.
+        problem: the :class:`~ttr_core.pipeline.TTRProblem` of the config.
         ttr: the TTR function (solved on first use, then loaded from the cache).
         goal_set: the goal set, or per goal the goal set of each row's goal.
         transform: the reward transform.

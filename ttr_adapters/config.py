@@ -21,8 +21,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, model_validator
 
 from ttr_adapters.expressions import CONSTANTS, FUNCTIONS, STEP_NAMES, compile_expression
-from ttr_core.config import Number, TTRConfig, _Strict, load_config
-from ttr_core.hookspecs import hookimpl
+from ttr_core.config.schema import Number, TTRConfig, _Strict, load_config
+from ttr_core.plugins.hookspecs import hookimpl
 
 
 class EnvSpec(_Strict):

@@ -8,7 +8,7 @@ A config can compute each TTR state component from the env's step::
       components: ["100*observation[0]", "100*observation[1]", "heading"]
 
 The text is the :data:`STATE` dialect of the core's one safe-arithmetic evaluator
-(:mod:`ttr_core.arithmetic`, which the config numbers and the CasADi model's strings use too):
+(:mod:`ttr_core.config.arithmetic`, which the config numbers and the CasADi model's strings use too):
 parsed with :mod:`ast`, every node checked against a whitelist and compiled into closures
 over numpy. The names an expression may use:
 
@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from ttr_adapters.step_scope import Scope, read_attribute
-from ttr_core.arithmetic import CONSTANTS, VARIADIC, Dialect
+from ttr_core.config.arithmetic import CONSTANTS, VARIADIC, Dialect
 from ttr_core.errors import ConfigError
 
 
@@ -74,7 +74,7 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
     "wrap_angle": wrap_angle, "where": np.where, "argmin": argmin, "pick": pick,
 }  # fmt: skip
 
-#: How many arguments each function takes (:data:`~ttr_core.arithmetic.VARIADIC`: at least two values).
+#: How many arguments each function takes (:data:`~ttr_core.config.arithmetic.VARIADIC`: at least two values).
 ARITY: dict[str, int] = ({name: getattr(fn, "nin", 1) for name, fn in FUNCTIONS.items()}
                          | {"clip": 3, "where": 3, "argmin": VARIADIC, "pick": VARIADIC})
 

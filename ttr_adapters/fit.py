@@ -2,7 +2,7 @@
 
 Rolls out seeded random actions in the config's env, reads the state the way the wrapper
 does (``state``, without the goal conditioning: the raw state in the model's coordinates),
-and fits the model's parameters by least squares (:mod:`ttr_core.model_fit`)::
+and fits the model's parameters by least squares (:mod:`ttr_core.fit.model_fit`)::
 
     ttr fit examples/gallery/pendulum_ttr.yaml                  # print the fit and a model: snippet
     ttr fit CONFIG --steps 8000 --params max_speed,max_turn_rate --write fitted.yaml
@@ -27,9 +27,9 @@ from ttr_adapters.extract import StateExtractor
 from ttr_adapters.state_checks import check_observation_indices
 from ttr_core.errors import ConfigError
 from ttr_core.files import atomic_write_text
-from ttr_core.hookspecs import hookimpl
-from ttr_core.model_fit import ModelFit, Transitions, fit_model
-from ttr_core.problem import build_model
+from ttr_core.fit.model_fit import ModelFit, Transitions, fit_model
+from ttr_core.pipeline import build_model
+from ttr_core.plugins.hookspecs import hookimpl
 
 
 class _HeldActions:
@@ -120,7 +120,7 @@ def collect_transitions(config: Any, steps: int = 4000, seed: int = 0, hold: flo
             or a tensor-stepped env (``reset_tensors`` / ``step_tensors``, as for rsl-rl).
 
     Returns:
-        The :class:`~ttr_core.model_fit.Transitions` (with the actions when the action space
+        The :class:`~ttr_core.fit.model_fit.Transitions` (with the actions when the action space
         is a box of the model's control shape) and ``{"dt": ..., "dt_from": ..., "env": ...}``.
     """
     import gymnasium as gym

@@ -26,7 +26,7 @@ import numpy as np
 
 from ttr_adapters.config import EnvTTRConfig, GoalConditionSpec
 from ttr_core.errors import ConfigError
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 
 logger = logging.getLogger(__name__)
 
@@ -226,5 +226,5 @@ class PerGoalRegion:
         return bool(self.contains(np.asarray(state)[None])[0])
 
     def membership(self, grid: Any = None) -> Any:
-        """``state (n,) -> bool`` (as :meth:`ttr_core.sets.Set.membership`)."""
+        """``state (n,) -> bool`` (as :meth:`ttr_core.problem.sets.Set.membership`)."""
         return lambda state: self.contains_one(state, grid)

@@ -10,7 +10,7 @@ grid's range, and saying how to fix it.
 
 Example:
     >>> import warnings
-    >>> from ttr_core.grid import Grid
+    >>> from ttr_core.problem.grid import Grid
     >>> watch = GridWatch(Grid((0.0, -4.0), (1.0, 4.0), (5, 5)), ("z", "vz"))
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")
@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from ttr_core.grid import Grid
+from ttr_core.problem.grid import Grid
 
 
 class OutsideGridWarning(UserWarning):

@@ -38,7 +38,7 @@ from ttr_adapters.gymnasium_vector import TTRRewardVector
 from ttr_adapters.relabel import PREV_KEY, GoalRelabeller
 from ttr_adapters.wrapper_logic import WrapperLogic
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardTransform, Transition
+from ttr_core.runtime.transform import RewardTransform, Transition
 
 __all__ = ["TTRReward", "TTRRewardVector", "make", "wrap", "wrapper_spec"]
 

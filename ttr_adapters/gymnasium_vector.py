@@ -16,7 +16,7 @@ from pydantic import BaseModel
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.wrapper_logic import WrapperLogic
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardTransform
+from ttr_core.runtime.transform import RewardTransform
 
 
 class TTRRewardVector(VectorWrapper, WrapperLogic):

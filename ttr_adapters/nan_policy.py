@@ -1,6 +1,6 @@
 """What a wrapper does with a state that has no value: NaN, or an infinite periodic coordinate.
 
-Such a state has no phi (the lookup returns NaN, :mod:`ttr_core.multilinear`), and a NaN
+Such a state has no phi (the lookup returns NaN, :mod:`ttr_core.artifact.multilinear`), and a NaN
 reward poisons everything after it: the progress and potential forms carry it into the next
 step, and under ``VecNormalize`` every later reward is NaN. ``state.nan`` says what happens:
 
@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from ttr_core.arrays import namespace
 from ttr_core.errors import TTRError
+from ttr_core.runtime.arrays import namespace
 
 
 class RuntimeStateError(TTRError, ValueError):

@@ -45,8 +45,8 @@ from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
-from ttr_core.agents import agent_configs
-from ttr_core.config import read_yaml
+from ttr_core.config.agents import agent_configs
+from ttr_core.config.schema import read_yaml
 from ttr_core.errors import ConfigError
 
 __all__ = ["TTRRewardParallel", "agent_sections", "ttr_aec"]

@@ -50,7 +50,7 @@ from ttr_adapters.extract import state_columns
 from ttr_adapters.rsl_rl_fused import fused_stepper
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardTransform
+from ttr_core.runtime.transform import RewardTransform
 
 __all__ = ["RslRlTTRReward", "TensorEnvToRslRl"]
 

@@ -37,7 +37,7 @@ from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
 from ttr_adapters.state_checks import check_expression_names, check_observation_indices
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardTransform
+from ttr_core.runtime.transform import RewardTransform
 
 __all__ = ["EPISODE_KEY", "TTRLoggerCallback", "VecTTRReward", "VectorEnvToSB3"]
 

@@ -35,7 +35,7 @@ from skrl.envs.wrappers.torch.base import Wrapper
 
 from ttr_adapters.rsl_rl import RslRlTTRReward
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
-from ttr_core.transform import RewardTransform
+from ttr_core.runtime.transform import RewardTransform
 
 __all__ = ["SkrlTTREnv"]
 

@@ -31,7 +31,7 @@ from torchrl.envs import Transform
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.extract import state_columns
 from ttr_core.errors import ConfigError
-from ttr_core.transform import RewardTransform
+from ttr_core.runtime.transform import RewardTransform
 
 __all__ = ["TTRRewardTransform"]
 

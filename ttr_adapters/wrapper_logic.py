@@ -16,7 +16,7 @@ from ttr_adapters.config import EnvTTRConfig
 from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
 from ttr_adapters.state_checks import check_expression_names, check_observation_indices
-from ttr_core.transform import RewardTransform
+from ttr_core.runtime.transform import RewardTransform
 
 
 class WrapperLogic:

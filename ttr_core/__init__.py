@@ -2,28 +2,28 @@
 
 Importing this package loads no plugin and never imports torch, casadi or pybullet.
 The public API is :data:`__all__` (docs/api.md); everything else is reached through its
-module (``ttr_core.solver.SolveProgress``, ``ttr_core.registry.get_plugin_manager``) and
+module (``ttr_core.solve.solver.SolveProgress``, ``ttr_core.plugins.registry.get_plugin_manager``) and
 may change between minor versions.
 """
 
 import logging
 
 from ttr_core._version import __version__
-from ttr_core.artifact import TTRArtifact
-from ttr_core.cache import TTRCache
-from ttr_core.decomposed_model import Decomposed
-from ttr_core.decomposed_ttr import DecomposedTTRFunction
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, SampledControlDynamics
+from ttr_core.artifact.base import TTRArtifact
+from ttr_core.artifact.cache import TTRCache
+from ttr_core.artifact.decomposed_ttr import DecomposedTTRFunction
+from ttr_core.artifact.load import load_ttr
+from ttr_core.artifact.ttr import TTRFunction
 from ttr_core.errors import ConfigError, TTRError
-from ttr_core.grid import Grid
-from ttr_core.hookspecs import hookimpl
-from ttr_core.load import load_ttr
-from ttr_core.problem import TTRProblem
-from ttr_core.registry import Registry, get_registry
-from ttr_core.sets import Ball, Box, Complement, Intersection, Set, Union
-from ttr_core.solver import Solver
-from ttr_core.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
-from ttr_core.ttr import TTRFunction
+from ttr_core.pipeline import TTRProblem
+from ttr_core.plugins.hookspecs import hookimpl
+from ttr_core.plugins.registry import Registry, get_registry
+from ttr_core.problem.decomposed_model import Decomposed
+from ttr_core.problem.dynamics import ControlAffineDynamics, Dynamics, SampledControlDynamics
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box, Complement, Intersection, Set, Union
+from ttr_core.runtime.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
+from ttr_core.solve.solver import Solver
 
 __all__ = [
     # models and decomposition

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from ttr_core.hookspecs import hookimpl
+from ttr_core.plugins.hookspecs import hookimpl
 
 
 def _cmd_experiment(args: argparse.Namespace) -> int:

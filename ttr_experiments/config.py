@@ -30,7 +30,7 @@ from typing import Any
 
 from pydantic import BaseModel, Field, PositiveInt, model_validator
 
-from ttr_core.config import _Strict, load_config
+from ttr_core.config.schema import _Strict, load_config
 
 ALGORITHMS = {
     "PPO": "stable_baselines3:PPO",

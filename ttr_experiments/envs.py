@@ -16,7 +16,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
 
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
-from ttr_core.registry import get_registry
+from ttr_core.plugins.registry import get_registry
 from ttr_experiments.config import RewardSpec, TaskSpec
 
 BATCHED_CAR = "batched_car"

@@ -148,7 +148,7 @@ def _plot_dims(config_path: str) -> tuple[int, int, int, list[str]]:
     """The position pair (the goal's first two dims) and a third dimension to slice and histogram:
     the goal's third (the cars' heading), else the last state dimension outside the pair (the
     point-mass quadrotor's vertical speed)."""
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     problem = TTRProblem.from_config(_ttr_only(config_path))
     dims = list(problem.goal.to_dict().get("dims") or range(problem.grid.ndim))
@@ -167,8 +167,8 @@ def _ttr_only(config_path: str) -> dict:
 def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:
     """Fig. 1: TTR slices at four angles, with the goal and (for the car) the start area;
     None for a TTR of fewer than three dimensions (no angle to slice along)."""
-    from ttr_core.plotting import plot_slices
-    from ttr_core.problem import TTRProblem
+    from ttr_core.artifact.plotting import plot_slices
+    from ttr_core.pipeline import TTRProblem
 
     spec = config.tasks[task]
     problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
@@ -206,7 +206,7 @@ def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: s
             data[reward] = np.load(file)["states"]
     if not data:
         return None
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
     grid = problem.grid

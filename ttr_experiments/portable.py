@@ -29,7 +29,7 @@ DRIVER_ONLY = ("pages", "output")
 
 def portable_config(config: ExperimentConfig) -> dict:
     """The experiment as data with the contents of its files in place of their paths."""
-    from ttr_core.yaml_reader import read_yaml
+    from ttr_core.config.yaml_reader import read_yaml
 
     data = config.model_dump(mode="json", exclude_none=True)
     for field in DRIVER_ONLY:
@@ -43,7 +43,7 @@ def portable_config(config: ExperimentConfig) -> dict:
 def ttr_key(config: ExperimentConfig, task_name: str, reward_name: str) -> str | None:
     """The content hash of the TTR problem of a task and reward, or None where it cannot be pinned
     (one TTR per goal)."""
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
     from ttr_experiments.envs import reward_config
 
     task, reward = config.tasks[task_name], config.rewards[reward_name]

@@ -1,6 +1,6 @@
 """Built-in plugins of ttr-shaping: models, solvers, reward transforms and envs.
 
-They are registered through :func:`ttr_core.registry.get_plugin_manager` exactly as
+They are registered through :func:`ttr_core.plugins.registry.get_plugin_manager` exactly as
 third-party plugins are; most users reach them by name in a config (``model: {name:
 dubins}``). The classes are public too (:data:`__all__`, docs/api.md), for use from
 Python; they load lazily, so ``import ttr_plugins`` imports neither numba kernels,

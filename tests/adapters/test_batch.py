@@ -37,7 +37,7 @@ def test_torch_matches_numpy(transform):
     params = {"distance": {"target": [0.6, 0.6]}}.get(transform, {})
     import yaml
 
-    from ttr_core.config import load_config  # noqa: F401  (config loading is shared with the wrappers)
+    from ttr_core.config.schema import load_config  # noqa: F401  (config loading is shared with the wrappers)
 
     config = yaml.safe_load(open(CONFIG))
     config["transform"] = {"name": transform, "params": params}

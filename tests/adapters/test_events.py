@@ -11,7 +11,7 @@ import pytest
 from ttr_adapters.config import EventSpec
 from ttr_adapters.events import SOURCES, EventDetector
 from ttr_core import Grid
-from ttr_core.sets import Ball
+from ttr_core.problem.sets import Ball
 
 GRID = Grid((-1.0, -1.0), (1.0, 1.0), (11, 11))
 STATES = np.random.default_rng(1).uniform(-1.0, 1.0, size=(64, 2))

@@ -7,9 +7,9 @@ import yaml
 
 from tests import references
 from ttr_adapters.fit import collect_transitions, model_snippet
-from ttr_core.cli import main
+from ttr_core.cli.main import main
 from ttr_core.errors import ConfigError
-from ttr_core.model_fit import fit_model
+from ttr_core.fit.model_fit import fit_model
 
 MOUNTAIN_CAR = "examples/gallery/mountain_car_ttr.yaml"
 PENDULUM = "examples/gallery/pendulum_ttr.yaml"
@@ -68,7 +68,7 @@ def test_batched_car_speed_and_turn_rate_within_one_percent():
 @pytest.fixture(scope="module")
 def mountain_car_phis():
     """The hand-written config's TTR and the one fitted from power 0.003."""
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     start = with_model_params(MOUNTAIN_CAR, **{"constants.power": 0.003})
     result, _ = fit(start, dt=1.0)
@@ -199,7 +199,7 @@ def test_the_fit_page_quotes_only_stored_numbers():
         text = text[:block.start] + text[block.end:]
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = _numbers((root / "results" / "bench" / "fit_gallery.json").read_text())
-    for source in ("ttr_adapters/fit.py", "ttr_core/model_fit.py", "ttr_core/transitions.py",
+    for source in ("ttr_adapters/fit.py", "ttr_core/fit/model_fit.py", "ttr_core/fit/transitions.py",
                    "benchmarks/fit_gallery.py", "tests/adapters/test_fit.py", "examples/gallery/point_maze_ttr.yaml"):
         stored |= _numbers((root / source).read_text())
     assert sorted(_numbers(text) - stored - set(ENV_FACTS)) == []

@@ -14,7 +14,7 @@ from ttr_adapters.extract import StateExtractor
 from ttr_adapters.goals import to_goal_frame
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector
 from ttr_core.errors import ConfigError
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 
 POINT = {
     "state": {"source": "obs", "key": "observation"},

@@ -67,7 +67,7 @@ def test_spec_records_wrapper_and_rebuilds():
 
 def test_ttr_by_cache_key_or_file_is_recorded_and_rebuilds(tmp_path):
     """ttr= a cache key or an .npz path is used, recorded in env.spec, and rebuilt by gym.make."""
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     problem = TTRProblem.from_config(CONFIG)
     phi, _ = problem.solve_cached()

@@ -12,7 +12,7 @@ import ttr_plugins.envs  # noqa: F401
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector, make
 from ttr_core.errors import ConfigError, ConfigWarning
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 
 POINT = "examples/point_ttr.yaml"
 

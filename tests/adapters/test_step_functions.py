@@ -13,7 +13,7 @@ from ttr_adapters.extract import StateExtractor
 from ttr_adapters.gymnasium import TTRReward
 from ttr_core import Grid, TTRFunction
 from ttr_core.errors import StateShapeError
-from ttr_core.sets import Ball, Box
+from ttr_core.problem.sets import Ball, Box
 
 
 class Robot:

@@ -1,10 +1,10 @@
-"""Per-agent configs (ttr_core.agents) and `ttr check` / `ttr solve` on them."""
+"""Per-agent configs (ttr_core.config.agents) and `ttr check` / `ttr solve` on them."""
 
 import pytest
 import yaml
 
-from ttr_core.agents import agent_configs, is_per_agent, merge
-from ttr_core.cli import main
+from ttr_core.cli.main import main
+from ttr_core.config.agents import agent_configs, is_per_agent, merge
 from ttr_core.errors import ConfigError
 
 MULTI = "examples/multi_car_ttr.yaml"

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from ttr_core.arithmetic import MAX_CHARS, NUMBER, Dialect, safe_power
+from ttr_core.config.arithmetic import MAX_CHARS, NUMBER, Dialect, safe_power
 from ttr_core.errors import ConfigError
 
 

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import yaml
 
-from ttr_core.cli import main
-from ttr_core.config import load_config
+from ttr_core.cli.main import main
+from ttr_core.config.numbers import MAX_EXPRESSION_CHARS, parse_number
+from ttr_core.config.schema import load_config
 from ttr_core.errors import ConfigError, ProblemError, SettingsError, SolverError
-from ttr_core.numbers import MAX_EXPRESSION_CHARS, parse_number
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 
 BASE = {"model": {"name": "dubins"}, "goal": {"type": "ball", "center": [0, 0], "radius": 0.5, "dims": [0, 1]},
         "grid": {"lower": [-2, -2, "-pi"], "upper": [2, 2, "pi"], "shape": [21, 21, 12], "periodic": [2]}}

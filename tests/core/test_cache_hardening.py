@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from ttr_adapters.batch import load_reference
-from ttr_core.cache import CacheCorruptedWarning, CacheWriteWarning, TTRCache
+from ttr_core.artifact.cache import CacheCorruptedWarning, CacheWriteWarning, TTRCache
+from ttr_core.artifact.load import load_ttr
+from ttr_core.artifact.ttr import TTRFunction
 from ttr_core.errors import CacheError, ConfigError
-from ttr_core.grid import Grid
-from ttr_core.load import load_ttr
-from ttr_core.problem import TTRProblem
-from ttr_core.ttr import TTRFunction
+from ttr_core.pipeline import TTRProblem
+from ttr_core.problem.grid import Grid
 
 PROBLEM = {
     "model": {"name": "isotropic", "params": {"dim": 2}},
@@ -31,8 +31,8 @@ def small_ttr():
 READ_ONLY_CHECK = """
 import json, sys, warnings
 import numpy as np
-from ttr_core.cache import CacheWriteWarning, TTRCache
-from ttr_core.problem import TTRProblem
+from ttr_core.artifact.cache import CacheWriteWarning, TTRCache
+from ttr_core.pipeline import TTRProblem
 folder = sys.argv[1]
 with warnings.catch_warnings(record=True) as caught:
     warnings.simplefilter("always")

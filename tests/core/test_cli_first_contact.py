@@ -8,11 +8,11 @@ import time
 
 import pytest
 
-from ttr_core.cli import main
+from ttr_core.cli.main import main
 from ttr_core.errors import ConfigError
-from ttr_core.estimate import MAX_SOLVE_GB_ENV, check_solve_size, estimate_cells
-from ttr_core.grid import Grid
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
+from ttr_core.problem.grid import Grid
+from ttr_core.solve.estimate import MAX_SOLVE_GB_ENV, check_solve_size, estimate_cells
 
 CONFIG = "examples/point_ttr.yaml"
 
@@ -140,7 +140,7 @@ def test_verbose_logs_solves_and_cache_use_and_is_silent_by_default(tmp_path, ca
     import logging
 
     main(["solve", CONFIG, "--cache-dir", str(tmp_path / "quiet")])
-    assert "ttr_core.problem" not in capsys.readouterr().err
+    assert "ttr_core.pipeline" not in capsys.readouterr().err
     try:
         main(["solve", CONFIG, "--cache-dir", str(tmp_path), "-v"])
         first = capsys.readouterr().err
@@ -151,6 +151,6 @@ def test_verbose_logs_solves_and_cache_use_and_is_silent_by_default(tmp_path, ca
             logging.getLogger(name).handlers = [h for h in logging.getLogger(name).handlers
                                                 if not getattr(h, "_ttr_cli", False)]
             logging.getLogger(name).setLevel(logging.NOTSET)
-    assert "ttr: ttr_core.problem: solving Isotropic on [41, 41]" in first and "solved in" in first
-    assert "ttr: ttr_core.cache: cached" in first
+    assert "ttr: ttr_core.pipeline: solving Isotropic on [41, 41]" in first and "solved in" in first
+    assert "ttr: ttr_core.artifact.cache: cached" in first
     assert "loaded from the cache" in second and "solving" not in second

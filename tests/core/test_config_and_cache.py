@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from ttr_core.cache import CacheCorruptedWarning, TTRCache
-from ttr_core.cli import main
-from ttr_core.config import load_config
+from ttr_core.artifact.cache import CacheCorruptedWarning, TTRCache
+from ttr_core.cli.main import main
+from ttr_core.config.schema import load_config
 from ttr_core.errors import ConfigError, UnknownPluginError
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 
 CONFIG = {
     "model": {"name": "dubins", "params": {"speed": 1.0}},
@@ -164,7 +164,7 @@ def test_cli_plot_writes_png(tmp_path):
 
 def test_a_config_without_solver_gets_semi_lagrangian():
     """The default solver is semi_lagrangian, as docs/solvers.md says (not the slower lax_friedrichs)."""
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     config = {"model": {"name": "dubins"}, "grid": {"lower": [-1, -1, "-pi"], "upper": [1, 1, "pi"],
               "shape": [11, 11, 8], "periodic": [2]}, "goal": {"type": "ball", "center": [0, 0], "radius": 0.3, "dims": [0, 1]}}

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from ttr_core.decomposed_model import Decomposed
-from ttr_core.decomposed_ttr import DecomposedTTRFunction
+from ttr_core.artifact.decomposed_ttr import DecomposedTTRFunction
+from ttr_core.artifact.load import load_ttr
 from ttr_core.errors import SolverError
-from ttr_core.grid import Grid
-from ttr_core.load import load_ttr
-from ttr_core.sets import Box
+from ttr_core.problem.decomposed_model import Decomposed
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Box
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.simple import Isotropic
 from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver

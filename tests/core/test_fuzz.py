@@ -9,9 +9,9 @@ hypothesis = pytest.importorskip("hypothesis")
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from ttr_core.cells import BIG  # noqa: E402
 from ttr_core.errors import TTRError  # noqa: E402
-from ttr_core.problem import TTRProblem  # noqa: E402
+from ttr_core.pipeline import TTRProblem  # noqa: E402
+from ttr_core.problem.cells import BIG  # noqa: E402
 
 JUNK = st.one_of(st.none(), st.text(max_size=12), st.integers(-10**20, 10**20), st.floats(allow_nan=True),
                  st.lists(st.integers(-3, 3), max_size=4), st.dictionaries(st.text(max_size=5), st.integers(), max_size=2),

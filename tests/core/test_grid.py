@@ -1,10 +1,10 @@
-"""Tests of ttr_core.grid."""
+"""Tests of ttr_core.problem.grid."""
 
 import numpy as np
 import pytest
 
 from ttr_core.errors import InvalidGridError, StateShapeError
-from ttr_core.grid import Grid
+from ttr_core.problem.grid import Grid
 
 
 def test_spacing_excludes_periodic_endpoint():

@@ -10,18 +10,18 @@ import textwrap
 import numpy as np
 import pytest
 
-from ttr_core.grid import Grid
-from ttr_core.interpolate import (
+from ttr_core.artifact.interpolate import (
     PARALLEL_MIN_STATES,
     _serial_kernel,
     grid_arrays,
     interpolate_numpy,
 )
-from ttr_core.multilinear import KERNELS
+from ttr_core.artifact.multilinear import KERNELS
+from ttr_core.problem.grid import Grid
 
 SCRIPT = textwrap.dedent("""
     import numpy as np, json, sys
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
     problem = TTRProblem.from_config({
         "model": {"name": "dubins"}, "grid": {"lower": [-5, -5, "-pi"], "upper": [5, 5, "pi"],
         "shape": SHAPE, "periodic": [2]}, "goal": {"type": "ball", "center": [0, 0], "radius": 0.5, "dims": [0, 1]},
@@ -77,7 +77,7 @@ def test_threaded_batches_equal_one_serial_call_bit_for_bit(ndim):
 def test_torch_flags_nan_in_periodic_dimensions():
     """The torch path flags NaN and inf in a periodic dimension as outside, like the numpy kernel."""
     torch = pytest.importorskip("torch")
-    from ttr_core.interpolate import interpolate_torch
+    from ttr_core.artifact.interpolate import interpolate_torch
 
     grid = Grid(lower=(-1.0, -np.pi), upper=(1.0, np.pi), shape=(5, 8), periodic=(1,))
     values = torch.rand(grid.shape, dtype=torch.float64)

@@ -34,14 +34,14 @@ def test_require_names_the_extra():
 def test_cli_commands_name_the_missing_extra(tmp_path, mods, args, message):
     """Without casadi or matplotlib the CLI exits 2 with one line naming the extra."""
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
-    done = _run(mods, f"from ttr_core.cli import main\nsys.exit(main({args!r} + ['--cache-dir', {str(tmp_path)!r}]))")
+    done = _run(mods, f"from ttr_core.cli.main import main\nsys.exit(main({args!r} + ['--cache-dir', {str(tmp_path)!r}]))")
     assert done.returncode == 2, done.stderr
     assert message in done.stderr and "Traceback" not in done.stderr
 
 
 def test_plugins_lists_unavailable_builtins_with_their_extra():
     """`ttr plugins` without casadi and torch lists casadi and value_iteration as unavailable, with the extras."""
-    done = _run(["casadi", "torch"], "from ttr_core.cli import main\nsys.exit(main(['plugins']))")
+    done = _run(["casadi", "torch"], "from ttr_core.cli.main import main\nsys.exit(main(['plugins']))")
     assert done.returncode == 0, done.stderr
     assert 'casadi               unavailable: pip install "ttr-shaping[casadi]"' in done.stdout
     assert 'value_iteration      unavailable: pip install "ttr-shaping[torch]"' in done.stdout

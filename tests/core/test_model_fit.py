@@ -1,13 +1,13 @@
-"""ttr_core.model_fit, model_params and transitions on synthetic transitions with known parameters (closed-form data, no env)."""
+"""ttr_core.fit.model_fit, model_params and transitions on synthetic transitions with known parameters (closed-form data, no env)."""
 
 import numpy as np
 import pytest
 
 from ttr_core.errors import ConfigError
-from ttr_core.model_fit import fit_model, inferred_controls
-from ttr_core.model_params import classify
-from ttr_core.problem import build_model
-from ttr_core.transitions import Transitions, robust_sigma
+from ttr_core.fit.model_fit import fit_model, inferred_controls
+from ttr_core.fit.model_params import classify
+from ttr_core.fit.transitions import Transitions, robust_sigma
+from ttr_core.pipeline import build_model
 
 
 def car_steps(speed, turn, n=2000, seed=0, dt=0.1):

@@ -6,8 +6,7 @@ import numba
 import numpy as np
 import pytest
 
-from ttr_core.grid import Grid
-from ttr_core.interpolate import (
+from ttr_core.artifact.interpolate import (
     _multilinear_point,
     _scratch,
     grid_arrays,
@@ -15,6 +14,7 @@ from ttr_core.interpolate import (
     one_state_args,
     one_state_kernel,
 )
+from ttr_core.problem.grid import Grid
 
 
 @numba.njit
@@ -80,7 +80,7 @@ def test_multilinear_functions_are_reproduced_exactly(ndim):
 
 def test_prefetch_is_a_hint_that_changes_nothing():
     """prefetch compiles for float64 arrays, never faults at the ends of the array, and leaves it unchanged."""
-    from ttr_core.multilinear import prefetch
+    from ttr_core.artifact.multilinear import prefetch
 
     @numba.njit
     def touch(values):

@@ -5,10 +5,10 @@ import zlib
 
 import pytest
 
-from ttr_core import hookspecs
-from ttr_core.cli import main
+from ttr_core.cli.main import main
 from ttr_core.errors import DuplicatePluginError, PluginLoadError, PluginWarning, UnknownPluginError
-from ttr_core.registry import Registry, clear_registry_cache, get_plugin_manager
+from ttr_core.plugins import hookspecs
+from ttr_core.plugins.registry import Registry, clear_registry_cache, get_plugin_manager
 
 PLUGIN_SOURCE = '''
 from dataclasses import dataclass
@@ -135,8 +135,8 @@ def test_duplicate_name_skips_the_third_party_plugin_naming_both(site, monkeypat
     ("def ttr_register_models():\n    return {'weird_int': 42}\n", "'weird_int' -> 42 is not a Dynamics subclass"),
     ("def ttr_register_models():\n    return [1]\n", "must return a dict"),
     ("def ttr_register_models():\n    raise KeyError('boom')\n", "a hook raised KeyError"),
-    ("def ttr_register_transforms():\n    return {'t': int}\n", "not a subclass of ttr_core.transform.RewardTransform"),
-    ("from ttr_core.dynamics import Dynamics\ndef ttr_register_models():\n    return {'abstract': Dynamics}\n",
+    ("def ttr_register_transforms():\n    return {'t': int}\n", "not a subclass of ttr_core.runtime.transform.RewardTransform"),
+    ("from ttr_core.problem.dynamics import Dynamics\ndef ttr_register_models():\n    return {'abstract': Dynamics}\n",
      "is abstract"),
     ("def ttr_register_modles():\n    return {}\n", "unknown hook 'ttr_register_modles'"),
 ])

@@ -1,12 +1,12 @@
-"""The scalar version of each built-in formula (ttr_core.scalar_formula) gives the formula's own bits."""
+"""The scalar version of each built-in formula (ttr_core.runtime.scalar_formula) gives the formula's own bits."""
 
 import math
 
 import numpy as np
 import pytest
 
-from ttr_core.elementwise import minimum, not_, where
-from ttr_core.scalar_formula import scalar_formula
+from ttr_core.runtime.elementwise import minimum, not_, where
+from ttr_core.runtime.scalar_formula import scalar_formula
 from ttr_plugins.transforms.rewards import distance_step, env_step, sparse_step, ttr_step
 from ttr_plugins.transforms.shaping import (
     distance_potential_step,

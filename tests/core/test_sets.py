@@ -1,11 +1,11 @@
-"""Tests of ttr_core.sets."""
+"""Tests of ttr_core.problem.sets."""
 
 import numpy as np
 import pytest
 
 from ttr_core.errors import ConfigError
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball, Box, Complement, Intersection, Union, set_from_dict
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box, Complement, Intersection, Union, set_from_dict
 
 GRID = Grid((-5.0, -5.0, 0.0), (5.0, 5.0, 2 * np.pi), (11, 11, 8), periodic=(2,))
 
@@ -73,8 +73,8 @@ def test_contains_one_agrees_with_contains_on_random_states():
     wrapping boxes and combinations."""
     import numpy as np
 
-    from ttr_core.grid import Grid
-    from ttr_core.sets import Ball, Box, Complement, Intersection, Union
+    from ttr_core.problem.grid import Grid
+    from ttr_core.problem.sets import Ball, Box, Complement, Intersection, Union
 
     grid = Grid((-1.0, -1.0, 0.0), (1.0, 1.0, 2 * np.pi), (5, 5, 8), periodic=(2,))
     sets = [Box((-0.5, -0.2), (0.3, 0.6)), Box((5.9,), (0.4,), dims=(2,)), Ball((0.2, 0.1, 6.0), 0.7),
@@ -91,7 +91,7 @@ def test_contains_one_agrees_with_contains_on_random_states():
 
 def test_occupancy_map_walls_are_the_cells_holding_one():
     """An occupancy map's walls: row 0 on top, centred on `center`, inflated; free cells ('g', 0) stay free."""
-    from ttr_core.sets import occupancy_boxes, set_from_dict
+    from ttr_core.problem.sets import occupancy_boxes, set_from_dict
 
     walls = occupancy_boxes([[1, 0, "g"], [0, 1, 1]], cell_size=2.0, center=(10.0, 0.0), inflate=0.1)
     # 3 x 2 cells of side 2 around (10, 0): x in [7, 13], y in [-2, 2]; row 0 is y in [0, 2]

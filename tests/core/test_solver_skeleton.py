@@ -7,11 +7,11 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from ttr_core.cells import BIG, FREE, initial_values
 from ttr_core.errors import NotConvergedWarning
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball, Box
-from ttr_core.solver import Solver, SolverRun
+from ttr_core.problem.cells import BIG, FREE, initial_values
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box
+from ttr_core.solve.solver import Solver, SolverRun
 from ttr_plugins.models.simple import Isotropic
 
 

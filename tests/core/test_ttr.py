@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
+from ttr_core.artifact.load import load_ttr
+from ttr_core.artifact.ttr import TTRFunction
 from ttr_core.errors import CacheError, StateShapeError
-from ttr_core.grid import Grid
-from ttr_core.load import load_ttr
-from ttr_core.ttr import TTRFunction
+from ttr_core.problem.grid import Grid
 
 SEED = 42
 

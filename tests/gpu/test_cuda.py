@@ -14,7 +14,7 @@ pytestmark = [pytest.mark.gpu, pytest.mark.skipif(not torch.cuda.is_available(),
 
 
 def test_torch_interpolation_on_the_device_equals_the_numpy_kernel():
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     ttr = TTRProblem.from_config("examples/car_rsl_rl.yaml").solve_cached()[0]
     rng = np.random.default_rng(0)

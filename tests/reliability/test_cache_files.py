@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 
 from tests.core.test_cache_hardening import PROBLEM, _solve_into_read_only_folder, rewrite
-from ttr_core.artifact import has_marker
-from ttr_core.cache import CacheCorruptedWarning, CacheWriteWarning, TTRCache
+from ttr_core.artifact.base import has_marker
+from ttr_core.artifact.cache import CacheCorruptedWarning, CacheWriteWarning, TTRCache
+from ttr_core.artifact.load import load_ttr
 from ttr_core.errors import CacheError
-from ttr_core.load import load_ttr
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 
 KEY = TTRProblem.from_config(PROBLEM).key
 
@@ -38,7 +38,7 @@ def cli(*args, timeout=60):
 
 def run_cli(capsys, *args):
     """The CLI in this process: ``(exit code, stdout, stderr)``."""
-    from ttr_core.cli import main
+    from ttr_core.cli.main import main
 
     capsys.readouterr()
     code = main(list(args))
@@ -80,8 +80,8 @@ def test_odd_files_at_entry_paths_neither_block_nor_hang_solve_list_or_clear(tmp
             path.symlink_to(tmp_path / "nowhere.npz")
         else:
             path.symlink_to(path)
-    script = ("import json, sys, warnings; warnings.simplefilter('ignore'); from ttr_core.cache import TTRCache; "
-              "from ttr_core.problem import TTRProblem; "
+    script = ("import json, sys, warnings; warnings.simplefilter('ignore'); from ttr_core.artifact.cache import TTRCache; "
+              "from ttr_core.pipeline import TTRProblem; "
               "print([TTRProblem.from_config(p).solve_cached(TTRCache(sys.argv[1]))[1] for p in json.loads(sys.argv[2])])")
     run = subprocess.run([sys.executable, "-c", script, str(tmp_path), json.dumps(problems)], capture_output=True,
                          text=True, timeout=60)

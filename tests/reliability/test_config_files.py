@@ -7,9 +7,9 @@ import time
 
 import pytest
 
-from ttr_core.config import read_yaml
+from ttr_core.config.schema import read_yaml
+from ttr_core.config.yaml_reader import MAX_NODES, short_repr
 from ttr_core.errors import ConfigError
-from ttr_core.yaml_reader import MAX_NODES, short_repr
 
 LEVEL = "[" + ", ".join(["*{prev}"] * 10) + "]"
 

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from ttr_core.cli import main
+from ttr_core.cli.main import main
 
 BASE = {
     "model": {"name": "isotropic", "params": {"dim": 2}},
@@ -83,7 +83,7 @@ def test_final_values_are_never_negative():
     """A free cell that a solver's last sweep left below 0 reads 0; goal 0, obstacles and never-reached inf."""
     import numpy as np
 
-    from ttr_core.cells import BIG, FREE, GOAL, OBSTACLE, final_values
+    from ttr_core.problem.cells import BIG, FREE, GOAL, OBSTACLE, final_values
 
     phi = np.array([-0.0053, 0.0, 2.5, BIG, 1.0])
     status = np.array([FREE, GOAL, FREE, FREE, OBSTACLE], dtype=np.int8)
@@ -107,7 +107,7 @@ def test_a_model_infinite_at_grid_nodes_is_refused(tmp_path, capsys):
 VI_PEAK = """
 import resource, sys, warnings, yaml, torch
 torch.set_num_threads(1)
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 config = yaml.safe_load(open("examples/dubins.yaml"))
 config["grid"]["shape"] = [41, 41, 32]
 config["solver"] = {"name": "value_iteration", "settings": {"max_iterations": 3}}

@@ -12,9 +12,9 @@ hypothesis = pytest.importorskip("hypothesis")
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from ttr_core.artifact.ttr import TTRFunction  # noqa: E402
 from ttr_core.errors import TTRError  # noqa: E402
-from ttr_core.grid import Grid  # noqa: E402
-from ttr_core.ttr import TTRFunction  # noqa: E402
+from ttr_core.problem.grid import Grid  # noqa: E402
 
 EXTREMES = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.sampled_from(
     [1e308, -1e308, 1.5e308, 2.0**40, -(2.0**40), 2.0**41, 1e-320, 0.0, -0.0]))
@@ -100,8 +100,8 @@ METADATA = st.recursive(
 def test_any_cache_entry_loads_or_is_a_cache_error(tmp_path_factory, entry):
     """Random bytes, or an archive with forged metadata: load_ttr returns a verified artifact or raises
     CacheError; the cache's get() recomputes (None), never crashes."""
-    from ttr_core.cache import TTRCache
-    from ttr_core.load import load_ttr
+    from ttr_core.artifact.cache import TTRCache
+    from ttr_core.artifact.load import load_ttr
 
     folder = tmp_path_factory.mktemp("entry")
     path = folder / ("0" * 32 + ".npz")
@@ -131,7 +131,7 @@ YAML_PIECES = st.sampled_from(["a: 1\n", "b: &x [1, 2]\n", "c: *x\n", "d: [*x, *
 @given(st.lists(YAML_PIECES, min_size=1, max_size=8))
 def test_any_yaml_text_reads_or_is_a_config_error(tmp_path_factory, pieces):
     """Aliases, merges, nesting, unicode, duplicate keys and python tags: a dict or one ConfigError."""
-    from ttr_core.config import read_yaml
+    from ttr_core.config.schema import read_yaml
     from ttr_core.errors import ConfigError
 
     path = tmp_path_factory.mktemp("yaml") / "c.yaml"

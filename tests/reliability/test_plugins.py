@@ -19,10 +19,10 @@ PLUGINS = {
     "factory without __qualname__": HOOK + ("import functools\nfrom ttr_plugins.models.dubins import DubinsCar\n"
                                             "@hookimpl\ndef ttr_register_models():\n"
                                             "    return {'fast_car': functools.partial(DubinsCar, speed=2.0)}\n"),
-    "schema with extra='allow'": HOOK + ("from pydantic import ConfigDict\nfrom ttr_core.config import TTRConfig\n"
+    "schema with extra='allow'": HOOK + ("from pydantic import ConfigDict\nfrom ttr_core.config.schema import TTRConfig\n"
                                          "class Loose(TTRConfig):\n    model_config = ConfigDict(extra='allow')\n"
                                          "@hookimpl\ndef ttr_config_schema():\n    return Loose\n"),
-    "schema validator raising": HOOK + ("from pydantic import model_validator\nfrom ttr_core.config import TTRConfig\n"
+    "schema validator raising": HOOK + ("from pydantic import model_validator\nfrom ttr_core.config.schema import TTRConfig\n"
                                         "class Picky(TTRConfig):\n    @model_validator(mode='after')\n"
                                         "    def _boom(self):\n        raise RuntimeError('validator boom')\n"
                                         "@hookimpl\ndef ttr_config_schema():\n    return Picky\n"),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib.util
 from typing import Any
 
-from ttr_core.hookspecs import hookimpl
+from ttr_core.plugins.hookspecs import hookimpl
 
 
 @hookimpl

@@ -43,9 +43,14 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, SampledControlDynamics, check_batch
 from ttr_core.errors import ConfigError
-from ttr_core.grid import Grid
+from ttr_core.problem.dynamics import (
+    ControlAffineDynamics,
+    Dynamics,
+    SampledControlDynamics,
+    check_batch,
+)
+from ttr_core.problem.grid import Grid
 from ttr_plugins.models.expressions import parse_expression
 
 

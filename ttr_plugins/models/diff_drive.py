@@ -7,7 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics
+from ttr_core.problem.dynamics import ControlAffineDynamics
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """Safe parsing of dynamics written as strings, e.g. ``"v*cos(theta)"``, into CasADi SX.
 
 The string is the :data:`DYNAMICS` dialect of the core's one safe-arithmetic evaluator
-(:mod:`ttr_core.arithmetic`): only numbers, the declared symbol names, the constants
+(:mod:`ttr_core.config.arithmetic`): only numbers, the declared symbol names, the constants
 ``pi``, ``e``, ``tau``, ``+ - * / **`` and the whitelisted math functions below are accepted,
 with the core's limits. Nothing is ever passed to ``eval``. Anything else raises
 :class:`~ttr_core.errors.ConfigError` naming the field and the offending token.
@@ -20,7 +20,7 @@ from typing import Any
 
 import casadi as ca
 
-from ttr_core.arithmetic import Dialect
+from ttr_core.config.arithmetic import Dialect
 from ttr_core.errors import ConfigError
 
 #: Math functions an expression may call, by name.

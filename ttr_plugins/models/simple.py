@@ -10,8 +10,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics
 from ttr_core.errors import ConfigError
+from ttr_core.problem.dynamics import ControlAffineDynamics
 
 MAX_DIM = 16
 """The most dimensions of :class:`Isotropic` (no grid of more fits in memory)."""

@@ -12,7 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics, control_points, sampled_derivatives  # noqa: F401 (re-exported)
+from ttr_core.problem.dynamics import (  # noqa: F401 (re-exported)
+    ControlAffineDynamics,
+    Dynamics,
+    control_points,
+    sampled_derivatives,
+)
 
 AFFINE_BOX, AFFINE_BALL, SAMPLED = 0, 1, 2
 """``DynamicsSamples.mode``: ``f0 + G a`` with box or ball controls, or ``f(s, a_k)`` per sampled control."""

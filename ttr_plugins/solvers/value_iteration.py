@@ -19,7 +19,7 @@ fixed point; cells never reached stay at infinity.
   every control leaves it).
 
 Example:
-    >>> from ttr_core.sets import Ball
+    >>> from ttr_core.problem.sets import Ball
     >>> from ttr_plugins.models.simple import Isotropic
     >>> grid = Grid((-1.0,), (1.0,), (41,))
     >>> phi = ValueIterationSolver().solve(Isotropic(dim=1), grid, Ball((0.0,), 0.05))
@@ -34,14 +34,14 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ttr_core.cells import BIG, FREE, initial_values
-from ttr_core.dynamics import Dynamics, control_points, sampled_derivatives
+from ttr_core.artifact.interpolate import interpolate_torch, stencil_torch
 from ttr_core.errors import SolverError
-from ttr_core.estimate import BYTES_PER_CELL_PER_DIM
-from ttr_core.grid import Grid
-from ttr_core.interpolate import interpolate_torch, stencil_torch
-from ttr_core.sets import Set
-from ttr_core.solver import Solver, SolverRun, check_setting
+from ttr_core.problem.cells import BIG, FREE, initial_values
+from ttr_core.problem.dynamics import Dynamics, control_points, sampled_derivatives
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Set
+from ttr_core.solve.estimate import BYTES_PER_CELL_PER_DIM
+from ttr_core.solve.solver import Solver, SolverRun, check_setting
 from ttr_plugins.solvers.sampled_dynamics import control_set_samples
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ttr_core.hookspecs import hookimpl
+from ttr_core.plugins.hookspecs import hookimpl
 
 
 @hookimpl

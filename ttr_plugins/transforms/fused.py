@@ -15,12 +15,12 @@ or CPU torch tensors viewed as numpy). :func:`vec_step` reads them and, for each
    episode ended).
 
 phi of the observation rows comes from the unrolled lookup kernels of
-:mod:`ttr_core.multilinear`, called just before (:class:`FusedVecReward`). A state whose
+:mod:`ttr_core.artifact.multilinear`, called just before (:class:`FusedVecReward`). A state whose
 phi is NaN stops the kernel before it writes anything (it returns -1), so the caller can
 take the general path, with its NaN policy, for that step.
 
 :class:`FusedVecReward` serves a built-in transform (a :class:`~ttr_plugins.transforms.step.FormulaTransform`)
-on a plain :class:`~ttr_core.ttr.TTRFunction` of 2 to 4 dimensions; :func:`fused_reward` returns
+on a plain :class:`~ttr_core.artifact.ttr.TTRFunction` of 2 to 4 dimensions; :func:`fused_reward` returns
 None for anything else, and the caller keeps its array path.
 """
 
@@ -31,9 +31,9 @@ from typing import Any
 import numba
 import numpy as np
 
-from ttr_core.interpolate import _multilinear_point, _scratch, grid_arrays
+from ttr_core.artifact.interpolate import _multilinear_point, _scratch, grid_arrays
+from ttr_core.artifact.multilinear import KERNELS
 from ttr_core.jit import compile_notice
-from ttr_core.multilinear import KERNELS
 from ttr_plugins.transforms.rewards import (
     DISTANCE,
     DISTANCE_POTENTIAL,
@@ -176,7 +176,7 @@ class FusedVecReward:
 
     Args:
         transform: a built-in transform.
-        ttr: a :class:`~ttr_core.ttr.TTRFunction` of 2 to 4 dimensions, clamped outside its grid.
+        ttr: a :class:`~ttr_core.artifact.ttr.TTRFunction` of 2 to 4 dimensions, clamped outside its grid.
 
     Attributes:
         parts: the transform's part names, the rows of ``out_parts``.
@@ -219,7 +219,7 @@ class FusedVecReward:
 def fused_reward(transform: Any, ttr: Any) -> FusedVecReward | None:
     """The compiled vector-env reward of ``transform`` on ``ttr``, or None where it does not apply
     (a transform of another package, a decomposed or per-goal TTR, an outside policy other than clamp)."""
-    from ttr_core.ttr import TTRFunction
+    from ttr_core.artifact.ttr import TTRFunction
 
     if not isinstance(transform, FormulaTransform) or type(ttr) is not TTRFunction:
         return None

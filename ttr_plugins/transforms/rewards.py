@@ -23,10 +23,10 @@ from typing import Any, ClassVar
 import numpy as np
 from numba.extending import register_jitable
 
-from ttr_core.arrays import namespace
-from ttr_core.elementwise import minimum, where
 from ttr_core.errors import ConfigError
-from ttr_core.transform import TransitionBatch  # noqa: F401 (the doctests use it)
+from ttr_core.runtime.arrays import namespace
+from ttr_core.runtime.elementwise import minimum, where
+from ttr_core.runtime.transform import TransitionBatch  # noqa: F401 (the doctests use it)
 from ttr_plugins.transforms.step import FormulaTransform, events, optional, upper_bound
 
 # the fused kernel's code of each transform (ttr_plugins.transforms.fused)

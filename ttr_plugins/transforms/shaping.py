@@ -27,9 +27,9 @@ from typing import ClassVar
 import numpy as np  # noqa: F401 (the doctests use it)
 from numba.extending import register_jitable
 
-from ttr_core.elementwise import minimum, not_, where
 from ttr_core.errors import ConfigError
-from ttr_core.transform import TransitionBatch  # noqa: F401 (the doctests use it)
+from ttr_core.runtime.elementwise import minimum, not_, where
+from ttr_core.runtime.transform import TransitionBatch  # noqa: F401 (the doctests use it)
 from ttr_plugins.transforms.rewards import (
     DISTANCE_POTENTIAL,
     DISTANCE_PROGRESS,

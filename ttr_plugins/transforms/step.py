@@ -2,11 +2,11 @@
 
 A built-in transform is defined by one function, its *formula*: the reward of a step and
 its parts, from a :data:`Step` and the transform's numbers. The formula uses plain
-arithmetic and the selections of :mod:`ttr_core.elementwise`, and is ``register_jitable``,
+arithmetic and the selections of :mod:`ttr_core.runtime.elementwise`, and is ``register_jitable``,
 so the one definition runs
 
 * on Python floats: :meth:`FormulaTransform.single`, the single-env wrapper's path, as
-  its scalar version (:mod:`ttr_core.scalar_formula`: the same source, selections written out);
+  its scalar version (:mod:`ttr_core.runtime.scalar_formula`: the same source, selections written out);
 * on numpy arrays or torch tensors on their device: :meth:`FormulaTransform.__call__`;
 * compiled, one element at a time, inside the fused kernel of
   :mod:`ttr_plugins.transforms.fused` (rsl-rl on the CPU).
@@ -32,10 +32,10 @@ from typing import Any, ClassVar
 import numpy as np
 from numba.extending import register_jitable
 
-from ttr_core.arrays import namespace
-from ttr_core.elementwise import where
-from ttr_core.scalar_formula import scalar_formula
-from ttr_core.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
+from ttr_core.runtime.arrays import namespace
+from ttr_core.runtime.elementwise import where
+from ttr_core.runtime.scalar_formula import scalar_formula
+from ttr_core.runtime.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
 
 #: The inputs of one step (scalars, or arrays ``(N,)`` of one batch). ``prev_phi`` and
 #: ``prev_dist`` equal ``phi`` and ``dist`` where ``valid_prev`` is False (a reset);

@@ -16,8 +16,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ttr_core.dynamics import ControlAffineDynamics
-from ttr_core.hookspecs import hookimpl
+from ttr_core.plugins.hookspecs import hookimpl
+from ttr_core.problem.dynamics import ControlAffineDynamics
 
 
 @dataclass(frozen=True)

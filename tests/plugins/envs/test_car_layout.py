@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import ttr_plugins.envs  # noqa: F401
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 from ttr_plugins.envs.car_layout import (
     BLOCKING_WALL,
     GOAL_LOWER,

@@ -5,7 +5,7 @@ import pytest
 import yaml
 
 from ttr_core.errors import ConfigError
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 from ttr_plugins.envs.car_layout import (
     BODY_RADIUS,
     CAR_SITE,

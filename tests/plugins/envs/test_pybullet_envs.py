@@ -8,7 +8,7 @@ import gymnasium as gym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import ttr_plugins.envs  # noqa: E402,F401
-from ttr_core.problem import TTRProblem  # noqa: E402
+from ttr_core.pipeline import TTRProblem  # noqa: E402
 
 IDS = ["ttr_plugins.envs:TTRCar-v0", "ttr_plugins.envs:TTRPlanarQuad-v0"]
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ttr_core.errors import ConfigError
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 from ttr_plugins.models.diff_drive import DifferentialDrive
 
 
@@ -65,7 +65,7 @@ def test_diff_drive_page_figures_are_the_blocked_layout_solves():
 
     import yaml
 
-    from ttr_core.problem import TTRProblem
+    from ttr_core.pipeline import TTRProblem
 
     root = Path(__file__).resolve().parents[3]
     values = []

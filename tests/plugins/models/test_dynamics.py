@@ -140,7 +140,7 @@ def test_quadrotor_hand_values():
 
 def test_quadrotor_default_split_is_closed():
     """The default subsystems (x, v_x, psi, omega), (z, v_z, psi, omega) pass the closedness check."""
-    from ttr_core.decomposed_model import Decomposed
+    from ttr_core.problem.decomposed_model import Decomposed
 
     split = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems)
     for k in range(2):
@@ -149,7 +149,7 @@ def test_quadrotor_default_split_is_closed():
 
 def test_casadi_affinity_detection():
     """Affine expressions give the bang-bang model; u inside a nonlinearity gives the sampled one."""
-    from ttr_core.dynamics import ControlAffineDynamics, SampledControlDynamics
+    from ttr_core.problem.dynamics import ControlAffineDynamics, SampledControlDynamics
 
     assert isinstance(CASADI_PENDULUM, ControlAffineDynamics)
     assert isinstance(CASADI_NONAFFINE, SampledControlDynamics)
@@ -205,7 +205,7 @@ def test_casadi_rejects_mismatched_declarations():
 def test_casadi_config_form_through_registry():
     """The registered 'casadi' model builds from config params, and a bad one names model.params."""
     from ttr_core.errors import ConfigError
-    from ttr_core.problem import build_model
+    from ttr_core.pipeline import build_model
 
     model = build_model(
         "casadi",

@@ -6,9 +6,9 @@ import pytest
 
 from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import double_integrator_band_fraction
-from ttr_core.decomposed_model import Decomposed
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball, Box
+from ttr_core.problem.decomposed_model import Decomposed
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box
 from ttr_plugins.models.car5d import Car5D
 from ttr_plugins.models.casadi_model import CasadiDynamics
 from ttr_plugins.models.dubins import DubinsCar

@@ -14,9 +14,9 @@ from tests.references import (
     wall_detour_ttr,
 )
 from ttr_core.errors import NotConvergedWarning
-from ttr_core.grid import Grid
-from ttr_core.registry import get_registry
-from ttr_core.sets import Ball, Box
+from ttr_core.plugins.registry import get_registry
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box
 from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
 
 # name -> (registered solver, settings)

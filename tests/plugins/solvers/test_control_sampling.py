@@ -2,7 +2,7 @@
 
 import pytest
 
-from ttr_core.problem import TTRProblem
+from ttr_core.pipeline import TTRProblem
 from ttr_plugins.solvers.sampled_dynamics import control_points, control_set_samples
 
 pytest.importorskip("casadi")

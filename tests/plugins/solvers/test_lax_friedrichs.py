@@ -8,8 +8,8 @@ import pytest
 from tests.plugins.solvers import solve_ignoring_convergence
 from tests.references import dubins_errors
 from ttr_core.errors import NotConvergedWarning, SolverError
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.simple import Isotropic
 from ttr_plugins.solvers.lax_friedrichs import LaxFriedrichsSolver

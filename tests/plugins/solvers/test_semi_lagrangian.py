@@ -11,8 +11,8 @@ from tests.references import (
     dubins_disk_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball, Box
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.quadrotor import PlanarQuadrotor
 from ttr_plugins.models.simple import Isotropic
@@ -127,7 +127,7 @@ def test_class_stencils_agree_for_a_sampled_control_model():
 
 def _quadrotor_x_subsystem():
     """The stiff (x, v_x, psi, omega) quadrotor subsystem on a small grid, with its goal box."""
-    from ttr_core.decomposed_model import Decomposed
+    from ttr_core.problem.decomposed_model import Decomposed
 
     quad = Decomposed(PlanarQuadrotor(), PlanarQuadrotor.default_subsystems).subsystem_model(0)
     grid = Grid((0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, np.pi / 2, 6.0), (11, 9, 11, 9))
@@ -211,7 +211,7 @@ def test_locking_modes_converge_to_the_block_locking_answer(locking):
 
 def test_parallel_subsystems_match_a_sequential_solve():
     """Subsystems solved in parallel threads give bit-identical components to a sequential solve."""
-    from ttr_core.decomposed_model import Decomposed
+    from ttr_core.problem.decomposed_model import Decomposed
 
     quad = PlanarQuadrotor()
     grid = Grid((0.0, -3.0, 0.0, -3.0, -np.pi / 2, -6.0), (5.0, 3.0, 10.0, 3.0, np.pi / 2, 6.0), (9,) * 6)

@@ -11,8 +11,8 @@ from tests.references import (
     isotropic_ttr,
 )
 from ttr_core.errors import NotConvergedWarning, SolverError
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.models.simple import DoubleIntegrator, Isotropic
 from ttr_plugins.solvers.sampled_dynamics import control_set_samples

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ttr_core.errors import ConfigError
-from ttr_core.transform import Transition, TransitionBatch
+from ttr_core.runtime.transform import Transition, TransitionBatch
 from ttr_plugins.transforms.shaping import (
     DistancePotentialShaping,
     DistanceProgressReward,

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ttr_core.transform import TransitionBatch
+from ttr_core.runtime.transform import TransitionBatch
 from ttr_plugins.transforms.shaping import (
     DistancePotentialShaping,
     DistanceProgressReward,

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ttr_core.errors import ConfigError
-from ttr_core.transform import TransitionBatch
+from ttr_core.runtime.transform import TransitionBatch
 from ttr_plugins.transforms.rewards import DistanceReward, SparseReward, TTRShapedReward
 from ttr_plugins.transforms.shaping import PotentialShaping
 
@@ -55,7 +55,7 @@ def test_distance_wraps_angles_and_weights_them():
 
 def test_distance_scale_multiplies_the_distance_in_both_paths():
     """``scale`` (what fair tuning varies) multiplies -d in the batch and the one-step path alike."""
-    from ttr_core.transform import Transition
+    from ttr_core.runtime.transform import Transition
 
     t = DistanceReward(target=(0.0, 0.0), scale=0.5)
     assert t(batch([0.0], states=[[3.0, 4.0]])).reward.tolist() == [-2.5]
@@ -91,7 +91,7 @@ def test_potential_shaping_formula_and_terminal():
 )
 def test_single_step_fast_path_matches_batched(transform):
     """Each built-in transform's scalar single() gives its batched __call__'s reward and parts."""
-    from ttr_core.transform import Transition
+    from ttr_core.runtime.transform import Transition
 
     rng = np.random.default_rng(7)
     for _ in range(200):

@@ -15,11 +15,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from ttr_core.cells import BIG, FREE, initial_values
-from ttr_core.dynamics import ControlAffineDynamics, Dynamics
-from ttr_core.grid import Grid
-from ttr_core.sets import Set
-from ttr_core.solver import Solver, SolverRun, check_setting
+from ttr_core.problem.cells import BIG, FREE, initial_values
+from ttr_core.problem.dynamics import ControlAffineDynamics, Dynamics
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Set
+from ttr_core.solve.solver import Solver, SolverRun, check_setting
 from ttr_plugins.solvers.lax_friedrichs import sweep as kernels
 from ttr_plugins.solvers.sampled_dynamics import DynamicsSamples, control_points
 
@@ -65,7 +65,7 @@ class LaxFriedrichsSolver(Solver):
 
     Example:
         >>> from ttr_plugins.models.simple import Isotropic
-        >>> from ttr_core.sets import Ball
+        >>> from ttr_core.problem.sets import Ball
         >>> grid = Grid((-1.0,), (1.0,), (21,))
         >>> phi = LaxFriedrichsSolver().solve(Isotropic(dim=1), grid, Ball((0.0,), 0.05))
         >>> round(float(phi(np.array([0.8]))), 6)

@@ -33,7 +33,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ttr_core.cells import BIG, FREE, GOAL, OBSTACLE  # noqa: F401 (the kernels read them as constants)
+from ttr_core.problem.cells import BIG, FREE, GOAL, OBSTACLE  # noqa: F401 (the kernels read them as constants)
 
 
 @numba.njit(cache=True, inline="always")

@@ -15,7 +15,7 @@ Python that calls it:
    unlocking where there are no reader lists).
 
 :mod:`~ttr_plugins.solvers.semi_lagrangian.solver` holds the settings and chains the
-stages in the skeleton of :class:`~ttr_core.solver.Solver`.
+stages in the skeleton of :class:`~ttr_core.solve.solver.Solver`.
 """
 
 from ttr_plugins.solvers.semi_lagrangian.solver import SemiLagrangianSettings, SemiLagrangianSolver

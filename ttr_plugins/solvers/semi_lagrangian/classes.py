@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ttr_core.grid import Grid
+from ttr_core.problem.grid import Grid
 
 
 def _c_strides(shape: tuple[int, ...]) -> np.ndarray:

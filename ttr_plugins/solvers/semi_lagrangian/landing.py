@@ -1,7 +1,7 @@
 """Stage 2 of a semi-Lagrangian solve: the dynamics sampled on the slab, and where each control lands.
 
 :func:`sample_on_slab` finds the stencil classes (from the model's declared
-:meth:`~ttr_core.dynamics.Dynamics.state_dependence`, or from samples of ``f`` on
+:meth:`~ttr_core.problem.dynamics.Dynamics.state_dependence`, or from samples of ``f`` on
 every cell) and samples ``f`` on their slab; :func:`landing_offsets` turns the
 samples into each class's landing offsets and steps.
 """
@@ -11,12 +11,12 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ttr_core.dynamics import (
+from ttr_core.artifact.interpolate import cell_corners, corner
+from ttr_core.problem.dynamics import (
     Dynamics,
     checked_state_dependence,
 )
-from ttr_core.grid import Grid
-from ttr_core.interpolate import cell_corners, corner
+from ttr_core.problem.grid import Grid
 from ttr_core.threads import run_rows
 from ttr_plugins.solvers.sampled_dynamics import SAMPLED, DynamicsSamples
 from ttr_plugins.solvers.semi_lagrangian.classes import (
@@ -68,7 +68,7 @@ def sample_on_slab(
 ) -> tuple[tuple[bool, ...], StencilClasses, Slab, DynamicsSamples]:
     """The invariant axes, the stencil classes, and ``f`` sampled on their slab.
 
-    A model that declares :meth:`~ttr_core.dynamics.Dynamics.state_dependence` is
+    A model that declares :meth:`~ttr_core.problem.dynamics.Dynamics.state_dependence` is
     evaluated on the slab only; otherwise on every cell, and the invariant axes
     are those along which the samples are exactly constant.
     """

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ttr_core.cells import FREE
+from ttr_core.problem.cells import FREE
 
 
 @numba.njit(cache=True)

@@ -13,7 +13,7 @@ slows down on stiff models (the planar quadrotor's ``l / I_yy = 16.7``) nor
 needs a second pass for accuracy on the Dubins benchmark.
 
 Example:
-    >>> from ttr_core.sets import Ball
+    >>> from ttr_core.problem.sets import Ball
     >>> from ttr_plugins.models.simple import Isotropic
     >>> grid = Grid((-1.0,), (1.0,), (41,))
     >>> phi = SemiLagrangianSolver().solve(Isotropic(dim=1), grid, Ball((0.0,), 0.05))
@@ -28,11 +28,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from ttr_core.cells import FREE, initial_values
-from ttr_core.dynamics import Dynamics
-from ttr_core.grid import Grid
-from ttr_core.sets import Set
-from ttr_core.solver import Solver, check_setting
+from ttr_core.problem.cells import FREE, initial_values
+from ttr_core.problem.dynamics import Dynamics
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Set
+from ttr_core.solve.solver import Solver, check_setting
 from ttr_plugins.solvers.sampled_dynamics import control_set_samples
 from ttr_plugins.solvers.semi_lagrangian.classes import dilate
 from ttr_plugins.solvers.semi_lagrangian.landing import landing_offsets, sample_on_slab

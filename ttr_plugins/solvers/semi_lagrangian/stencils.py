@@ -14,8 +14,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from ttr_core.cells import FREE, OBSTACLE
-from ttr_core.grid import Grid
+from ttr_core.problem.cells import FREE, OBSTACLE
+from ttr_core.problem.grid import Grid
 from ttr_core.threads import run_rows
 from ttr_plugins.solvers.semi_lagrangian import readers as readers_of
 from ttr_plugins.solvers.semi_lagrangian.classes import (

@@ -38,8 +38,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from ttr_core.cells import BIG, FREE
-from ttr_core.solver import SolverRun
+from ttr_core.problem.cells import BIG, FREE
+from ttr_core.solve.solver import SolverRun
 from ttr_plugins.solvers.semi_lagrangian.locking import (
     activate_axes,
     activate_block,
@@ -111,7 +111,7 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
         phi, taint: ``(N,)`` values and taints, updated in place.
         status, active: ``(N,)`` cell status and the cells still to visit (cleared on visit).
         near_rebuild: ``(N,)`` cells that unlock their block (or axes) instead of reader lists.
-        layout: the grid's :class:`~ttr_core.grid.KernelLayout`.
+        layout: the grid's :class:`~ttr_core.problem.grid.KernelLayout`.
         landing: the classes' :class:`Landing`.
         tables: the :class:`~ttr_plugins.solvers.semi_lagrangian.stencils.StencilTables`.
         ascending: ``(d,)`` bool, the ordering; lock_tol, radius, axis_only: the locking rule.

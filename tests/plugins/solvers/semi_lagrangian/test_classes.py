@@ -4,7 +4,7 @@ import itertools
 
 import numpy as np
 
-from ttr_core.grid import Grid
+from ttr_core.problem.grid import Grid
 from ttr_plugins.solvers.semi_lagrangian.classes import (
     StencilClasses,
     invariant_axes,

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from ttr_core.cells import FREE, cell_status
-from ttr_core.grid import Grid
-from ttr_core.sets import Ball, Box
+from ttr_core.problem.cells import FREE, cell_status
+from ttr_core.problem.grid import Grid
+from ttr_core.problem.sets import Ball, Box
 from ttr_plugins.models.dubins import DubinsCar
 from ttr_plugins.solvers.sampled_dynamics import control_set_samples
 from ttr_plugins.solvers.semi_lagrangian.landing import landing_offsets, sample_on_slab
