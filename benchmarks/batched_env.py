@@ -34,7 +34,7 @@ from wrapper_overhead import Load
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
-from ttr_plugins.envs.batched_car import BatchedCarEnv
+from ttr_tasks.batched_car import BatchedCarEnv
 
 CONFIG = "examples/car_rsl_rl.yaml"
 

@@ -18,7 +18,7 @@ import time
 import gymnasium as gym
 import record
 
-import ttr_plugins.envs  # noqa: F401
+import ttr_tasks  # noqa: F401
 
 
 def env_rate(env_id: str, steps: int = 5000) -> tuple[float, gym.Env]:
@@ -48,7 +48,7 @@ def main() -> None:
     record.add_arguments(parser, "envs")
     args = parser.parse_args()
     figures, rows = {}, []
-    for env_id in ("ttr_plugins.envs:TTRCar-v0", "ttr_plugins.envs:TTRPlanarQuad-v0"):
+    for env_id in ("ttr_tasks:TTRCar-v0", "ttr_tasks:TTRPlanarQuad-v0"):
         rate, env = env_rate(env_id)
         bare = physics_rate(env)
         substeps = env.unwrapped.substeps

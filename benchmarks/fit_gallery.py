@@ -34,7 +34,7 @@ from ttr_core.fit.model_fit import fit_model  # noqa: E402
 from ttr_core.pipeline import TTRProblem  # noqa: E402
 
 CAR = {
-    "env": {"id": "ttr_plugins.envs.batched_car:BatchedCarEnv", "kwargs": {"num_envs": 64}},
+    "env": {"id": "ttr_tasks.batched_car:BatchedCarEnv", "kwargs": {"num_envs": 64}},
     "state": {"source": "obs", "indices": [0, 1, 2]},
     "goal_detection": {"source": "info", "key": "is_success"},
     "collision_detection": {"source": "info", "key": "collision"},
@@ -43,7 +43,7 @@ CAR = {
 
 
 def car_config(**params: float) -> dict:
-    from ttr_plugins.envs.batched_car import BatchedCarEnv
+    from ttr_tasks.batched_car import BatchedCarEnv
 
     layout = BatchedCarEnv(num_envs=1).ttr_config()  # the paper layout's grid, goal and obstacles
     config = {**layout, **CAR, "model": {"name": "diff_drive", "params": params}}
@@ -70,7 +70,7 @@ def mountain_car_greedy(phi, seeds: range) -> tuple[float, float]:
 
 
 def car_greedy(phi, params: dict, cars: int = 64) -> tuple[float, float]:
-    from ttr_plugins.envs.batched_car import BatchedCarEnv
+    from ttr_tasks.batched_car import BatchedCarEnv
 
     env = BatchedCarEnv(num_envs=cars)
     env.reset(seed=1)

@@ -37,13 +37,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import gymnasium as gym  # noqa: E402
 import torch  # noqa: E402,F401  (imported as in a training script: its thread pools exist)
 
-import ttr_plugins.envs  # noqa: E402,F401
+import ttr_tasks  # noqa: E402,F401
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector  # noqa: E402
 from ttr_core import Grid, TTRFunction  # noqa: E402
 from ttr_core.artifact.interpolate import _multilinear_point, _scratch, grid_arrays  # noqa: E402
 from ttr_core.artifact.multilinear import serial3  # noqa: E402
 from ttr_core.plugins.registry import get_registry  # noqa: E402
-from ttr_plugins.envs.point import PointGoalEnv  # noqa: E402
+from ttr_tasks.point import PointGoalEnv  # noqa: E402
 
 GOAL_US = 15.0
 
@@ -262,8 +262,8 @@ def main() -> None:
           f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell); "
           f"the floor: quiet {floor['quiet']:.1f} us, busy {floor['busy']:.1f} us")
 
-    vec = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
-    raw_vec = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
+    vec = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
+    raw_vec = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
     wrapped_vec = TTRRewardVector(vec, config(STATE_SOURCES["obs"], EVENT_SOURCES["info"], "ttr"))
     for env in (raw_vec, wrapped_vec):
         env.reset(seed=0)

@@ -2,7 +2,7 @@
 # obstacles grown by the robot's radius only (no 5 cm margin) on a 161 x 161 x 48 grid, so phi jumps to its
 # cap only where the robot touches an obstacle (docs/results.md).
 env:
-  id: ttr_plugins.envs:TTRCar-v0
+  id: ttr_tasks:TTRCar-v0
   kwargs: {layout: blocked}
 state:
   source: obs

@@ -2,7 +2,7 @@
 # the speed is a control in [0, 1] m/s, so the robot can turn in place and no state beside a wall is
 # unreachable (the constant-speed Dubins car of the paper marks such pockets unreachable).
 env:
-  id: ttr_plugins.envs:TTRCar-v0
+  id: ttr_tasks:TTRCar-v0
   kwargs: {layout: blocked}
 state:
   source: obs

@@ -1,7 +1,7 @@
 # TTRCar-v0 with layout: blocked, a wall across the straight line to the goal (docs/tasks/car.md).
 # The geometry is what env.unwrapped.ttr_config() derives (tests check they agree).
 env:
-  id: ttr_plugins.envs:TTRCar-v0
+  id: ttr_tasks:TTRCar-v0
   kwargs: {layout: blocked}
 state:
   source: obs

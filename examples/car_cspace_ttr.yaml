@@ -1,7 +1,7 @@
 # TTRCar-v0 with the differential-drive TTR on its exact configuration space:
 # obstacles grown by the robot's radius only (no 5 cm margin) on a 161 x 161 x 48 grid, so phi jumps to its
 # cap only where the robot touches an obstacle (docs/results.md).
-env: {id: 'ttr_plugins.envs:TTRCar-v0'}
+env: {id: 'ttr_tasks:TTRCar-v0'}
 state:
   source: obs
   indices: [0, 1, 2]

@@ -1,7 +1,7 @@
 # TTRCar-v0 with the TTR of the differential-drive model (diff_drive):
 # the speed is a control in [0, 1] m/s, so the robot can turn in place and no state beside a wall is
 # unreachable (the constant-speed Dubins car of the paper marks such pockets unreachable).
-env: {id: 'ttr_plugins.envs:TTRCar-v0'}
+env: {id: 'ttr_tasks:TTRCar-v0'}
 state:
   source: obs
   indices: [0, 1, 2]

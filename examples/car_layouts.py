@@ -1,6 +1,6 @@
 """Draw generated car layouts, with the start area, the goal and each layout's stratum.
 
-A layout is data (``ttr_plugins.envs.layouts``): a list of boxes, or a generator and a seed,
+A layout is data (``ttr_tasks.layouts``): a list of boxes, or a generator and a seed,
 which both car envs take as ``layout=``. This script draws two seeds of each generator into
 ``docs/images/car_layouts.png`` (the picture on docs/tasks/car.md).
 
@@ -18,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.patches as patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ttr_plugins.envs.car_layout import (  # noqa: E402
+from ttr_tasks.car_layout import (  # noqa: E402
     ARENA,
     GOAL_LOWER,
     GOAL_UPPER,
@@ -26,7 +26,7 @@ from ttr_plugins.envs.car_layout import (  # noqa: E402
     START_UPPER,
     car_layout,
 )
-from ttr_plugins.envs.layouts import GENERATORS  # noqa: E402
+from ttr_tasks.layouts import GENERATORS  # noqa: E402
 
 
 def draw(output: str | Path = "docs/images/car_layouts.png", seeds: tuple[int, ...] = (0, 1)) -> list[dict]:

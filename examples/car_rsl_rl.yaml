@@ -1,4 +1,4 @@
-# The TTR reward of the torch-batched car (ttr_plugins.envs.batched_car.BatchedCarEnv) under rsl-rl:
+# The TTR reward of the torch-batched car (ttr_tasks.batched_car.BatchedCarEnv) under rsl-rl:
 # the Dubins-car TTR of the paper's layout, the state (x, y, theta) from the observation group
 # "policy" (columns 0-2; for an ended episode from extras["final_obs"]), goal and collision
 # flags from the env's extras, and the TTR progress reward (-Delta phi per step, +1000 / -400

@@ -1,7 +1,7 @@
 # The paper's car task: TTRCar-v0 (pybullet) with the TTR reward of the 3-D Dubins car.
 # The geometry is what env.unwrapped.ttr_config() derives from the env (tests check they agree);
 # obstacles and walls are grown by the robot's radius plus 5 cm.
-env: {id: 'ttr_plugins.envs:TTRCar-v0'}
+env: {id: 'ttr_tasks:TTRCar-v0'}
 state:
   source: obs
   indices: [0, 1, 2]

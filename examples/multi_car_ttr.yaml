@@ -1,4 +1,4 @@
-# The TTR reward of each agent of ttr_plugins.envs.multi_car.MultiCarEnv(num_cars=2), for
+# The TTR reward of each agent of ttr_tasks.multi_car.MultiCarEnv(num_cars=2), for
 # ttr_adapters.pettingzoo.TTRRewardParallel (docs/pettingzoo.md): what all agents share in
 # `common`, each agent's own goal in `agents`. The other cars are not in the TTR (a
 # one-car model); a collision with one ends the episode with -400 all the same.

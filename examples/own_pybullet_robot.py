@@ -2,7 +2,7 @@
 
 A sphere "robot" is pushed through the paper's car arena by a hand-written
 controller; every control step reads its low-dimensional state with the
-ttr_adapters.pybullet helpers and rewards it with the car task's TTR.
+ttr_tasks.pybullet helpers and rewards it with the car task's TTR.
 
 Run: python examples/own_pybullet_robot.py
 """
@@ -14,7 +14,7 @@ import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
 from ttr_adapters import TTRRewardFunction
-from ttr_adapters.pybullet import body_state, in_collision
+from ttr_tasks.pybullet import body_state, in_collision
 
 CONFIG = "examples/car_ttr.yaml"  # any TTR config: model, grid, goal, obstacles, transform
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ttr_adapters.pettingzoo import TTRRewardParallel
-from ttr_plugins.envs.multi_car import MultiCarEnv
+from ttr_tasks.multi_car import MultiCarEnv
 
 CONFIG = Path(__file__).with_name("multi_car_ttr.yaml")
 TURNS = np.linspace(-1.0, 1.0, 9)

@@ -1,7 +1,7 @@
 # A harder TTRPoint task: small steps (dt = 0.05) from a far corner, so random exploration
 # almost never reaches the goal and the sparse reward gives PPO nothing to learn from.
 env:
-  id: "ttr_plugins.envs:TTRPoint-v0"
+  id: "ttr_tasks:TTRPoint-v0"
   kwargs: {dt: 0.05, goal: [0.6, 0.6], goal_radius: 0.1, start_low: [-0.9, -0.9], start_high: [-0.6, -0.6]}
 state: {source: obs, indices: [0, 1]}
 goal_detection: {source: info, key: is_success}

@@ -1,5 +1,5 @@
 # Wrap the TTRPoint-v0 task by config: isotropic model, goal disk, the paper's TTR reward.
-env: {id: "ttr_plugins.envs:TTRPoint-v0"}
+env: {id: "ttr_tasks:TTRPoint-v0"}
 state: {source: obs, indices: [0, 1]}
 goal_detection: {source: info, key: is_success}
 collision_detection: {source: info, key: collision}

@@ -14,7 +14,7 @@
 # the slab, grown by 0.35 m for the body. phi ignores the pitch, so it
 # is optimistic where the quadrotor must first turn. The goal is S_g on (x, z), any speed.
 env:
-  id: ttr_plugins.envs:TTRPlanarQuad-v0
+  id: ttr_tasks:TTRPlanarQuad-v0
   kwargs: {layout: slab}
 state:
   source: obs

@@ -10,7 +10,7 @@
 # The velocity axes reach +-8 m/s (examples/quad_slab_pointmass_narrow_ttr.yaml stopped at 4,
 # below the speeds the quadrotor reaches, and the clamped phi rewarded climbing into the slab).
 env:
-  id: ttr_plugins.envs:TTRPlanarQuad-v0
+  id: ttr_tasks:TTRPlanarQuad-v0
   kwargs: {layout: slab}
 state:
   source: obs

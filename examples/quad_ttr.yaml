@@ -1,7 +1,7 @@
 # The paper's planar quadrotor task: TTRPlanarQuad-v0 (pybullet) with the TTR reward of the
 # decomposed 6-D quadrotor (Eq. 6d_quad). The geometry is what env.unwrapped.ttr_config() derives
 # (tests check they agree). The decomposed TTR cannot see the obstacles (each couples x and z).
-env: {id: 'ttr_plugins.envs:TTRPlanarQuad-v0'}
+env: {id: 'ttr_tasks:TTRPlanarQuad-v0'}
 state:
   source: obs
   indices: [0, 1, 2, 3, 4, 5]

@@ -26,7 +26,7 @@ import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
-from ttr_plugins.envs.batched_car import BatchedCarEnv
+from ttr_tasks.batched_car import BatchedCarEnv
 
 CONFIG = Path(__file__).with_name("car_rsl_rl.yaml")
 

@@ -16,7 +16,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 from ttr_adapters.sb3 import TTRLoggerCallback, VectorEnvToSB3, VecTTRReward
-from ttr_plugins.envs.batched_car import BatchedCarEnv
+from ttr_tasks.batched_car import BatchedCarEnv
 
 
 def main(steps: int = 150_000, envs: int = 16, seed: int = 0) -> PPO:

@@ -108,7 +108,7 @@ def test_landing_page_example_runs_and_its_figure_is_the_stored_demo(monkeypatch
 
 def test_car_layouts_example_draws_every_generator_with_its_stratum(tmp_path):
     """docs/tasks/car.md's picture: two seeds of each generator, titled with the stratum car_layout gives."""
-    from ttr_plugins.envs.car_layout import car_layout
+    from ttr_tasks.car_layout import car_layout
 
     drawn = load("car_layouts").draw(tmp_path / "layouts.png", seeds=(0, 1))
     assert len(drawn) == 8 and (tmp_path / "layouts.png").read_bytes()[:4] == b"\x89PNG"

@@ -24,8 +24,8 @@ from pathlib import Path  # noqa: E402
 from rsl_rl.runners import OnPolicyRunner  # noqa: E402
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
-from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
-from ttr_plugins.envs.car_layout import BODY_RADIUS, car_ttr_config  # noqa: E402
+from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
+from ttr_tasks.car_layout import BODY_RADIUS, car_ttr_config  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 from rsl_rl_car import EpisodeOutcomes, train_cfg  # noqa: E402

@@ -12,7 +12,7 @@ nor pybullet:
   ``TTRLoggerCallback`` (also usable from rl-zoo3 hyperparameter files).
 * :mod:`ttr_adapters.rsl_rl`: ``RslRlTTRReward`` (any rsl-rl VecEnv) and ``TensorEnvToRslRl``.
 * :mod:`ttr_adapters.pettingzoo`: ``TTRRewardParallel`` and ``ttr_aec``, per-agent rewards.
-* :mod:`ttr_adapters.pybullet`: state, collision and lidar helpers for your own robot.
+* :mod:`ttr_tasks.pybullet`: state, collision and lidar helpers for your own robot.
 
 The public API is :data:`__all__` (docs/api.md).
 """

@@ -2,7 +2,7 @@
 
 Example (``examples/point_ttr.yaml``)::
 
-    env: {id: "ttr_plugins.envs:TTRPoint-v0"}
+    env: {id: "ttr_tasks:TTRPoint-v0"}
     state: {source: obs, indices: [0, 1]}
     goal_detection: {source: info, key: is_success}
     collision_detection: {source: none}

@@ -55,8 +55,8 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         for convenience; those are not serialisable.
 
     Example:
-        >>> import gymnasium as gym, ttr_plugins.envs
-        >>> env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), "examples/point_ttr.yaml")
+        >>> import gymnasium as gym, ttr_tasks
+        >>> env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), "examples/point_ttr.yaml")
         >>> obs, info = env.reset(seed=0)
         >>> obs, reward, *_, info = env.step(env.action_space.sample())
         >>> bool(reward == -info["ttr"]), info["reward_original"]
@@ -182,6 +182,10 @@ def make_env_from_spec(spec: Any, **overrides: Any) -> gym.Env:
         target = getattr(mod, name, None)
         if isinstance(target, type):
             return target(**kwargs)
+    # importing the tasks builds the plugin registry: only when an env is made
+    from ttr_tasks import register_tasks
+
+    register_tasks()  # every task package's envs, by id alone ("TTRCar-v0")
     return gym.make(env_id, **kwargs)
 
 

@@ -30,8 +30,8 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
       reward uses the real last observation ``info["final_obs"]``.
 
     Example:
-        >>> import gymnasium as gym, ttr_plugins.envs
-        >>> envs = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2)
+        >>> import gymnasium as gym, ttr_tasks
+        >>> envs = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=2)
         >>> envs = TTRRewardVector(envs, "examples/point_ttr.yaml")
         >>> _ = envs.reset(seed=0)
         >>> _, rewards, *_, infos = envs.step(envs.action_space.sample())

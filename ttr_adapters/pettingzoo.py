@@ -22,7 +22,7 @@ sections share one TTR. An agent of the env without a section is an error.
 episode ends, ``ttr_episode`` (the sums of its episode).
 
 Example:
-    >>> from ttr_plugins.envs.multi_car import MultiCarEnv
+    >>> from ttr_tasks.multi_car import MultiCarEnv
     >>> env = TTRRewardParallel(MultiCarEnv(num_cars=2), "examples/multi_car_ttr.yaml")
     >>> obs, infos = env.reset(seed=0)
     >>> _, rewards, *_, infos = env.step({a: np.array([1.0, 0.0], np.float32) for a in env.agents})

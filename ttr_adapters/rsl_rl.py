@@ -8,7 +8,7 @@
   ``OnPolicyRunner`` writes to TensorBoard.
 * :class:`~ttr_adapters.rsl_rl_vecenv.TensorEnvToRslRl` (re-exported here): an rsl-rl
   VecEnv over an env stepped as tensors (``reset_tensors`` / ``step_tensors`` with
-  ``SAME_STEP`` autoreset), such as :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv`.
+  ``SAME_STEP`` autoreset), such as :class:`~ttr_tasks.batched_car.BatchedCarEnv`.
 
 **The last state of an episode.** rsl-rl's ``step`` returns the observation after the
 reset for an env whose episode ended. The wrapper reads the state that ended it, in order:
@@ -26,7 +26,7 @@ interpolation and the transform's formula run on the device.
 
 Example:
     >>> import torch
-    >>> from ttr_plugins.envs.batched_car import BatchedCarEnv
+    >>> from ttr_tasks.batched_car import BatchedCarEnv
     >>> env = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=4)), "examples/car_rsl_rl.yaml")
     >>> obs, rewards, dones, extras = env.step(torch.zeros(4, 2))   # standing still: no progress
     >>> rewards.shape, round(float(rewards.abs().max()), 3), extras["ttr"].shape

@@ -8,7 +8,7 @@ directly; :class:`~ttr_adapters.rsl_rl.RslRlTTRReward` then adds the TTR reward.
 
 Example:
     >>> import torch
-    >>> from ttr_plugins.envs.batched_car import BatchedCarEnv
+    >>> from ttr_tasks.batched_car import BatchedCarEnv
     >>> env = TensorEnvToRslRl(BatchedCarEnv(num_envs=3, max_episode_steps=1))
     >>> obs, rewards, dones, extras = env.step(torch.zeros(3, 2))
     >>> obs["policy"].shape, dones.tolist(), extras["time_outs"].tolist()
@@ -33,7 +33,7 @@ __all__ = ["TensorEnv", "TensorEnvToRslRl", "check_tensor_env"]
 class TensorEnv(Protocol):
     """What :class:`TensorEnvToRslRl` needs of an env stepped as tensors (``SAME_STEP`` autoreset).
 
-    :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv` is one; :func:`check_tensor_env` names
+    :class:`~ttr_tasks.batched_car.BatchedCarEnv` is one; :func:`check_tensor_env` names
     whatever an env lacks, with what it is for (:data:`REQUIREMENTS`).
     """
 
@@ -87,7 +87,7 @@ class TensorEnvToRslRl(VecEnv):
     ``num_envs``, ``single_action_space``, ``max_episode_steps``, ``device``,
     ``episode_length`` (a long tensor ``(N,)``), ``reset_tensors(seed=)`` and
     ``step_tensors(actions)``, which returns ``(obs, reward, terminated, truncated, info)``
-    with ``info["final_obs"]`` (as :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv`).
+    with ``info["final_obs"]`` (as :class:`~ttr_tasks.batched_car.BatchedCarEnv`).
 
     Args:
         env: the tensor-stepped env.

@@ -5,14 +5,14 @@
   observation from ``infos[i]["terminal_observation"]``. It must sit *inside*
   ``VecNormalize``: ``VecNormalize(VecTTRReward(venv, cfg))``.
 * :class:`VectorEnvToSB3`: an SB3 ``VecEnv`` over a ``gymnasium.vector.VectorEnv`` with
-  ``SAME_STEP`` autoreset, such as :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv`.
+  ``SAME_STEP`` autoreset, such as :class:`~ttr_tasks.batched_car.BatchedCarEnv`.
 * :class:`TTRLoggerCallback`: logs the episode means of the shaped reward, the original
   reward and every reward part to the SB3 logger (``ttr/ep_shaped_mean``, ...).
 
 Example:
     >>> from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
-    >>> import gymnasium as gym, ttr_plugins.envs
-    >>> venv = DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")] * 2)
+    >>> import gymnasium as gym, ttr_tasks
+    >>> venv = DummyVecEnv([lambda: gym.make("ttr_tasks:TTRPoint-v0")] * 2)
     >>> venv = VecNormalize(VecTTRReward(venv, "examples/point_ttr.yaml"))
     >>> _ = venv.reset()
     >>> _, rewards, dones, infos = venv.step(np.zeros((2, 2), dtype=np.float32))

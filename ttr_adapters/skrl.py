@@ -16,7 +16,7 @@ torch path), so both learners see the same rewards; this module only maps the AP
 
 Example:
     >>> import torch
-    >>> from ttr_plugins.envs.batched_car import BatchedCarEnv
+    >>> from ttr_tasks.batched_car import BatchedCarEnv
     >>> env = SkrlTTREnv(BatchedCarEnv(num_envs=4), "examples/car_rsl_rl.yaml")
     >>> obs, info = env.reset()
     >>> obs, reward, terminated, truncated, info = env.step(torch.zeros(4, 2))

@@ -46,8 +46,9 @@ ALGORITHMS = {
 class TaskSpec(_Strict):
     """One task: an env, how many copies train in parallel, and its TTR config.
 
-    ``env`` is ``batched_car`` (the torch-batched car, :mod:`ttr_plugins.envs.batched_car`)
-    or a gymnasium id (``"ttr_plugins.envs:TTRCar-v0"``); a ``Dict`` observation trains
+    ``env`` is a registered task (``TTRCar-v0``; a batched one such as ``batched_car``,
+    :mod:`ttr_tasks.batched_car`, trains its ``n_envs`` copies in one object) or any gymnasium
+    id (``"my_pkg:MyEnv-v0"``); a ``Dict`` observation trains
     with SB3's ``MultiInputPolicy``. ``ttr_config`` is an env-wrapping
     config (state, events, model, grid, goal, obstacles) whose ``env`` section is ignored.
 

@@ -18,8 +18,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper,
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
 from ttr_core.plugins.registry import get_registry
 from ttr_experiments.config import RewardSpec, TaskSpec
-
-BATCHED_CAR = "batched_car"
+from ttr_tasks import find_task, make_batched, register_tasks
 
 
 class VecRescaleAction(VecEnvWrapper):
@@ -44,14 +43,17 @@ class VecRescaleAction(VecEnvWrapper):
         return self.venv.step_wait()
 
 
+def _batched(task: TaskSpec) -> bool:
+    """Whether the task's env is a registered batched task (``num_envs`` copies in one object)."""
+    found = find_task(task.env)
+    return found is not None and found.batched
+
+
 def _one_env(task: TaskSpec) -> Any:
     """One unwrapped instance of the task's env, to ask it about itself."""
-    if task.env == BATCHED_CAR:
-        from ttr_plugins.envs.batched_car import BatchedCarEnv
-
-        return BatchedCarEnv(num_envs=1, **{"dtype": "float64", **task.kwargs})
-    import ttr_plugins.envs  # noqa: F401  (registers the built-in tasks)
-
+    if _batched(task):
+        return make_batched(task.env, 1, **task.kwargs)
+    register_tasks()
     return gym.make(task.env, **task.kwargs).unwrapped
 
 
@@ -74,14 +76,10 @@ def task_stratum(task: TaskSpec) -> str:
 
 def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:
     """The task's envs as one SB3 VecEnv (no reward wrapper, no normalization)."""
-    if task.env == BATCHED_CAR:
-        from ttr_plugins.envs.batched_car import BatchedCarEnv
-
-        # float64, as the runs before 0.4 (the float32 default would change a resumed grid's physics)
-        venv: VecEnv = VectorEnvToSB3(BatchedCarEnv(num_envs=n_envs, **{"dtype": "float64", **task.kwargs}))
+    if _batched(task):
+        venv: VecEnv = VectorEnvToSB3(make_batched(task.env, n_envs, **task.kwargs))
     else:
-        import ttr_plugins.envs  # noqa: F401  (registers the built-in tasks)
-
+        register_tasks()
         venv = DummyVecEnv([lambda: gym.make(task.env, **task.kwargs)] * n_envs)
     venv = VecMonitor(venv)
     return VecRescaleAction(venv) if task.rescale_actions else venv

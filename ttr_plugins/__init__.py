@@ -1,4 +1,4 @@
-"""Built-in plugins of ttr-shaping: models, solvers, reward transforms and envs.
+"""Built-in plugins of ttr-shaping: models, solvers, and reward transforms (the tasks are :mod:`ttr_tasks`).
 
 They are registered through :func:`ttr_core.plugins.registry.get_plugin_manager` exactly as
 third-party plugins are; most users reach them by name in a config (``model: {name:
@@ -32,8 +32,6 @@ _LAZY = {
     "DistanceProgressReward": "ttr_plugins.transforms.shaping",
     "DistancePotentialShaping": "ttr_plugins.transforms.shaping",
     "SparseReward": "ttr_plugins.transforms.rewards",
-    # tasks
-    "BatchedCarEnv": "ttr_plugins.envs.batched_car",
 }
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _LAZY)

@@ -21,9 +21,9 @@ eval_episodes: 20
 tasks:
   car: {env: batched_car, ttr_config: examples/car_ttr.yaml, n_envs: 32}
   car_blocked: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_ttr.yaml, n_envs: 32}
-  quad: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", ttr_config: examples/quad_ttr.yaml, n_envs: 8}
+  quad: {env: "ttr_tasks:TTRPlanarQuad-v0", ttr_config: examples/quad_ttr.yaml, n_envs: 8}
   # beyond the paper: a slab across the straight line, which the decomposed TTR cannot see
-  quad_blocked: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: blocked}, ttr_config: examples/quad_ttr.yaml, n_envs: 8}
+  quad_blocked: {env: "ttr_tasks:TTRPlanarQuad-v0", kwargs: {layout: blocked}, ttr_config: examples/quad_ttr.yaml, n_envs: 8}
   # the same envs with the differential-drive TTR on the exact configuration space, 161 x 161 x 48
   car_cspace: {env: batched_car, ttr_config: examples/car_cspace_ttr.yaml, n_envs: 32}
   car_blocked_cspace: {env: batched_car, kwargs: {layout: blocked}, ttr_config: examples/car_blocked_cspace_ttr.yaml, n_envs: 32}

@@ -22,9 +22,9 @@ total_steps: 150000
 eval_every: 15000
 eval_episodes: 20
 tasks:
-  quad_slab: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
+  quad_slab: {env: "ttr_tasks:TTRPlanarQuad-v0", kwargs: {layout: slab},
               ttr_config: examples/quad_slab_pointmass_ttr.yaml, n_envs: 8, stratum: blocked}
-  quad_slab_narrow: {env: "ttr_plugins.envs:TTRPlanarQuad-v0", kwargs: {layout: slab},
+  quad_slab_narrow: {env: "ttr_tasks:TTRPlanarQuad-v0", kwargs: {layout: slab},
                      ttr_config: examples/quad_slab_pointmass_narrow_ttr.yaml, n_envs: 8, stratum: blocked}
 rewards:
   recipe: {transform: progress, params: {dt: 0.05, margin: 0.5}, scale_to_goal: true}

@@ -1,5 +1,5 @@
 # rl-zoo3 hyperparameters: PPO on TTRPoint-v0 with the TTR reward on the VecEnv (docs/rl-zoo3.md).
-#   python -m rl_zoo3.train --algo ppo --env TTRPoint-v0 --gym-packages ttr_plugins.envs \
+#   python -m rl_zoo3.train --algo ppo --env TTRPoint-v0 --gym-packages ttr_tasks \
 #       -conf examples/rl_zoo3/ppo_ttr_point.yml -tb out/rl_zoo3_tb
 # VecTTRReward sits inside VecNormalize (rl-zoo3 applies vec_env_wrapper before `normalize`),
 # and TTRLoggerCallback writes ttr/ep_shaped_mean, ttr/ep_original_mean, ... to TensorBoard.

@@ -95,7 +95,7 @@ def test_an_unknown_name_is_caught_when_the_env_is_wrapped():
 
 def test_wrapped_env_reward_uses_the_expression_state():
     """TTRPoint-v0 wrapped with state expressions: info['ttr'] is phi at (obs[0], obs[1])."""
-    env = ttr_adapters.make({**POINT, "env": {"id": "ttr_plugins.envs:TTRPoint-v0"},
+    env = ttr_adapters.make({**POINT, "env": {"id": "ttr_tasks:TTRPoint-v0"},
                              "state": {"source": "expression", "components": ["obs[0]", "1 * obs[1] + 0"]},
                              "goal_detection": {"source": "ttr_goal"}})  # fmt: skip
     env.reset(seed=0)

@@ -45,7 +45,7 @@ def test_pendulum_gravity_within_half_a_percent():
 
 def car_config(max_speed=0.6, max_turn_rate=1.5):
     return {
-        "env": {"id": "ttr_plugins.envs.batched_car:BatchedCarEnv", "kwargs": {"num_envs": 32}},
+        "env": {"id": "ttr_tasks.batched_car:BatchedCarEnv", "kwargs": {"num_envs": 32}},
         "state": {"source": "obs", "indices": [0, 1, 2]},
         "goal_detection": {"source": "info", "key": "is_success"},
         "collision_detection": {"source": "info", "key": "collision"},

@@ -10,7 +10,7 @@ import textwrap
 import pytest
 
 ASYNC = textwrap.dedent("""
-    import gymnasium as gym, ttr_adapters, ttr_plugins.envs
+    import gymnasium as gym, ttr_adapters, ttr_tasks
     env = ttr_adapters.make("examples/point_ttr.yaml")
     env.reset(seed=0); env.step(env.action_space.sample())
     envs = gym.vector.AsyncVectorEnv([lambda: ttr_adapters.make("examples/point_ttr.yaml")] * 2, context="fork")
@@ -23,7 +23,7 @@ ASYNC = textwrap.dedent("""
 """)
 
 SUBPROC = textwrap.dedent("""
-    import gymnasium as gym, numpy as np, ttr_adapters, ttr_plugins.envs
+    import gymnasium as gym, numpy as np, ttr_adapters, ttr_tasks
     from stable_baselines3.common.vec_env import SubprocVecEnv
     env = ttr_adapters.make("examples/point_ttr.yaml")
     env.reset(seed=0); env.step(env.action_space.sample())

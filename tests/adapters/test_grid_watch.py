@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-import ttr_plugins.envs  # noqa: F401 (registers TTRPoint-v0)
+import ttr_tasks  # noqa: F401 (registers TTRPoint-v0)
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.grid_watch import OutsideGridWarning
 from ttr_adapters.gymnasium import TTRReward
@@ -37,7 +37,7 @@ def test_the_batched_path_warns_once_naming_dimension_value_and_range():
 
 
 def test_the_single_env_wrapper_warns_once_when_the_robot_leaves_the_grid():
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), small_grid_config())
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), small_grid_config())
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         env.reset(seed=0)

@@ -10,7 +10,7 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import AutoresetMode
 
 import ttr_adapters
-import ttr_plugins.envs  # noqa: F401  (registers TTRPoint-v0)
+import ttr_tasks  # noqa: F401  (registers TTRPoint-v0)
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector, wrapper_spec
 from ttr_core.errors import ConfigError, StateShapeError
 
@@ -29,12 +29,12 @@ def config(**changes):
 
 def test_unwrapped_env_passes_check_env():
     """The raw task satisfies gymnasium's env checker."""
-    check_env(gym.make("ttr_plugins.envs:TTRPoint-v0").unwrapped)
+    check_env(gym.make("ttr_tasks:TTRPoint-v0").unwrapped)
 
 
 def test_reward_is_minus_ttr_at_known_state():
     """An intermediate step is rewarded -phi(s'), with phi close to distance to the goal disk."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG)
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG)
     env.reset(seed=SEED)
     env.unwrapped.state = np.array([-0.5, 0.6])
     _, reward, *_, info = env.step(np.array([0.0, 0.0]))
@@ -45,7 +45,7 @@ def test_reward_is_minus_ttr_at_known_state():
 
 def test_goal_and_collision_terms_fire():
     """Reaching the goal gives +1000, leaving the square gives -400."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG)
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG)
     env.reset(seed=SEED)
     env.unwrapped.state = np.array([0.6, 0.4])
     _, reward, terminated, _, _ = env.step(np.array([0.0, 1.0]))
@@ -58,7 +58,7 @@ def test_goal_and_collision_terms_fire():
 
 def test_spec_records_wrapper_and_rebuilds():
     """gym.make(env.spec) rebuilds the TTR wrapper from its serialisable kwargs."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG)
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG)
     names = [w.name for w in env.spec.additional_wrappers]
     assert "TTRReward" in names
     rebuilt = gym.make(env.spec)
@@ -73,7 +73,7 @@ def test_ttr_by_cache_key_or_file_is_recorded_and_rebuilds(tmp_path):
     phi, _ = problem.solve_cached()
     saved = phi.save(tmp_path / "point.npz")
     for reference in (problem.key, str(saved)):
-        env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG, ttr=reference)
+        env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG, ttr=reference)
         assert env.ttr.content_hash == phi.content_hash
         recorded = next(w for w in env.spec.additional_wrappers if w.name == "TTRReward")
         assert recorded.kwargs["ttr"] == reference
@@ -84,9 +84,9 @@ def test_ttr_by_cache_key_or_file_is_recorded_and_rebuilds(tmp_path):
 def test_unknown_ttr_reference_names_it():
     """A ttr= reference that is neither a file nor a cache key raises ConfigError naming it."""
     with pytest.raises(ConfigError, match="no-such-key"):
-        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG, ttr="no-such-key")
+        TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG, ttr="no-such-key")
     with pytest.raises(ConfigError, match="missing.npz"):
-        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), CONFIG, ttr="missing.npz")
+        TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG, ttr="missing.npz")
 
 
 def test_wrapper_spec_through_env_spec():
@@ -107,7 +107,7 @@ def test_make_from_config():
 @pytest.mark.parametrize("outer", [True, False])
 def test_record_episode_statistics_either_side(outer):
     """RecordEpisodeStatistics works outside and inside the wrapper."""
-    base = gym.make("ttr_plugins.envs:TTRPoint-v0")
+    base = gym.make("ttr_tasks:TTRPoint-v0")
     env = gym.wrappers.RecordEpisodeStatistics(TTRReward(base, CONFIG)) if outer else TTRReward(gym.wrappers.RecordEpisodeStatistics(base), CONFIG)
     env.reset(seed=SEED)
     total, info = 0.0, {}
@@ -124,7 +124,7 @@ def test_record_episode_statistics_either_side(outer):
 def test_potential_shaping_telescopes():
     """With gamma = 1, the shaping over a truncated episode sums to Phi(s_T) - Phi(s_0)."""
     cfg = config(transform={"name": "potential"}, gamma=1.0)
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0", max_episode_steps=20), cfg)
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0", max_episode_steps=20), cfg)
     rng = np.random.default_rng(SEED)
     _, info = env.reset(seed=SEED)
     phi0, shaping = info["ttr"], 0.0
@@ -141,7 +141,7 @@ def test_potential_shaping_telescopes():
 def test_vector_potential_shaping_telescopes(mode):
     """Under both autoreset modes, each sub-env's episode shaping sums to Phi(s_T) - Phi(s_0)."""
     cfg = config(transform={"name": "potential"}, gamma=1.0)
-    envs = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=3, vectorization_mode="sync",
+    envs = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=3, vectorization_mode="sync",
                         vector_kwargs={"autoreset_mode": mode}, max_episode_steps=7)
     envs = TTRRewardVector(envs, cfg)
     obs, _ = envs.reset(seed=SEED)
@@ -177,7 +177,7 @@ def test_vector_potential_shaping_telescopes(mode):
 
 def test_wrong_state_width_is_reported():
     """A state extraction of the wrong width names the shape and the fix."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), config(state={"source": "obs", "indices": [0]}))
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), config(state={"source": "obs", "indices": [0]}))
     with pytest.raises(StateShapeError, match="state.indices"):
         env.reset(seed=SEED)
 
@@ -185,7 +185,7 @@ def test_wrong_state_width_is_reported():
 def test_bad_env_config_names_field():
     """A bad state source is a ConfigError naming the field."""
     with pytest.raises(ConfigError, match="state.source"):
-        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), config(state={"source": "pixels"}))
+        TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), config(state={"source": "pixels"}))
 
 
 def test_import_is_lazy():
@@ -228,7 +228,7 @@ def test_a_reused_observation_buffer_does_not_change_the_previous_state():
               "model": {"name": "isotropic", "params": {"dim": 2, "max_speed": 1.0}},
               "grid": {"lower": [-1, -1], "upper": [1, 1], "shape": [21, 21]},
               "goal": {"type": "ball", "center": [0.6, 0.6], "radius": 0.15}}  # fmt: skip
-    env = TTRReward(ReusedBuffer(gym.make("ttr_plugins.envs:TTRPoint-v0")), config)
+    env = TTRReward(ReusedBuffer(gym.make("ttr_tasks:TTRPoint-v0")), config)
     obs, _ = env.reset(seed=0)
     before = np.array(obs[:2], dtype=float)
     obs, _, _, _, info = env.step(np.array([1.0, 1.0], dtype=np.float32))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-import ttr_plugins.envs  # noqa: F401
+import ttr_tasks  # noqa: F401
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector, make
 from ttr_core.errors import ConfigError, ConfigWarning
@@ -34,7 +34,7 @@ def run_one_episode(env):
 
 def test_misspelt_event_key_warns_at_the_first_episode_end_naming_the_keys():
     """A goal key that never appears in info warns once, naming it and the keys that were there."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"),
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"),
                     point_config(goal_detection={"source": "info", "key": "is_sucess"}))
     with pytest.warns(ConfigWarning, match=r"goal_detection.key 'is_sucess'.*\['collision', 'is_success'"):
         run_one_episode(env)
@@ -45,7 +45,7 @@ def test_misspelt_event_key_warns_at_the_first_episode_end_naming_the_keys():
 
 def test_misspelt_event_key_is_an_error_in_strict_mode():
     """With strict: true the same key raises ConfigError naming the field."""
-    envs = TTRRewardVector(gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2),
+    envs = TTRRewardVector(gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=2),
                            point_config(collision_detection={"source": "info", "key": "colision"}, strict=True))
     with pytest.raises(ConfigError, match="collision_detection.key 'colision'") as info:
         run_one_episode(envs)
@@ -77,9 +77,9 @@ def test_state_indices_beyond_the_observation_fail_when_wrapped(vector):
     cfg = point_config(state={"source": "obs", "indices": [0, 5]})
     with pytest.raises(ConfigError, match=r"state.indices: index 5 is beyond the observation of shape \(2,\)"):
         if vector:
-            TTRRewardVector(gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2), cfg)
+            TTRRewardVector(gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=2), cfg)
         else:
-            TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), cfg)
+            TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), cfg)
 
 
 def test_state_indices_are_checked_by_the_sb3_wrapper_too():
@@ -89,7 +89,7 @@ def test_state_indices_are_checked_by_the_sb3_wrapper_too():
 
     from ttr_adapters.sb3 import VecTTRReward
 
-    venv = DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")])
+    venv = DummyVecEnv([lambda: gym.make("ttr_tasks:TTRPoint-v0")])
     with pytest.raises(ConfigError, match="state.indices"):
         VecTTRReward(venv, point_config(state={"source": "obs", "indices": [2]}))
 

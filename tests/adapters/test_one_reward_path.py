@@ -9,7 +9,7 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector
 from ttr_core.errors import ConfigError
 from ttr_core.plugins.registry import get_registry
-from ttr_plugins.envs.point import PointGoalEnv
+from ttr_tasks.point import PointGoalEnv
 
 N_ENVS, STEPS, LIMIT = 3, 90, 25
 

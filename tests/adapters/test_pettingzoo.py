@@ -10,7 +10,7 @@ from pettingzoo.test import api_test, parallel_api_test  # noqa: E402
 from ttr_adapters.episodes import EPISODE_KEY  # noqa: E402
 from ttr_adapters.pettingzoo import TTRRewardParallel, agent_sections, ttr_aec  # noqa: E402
 from ttr_core.errors import ConfigError  # noqa: E402
-from ttr_plugins.envs.multi_car import MultiCarEnv  # noqa: E402
+from ttr_tasks.multi_car import MultiCarEnv  # noqa: E402
 
 CONFIG = "examples/multi_car_ttr.yaml"
 

@@ -13,8 +13,8 @@ pytest.importorskip("rsl_rl")
 from ttr_adapters.batch import TTRRewardFunction  # noqa: E402
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
 from ttr_core.errors import ConfigError  # noqa: E402
-from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
-from ttr_plugins.envs.car_layout import BODY_RADIUS  # noqa: E402
+from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
+from ttr_tasks.car_layout import BODY_RADIUS  # noqa: E402
 
 CONFIG = "examples/car_rsl_rl.yaml"
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -8,8 +8,8 @@ torch = pytest.importorskip("torch")
 pytest.importorskip("rsl_rl")
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
-from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
 from ttr_plugins.transforms.fused import FusedVecReward  # noqa: E402
+from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
 
 CONFIG = "examples/car_rsl_rl.yaml"
 TARGET = {"target": [4.0, 4.0, 0.75], "weights": [1, 1, 1], "angle_dims": [2]}

@@ -13,10 +13,10 @@ pytest.importorskip("torch")
 from stable_baselines3 import PPO  # noqa: E402
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnvWrapper, VecNormalize  # noqa: E402
 
-import ttr_plugins.envs  # noqa: E402, F401
+import ttr_tasks  # noqa: E402, F401
 from ttr_adapters.sb3 import EPISODE_KEY, TTRLoggerCallback, VectorEnvToSB3, VecTTRReward  # noqa: E402
 from ttr_core.errors import ConfigError  # noqa: E402
-from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
+from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
 
 POINT = "examples/point_ttr.yaml"
 
@@ -29,7 +29,7 @@ def _car_config(transform="ttr", **params):
 
 
 def _point_venv(n=2):
-    return DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")] * n)
+    return DummyVecEnv([lambda: gym.make("ttr_tasks:TTRPoint-v0")] * n)
 
 
 def test_reward_is_minus_phi_of_the_raw_observation():
@@ -94,7 +94,7 @@ def test_shaping_with_previous_states_matches_the_single_env_wrapper(transform, 
     config = yaml.safe_load(open(POINT))
     config["transform"] = {"name": transform, "params": params}
     single = ttr_adapters.make(config)
-    vec = VecTTRReward(DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")]), config)
+    vec = VecTTRReward(DummyVecEnv([lambda: gym.make("ttr_tasks:TTRPoint-v0")]), config)
     vec.seed(7)
     vec.reset()
     single.reset(seed=7)
@@ -120,7 +120,7 @@ def test_pickling_drops_the_venv():
 
 def test_vector_env_to_sb3_refuses_next_step_autoreset():
     """A NEXT_STEP vector env is refused with the autoreset mode named."""
-    envs = gym.make_vec("ttr_plugins.envs:TTRPoint-v0", num_envs=2)
+    envs = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=2)
     with pytest.raises(ConfigError, match="SAME_STEP"):
         VectorEnvToSB3(envs)
 

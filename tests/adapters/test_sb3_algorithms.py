@@ -13,7 +13,7 @@ pytest.importorskip("stable_baselines3")
 from stable_baselines3 import DDPG, SAC, TD3  # noqa: E402
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize  # noqa: E402
 
-import ttr_plugins.envs  # noqa: E402, F401
+import ttr_tasks  # noqa: E402, F401
 from ttr_adapters.sb3 import TTRLoggerCallback, VecTTRReward  # noqa: E402
 
 POINT = "examples/point_ttr.yaml"
@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def _point_venv(n=2):
-    return DummyVecEnv([lambda: gym.make("ttr_plugins.envs:TTRPoint-v0")] * n)
+    return DummyVecEnv([lambda: gym.make("ttr_tasks:TTRPoint-v0")] * n)
 
 
 def test_trpo_learns_a_few_thousand_steps_through_the_wrapper(tmp_path):
@@ -67,7 +67,7 @@ def test_rl_zoo3_trains_from_a_hyperparameter_file(tmp_path, algo, hyperparams, 
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", "TTRPoint-v0", "--gym-packages",
-               "ttr_plugins.envs", "-conf", f"examples/rl_zoo3/{hyperparams}", "-n", "1024", "--seed", "0",
+               "ttr_tasks", "-conf", f"examples/rl_zoo3/{hyperparams}", "-n", "1024", "--seed", "0",
                "--log-folder", str(tmp_path / "logs"), "-tb", str(tmp_path / "tb"), "--eval-freq", "-1", *budget]
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-3000:]

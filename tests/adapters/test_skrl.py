@@ -13,7 +13,7 @@ from skrl.trainers.torch import SequentialTrainer  # noqa: E402
 
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
 from ttr_adapters.skrl import SkrlTTREnv  # noqa: E402
-from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
+from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
 
 CONFIG = "examples/car_rsl_rl.yaml"
 

@@ -6,7 +6,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import ttr_plugins.envs  # noqa: F401
+import ttr_tasks  # noqa: F401
 from ttr_adapters.config import EventSpec, StateSpec
 from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
@@ -170,7 +170,7 @@ def test_ttr_and_wrapped_env_survive_pickling():
     clone = pickle.loads(pickle.dumps(ttr))
     state = np.array([0.3, -0.2, 1.0])
     assert clone.one_state_function()(state) == ttr.evaluate_one(state)
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), "examples/point_ttr.yaml")
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), "examples/point_ttr.yaml")
     env.reset(seed=0)
     copy = pickle.loads(pickle.dumps(env))
     action = np.array([0.3, 0.2], dtype=np.float32)
@@ -223,10 +223,10 @@ def test_expression_beyond_the_observation_is_a_config_error_at_wrap_time():
            "grid": {"lower": [-1, -1], "upper": [1, 1], "shape": [11, 11]},
            "goal": {"type": "ball", "center": [0.6, 0.6], "radius": 0.15}}
     with pytest.raises(ConfigError, match=r"state.components\[1\]: obs\[5\] .* has 2 elements"):
-        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), cfg)
+        TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), cfg)
     cfg["state"] = {"source": "expression", "define": {"k": "obs[-3]"}, "components": ["k", "obs[1]"]}
     with pytest.raises(ConfigError, match=r"state.define.k: obs\[-3\]"):
-        TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), cfg)
+        TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), cfg)
 
 
 def test_setting_the_outside_policy_re_picks_the_one_state_function():

@@ -9,7 +9,7 @@ pytest.importorskip("torchrl")
 from torchrl.envs import GymEnv, TransformedEnv  # noqa: E402
 from torchrl.envs.utils import check_env_specs  # noqa: E402
 
-import ttr_plugins.envs  # noqa: E402, F401
+import ttr_tasks  # noqa: E402, F401
 from ttr_adapters.batch import TTRRewardFunction  # noqa: E402
 from ttr_adapters.torchrl import TTRRewardTransform  # noqa: E402
 from ttr_core.errors import ConfigError  # noqa: E402
@@ -22,7 +22,7 @@ POINT = {"state": {"source": "obs", "indices": [0, 1]}, "goal_detection": {"sour
 
 
 def _env():
-    return TransformedEnv(GymEnv("ttr_plugins.envs:TTRPoint-v0"), TTRRewardTransform(POINT))
+    return TransformedEnv(GymEnv("ttr_tasks:TTRPoint-v0"), TTRRewardTransform(POINT))
 
 
 def test_the_transformed_env_passes_check_env_specs():
@@ -46,7 +46,7 @@ def test_rewards_are_the_progress_of_phi_between_the_steps_states():
 def test_a_state_or_flag_a_tensordict_cannot_hold_is_refused():
     with pytest.raises(ConfigError, match="state.source"):
         TTRRewardTransform({**POINT, "state": {"source": "attr", "path": "state"}})
-    env = TransformedEnv(GymEnv("ttr_plugins.envs:TTRPoint-v0"),
+    env = TransformedEnv(GymEnv("ttr_tasks:TTRPoint-v0"),
                          TTRRewardTransform({**POINT, "goal_detection": {"source": "info", "key": "is_success"}}))
     with pytest.raises(ConfigError, match="set_info_dict_reader"):
         env.rollout(3)

@@ -49,8 +49,8 @@ def test_plugins_lists_unavailable_builtins_with_their_extra():
 
 def test_a_pybullet_task_without_pybullet_names_the_extra():
     """TTRCar-v0 without pybullet raises MissingDependencyError naming ttr-shaping[pybullet]."""
-    done = _run(["pybullet"], "import gymnasium as gym, ttr_plugins.envs\n"
+    done = _run(["pybullet"], "import gymnasium as gym, ttr_tasks\n"
                               "from ttr_core.extras import MissingDependencyError\n"
-                              "try:\n    gym.make('ttr_plugins.envs:TTRCar-v0').reset()\n"
+                              "try:\n    gym.make('ttr_tasks:TTRCar-v0').reset()\n"
                               "except MissingDependencyError as exc:\n    print('OK', exc)\n")
     assert 'OK the optional package \'pybullet\'' in done.stdout and 'ttr-shaping[pybullet]' in done.stdout, done.stderr

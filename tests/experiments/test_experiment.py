@@ -270,7 +270,7 @@ def test_a_generated_layout_trains_with_the_envs_own_ttr_and_its_stratum(tmp_pat
     """ttr_from_env: the TTR's obstacles are the generated layout's; results.csv labels the runs with its stratum."""
     from ttr_experiments.config import TaskSpec
     from ttr_experiments.envs import reward_config, task_stratum
-    from ttr_plugins.envs.car_layout import car_layout
+    from ttr_tasks.car_layout import car_layout
 
     layout = {"generator": "cup", "seed": 3}
     task = {"env": "batched_car", "kwargs": {"layout": layout}, "ttr_config": "examples/car_trap_ttr.yaml",
@@ -352,11 +352,11 @@ def test_the_ttr_figure_marks_the_start_area_the_env_states(tmp_path):
 
     from ttr_experiments.config import TaskSpec
     from ttr_experiments.envs import task_attribute
-    from ttr_plugins.envs.quadrotor import START_LOWER, START_UPPER
+    from ttr_tasks.quadrotor import START_LOWER, START_UPPER
 
     if "HoverSomewhere-v0" not in gym.registry:
-        gym.register(id="HoverSomewhere-v0", entry_point="ttr_plugins.envs.quadrotor:TTRPlanarQuadEnv")
+        gym.register(id="HoverSomewhere-v0", entry_point="ttr_tasks.quadrotor:TTRPlanarQuadEnv")
     quad = TaskSpec(env="HoverSomewhere-v0", ttr_config="examples/quad_ttr.yaml")
     assert task_attribute(quad, "start_area") == (tuple(START_LOWER), tuple(START_UPPER))
-    point = TaskSpec(env="ttr_plugins.envs:TTRPoint-v0", ttr_config="examples/point_ttr.yaml")
+    point = TaskSpec(env="ttr_tasks:TTRPoint-v0", ttr_config="examples/point_ttr.yaml")
     assert task_attribute(point, "start_area") is None

@@ -171,8 +171,8 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     for source in ("examples/experiments/paper.yaml", "examples/experiments/pilot.yaml", "examples/car_ttr.yaml",
                    "examples/experiments/benchmark.yaml", "examples/experiments/layouts_pilot.yaml",
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
-                   "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_plugins/envs/car_layout.py",
-                   "ttr_plugins/envs/quadrotor.py", "ttr_plugins/envs/batched_car.py", "ttr_experiments/config.py",
+                   "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
+                   "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml"):
         stored |= _numbers((ROOT / source).read_text())

@@ -28,7 +28,7 @@ def test_torch_interpolation_on_the_device_equals_the_numpy_kernel():
 def test_the_batched_reward_on_the_device_equals_numpys_and_the_rsl_rl_wrapper_runs_there():
     from ttr_adapters.batch import TTRRewardFunction
     from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
-    from ttr_plugins.envs.batched_car import BatchedCarEnv
+    from ttr_tasks.batched_car import BatchedCarEnv
 
     fn = TTRRewardFunction("examples/car_rsl_rl.yaml")
     rng = np.random.default_rng(1)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-import ttr_plugins.envs  # noqa: F401 (registers TTRPoint-v0)
+import ttr_tasks  # noqa: F401 (registers TTRPoint-v0)
 from ttr_adapters.config import load_env_config
 from ttr_adapters.gymnasium import TTRReward
 from ttr_core.errors import ConfigError
@@ -45,7 +45,7 @@ def test_what_would_fail_at_every_step_is_refused_when_the_config_loads(componen
 def test_what_the_env_lacks_is_one_error_at_the_first_reset(components, message):
     """A missing info key, a key on a Box observation, or a method: ConfigError naming the field at reset,
     and the env is never closed or reset by the expression."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), config(components))
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), config(components))
     with pytest.raises(ConfigError, match=r"state\.components\[[01]\]") as caught:
         env.reset(seed=0)
     assert message in str(caught.value)
@@ -66,6 +66,6 @@ def test_a_goal_index_beyond_the_observation_names_the_goal_field():
 
 def test_valid_expressions_still_read_the_same_state():
     """Folding constants does not change a value: 2*pi + obs[0] and sin(pi/2)*obs[1]."""
-    env = TTRReward(gym.make("ttr_plugins.envs:TTRPoint-v0"), config(["obs[0] + 2*pi - tau", "sin(pi/2) * obs[1]"]))
+    env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), config(["obs[0] + 2*pi - tau", "sin(pi/2) * obs[1]"]))
     obs, info = env.reset(seed=0)
     assert info["ttr"] == pytest.approx(env.get_wrapper_attr("ttr")(np.asarray(obs[:2], dtype=float)))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-import ttr_plugins.envs  # noqa: F401 (registers TTRPoint-v0)
+import ttr_tasks  # noqa: F401 (registers TTRPoint-v0)
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.gymnasium import TTRReward, TTRRewardVector
 from ttr_adapters.nan_policy import RuntimeStateError, RuntimeStateWarning
@@ -45,7 +45,7 @@ def config(transform="progress", nan=None):
 
 
 def make_env(**kwargs):
-    return TTRReward(NaNAt(gym.make("ttr_plugins.envs:TTRPoint-v0")), config(**kwargs))
+    return TTRReward(NaNAt(gym.make("ttr_tasks:TTRPoint-v0")), config(**kwargs))
 
 
 def test_a_nan_observation_raises_one_error_naming_source_env_and_step():
@@ -63,7 +63,7 @@ def test_warn_reads_the_bad_state_as_the_previous_one_and_counts_it(transform):
     data = config(transform, nan="warn")
     if params:
         data["transform"]["params"] = params
-    env = TTRReward(NaNAt(gym.make("ttr_plugins.envs:TTRPoint-v0")), data)
+    env = TTRReward(NaNAt(gym.make("ttr_tasks:TTRPoint-v0")), data)
     env.reset(seed=0)
     infos, rewards = [], []
     with pytest.warns(RuntimeStateWarning, match="1 state"):
@@ -85,7 +85,7 @@ def test_vector_and_sb3_wrappers_raise_or_stay_finite_under_vecnormalize():
     from ttr_adapters.sb3 import VecTTRReward
 
     def factory():
-        return NaNAt(gym.make("ttr_plugins.envs:TTRPoint-v0"))
+        return NaNAt(gym.make("ttr_tasks:TTRPoint-v0"))
 
     vector = TTRRewardVector(gym.vector.SyncVectorEnv([factory, factory]), config())
     vector.reset(seed=0)

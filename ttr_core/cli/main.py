@@ -17,12 +17,16 @@ from ttr_core.errors import TTRError
 
 def _cmd_plugins(args: argparse.Namespace) -> int:
     from ttr_core.plugins.registry import get_registry
+    from ttr_core.plugins.task import Task
 
     registry = get_registry()
     for kind, table in registry.entries.items():
         print(f"{kind}s:")
         for name, entry in sorted(table.items()):
-            where = f"{getattr(entry.cls, '__module__', '?')}.{getattr(entry.cls, '__qualname__', type(entry.cls).__name__)}"
+            if isinstance(entry.cls, Task):  # a record naming its env, not a class
+                where = entry.cls.entry_point or f"{entry.cls.vector_entry_point} (batched)"
+            else:
+                where = f"{getattr(entry.cls, '__module__', '?')}.{getattr(entry.cls, '__qualname__', type(entry.cls).__name__)}"
             print(f"  {name:<20} {where}  [{entry.distribution}]")
         for name, hint in sorted(registry.unavailable.get(kind, {}).items()):
             print(f"  {name:<20} unavailable: {hint}")

@@ -65,6 +65,20 @@ def ttr_register_transforms() -> dict[str, type]:
 
 
 @hookspec
+def ttr_register_tasks() -> dict[str, object]:
+    """Register tasks: envs a config can name, built-in or from a task package.
+
+    Called once when the registry is built, on every registered plugin. Every result is
+    collected; duplicate names raise. The core never imports a task: it keeps the record, and
+    ``ttr_tasks.register_tasks`` registers every task with gymnasium, so ``gym.make(name)``
+    (or a config's ``env: name``) finds a third-party task as it finds a built-in one.
+
+    :returns: A mapping of env id to a :class:`~ttr_core.plugins.task.Task`, e.g.
+        ``{"MyRobot-v0": Task("my_pkg.envs:MyRobotEnv", max_episode_steps=500)}``.
+    """
+
+
+@hookspec
 def ttr_add_cli_commands(subparsers: object) -> None:
     """Add subcommands to the ``ttr`` command line.
 
@@ -106,5 +120,6 @@ HOOK_KINDS = {
     "ttr_register_models": "model",
     "ttr_register_solvers": "solver",
     "ttr_register_transforms": "transform",
+    "ttr_register_tasks": "task",
 }
 """Each hook's name and the plugin kind it registers."""

@@ -1,24 +1,8 @@
-"""The plugin manager and the name -> class registry built from it.
+"""The name -> class registry built from the plugin manager (:mod:`~ttr_core.plugins.loading`).
 
-Loading order, as in pytest and pluggy's eggsample host:
-
-1. add the hookspecs of :mod:`ttr_core.plugins.hookspecs`;
-2. register the built-in plugins: the entry points of the ``ttr`` group that ttr-shaping
-   itself declares (``pyproject.toml``), loaded as a third-party package's are, even when
-   autoloading is off, with ``check_pending()``, so a misspelt hook name fails loudly. The
-   core names no module of the layers above it;
-3. load the other entry points of the ``ttr`` group through pluggy's
-   ``load_setuptools_entrypoints``, one entry point at a time, unless
-   ``TTR_DISABLE_PLUGIN_AUTOLOAD`` is set. pluggy records each plugin's distribution
-   (``list_plugin_distributions()``), and the registry reads it from there.
-
-A third-party plugin that fails (an import error, an invalid hook, a hook that raises or
-returns something other than ``{name: class}``, a name that is already taken) is skipped
-with one :class:`~ttr_core.errors.PluginWarning` naming the plugin and its distribution,
-so the built-ins and the other plugins stay usable; with ``TTR_STRICT_PLUGINS=1`` it is
-an error instead. A failing built-in is always an error.
-
-Nothing happens at import time: call :func:`get_plugin_manager` or :func:`get_registry`.
+Built-ins are read first, so a third-party plugin cannot shadow them; a plugin's entries
+are taken all or none, so a bad plugin leaves nothing half-registered. Models, solvers and
+transforms are classes; tasks are :class:`~ttr_core.plugins.task.Task` records.
 """
 
 from __future__ import annotations
@@ -26,121 +10,43 @@ from __future__ import annotations
 import inspect
 import logging
 import os
-import warnings
+import re
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import metadata as importlib_metadata
 from typing import Any
 
 import pluggy
 
-from ttr_core._version import __version__
 from ttr_core.config.schema import TTRConfig
 from ttr_core.errors import (
     DuplicatePluginError,
     PluginError,
     PluginLoadError,
-    PluginWarning,
     UnavailablePluginError,
     UnknownPluginError,
 )
 from ttr_core.plugins import hookspecs
+from ttr_core.plugins.loading import (  # noqa: F401  (STRICT_ENV, strict_plugins: re-exported, their old home)
+    DISABLE_AUTOLOAD_ENV,
+    STRICT_ENV,
+    _fail,
+    builtin_plugins,
+    get_plugin_manager,
+    plugin_distributions,
+    strict_plugins,
+)
+from ttr_core.plugins.task import Task
 from ttr_core.problem.dynamics import Dynamics
 from ttr_core.runtime.transform import RewardTransform
 from ttr_core.solve.solver import Solver
 
 logger = logging.getLogger(__name__)
 
-DISTRIBUTION = "ttr-shaping"
-BUILTIN_DISTRIBUTION = f"{DISTRIBUTION} {__version__}"
-DISABLE_AUTOLOAD_ENV = "TTR_DISABLE_PLUGIN_AUTOLOAD"
-STRICT_ENV = "TTR_STRICT_PLUGINS"
-BASES: dict[str, type] = {"model": Dynamics, "solver": Solver, "transform": RewardTransform}
-"""The class every registered entry of a kind must derive from (models may also be factories)."""
+_ENV_ID = re.compile(r"^(?:[A-Za-z_][\w.-]*/)?[A-Za-z_][\w.-]*$")
 
-
-def strict_plugins() -> bool:
-    """True when ``TTR_STRICT_PLUGINS`` is set: a failing third-party plugin is an error."""
-    return os.environ.get(STRICT_ENV, "").lower() not in ("", "0", "false", "no")
-
-
-def _fail(error: PluginError, builtin: bool) -> None:
-    """Raise ``error`` for built-ins and in strict mode; else warn that the plugin is skipped."""
-    if builtin or strict_plugins():
-        raise error
-    warnings.warn(f"{str(error).rstrip('.')}. The plugin is skipped; set {STRICT_ENV}=1 to make this an error.",
-                  PluginWarning, stacklevel=4)
-
-
-def _is_builtin(ep: Any) -> bool:
-    return ep.dist is not None and ep.dist.name == DISTRIBUTION
-
-
-@lru_cache(maxsize=1)
-def builtin_plugins() -> tuple[str, ...]:
-    """The names of the built-in plugins: the ``ttr`` entry points ttr-shaping declares.
-
-    Raises:
-        PluginLoadError: the package's metadata declares none (it is not installed).
-    """
-    names = tuple(ep.name for ep in importlib_metadata.entry_points(group=hookspecs.ENTRY_POINT_GROUP)
-                  if _is_builtin(ep))
-    if not names:
-        raise PluginLoadError(f"{DISTRIBUTION} declares its built-in plugins as entry points of the "
-                              f"{hookspecs.ENTRY_POINT_GROUP!r} group, and none is installed: install the package "
-                              "(pip install -e . in a checkout) rather than importing it from a bare source tree",
-                              plugin=DISTRIBUTION)
-    return names
-
-
-def _load_entry_points(pm: pluggy.PluginManager) -> None:
-    group = hookspecs.ENTRY_POINT_GROUP
-    for ep in importlib_metadata.entry_points(group=group):
-        if _is_builtin(ep) or pm.has_plugin(ep.name):
-            continue
-        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist else "unknown distribution"
-        try:
-            pm.load_setuptools_entrypoints(group, name=ep.name)
-            pm.check_pending()
-        except (Exception, SystemExit) as exc:  # any failure is the plugin's, even sys.exit() at import: say whose
-            if pm.has_plugin(ep.name):
-                pm.unregister(name=ep.name)
-            _fail(PluginLoadError(
-                f"plugin {ep.name!r} from {dist} (entry point {ep.value!r} in group {group!r}) failed to "
-                f"load: {type(exc).__name__}: {exc}. Fix or uninstall that distribution, or set "
-                f"{DISABLE_AUTOLOAD_ENV}=1 to skip third-party plugins.", plugin=ep.name), builtin=False)
-
-
-def get_plugin_manager(autoload: bool | None = None) -> pluggy.PluginManager:
-    """Build a fresh plugin manager with built-in and installed plugins.
-
-    Args:
-        autoload: load the ``ttr`` entry-point group; default: unless
-            ``TTR_DISABLE_PLUGIN_AUTOLOAD`` is set to a non-empty value.
-    """
-    pm = pluggy.PluginManager(hookspecs.PROJECT_NAME)
-    pm.add_hookspecs(hookspecs)
-    builtins = set(builtin_plugins())
-    for ep in importlib_metadata.entry_points(group=hookspecs.ENTRY_POINT_GROUP):
-        if ep.name not in builtins or pm.has_plugin(ep.name):
-            continue
-        try:
-            pm.register(ep.load(), name=ep.name)
-        except pluggy.PluginValidationError as exc:
-            raise PluginLoadError(f"built-in plugin {ep.name!r} is invalid: {exc}", plugin=ep.name) from exc
-    pm.check_pending()
-    if autoload is None:
-        autoload = not os.environ.get(DISABLE_AUTOLOAD_ENV)
-    if autoload:
-        _load_entry_points(pm)
-    return pm
-
-
-def plugin_distributions(pm: pluggy.PluginManager) -> dict[str, str]:
-    """``{plugin name: "distribution version"}`` as pluggy recorded them; built-ins are ours."""
-    found = {pm.get_name(plugin): f"{dist.metadata['Name']} {dist.version}"
-             for plugin, dist in pm.list_plugin_distributions()}
-    return {name: found.get(name, BUILTIN_DISTRIBUTION) for name, _ in pm.list_name_plugin()}
+BASES: dict[str, type] = {"model": Dynamics, "solver": Solver, "transform": RewardTransform, "task": Task}
+"""What every registered entry of a kind must be: a subclass (models may also be factories), or a
+:class:`Task` instance for tasks."""
 
 
 @dataclass(frozen=True)
@@ -155,6 +61,10 @@ class PluginEntry:
 
 def _check_entry(kind: str, name: Any, cls: Any) -> str | None:
     """Why ``name -> cls`` is not a valid entry of ``kind``, or None."""
+    if kind == "task":  # an env id, as gymnasium spells them ("MyRobot-v0", "my_ns/MyRobot-v1")
+        if not isinstance(name, str) or not _ENV_ID.match(name):
+            return f"the task name {name!r} is not an env id such as 'MyRobot-v0'"
+        return None if isinstance(cls, Task) else f"{name!r} -> {cls!r} is not a {Task.__module__}.Task"
     if not isinstance(name, str) or not name.isidentifier():
         return f"the name {name!r} is not an identifier"
     base = BASES[kind]
@@ -275,6 +185,15 @@ class Registry:
     def transform(self, name: str) -> type:
         """The reward-transform class registered as ``name``."""
         return self.get("transform", name)
+
+    def task(self, name: str) -> Task:
+        """The task registered as ``name`` (an env id, e.g. ``"TTRCar-v0"``)."""
+        return self.get("task", name)
+
+    @property
+    def tasks(self) -> dict[str, Task]:
+        """Every registered task by name, built-ins first."""
+        return {name: entry.cls for name, entry in self.entries["task"].items()}
 
     def config_schema(self) -> type:
         """The config schema: :class:`TTRConfig` extended by every plugin's ``ttr_config_schema``."""

@@ -4,9 +4,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import ttr_plugins.envs  # noqa: F401
+import ttr_tasks  # noqa: F401
 from ttr_core.pipeline import TTRProblem
-from ttr_plugins.envs.car_layout import (
+from ttr_tasks.car_layout import (
     BLOCKING_WALL,
     GOAL_LOWER,
     GOAL_UPPER,
@@ -37,7 +37,7 @@ def test_blocking_wall_crosses_every_straight_line_from_start_to_goal(wall):
 
 def test_blocked_config_file_matches_the_env_geometry():
     """examples/car_blocked_ttr.yaml solves the problem TTRCar-v0(layout='blocked') derives."""
-    env = gym.make("ttr_plugins.envs:TTRCar-v0", layout="blocked")
+    env = gym.make("ttr_tasks:TTRCar-v0", layout="blocked")
     derived = TTRProblem.from_config(env.unwrapped.ttr_config())
     shipped = TTRProblem.from_config("examples/car_blocked_ttr.yaml")
     env.close()
@@ -58,7 +58,7 @@ def test_blocked_config_file_matches_the_env_geometry():
 ])
 def test_differential_drive_configs_match_the_layout(path, layout, shape, inflate):
     """Each shipped diff-drive config is car_ttr_config of its layout, grid and inflation with the diff_drive model."""
-    from ttr_plugins.envs.car_layout import car_ttr_config
+    from ttr_tasks.car_layout import car_ttr_config
 
     derived = TTRProblem.from_config(car_ttr_config(layout, shape, inflate=inflate, model="diff_drive"))
     shipped = TTRProblem.from_config(path)
@@ -71,7 +71,7 @@ def test_differential_drive_configs_match_the_layout(path, layout, shape, inflat
 
 def test_trap_is_a_local_optimum_of_the_distance_but_not_of_the_ttr():
     """In the trap layout the cup's bottom is nearer S_g than the way out, yet its TTR is higher."""
-    from ttr_plugins.envs.car_layout import car_ttr_config
+    from ttr_tasks.car_layout import car_ttr_config
 
     phi = TTRProblem.from_config(car_ttr_config("trap", (81, 81, 24), inflate=0.17, model="diff_drive")).solve()
     goal = np.array([4.0, 4.0])

@@ -14,7 +14,7 @@ Three layouts:
   the TTR has none.
 
 Any other layout is data: a list of boxes, or a generator and a seed
-(:mod:`ttr_plugins.envs.layouts`, :func:`car_layout`).
+(:mod:`ttr_tasks.layouts`, :func:`car_layout`).
 
 Nothing here imports pybullet or torch.
 """
@@ -25,8 +25,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from ttr_plugins.envs.geometry import BoxObstacle
-from ttr_plugins.envs.layouts import Layout, Site, resolve_layout
+from ttr_tasks.geometry import BoxObstacle
+from ttr_tasks.layouts import Layout, Site, resolve_layout
 
 ARENA = ((-5.0, -5.0), (5.0, 5.0))
 """``((x0, y0), (x1, y1))``: the inside of the arena's walls."""
@@ -65,7 +65,7 @@ CAR_SITE = Site(ARENA, BODY_RADIUS, START_LOWER, START_UPPER, GOAL_LOWER[:2], GO
 
 def car_layout(layout: Any) -> Layout:
     """The car layout of a name, a list of boxes, ``{boxes: [...]}`` or ``{generator: NAME, seed: N}``
-    (:mod:`ttr_plugins.envs.layouts`), checked, with its stratum; a :class:`Layout` as it is.
+    (:mod:`ttr_tasks.layouts`), checked, with its stratum; a :class:`Layout` as it is.
 
     Raises:
         ConfigError: naming the field and the value (a ``ValueError``).

@@ -7,10 +7,10 @@ pytest.importorskip("pybullet")
 import gymnasium as gym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
-import ttr_plugins.envs  # noqa: E402,F401
+import ttr_tasks  # noqa: E402,F401
 from ttr_core.pipeline import TTRProblem  # noqa: E402
 
-IDS = ["ttr_plugins.envs:TTRCar-v0", "ttr_plugins.envs:TTRPlanarQuad-v0"]
+IDS = ["ttr_tasks:TTRCar-v0", "ttr_tasks:TTRPlanarQuad-v0"]
 
 
 @pytest.fixture(scope="module")

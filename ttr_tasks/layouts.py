@@ -2,7 +2,7 @@
 
 A layout is the set of boxes inside a task's arena; the arena's walls, the start area and
 the goal stay fixed (a :class:`Site`; the car task's is ``CAR_SITE`` in
-:mod:`ttr_plugins.envs.car_layout`). Both car envs
+:mod:`ttr_tasks.car_layout`). Both car envs
 (``TTRCar-v0`` and ``BatchedCarEnv``) take, as ``layout``:
 
 * a name: ``"paper"``, ``"blocked"`` or ``"trap"``;
@@ -37,8 +37,8 @@ import numpy as np
 from scipy import ndimage
 
 from ttr_core.errors import ConfigError
-from ttr_plugins.envs.geometry import BoxObstacle, floor_box
-from ttr_plugins.envs.layout_generators import GENERATORS
+from ttr_tasks.geometry import BoxObstacle, floor_box
+from ttr_tasks.layout_generators import GENERATORS
 
 RASTER = 0.05
 """Cell size (m) of the free-space raster of :func:`check_layout`."""

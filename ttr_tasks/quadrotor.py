@@ -21,14 +21,14 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ttr_plugins.envs._arena import Arena, ArenaTask, BoxObstacle, walls
-from ttr_plugins.envs.pybullet_helpers import (
+from ttr_plugins.models.quadrotor import PlanarQuadrotor
+from ttr_tasks._arena import Arena, ArenaTask, BoxObstacle, walls
+from ttr_tasks.pybullet import (
     in_collision,
     lidar,
     pitch_from_quaternion,
     planar_ray_directions,
 )
-from ttr_plugins.models.quadrotor import PlanarQuadrotor
 
 ARENA = ((0.0, 0.0), (6.0, 11.0))  # (x0, z0), (x1, z1)
 OBSTACLES = (

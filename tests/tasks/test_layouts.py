@@ -6,7 +6,7 @@ import yaml
 
 from ttr_core.errors import ConfigError
 from ttr_core.pipeline import TTRProblem
-from ttr_plugins.envs.car_layout import (
+from ttr_tasks.car_layout import (
     BODY_RADIUS,
     CAR_SITE,
     START_LOWER,
@@ -14,8 +14,8 @@ from ttr_plugins.envs.car_layout import (
     car_layout,
     car_ttr_config,
 )
-from ttr_plugins.envs.geometry import floor_box as box
-from ttr_plugins.envs.layouts import GENERATORS, layout_problem
+from ttr_tasks.geometry import floor_box as box
+from ttr_tasks.layouts import GENERATORS, layout_problem
 
 SEEDS = range(12)
 
@@ -118,7 +118,7 @@ def test_a_bad_layout_spec_says_how_to_fix_it(spec, match):
 
 def test_batched_car_takes_a_layout_from_yaml_and_collides_with_its_boxes():
     torch = pytest.importorskip("torch")
-    from ttr_plugins.envs.batched_car import BatchedCarEnv
+    from ttr_tasks.batched_car import BatchedCarEnv
 
     spec = yaml.safe_load("""
     boxes:
@@ -142,10 +142,10 @@ def test_pybullet_car_builds_a_generated_layout():
     pytest.importorskip("pybullet")
     import gymnasium as gym
 
-    import ttr_plugins.envs  # noqa: F401
+    import ttr_tasks  # noqa: F401
 
     spec = {"generator": "cup", "seed": 4}
-    env = gym.make("ttr_plugins.envs:TTRCar-v0", layout=spec)
+    env = gym.make("ttr_tasks:TTRCar-v0", layout=spec)
     try:
         env.reset(seed=0)
         base = env.unwrapped

@@ -1,4 +1,4 @@
-"""ttr_adapters.pybullet: state, collision and lidar helpers against hand-placed pybullet bodies."""
+"""ttr_tasks.pybullet: state, collision and lidar helpers against hand-placed pybullet bodies."""
 
 import numpy as np
 import pytest
@@ -6,7 +6,7 @@ import pytest
 pybullet = pytest.importorskip("pybullet")
 from pybullet_utils.bullet_client import BulletClient  # noqa: E402
 
-from ttr_adapters.pybullet import (  # noqa: E402
+from ttr_tasks.pybullet import (  # noqa: E402
     body_state,
     in_collision,
     lidar,

@@ -35,13 +35,13 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ttr_core.jit import compile_notice
-from ttr_plugins.envs.batched_car_kernels import (
+from ttr_tasks.batched_car_kernels import (
     observe_kernel,
     ray_rotations,
     reset_kernel,
     step_kernel,
 )
-from ttr_plugins.envs.car_layout import (
+from ttr_tasks.car_layout import (
     ARENA,
     BODY_RADIUS,
     GOAL_LOWER,
@@ -63,9 +63,9 @@ class BatchedCarEnv(VectorEnv):
     Args:
         num_envs: number of envs ``N``.
         device: torch device of the state tensors (``"cpu"``, ``"cuda"``).
-        layout: ``"paper"``, ``"blocked"`` or ``"trap"`` (:mod:`ttr_plugins.envs.car_layout`), or
+        layout: ``"paper"``, ``"blocked"`` or ``"trap"`` (:mod:`ttr_tasks.car_layout`), or
             data: a list of boxes ``[{lower: [x, y], upper: [x, y]}, ...]`` or
-            ``{generator: NAME, seed: N}`` (:mod:`ttr_plugins.envs.layouts`), checked here.
+            ``{generator: NAME, seed: N}`` (:mod:`ttr_tasks.layouts`), checked here.
         max_speed: bound on the commanded ``v`` (m/s), ``v`` in ``[0, max_speed]``.
         max_turn_rate: bound on the commanded ``|omega|`` (rad/s).
         dt: control period (s).
@@ -77,7 +77,7 @@ class BatchedCarEnv(VectorEnv):
             state and the geometry.
         backend: how a step is computed: ``"torch"`` (tensor operations, any device),
             ``"numba"`` (fused compiled loops, CPU only,
-            :mod:`~ttr_plugins.envs.batched_car_kernels`) or ``"auto"`` (the default:
+            :mod:`~ttr_tasks.batched_car_kernels`) or ``"auto"`` (the default:
             numba on the CPU, torch elsewhere). Both give the same steps.
 
     Attributes:
@@ -297,7 +297,7 @@ class BatchedCarEnv(VectorEnv):
         return s, outcome, self._observation(s), s[:, :3].clone()
 
     def _step_numba(self, command: Any) -> tuple[Any, tuple, Any, Any]:
-        """The same step in one compiled loop (:func:`~ttr_plugins.envs.batched_car_kernels.step_kernel`)."""
+        """The same step in one compiled loop (:func:`~ttr_tasks.batched_car_kernels.step_kernel`)."""
         torch, n = self.torch, self.num_envs
         s = self.state.clone()
         outcome = (torch.empty(n, dtype=torch.float32), *(torch.empty(n, dtype=torch.bool) for _ in range(4)))

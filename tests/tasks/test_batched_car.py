@@ -8,8 +8,8 @@ import pytest
 pytest.importorskip("torch")
 
 from ttr_core.pipeline import TTRProblem  # noqa: E402
-from ttr_plugins.envs.batched_car import BatchedCarEnv  # noqa: E402
-from ttr_plugins.envs.car_layout import BODY_RADIUS, car_ttr_config  # noqa: E402
+from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
+from ttr_tasks.car_layout import BODY_RADIUS, car_ttr_config  # noqa: E402
 
 
 def _place(env, poses):

@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ttr_plugins.envs._arena import Arena, ArenaTask, walls
-from ttr_plugins.envs.car_layout import (
+from ttr_tasks._arena import Arena, ArenaTask, walls
+from ttr_tasks.car_layout import (
     ARENA,
     BODY_RADIUS,
     GOAL_LOWER,
@@ -31,7 +31,7 @@ from ttr_plugins.envs.car_layout import (
     car_layout,
     car_ttr_config,
 )
-from ttr_plugins.envs.pybullet_helpers import body_state, in_collision, lidar, planar_ray_directions
+from ttr_tasks.pybullet import body_state, in_collision, lidar, planar_ray_directions
 
 OBSTACLES = PAPER_OBSTACLES
 WHEEL_RADIUS, TRACK = 0.035, 0.23
@@ -49,9 +49,9 @@ class TTRCarEnv(ArenaTask):
         lidar_range: maximum lidar range (m).
         layout: ``"paper"`` (the paper's three boxes), ``"blocked"`` (plus a wall across the
             straight line to the goal) or ``"trap"`` (a U-shaped cup in front of the goal),
-            see :mod:`ttr_plugins.envs.car_layout`; or data: a list of boxes
+            see :mod:`ttr_tasks.car_layout`; or data: a list of boxes
             ``[{lower: [x, y], upper: [x, y]}, ...]`` or ``{generator: NAME, seed: N}``
-            (:mod:`ttr_plugins.envs.layouts`), checked when the env is made.
+            (:mod:`ttr_tasks.layouts`), checked when the env is made.
 
     Attributes:
         goal_lower, goal_upper: the goal region on ``(x, y, theta)``.

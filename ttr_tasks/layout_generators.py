@@ -1,9 +1,9 @@
 """The car layout generators: each draws the boxes of one kind of layout from a numpy generator.
 
-:func:`ttr_plugins.envs.layouts.generate` calls them with a seeded generator and keeps the
+:func:`ttr_tasks.layouts.generate` calls them with a seeded generator and keeps the
 first draw that passes the layout check. Coordinates are the car arena's, in metres: the
 start area is at the bottom middle, the goal at the top right
-(:mod:`ttr_plugins.envs.car_layout`).
+(:mod:`ttr_tasks.car_layout`).
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ttr_plugins.envs.geometry import BoxObstacle
-from ttr_plugins.envs.geometry import floor_box as box
+from ttr_tasks.geometry import BoxObstacle
+from ttr_tasks.geometry import floor_box as box
 
 
 def _uniform(rng: np.random.Generator, low: float, high: float) -> float:

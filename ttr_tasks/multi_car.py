@@ -28,7 +28,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from ttr_plugins.envs.car_layout import ARENA, BODY_RADIUS, PAPER_OBSTACLES
+from ttr_tasks.car_layout import ARENA, BODY_RADIUS, PAPER_OBSTACLES
 
 GOALS = ((4.0, 4.0), (-4.0, 4.0), (4.0, -1.5), (-4.0, -1.5))
 """Goal centres of ``car_0`` ... ``car_3``."""
@@ -141,7 +141,7 @@ class MultiCarEnv(ParallelEnv):
 
     def ttr_config(self, agent: str, shape: tuple[int, int, int] = (61, 61, 36)) -> dict:
         """The TTR config of one agent: the Dubins car to its goal disk in the arena (other cars not included)."""
-        from ttr_plugins.envs.car_layout import car_ttr_config
+        from ttr_tasks.car_layout import car_ttr_config
 
         config = car_ttr_config("paper", shape, self.max_speed, self.max_turn_rate)
         gx, gy = self.goals[agent]

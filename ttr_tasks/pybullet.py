@@ -1,5 +1,5 @@
 """Helpers that let any pybullet env expose a TTR state, a collision flag and lidar
-(public as :mod:`ttr_adapters.pybullet`).
+(public as :mod:`ttr_tasks.pybullet`).
 
 Three calls cover what the TTR reward needs from a pybullet simulation:
 
@@ -12,7 +12,7 @@ Three calls cover what the TTR reward needs from a pybullet simulation:
 
 Example (a robot of yours, attached to the TTR reward in a few lines)::
 
-    from ttr_adapters.pybullet import body_state, in_collision
+    from ttr_tasks.pybullet import body_state, in_collision
     state = body_state(client, robot)
     s_tilde = np.array([state.position[0], state.position[1], state.euler[2]])
     collided = in_collision(client, robot, others=obstacle_ids)

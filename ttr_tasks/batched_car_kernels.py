@@ -4,9 +4,9 @@ On the CPU, torch spends most of a small step in dispatch and in broadcasting
 (``(N, 8, B)`` ray-box tensors), about 4 to 15 ms per step at 4096 envs on these
 machines. These numba kernels do the same arithmetic per env in one pass, on the env's
 own tensors (``tensor.numpy()`` shares their memory), serially: a busy machine's cores
-never wait for threads. :class:`~ttr_plugins.envs.batched_car.BatchedCarEnv` uses them
+never wait for threads. :class:`~ttr_tasks.batched_car.BatchedCarEnv` uses them
 for CPU tensors (``backend="auto"``) and its torch code on other devices;
-``tests/plugins/envs/test_batched_car.py`` checks that both give the same steps.
+``tests/tasks/test_batched_car.py`` checks that both give the same steps.
 
 The model is the env's: per substep of length ``h``, the first-order lag
 ``(v, omega) += blend * (command - (v, omega))``, then the unicycle

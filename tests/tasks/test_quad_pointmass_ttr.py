@@ -7,7 +7,7 @@ import yaml
 
 from ttr_core.pipeline import TTRProblem
 
-CONFIG = Path(__file__).resolve().parents[3] / "examples" / "quad_pointmass_ttr.yaml"
+CONFIG = Path(__file__).resolve().parents[2] / "examples" / "quad_pointmass_ttr.yaml"
 START = np.array([3.0, 0.0, 3.0, 0.0])  # the start area's centre, at rest: (x, v_x, z, v_z)
 
 

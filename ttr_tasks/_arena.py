@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from ttr_core.extras import require
-from ttr_plugins.envs.geometry import BoxObstacle, walls
+from ttr_tasks.geometry import BoxObstacle, walls
 
 __all__ = ["Arena", "ArenaTask", "BoxObstacle", "walls"]
 
