@@ -3,8 +3,9 @@
 Sources: an ``info`` key, the step's ``terminated`` flag, ``none``, a ``callable``, or
 membership of the state in the TTR's goal set (``ttr_goal``) or its obstacles
 (``obstacles``). Each source is one small class with a one-env path (``one``) and a batch
-path (``batch``); :class:`EventDetector` picks the class once, from :data:`SOURCES`, and every
-wrapper (single, vector, SB3, rsl-rl, PettingZoo) asks it.
+path (``batch``, and ``batch_infos`` for SB3's one info dict per env); :class:`EventDetector`
+picks the class once, from :data:`SOURCES`, and every wrapper (single, vector, SB3, rsl-rl,
+PettingZoo) asks it.
 """
 
 from __future__ import annotations
@@ -48,6 +49,12 @@ class _Never:
     def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
         return np.zeros(states.shape[0], dtype=bool)
 
+    def batch_infos(self, obs: Any, infos: list[dict], states: np.ndarray, terminated: np.ndarray,
+                    columns: dict | None) -> np.ndarray:
+        """Flags ``(N,)`` where the step's info is one dict per env (SB3's VecEnv), ``columns`` the
+        vector env's own arrays where it has them; sources that read no info ignore both."""
+        return self.batch(None, obs, {}, states, terminated)
+
 
 class _Terminated(_Never):
     """``source: terminated``: the step's own flag, except where the other event explains it."""
@@ -58,7 +65,7 @@ class _Terminated(_Never):
         self.one = lambda env, obs, info, state, terminated: bool(terminated)
 
     def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
-        return np.asarray(terminated, dtype=bool).reshape(states.shape[0])
+        return np.array(terminated, dtype=bool).reshape(states.shape[0])  # a copy: the caller may change it
 
 
 class _InfoKey(_Never):
@@ -83,12 +90,24 @@ class _InfoKey(_Never):
             self._detector.watch(info)
         return np.broadcast_to(np.asarray(info.get(self._key, False), dtype=bool), (states.shape[0],)).copy()
 
+    def batch_infos(self, obs: Any, infos: list[dict], states: np.ndarray, terminated: np.ndarray,
+                    columns: dict | None) -> np.ndarray:
+        if self._detector.watching:
+            for info in infos:
+                self._detector.watch(info)
+        if columns is not None and self._key in columns:  # the vector env's array: no per-env loop
+            column = np.asarray(columns[self._key])
+            if column.shape == (len(infos),):
+                return column.astype(bool)
+        return np.fromiter((bool(info.get(self._key, False)) for info in infos), dtype=bool, count=len(infos))
+
 
 class _Callable(_Never):
     """``source: callable``: ``fn(env, obs, info)``, a flag or one per env."""
 
     def __init__(self, detector: EventDetector) -> None:
         self._fn = import_callable(detector.spec.fn, f"{detector.field}.fn")
+        self._field = detector.field
         self._build()
 
     def _build(self) -> None:
@@ -96,6 +115,13 @@ class _Callable(_Never):
 
     def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
         return np.broadcast_to(np.asarray(self._fn(env, obs, info), dtype=bool), (states.shape[0],)).copy()
+
+    def batch_infos(self, obs: Any, infos: list[dict], states: np.ndarray, terminated: np.ndarray,
+                    columns: dict | None) -> np.ndarray:
+        field = self._field
+        raise ConfigError(f"{field}.source='callable' is not supported on an SB3 VecEnv (it has no env to call it "
+                          "with); use an info key, terminated, ttr_goal or obstacles", field=f"{field}.source",
+                          value="callable")
 
 
 class _InRegion(_Never):
@@ -168,6 +194,16 @@ class EventDetector:
                  other: np.ndarray | None = None) -> np.ndarray:
         """Flags of shape ``(N,)`` for states ``(N, n)``."""
         flags = self._source.batch(env, obs, info, states, terminated)
+        return flags & ~other if other is not None and self._source.excludes_other else flags
+
+    def from_infos(self, obs: Any, infos: list[dict], states: np.ndarray, terminated: np.ndarray,
+                   other: np.ndarray | None = None, columns: dict | None = None) -> np.ndarray:
+        """Flags ``(N,)`` for states ``(N, n)`` where the info is one dict per env (SB3's VecEnv).
+
+        ``columns``: the vector env's info arrays (``VectorEnvToSB3.vector_info``), read whole
+        where they hold the key.
+        """
+        flags = self._source.batch_infos(obs, infos, states, terminated, columns)
         return flags & ~other if other is not None and self._source.excludes_other else flags
 
     def watch(self, info: dict) -> None:

@@ -26,7 +26,6 @@ import os
 from typing import Any
 
 import numpy as np
-from gymnasium.vector import AutoresetMode
 from pydantic import BaseModel
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize
@@ -35,6 +34,7 @@ from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
+from ttr_adapters.sb3_vector_env import VectorEnvToSB3
 from ttr_adapters.state_checks import check_expression_names, check_observation_indices
 from ttr_core.errors import ConfigError
 from ttr_core.runtime.transform import RewardTransform
@@ -106,35 +106,11 @@ class VecTTRReward(VecEnvWrapper):
             return self.extract(None, obs, {key: np.stack([np.asarray(i[key], float) for i in infos])}, batched=True)
         return self.extract(None, obs, {}, batched=True)
 
-    def _flags(self, which: str, states: np.ndarray, infos: list[dict], terminated: np.ndarray,
-               other: np.ndarray | None = None) -> np.ndarray | None:
-        spec = getattr(self.config, which)
-        if spec.source == "info":
-            detector = self.detectors[which]
-            if detector.watching:
-                for info in infos:
-                    detector.watch(info)
-            key = spec.key
-            column = self._vector_column(key)
-            if column is not None:
-                return column
-            return np.fromiter((bool(info.get(key, False)) for info in infos), dtype=bool, count=len(infos))
-        if spec.source == "terminated":
-            return terminated & ~other if other is not None else terminated.copy()
-        if spec.source == "none":
-            return np.zeros(len(states), dtype=bool)
-        if spec.source in ("ttr_goal", "obstacles"):
-            return np.asarray(self.reward_fn.in_set("goal" if spec.source == "ttr_goal" else "obstacles", states))
-        raise ConfigError(f"{which}.source={spec.source!r} is not supported on an SB3 VecEnv",
-                          field=f"{which}.source", value=spec.source)
-
-    def _vector_column(self, key: str) -> np.ndarray | None:
-        """Flags ``(N,)`` of ``key`` from the wrapped :class:`VectorEnvToSB3`'s arrays, where it is the env
-        directly below and has the key (no per-env loop); None otherwise."""
-        if not self._vector_venv or self.venv.vector_info is None or key not in self.venv.vector_info:
-            return None
-        column = np.asarray(self.venv.vector_info[key])
-        return column.astype(bool) if column.shape == (self.num_envs,) else None
+    def _flags(self, which: str, obs: Any, states: np.ndarray, infos: list[dict], terminated: np.ndarray,
+               other: np.ndarray | None = None) -> np.ndarray:
+        # the wrapped VectorEnvToSB3's info arrays, where it is the env directly below: read whole
+        columns = self.venv.vector_info if self._vector_venv else None
+        return self.detectors[which].from_infos(obs, infos, states, terminated, other, columns)
 
     # -- VecEnv API ---------------------------------------------------------------------------
     def reset(self) -> Any:
@@ -154,8 +130,8 @@ class VecTTRReward(VecEnvWrapper):
             truncated = np.fromiter((bool(info.get("TimeLimit.truncated", False)) for info in infos), dtype=bool,
                                     count=len(infos))
         terminated = np.asarray(dones, dtype=bool) & ~truncated
-        collided = self._flags("collision_detection", states, infos, terminated)
-        goal = self._flags("goal_detection", states, infos, terminated, other=collided)
+        collided = self._flags("collision_detection", last_obs, states, infos, terminated)
+        goal = self._flags("goal_detection", last_obs, states, infos, terminated, other=collided)
         env_reward = np.asarray(rewards, dtype=float)
         out = self.reward_fn(
             states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
@@ -195,80 +171,6 @@ class VecTTRReward(VecEnvWrapper):
     def set_venv(self, venv: VecEnv) -> None:
         """Attach the wrapped VecEnv after unpickling (as ``VecNormalize.set_venv``)."""
         VecEnvWrapper.__init__(self, venv)
-
-
-class VectorEnvToSB3(VecEnv):
-    """An SB3 VecEnv over a ``gymnasium.vector.VectorEnv`` whose autoreset mode is ``SAME_STEP``.
-
-    Array-valued ``info`` entries become per-env dicts (keys starting with ``_`` and
-    ``final_obs`` are dropped); ``terminal_observation`` and ``TimeLimit.truncated`` are
-    set as SB3 expects.
-
-    Raises:
-        ConfigError: the vector env does not autoreset in the same step.
-    """
-
-    def __init__(self, env: Any) -> None:
-        mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
-        if mode != AutoresetMode.SAME_STEP:
-            raise ConfigError(
-                f"VectorEnvToSB3 needs a vector env with autoreset_mode SAME_STEP (SB3's convention); "
-                f"{type(env).__name__} has {mode}. Build it with autoreset_mode=AutoresetMode.SAME_STEP.",
-                field="env.metadata.autoreset_mode", value=str(mode),
-            )  # fmt: skip
-        self.env = env
-        super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
-        self._actions: Any = None
-        self.vector_info: dict | None = None
-        self.time_limit: np.ndarray | None = None
-
-    def reset(self) -> np.ndarray:
-        seed = self._seeds[0] if self._seeds and self._seeds[0] is not None else None
-        obs, _ = self.env.reset(seed=seed)
-        self._reset_seeds()
-        self.reset_infos = [{} for _ in range(self.num_envs)]
-        return obs
-
-    def step_async(self, actions: np.ndarray) -> None:
-        self._actions = actions
-
-    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
-        obs, rewards, terminated, truncated, info = self.env.step(self._actions)
-        dones = np.asarray(terminated) | np.asarray(truncated)
-        infos: list[dict] = [{} for _ in range(self.num_envs)]
-        for key, value in info.items():
-            if key.startswith("_") or key == "final_obs":
-                continue
-            value = np.asarray(value)
-            column = value.tolist() if value.ndim == 1 else value  # Python scalars, or one row per env
-            for entry, item in zip(infos, column, strict=True):
-                entry[key] = item
-        final = info.get("final_obs")
-        time_limit = np.asarray(truncated) & ~np.asarray(terminated)
-        for i in np.flatnonzero(dones):
-            infos[i]["terminal_observation"] = final[i]
-            infos[i]["TimeLimit.truncated"] = bool(time_limit[i])
-        # the same step as arrays, for a wrapper directly around this one that reads whole columns (VecTTRReward)
-        self.vector_info, self.time_limit = info, time_limit
-        return obs, np.asarray(rewards, dtype=np.float32), dones, infos
-
-    def close(self) -> None:
-        self.env.close()
-
-    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        return [getattr(self.env, attr_name)] * len(self._get_indices(indices))
-
-    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        setattr(self.env, attr_name, value)
-
-    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
-        return [getattr(self.env, method_name)(*args, **kwargs)] * len(self._get_indices(indices))
-
-    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-        return [False] * len(self._get_indices(indices))
-
-    def get_images(self) -> list[Any]:
-        return [None] * self.num_envs
 
 
 class TTRLoggerCallback(BaseCallback):

@@ -35,6 +35,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ttr_core.jit import compile_notice
+from ttr_tasks.batched_car_geometry import disk_collides, lidar_ranges
 from ttr_tasks.batched_car_kernels import (
     observe_kernel,
     ray_rotations,
@@ -164,49 +165,14 @@ class BatchedCarEnv(VectorEnv):
         scratch._observation(scratch.state)
         scratch.step_tensors(self.torch.zeros((1, 2), dtype=self.dtype))  # truncates: runs the other two kernels
 
-    # -- geometry ----------------------------------------------------------------------
+    # -- geometry (the torch path; the numba kernels inline the same tests) ---------------
     def _collides(self, xy: Any) -> Any:
         """True where the robot's disk at ``xy`` ``(N, 2)`` overlaps a box or leaves the arena, bool ``(N,)``."""
-        torch, b = self.torch, self.boxes
-        (x0, y0), (x1, y1) = ARENA
-        r = BODY_RADIUS
-        hit = (xy[:, 0] < x0 + r) | (xy[:, 0] > x1 - r) | (xy[:, 1] < y0 + r) | (xy[:, 1] > y1 - r)
-        if len(b):
-            nearest_x = torch.clamp(xy[:, None, 0], b[None, :, 0], b[None, :, 2])
-            nearest_y = torch.clamp(xy[:, None, 1], b[None, :, 1], b[None, :, 3])
-            gap2 = (xy[:, None, 0] - nearest_x) ** 2 + (xy[:, None, 1] - nearest_y) ** 2
-            hit |= (gap2 < r * r).any(1)
-        return hit
+        return disk_collides(self.torch, xy, self.boxes)
 
     def lidar(self, state: Any) -> Any:
-        """Ranges ``(N, 8)`` along rays every 45 degrees from the heading, from the centre,
-        in ``[BODY_RADIUS + 0.02, lidar_range]`` (as ``TTRCar-v0``'s ``rayTestBatch`` lidar).
-
-        The arena's inner faces are hit at ``min((wall_x - x) / dx, (wall_y - y) / dy)`` over
-        the walls the ray points at; each box by the slab test on the ray ``(N, 8, B)``.
-        """
-        torch, b = self.torch, self.boxes
-        (x0, y0), (x1, y1) = ARENA
-        angles = state[:, 2:3] + self._ray_angles[None]  # (N, R)
-        dx, dy = torch.cos(angles), torch.sin(angles)
-        tiny = 1e-12
-        inv_dx = 1.0 / torch.where(dx.abs() < tiny, torch.full_like(dx, tiny), dx)  # (N, R)
-        inv_dy = 1.0 / torch.where(dy.abs() < tiny, torch.full_like(dy, tiny), dy)
-        ox, oy = state[:, 0:1], state[:, 1:2]
-        wall_x = torch.where(inv_dx > 0, x1 - ox, x0 - ox) * inv_dx
-        wall_y = torch.where(inv_dy > 0, y1 - oy, y0 - oy) * inv_dy
-        distance = torch.minimum(wall_x, wall_y)
-        if len(b):
-            inv_dx, inv_dy = inv_dx[..., None], inv_dy[..., None]  # (N, R, 1)
-            lo_x, hi_x = (b[None, :, 0] - ox)[:, None], (b[None, :, 2] - ox)[:, None]  # (N, 1, B)
-            lo_y, hi_y = (b[None, :, 1] - oy)[:, None], (b[None, :, 3] - oy)[:, None]
-            tx1, tx2, ty1, ty2 = lo_x * inv_dx, hi_x * inv_dx, lo_y * inv_dy, hi_y * inv_dy  # (N, R, B)
-            t_enter = torch.maximum(torch.minimum(tx1, tx2), torch.minimum(ty1, ty2))
-            t_exit = torch.minimum(torch.maximum(tx1, tx2), torch.maximum(ty1, ty2))
-            hit = (t_exit >= t_enter) & (t_exit >= 0)
-            boxes = torch.where(hit, t_enter, torch.full_like(t_enter, math.inf)).amin(-1)
-            distance = torch.minimum(distance, boxes)
-        return distance.clamp(BODY_RADIUS + 0.02, self.lidar_range)
+        """Ranges ``(N, 8)`` along rays every 45 degrees from the heading (:func:`~ttr_tasks.batched_car_geometry.lidar_ranges`)."""
+        return lidar_ranges(self.torch, state, self.boxes, self._ray_angles, self.lidar_range)
 
     def _observation(self, state: Any) -> Any:
         if self.backend == "numba":

@@ -65,3 +65,22 @@ def test_terminated_is_not_the_goal_where_the_step_collided():
 def test_a_set_source_without_the_set_is_refused_naming_the_field():
     with pytest.raises(ValueError, match="collision_detection.source='obstacles'"):
         EventDetector(EventSpec(source="obstacles"), None, GRID, "collision_detection")
+
+
+@pytest.mark.parametrize("name", sorted(set(SPECS) - {"callable"}))
+def test_per_env_info_dicts_give_the_batch_flags(name):
+    """SB3's one info dict per env (and a vector env's columns) give the flags of one dict of arrays."""
+    detector = EventDetector(EventSpec(**SPECS[name]), Ball(center=(0.2, 0.0), radius=0.5), GRID)
+    terminated = np.arange(len(STATES)) % 3 == 0
+    success = np.arange(len(STATES)) % 2 == 0
+    infos = [{"is_success": bool(s)} for s in success]
+    expected = detector(None, None, {"is_success": success}, STATES, terminated)
+    np.testing.assert_array_equal(detector.from_infos(None, infos, STATES, terminated), expected)
+    np.testing.assert_array_equal(detector.from_infos(None, [{}] * len(STATES), STATES, terminated,
+                                                      columns={"is_success": success}), expected)
+
+
+def test_a_callable_event_on_per_env_infos_is_refused_naming_the_field():
+    detector = EventDetector(EventSpec(**SPECS["callable"]), field="goal_detection")
+    with pytest.raises(ValueError, match="goal_detection.source='callable' is not supported on an SB3 VecEnv"):
+        detector.from_infos(None, [{}], STATES[:1], np.zeros(1, bool))
