@@ -3,7 +3,8 @@
 Sources: an ``info`` key, the step's ``terminated`` flag, ``none``, a ``callable``, or
 membership of the state in the TTR's goal set (``ttr_goal``) or its obstacles
 (``obstacles``). Each source is one small class with a one-env path (``one``) and a batch
-path (``batch``, and ``batch_infos`` for SB3's one info dict per env); :class:`EventDetector`
+path (``batch``, ``batch_infos`` for SB3's one info dict per env, ``batch_tensors`` for rsl-rl's
+tensors, and ``kernel_mode`` for its compiled step); :class:`EventDetector`
 picks the class once, from :data:`SOURCES`, and every wrapper (single, vector, SB3, rsl-rl,
 PettingZoo) asks it.
 """
@@ -32,8 +33,12 @@ class _Never:
     """
 
     excludes_other = False
+    kernel_mode: str | None = "none"
+    """How the compiled rsl-rl step reads the flag (``ttr_plugins.transforms.fused``): ``"none"``,
+    ``"terminated"``, ``"array"`` (an extras tensor), or None where it cannot."""
 
     def __init__(self, detector: EventDetector) -> None:
+        self._field = detector.field
         self._build()
 
     def _build(self) -> None:
@@ -55,14 +60,23 @@ class _Never:
         vector env's own arrays where it has them; sources that read no info ignore both."""
         return self.batch(None, obs, {}, states, terminated)
 
+    def batch_tensors(self, extras: dict, states: Any, terminated: Any) -> Any:
+        """Flags ``(N,)`` of a tensor env's step (rsl-rl): ``extras`` a dict of tensors, ``terminated`` a
+        bool tensor; the flags on the states' device."""
+        return terminated.new_zeros(states.shape[0], dtype=terminated.dtype)
+
 
 class _Terminated(_Never):
     """``source: terminated``: the step's own flag, except where the other event explains it."""
 
     excludes_other = True
+    kernel_mode = "terminated"
 
     def _build(self) -> None:
         self.one = lambda env, obs, info, state, terminated: bool(terminated)
+
+    def batch_tensors(self, extras: dict, states: Any, terminated: Any) -> Any:
+        return terminated
 
     def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
         return np.array(terminated, dtype=bool).reshape(states.shape[0])  # a copy: the caller may change it
@@ -71,8 +85,10 @@ class _Terminated(_Never):
 class _InfoKey(_Never):
     """``source: info``: ``info[key]``, the key watched until it first appears."""
 
+    kernel_mode = "array"
+
     def __init__(self, detector: EventDetector) -> None:
-        self._key, self._detector = detector.spec.key, detector
+        self._key, self._detector, self._field = detector.spec.key, detector, detector.field
         self._build()
 
     def _build(self) -> None:
@@ -101,9 +117,17 @@ class _InfoKey(_Never):
                 return column.astype(bool)
         return np.fromiter((bool(info.get(self._key, False)) for info in infos), dtype=bool, count=len(infos))
 
+    def batch_tensors(self, extras: dict, states: Any, terminated: Any) -> Any:
+        if self._key not in extras:  # a tensor env's extras hold every key at every step: a miss is a typo
+            raise ConfigError(f"{self._field}.key {self._key!r} is not in the env's extras (keys: {sorted(extras)})",
+                              field=f"{self._field}.key", value=self._key)
+        return extras[self._key].reshape(states.shape[0]).bool()
+
 
 class _Callable(_Never):
     """``source: callable``: ``fn(env, obs, info)``, a flag or one per env."""
+
+    kernel_mode = None
 
     def __init__(self, detector: EventDetector) -> None:
         self._fn = import_callable(detector.spec.fn, f"{detector.field}.fn")
@@ -118,14 +142,21 @@ class _Callable(_Never):
 
     def batch_infos(self, obs: Any, infos: list[dict], states: np.ndarray, terminated: np.ndarray,
                     columns: dict | None) -> np.ndarray:
-        field = self._field
-        raise ConfigError(f"{field}.source='callable' is not supported on an SB3 VecEnv (it has no env to call it "
-                          "with); use an info key, terminated, ttr_goal or obstacles", field=f"{field}.source",
-                          value="callable")
+        raise self._unsupported("an SB3 VecEnv")
+
+    def batch_tensors(self, extras: dict, states: Any, terminated: Any) -> Any:
+        raise self._unsupported("an rsl-rl VecEnv")
+
+    def _unsupported(self, where: str) -> ConfigError:
+        return ConfigError(f"{self._field}.source='callable' is not supported on {where} (it has no env to call it "
+                           "with); use an info key, terminated, ttr_goal or obstacles", field=f"{self._field}.source",
+                           value="callable")
 
 
 class _InRegion(_Never):
     """``source: ttr_goal`` or ``obstacles``: the state's membership of the TTR's set."""
+
+    kernel_mode = None
 
     def __init__(self, detector: EventDetector) -> None:
         if detector.region is None:
@@ -155,6 +186,11 @@ class _InRegion(_Never):
     def batch(self, env: Any, obs: Any, info: dict, states: np.ndarray, terminated: np.ndarray) -> np.ndarray:
         return self._region.contains(self._grid.wrap(states), self._grid)
 
+    def batch_tensors(self, extras: dict, states: Any, terminated: Any) -> Any:
+        host = states.detach().cpu().numpy() if hasattr(states, "detach") else np.asarray(states, dtype=float)
+        flags = self.batch(None, None, {}, host, None)
+        return terminated.new_tensor(flags) if hasattr(terminated, "new_tensor") else flags
+
 
 #: The class behind each ``EventSpec.source``.
 SOURCES: dict[str, type[_Never]] = {"none": _Never, "terminated": _Terminated, "info": _InfoKey,
@@ -178,6 +214,10 @@ class EventDetector:
         self.watching = spec.source == "info"
         self._keys_seen: set[str] = set()
         self._source = SOURCES[spec.source](self)
+        self.kernel_mode: str | None = self._source.kernel_mode
+        """How a compiled step reads this flag (``"none"``, ``"terminated"``, ``"array"``), or None."""
+        self.tests_own_set = (field, spec.source) in (("goal_detection", "ttr_goal"), ("collision_detection", "obstacles"))
+        """True where the flag is the reward function's own set test (it tests it itself, per goal)."""
 
     def single(self) -> OneFlag:
         """``(env, obs, info, state, terminated) -> flag`` for one env: :meth:`one` with ``other=False``
@@ -204,6 +244,16 @@ class EventDetector:
         where they hold the key.
         """
         flags = self._source.batch_infos(obs, infos, states, terminated, columns)
+        return flags & ~other if other is not None and self._source.excludes_other else flags
+
+    def from_tensors(self, extras: dict, states: Any, terminated: Any, other: Any = None) -> Any:
+        """Flags ``(N,)`` of a tensor env's step (rsl-rl), on the states' device: ``extras`` a dict of
+        tensors, ``terminated`` and ``other`` bool tensors.
+
+        Raises:
+            ConfigError: an ``info`` key that is not in ``extras``, or a ``callable`` source.
+        """
+        flags = self._source.batch_tensors(extras, states, terminated)
         return flags & ~other if other is not None and self._source.excludes_other else flags
 
     def watch(self, info: dict) -> None:

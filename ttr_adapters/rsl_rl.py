@@ -46,6 +46,7 @@ from tensordict import TensorDict
 
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import load_env_config
+from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import state_columns
 from ttr_adapters.rsl_rl_fused import fused_stepper
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
@@ -93,6 +94,10 @@ class RslRlTTRReward(VecEnv):
         self.num_envs, self.num_actions = env.num_envs, env.num_actions
         self.max_episode_length, self.device, self.cfg = env.max_episode_length, env.device, env.cfg
         self._state_dim = self.reward_fn.problem.model.state_dim
+        problem = self.reward_fn.problem
+        self.detectors = {which: EventDetector(getattr(self.config, which), region, problem.grid, which)
+                          for which, region in (("goal_detection", self.reward_fn.goal_set),
+                                                ("collision_detection", problem.obstacles))}
         columns = state_columns(self.config.state)
         self._index = torch.as_tensor(columns, dtype=torch.long) if isinstance(columns, list) else columns
         self._prev_states = self._check_source(self.env.get_observations())
@@ -191,24 +196,11 @@ class RslRlTTRReward(VecEnv):
             value=self.missing_terminal,
         )  # fmt: skip
 
-    def _flags(self, which: str, states: torch.Tensor, extras: dict, terminated: torch.Tensor) -> Any:
+    def _flags(self, which: str, states: torch.Tensor, extras: dict, terminated: torch.Tensor,
+               other: torch.Tensor | None = None) -> Any:
         """Goal or collision flags ``(N,)``; None where :class:`TTRRewardFunction` tests its own set."""
-        spec = getattr(self.config, which)
-        if spec.source == "info":
-            if spec.key not in extras:
-                raise ConfigError(f"{which}.key {spec.key!r} is not in the env's extras (keys: {sorted(extras)})",
-                                  field=f"{which}.key", value=spec.key)
-            return extras[spec.key].reshape(self.num_envs).bool()
-        if spec.source == "terminated":
-            return terminated
-        if spec.source == "none":
-            return torch.zeros(self.num_envs, dtype=torch.bool, device=states.device)
-        if (which, spec.source) in (("goal_detection", "ttr_goal"), ("collision_detection", "obstacles")):
-            return None
-        if spec.source in ("ttr_goal", "obstacles"):
-            return self.reward_fn.in_set("goal" if spec.source == "ttr_goal" else "obstacles", states)
-        raise ConfigError(f"{which}.source={spec.source!r} is not supported on an rsl-rl VecEnv",
-                          field=f"{which}.source", value=spec.source)
+        detector = self.detectors[which]
+        return None if detector.tests_own_set else detector.from_tensors(extras, states, terminated, other)
 
     def _phi(self, states: torch.Tensor) -> torch.Tensor:
         """phi of ``states`` ``(K, n)``, float32 ``(K,)`` on their device."""
@@ -228,9 +220,7 @@ class RslRlTTRReward(VecEnv):
         terminated = done & ~time_outs.reshape(self.num_envs).bool() if time_outs is not None else done
         states = self._states_after(obs, extras, done)
         collided = self._flags("collision_detection", states, extras, terminated)
-        goal = self._flags("goal_detection", states, extras, terminated)
-        if goal is not None and collided is not None and self.config.goal_detection.source == "terminated":
-            goal = goal & ~collided  # a collision also terminates
+        goal = self._flags("goal_detection", states, extras, terminated, other=collided)  # a collision also terminates
         parts = self._reward(states, rewards, terminated, goal, collided)
         shaped = parts.pop("shaped")
         extras["ttr"] = parts["ttr"]

@@ -22,17 +22,18 @@ import torch
 from ttr_core.errors import ConfigError
 from ttr_plugins.transforms.fused import FLAG_ARRAY, FLAG_NONE, FLAG_TERMINATED, fused_reward
 
-_FLAG_MODES = {"info": FLAG_ARRAY, "terminated": FLAG_TERMINATED, "none": FLAG_NONE}
+# the kernel's reading of each EventDetector.kernel_mode (ttr_adapters.events)
+_FLAG_MODES = {"array": FLAG_ARRAY, "terminated": FLAG_TERMINATED, "none": FLAG_NONE}
 
 
 def fused_stepper(wrapper: Any) -> FusedStepper | None:
     """The compiled stepper of an :class:`~ttr_adapters.rsl_rl.RslRlTTRReward`, or None where it does not apply."""
-    config, reward_fn = wrapper.config, wrapper.reward_fn
+    reward_fn = wrapper.reward_fn
     if wrapper.device is not None and torch.device(wrapper.device).type != "cpu":
         return None
     if reward_fn.nan_policy.mode != "raise":
         return None
-    if config.goal_detection.source not in _FLAG_MODES or config.collision_detection.source not in _FLAG_MODES:
+    if any(detector.kernel_mode not in _FLAG_MODES for detector in wrapper.detectors.values()):
         return None
     if isinstance(wrapper._index, torch.Tensor):  # scattered columns: a copy per step, as on the general path
         return None
@@ -52,8 +53,8 @@ class FusedStepper:
         self.wrapper, self.fused = wrapper, fused
         n = wrapper.num_envs
         self.sum_names = list(fused.sum_names)
-        self._flags = [(_FLAG_MODES[wrapper.config.goal_detection.source], wrapper.config.goal_detection.key),
-                       (_FLAG_MODES[wrapper.config.collision_detection.source], wrapper.config.collision_detection.key)]
+        self._flags = [(_FLAG_MODES[wrapper.detectors[which].kernel_mode], getattr(wrapper.config, which).key)
+                       for which in ("goal_detection", "collision_detection")]
         self._no_flags = np.zeros(n, dtype=np.bool_)
         self._phi_obs, self._outside_obs = np.empty(n), np.empty(n, dtype=np.bool_)
         self._gamma = float(wrapper.reward_fn.gamma)

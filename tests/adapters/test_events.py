@@ -84,3 +84,35 @@ def test_a_callable_event_on_per_env_infos_is_refused_naming_the_field():
     detector = EventDetector(EventSpec(**SPECS["callable"]), field="goal_detection")
     with pytest.raises(ValueError, match="goal_detection.source='callable' is not supported on an SB3 VecEnv"):
         detector.from_infos(None, [{}], STATES[:1], np.zeros(1, bool))
+
+
+@pytest.mark.parametrize("name", sorted(set(SPECS) - {"callable"}))
+def test_tensor_extras_give_the_batch_flags(name):
+    """rsl-rl's extras tensors give the flags of the numpy batch, as bool tensors."""
+    torch = pytest.importorskip("torch")
+    detector = EventDetector(EventSpec(**SPECS[name]), Ball(center=(0.2, 0.0), radius=0.5), GRID)
+    terminated = np.arange(len(STATES)) % 3 == 0
+    success = np.arange(len(STATES)) % 2 == 0
+    collided = np.arange(len(STATES)) % 5 == 0
+    expected = detector(None, None, {"is_success": success}, STATES, terminated, collided)
+    got = detector.from_tensors({"is_success": torch.tensor(success, dtype=torch.float32)}, torch.tensor(STATES),
+                                torch.tensor(terminated), torch.tensor(collided))
+    assert got.dtype == torch.bool
+    np.testing.assert_array_equal(got.numpy(), expected)
+
+
+def test_a_tensor_env_without_the_info_key_is_refused_naming_it():
+    torch = pytest.importorskip("torch")
+    detector = EventDetector(EventSpec(source="info", key="is_sucess"), field="goal_detection")
+    with pytest.raises(ValueError, match=r"goal_detection.key 'is_sucess' is not in the env's extras \(keys: \['is_success'\]\)"):
+        detector.from_tensors({"is_success": torch.zeros(2)}, torch.zeros((2, 2)), torch.zeros(2, dtype=torch.bool))
+
+
+def test_the_kernel_mode_and_the_own_set_flag_follow_the_source():
+    """The compiled rsl-rl step reads `kernel_mode`; the reward function tests its own sets itself."""
+    modes = {name: EventDetector(EventSpec(**spec), Ball(center=(0.0, 0.0), radius=0.5), GRID).kernel_mode
+             for name, spec in SPECS.items()}
+    assert modes == {"none": "none", "terminated": "terminated", "info": "array", "callable": None,
+                     "ttr_goal": None, "obstacles": None}
+    assert EventDetector(EventSpec(source="ttr_goal"), Ball(center=(0.0, 0.0), radius=0.5), GRID).tests_own_set
+    assert not EventDetector(EventSpec(source="obstacles"), Ball(center=(0.0, 0.0), radius=0.5), GRID).tests_own_set
