@@ -118,8 +118,9 @@ class _InfoKey(_Never):
         return np.fromiter((bool(info.get(self._key, False)) for info in infos), dtype=bool, count=len(infos))
 
     def batch_tensors(self, extras: dict, states: Any, terminated: Any) -> Any:
-        if self._key not in extras:  # a tensor env's extras hold every key at every step: a miss is a typo
-            raise ConfigError(f"{self._field}.key {self._key!r} is not in the env's extras (keys: {sorted(extras)})",
+        if self._key not in extras.keys():  # a tensor env's extras hold every key at every step: a miss is a typo
+            keys = sorted(map(str, extras.keys()))
+            raise ConfigError(f"{self._field}.key {self._key!r} is not in the env's extras (keys: {keys})",
                               field=f"{self._field}.key", value=self._key)
         return extras[self._key].reshape(states.shape[0]).bool()
 

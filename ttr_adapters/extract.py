@@ -1,4 +1,8 @@
-"""Read the low-dimensional state s~ (and its goal) out of an env step; the flags are in :mod:`ttr_adapters.events`."""
+"""Read the low-dimensional state s~ (and its goal) out of an env step: the one state reader of every wrapper.
+
+Where the state comes from is one class per source (:mod:`ttr_adapters.state_sources`); the flags
+are in :mod:`ttr_adapters.events`.
+"""
 
 from __future__ import annotations
 
@@ -9,8 +13,9 @@ from typing import Any
 import numpy as np
 
 from ttr_adapters.config import GoalConditionSpec, StateSpec
-from ttr_adapters.expressions import compile_expression, names_in, obs_positions
+from ttr_adapters.expressions import compile_expression
 from ttr_adapters.goals import to_goal_frame
+from ttr_adapters.state_sources import SOURCES
 from ttr_adapters.step_scope import step_scope
 from ttr_core.errors import ConfigError, StateShapeError
 
@@ -24,13 +29,6 @@ def import_callable(ref: str, field: str) -> Callable:
         return getattr(importlib.import_module(module), name)
     except (ImportError, AttributeError) as exc:
         raise ConfigError(f"{field}: cannot import {ref!r}: {exc}", field=field, value=ref) from exc
-
-
-def _follow(target: Any, path: list[str]) -> Any:
-    """``target.a.b`` for ``path = ["a", "b"]``, calling the result if it is callable."""
-    for part in path:
-        target = getattr(target, part)
-    return target() if callable(target) else target
 
 
 def state_columns(spec: StateSpec) -> slice | list[int] | None:
@@ -66,6 +64,7 @@ class StateExtractor:
         self._index: Any = np.asarray(columns) if isinstance(columns, list) else columns
         self._fn = import_callable(spec.fn, "state.fn") if spec.source == "callable" else None
         self._plain_obs = spec.source == "obs" and goal is None  # the single-env fast path applies
+        self._source = SOURCES[spec.source](self)
 
     def __call__(self, env: Any, obs: Any, info: dict, batched: bool = False) -> np.ndarray:
         if self._plain_obs and not batched:
@@ -98,83 +97,25 @@ class StateExtractor:
             observation_space: the env's; where ``state.indices`` or ``state.slice`` select the
                 whole of a 1-D observation, the reader skips the selection.
         """
-        spec, shape, f64 = self.spec, (self.state_dim,), np.float64
         if self.goal is not None:
-            return lambda env, obs, info: np.ascontiguousarray(self(env, obs, info), dtype=f64)
-        positions = obs_positions(spec.components or []) if spec.source == "expression" and not spec.define else None
-        if spec.source == "expression" and positions is None:
-            define, components = self._define, self._components
-            texts = [*spec.define.values(), *(spec.components or [])]
-            only_obs = set().union(*(names_in(t, "state") for t in texts)) <= {"obs", *spec.define}
+            return lambda env, obs, info: np.ascontiguousarray(self(env, obs, info), dtype=np.float64)
+        return self._source.reader(observation_space, self.state)
 
-            def read_expression(env: Any, obs: Any, info: dict) -> np.ndarray:
-                if only_obs and type(obs) is np.ndarray:  # the scope the expressions read, and no more
-                    scope = {"obs": obs if obs.dtype == f64 else obs.astype(f64)}
-                else:
-                    scope = step_scope(env, obs, info, False)
-                try:
-                    for name, fn in define:
-                        scope[name] = fn(scope)
-                    state = np.array([fn(scope) for fn in components], dtype=f64)
-                except Exception:  # noqa: BLE001 - the long way names the component and the cause
-                    state = None
-                return state if state is not None and state.shape == shape else self.state(env, obs, info)
+    def read_tensors(self, obs: Any, extras: dict, group: str | None = None) -> Any:
+        """The state ``(N, n)`` of a tensor env's step (rsl-rl), on its device: observation group
+        ``group`` of ``obs`` (a ``TensorDict``), or ``extras[state.key]``.
 
-            return read_expression
-        if spec.source == "obs" or positions is not None:  # components all obs[i]: the same as state.indices
-            key, index = (spec.key, self._index) if positions is None else (None, np.asarray(positions))
-            spaces = getattr(observation_space, "spaces", None)
-            space = observation_space if key is None else spaces.get(key) if isinstance(spaces, dict) else None
-            width = getattr(space, "shape", None)
-            if isinstance(index, slice) and width is not None and len(width) == 1 and \
-                    index.indices(width[0]) == (0, width[0], 1):
-                index = None  # the whole observation: no view to make
+        Raises:
+            ConfigError: a source a tensor env cannot give (``attr``, ``callable``, ``expression``),
+                or an extras key that is not there.
+        """
+        return self._source.read_tensors(obs, extras, group)
 
-            n = self.state_dim
-
-            def read_whole_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
-                if type(obs) is np.ndarray and obs.ndim == 1:
-                    state = obs.astype(f64)  # astype copies, and is cheaper than np.array(obs, dtype=...)
-                    if len(state) == n:
-                        return state
-                return self.state(env, obs, info)
-
-            def read_obs(env: Any, obs: Any, info: dict) -> np.ndarray:
-                value = obs if key is None else obs[key]
-                if type(value) is np.ndarray and value.ndim == 1:
-                    state = (value if index is None else value[index]).astype(f64)
-                    if len(state) == n:
-                        return state
-                return self.state(env, obs, info)
-
-            return read_whole_obs if key is None and index is None else read_obs
-        if spec.source == "info":
-            key = spec.key
-
-            def read_info(env: Any, obs: Any, info: dict) -> np.ndarray:
-                value = info.get(key)
-                state = np.array(value, dtype=f64) if value is not None else None
-                return state if state is not None and state.shape == shape else self.state(env, obs, info)
-
-            return read_info
-        if spec.source == "attr":
-            first, *rest = spec.path.split(".")
-            base: list = [None, None]  # the env last seen and its unwrapped env
-
-            def read_attr(env: Any, obs: Any, info: dict) -> np.ndarray:
-                if base[0] is not env:
-                    base[:] = env, env.unwrapped
-                state = np.array(_follow(getattr(base[1], first), rest), dtype=f64)
-                return state if state.shape == shape else self.state(env, obs, info)
-
-            return read_attr
-        fn = self._fn
-
-        def read_callable(env: Any, obs: Any, info: dict) -> np.ndarray:
-            state = np.array(fn(env, obs, info), dtype=f64)
-            return state if state.shape == shape else self.state(env, obs, info)
-
-        return read_callable
+    def _components_of(self, env: Any, obs: Any, info: dict, batched: bool, scope: dict | None) -> np.ndarray:
+        """The ``components`` expressions evaluated on the step, ``(n,)`` or ``(N, n)``."""
+        scope = scope if scope is not None else self._scope(env, obs, info, batched)
+        return _stack([_evaluate(fn, scope, f"state.components[{i}]", self.spec.components[i])
+                       for i, fn in enumerate(self._components)], batched, "state.components")
 
     def _scope(self, env: Any, obs: Any, info: dict, batched: bool) -> dict:
         scope = step_scope(env, obs, info, batched)
@@ -185,27 +126,7 @@ class StateExtractor:
     def state(self, env: Any, obs: Any, info: dict, batched: bool = False, scope: dict | None = None) -> np.ndarray:
         """The model's state s~ ``(n,)`` or ``(N, n)``, before any goal conditioning."""
         spec = self.spec
-        if spec.source == "expression":
-            scope = scope if scope is not None else self._scope(env, obs, info, batched)
-            value = _stack([_evaluate(fn, scope, f"state.components[{i}]", self.spec.components[i])
-                            for i, fn in enumerate(self._components)], batched, "state.components")
-        elif spec.source == "obs":
-            value = obs[spec.key] if spec.key is not None else obs
-            if self._index is not None:
-                value = np.asarray(value)[..., self._index]
-            value = np.array(value, dtype=float)  # a copy, not a view of a buffer the env may reuse
-        elif spec.source == "info":
-            if spec.key not in info:
-                raise StateShapeError(f"state.key {spec.key!r} is not in info (keys: {sorted(info)})")
-            value = np.asarray(info[spec.key], dtype=float)
-        elif spec.source == "attr":
-            first, *rest = spec.path.split(".")
-            if batched and hasattr(env, "get_attr"):  # a vector env: each sub-env's attribute
-                value = np.stack([_follow(v, rest) for v in env.get_attr(first)]).astype(float)
-            else:
-                value = np.asarray(_follow(getattr(env.unwrapped, first), rest), dtype=float)
-        else:
-            value = np.asarray(self._fn(env, obs, info), dtype=float)
+        value = self._source.read(env, obs, info, batched, scope)
         width = value.shape[-1] if value.ndim else 0
         if width != self.state_dim or value.ndim != (2 if batched else 1):
             raise StateShapeError(

@@ -47,7 +47,7 @@ from tensordict import TensorDict
 from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.config import load_env_config
 from ttr_adapters.events import EventDetector
-from ttr_adapters.extract import state_columns
+from ttr_adapters.extract import StateExtractor, state_columns
 from ttr_adapters.rsl_rl_fused import fused_stepper
 from ttr_adapters.rsl_rl_vecenv import TensorEnvToRslRl
 from ttr_core.errors import ConfigError
@@ -98,6 +98,7 @@ class RslRlTTRReward(VecEnv):
         self.detectors = {which: EventDetector(getattr(self.config, which), region, problem.grid, which)
                           for which, region in (("goal_detection", self.reward_fn.goal_set),
                                                 ("collision_detection", problem.obstacles))}
+        self.extract = StateExtractor(self.config.state, self._state_dim)
         columns = state_columns(self.config.state)
         self._index = torch.as_tensor(columns, dtype=torch.long) if isinstance(columns, list) else columns
         self._prev_states = self._check_source(self.env.get_observations())
@@ -162,17 +163,13 @@ class RslRlTTRReward(VecEnv):
 
     def _read(self, obs: TensorDict) -> torch.Tensor:
         """The state ``(N, n)`` in an observation ``TensorDict``, as the config's ``state`` section says."""
-        value = obs[self._group_key]
-        return value if self._index is None else value[..., self._index]
+        return self.extract.read_tensors(obs, {}, self._group_key)
 
     def _states_after(self, obs: TensorDict, extras: dict, done: torch.Tensor) -> torch.Tensor:
         """The state after the step of every env, before its reset, ``(N, n)``."""
         spec = self.config.state
-        if spec.source == "info":
-            if spec.key not in extras:
-                raise ConfigError(f"state.key {spec.key!r} is not in the env's extras (keys: {sorted(extras)})",
-                                  field="state.key", value=spec.key)
-            return extras[spec.key].reshape(self.num_envs, self._state_dim)
+        if spec.source == "info":  # the state after the step, before any reset
+            return self.extract.read_tensors(obs, extras)
         states = self._read(obs)
         if not bool(done.any()):
             return states

@@ -29,6 +29,7 @@ from pydantic import BaseModel
 from torchrl.envs import Transform
 
 from ttr_adapters.batch import TTRRewardFunction
+from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import state_columns
 from ttr_core.errors import ConfigError
 from ttr_core.runtime.transform import RewardTransform
@@ -69,36 +70,49 @@ class TTRRewardTransform(Transform):
                                   f"{_FLAG_SOURCES}", field=f"{which}.source", value=source)
         self.obs_key, self.keep_original = obs_key, keep_original
         self._columns = state_columns(state)
+        problem = self.reward_fn.problem
+        self.detectors = {which: EventDetector(getattr(self.config, which), region, problem.grid, which)
+                          for which, region in (("goal_detection", self.reward_fn.goal_set),
+                                                ("collision_detection", problem.obstacles))}
 
     def _state(self, observation: torch.Tensor) -> torch.Tensor:
         flat = observation.reshape(-1, observation.shape[-1])
         return flat if self._columns is None else flat[:, self._columns]
 
-    def _flag(self, which: str, next_tensordict: Any, n: int) -> Any:
-        spec = getattr(self.config, which)
-        if spec.source in ("ttr_goal", "obstacles") and (which, spec.source) in (
-                ("goal_detection", "ttr_goal"), ("collision_detection", "obstacles")):
+    def _flag(self, which: str, next_tensordict: Any, states: np.ndarray, terminated: torch.Tensor) -> Any:
+        detector = self.detectors[which]
+        if detector.tests_own_set:
             return None  # the reward function tests its own set
-        if spec.source == "none":
-            return np.zeros(n, dtype=bool)
-        key = "terminated" if spec.source == "terminated" else spec.key
-        if key not in next_tensordict.keys():
-            raise ConfigError(f"{which}: the step's TensorDict has no entry {key!r} (keys: "
-                              f"{sorted(map(str, next_tensordict.keys()))}); a gym env's info keys reach it "
-                              "through env.set_info_dict_reader()", field=f"{which}.key", value=key)
-        return next_tensordict[key].reshape(n).bool().cpu().numpy()
+        try:
+            flags = detector.from_tensors(next_tensordict, torch.from_numpy(states), terminated)
+        except ConfigError as exc:  # an entry the step does not have: say how a gym env's info gets there
+            raise ConfigError(f"{exc}; a gym env's info keys reach the step's TensorDict through "
+                              "env.set_info_dict_reader()", field=exc.field, value=exc.value) from None
+        return flags.cpu().numpy()
+
+    def _terminated(self, next_tensordict: Any, n: int) -> torch.Tensor:
+        """The step's ``terminated`` entry ``(n,)`` on the CPU; all False where there is none, unless an
+        event is read from it."""
+        if "terminated" in next_tensordict.keys():
+            return next_tensordict["terminated"].reshape(n).bool().cpu()
+        for which, detector in self.detectors.items():
+            if detector.kernel_mode == "terminated":
+                raise ConfigError(f"{which}: the step's TensorDict has no entry 'terminated' (keys: "
+                                  f"{sorted(map(str, next_tensordict.keys()))})", field=f"{which}.source",
+                                  value="terminated")
+        return torch.zeros(n, dtype=torch.bool)
 
     def _step(self, tensordict: Any, next_tensordict: Any) -> Any:
         reward = next_tensordict["reward"]
         states = self._state(next_tensordict[self.obs_key]).detach().double().cpu().numpy()
         prev = self._state(tensordict[self.obs_key]).detach().double().cpu().numpy()
         n = len(states)
-        terminated = next_tensordict["terminated"].reshape(n).bool().cpu().numpy() \
-            if "terminated" in next_tensordict.keys() else np.zeros(n, dtype=bool)
+        terminated = self._terminated(next_tensordict, n)
+        collided = self._flag("collision_detection", next_tensordict, states, terminated)
+        goal = self._flag("goal_detection", next_tensordict, states, terminated)
         prev_phi = self.reward_fn.ttr.evaluate(prev)[0]
         out = self.reward_fn(states, env_reward=reward.reshape(n).detach().double().cpu().numpy(),
-                             terminated=terminated, reached_goal=self._flag("goal_detection", next_tensordict, n),
-                             collided=self._flag("collision_detection", next_tensordict, n), prev_states=prev,
+                             terminated=terminated.numpy(), reached_goal=goal, collided=collided, prev_states=prev,
                              prev_ttr=prev_phi, valid_prev=np.ones(n, dtype=bool))  # fmt: skip
         if self.keep_original:
             next_tensordict.set("reward_original", reward.clone())
