@@ -12,7 +12,7 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.core.test_cache_hardening import PROBLEM, _solve_into_read_only_folder, rewrite
+from tests.core.artifact.test_cache_hardening import PROBLEM, _solve_into_read_only_folder, rewrite
 from ttr_core.artifact.base import has_marker
 from ttr_core.artifact.cache import CacheCorruptedWarning, CacheWriteWarning, TTRCache
 from ttr_core.artifact.load import load_ttr

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from tests.core.test_registry import make_distribution
+from tests.core.plugins.test_registry import make_distribution
 
 HOOK = "from ttr_core import hookimpl\n"
 

@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from tests.core.test_registry import make_distribution
+from tests.core.plugins.test_registry import make_distribution
 from ttr_core.errors import ConfigError, PluginLoadError, PluginWarning
 from ttr_core.plugins.loading import get_plugin_manager
 from ttr_core.plugins.registry import Registry, clear_registry_cache, get_registry

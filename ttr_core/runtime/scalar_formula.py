@@ -8,7 +8,7 @@ expression (``where(c, a, b)`` becomes ``(a if c else b)``, ``not_(c)`` becomes
 ``(not c)``, ``minimum(a, b)`` a two-argument compare) and with each helper formula it
 calls replaced by that helper's scalar version. The helpers' bodies are inlined (a Python call costs
 more than its arithmetic), and with ``parts`` the version returns the parts as a dict. The
-definition stays one function; the scalar version is derived from it, and ``tests/core/test_scalar_formula.py`` checks both
+definition stays one function; the scalar version is derived from it, and ``tests/core/runtime/test_scalar_formula.py`` checks both
 give the same bits on random steps.
 
 Example:

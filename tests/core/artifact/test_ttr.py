@@ -158,7 +158,7 @@ def test_one_state_may_be_any_view_or_sequence():
         assert not outside
 
 
-@pytest.mark.parametrize("ndim", [1, 3, 5])  # 2 and 4: tests/core/test_multilinear.py
+@pytest.mark.parametrize("ndim", [1, 3, 5])  # 2 and 4: tests/core/artifact/test_multilinear.py
 def test_one_state_equals_the_batch_in_every_dimension(ndim):
     """evaluate_one (the unrolled kernel for 3 dimensions, the general one for 1 and 5) gives the batch's bits."""
     grid = Grid((-1.0,) * ndim, (1.0,) * ndim, (6,) * ndim, periodic=(ndim - 1,))
