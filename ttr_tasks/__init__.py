@@ -8,8 +8,8 @@
 
 The tasks reach the plugin registry through the ``ttr_register_tasks`` hook
 (:mod:`ttr_tasks.builtin`), as a third-party task package's do, and gymnasium through
-:func:`~ttr_tasks.registration.register_tasks`, which importing this package runs:
-``gym.make("ttr_tasks:TTRCar-v0")`` imports it and then makes the env. pybullet is
+:func:`~ttr_tasks.registration.register_tasks`. Importing this package hands gymnasium the
+built-in ones: ``gym.make("ttr_tasks:TTRCar-v0")`` imports it and then makes the env. pybullet is
 imported only when a pybullet env is made. The pybullet helpers for a user's own robot are
 :mod:`ttr_tasks.pybullet`.
 """
@@ -17,13 +17,14 @@ imported only when a pybullet env is made. The pybullet helpers for a user's own
 from __future__ import annotations
 
 from ttr_core.lazy import lazy_exports
-from ttr_tasks.registration import find_task, make_batched, register_tasks
+from ttr_tasks.builtin import TASKS
+from ttr_tasks.registration import find_task, make_batched, register_tasks, register_with_gymnasium
 
 __getattr__, __dir__, _LAZY_ALL = lazy_exports(__name__, {
     "BatchedCarEnv": "ttr_tasks.batched_car",
     "MultiCarEnv": "ttr_tasks.multi_car",
     "PointGoalEnv": "ttr_tasks.point",
 })
-__all__ = [*_LAZY_ALL, "find_task", "make_batched", "register_tasks"]
+__all__ = [*_LAZY_ALL, "find_task", "make_batched", "register_tasks", "register_with_gymnasium"]
 
-register_tasks()
+register_with_gymnasium(TASKS)  # the built-ins, for gym.make("ttr_tasks:TTRCar-v0"); the others: register_tasks()

@@ -1,8 +1,9 @@
 """Every registered task (built-in or from a task package's ``ttr_register_tasks`` hook) handed to gymnasium.
 
 gymnasium 1.x reads no entry points of its own, so the tasks reach its registry here:
-:func:`register_tasks` runs when :mod:`ttr_tasks` is imported, and the adapters and the
-experiment runner call it before they make an env, so ``gym.make("TTRCar-v0")`` and a
+:mod:`ttr_tasks`'s import hands gymnasium the built-in tasks (without building the plugin
+registry, which imports ``ttr_tasks.builtin`` itself), and the adapters and the experiment
+runner call :func:`register_tasks`, every registered task, before they make an env, so ``gym.make("TTRCar-v0")`` and a
 config's ``env: MyRobot-v0`` work without importing the package that defines it.
 
 Example:
@@ -26,9 +27,18 @@ _REGISTERED: dict[str, Task] = {}  # what this process gave gymnasium
 
 def register_tasks() -> dict[str, Task]:
     """Register every task of the plugin registry with gymnasium (once each); returns them by id."""
-    import gymnasium as gym
-
     tasks = get_registry().tasks
+    register_with_gymnasium(tasks)
+    return tasks
+
+
+def register_with_gymnasium(tasks: dict[str, Task]) -> None:
+    """Hand ``tasks`` to gymnasium's registry, each once (an id gymnasium has from elsewhere is left
+    alone); nothing without gymnasium (a core-only install still loads the task records)."""
+    try:
+        import gymnasium as gym
+    except ImportError:
+        return
     for name, task in tasks.items():
         if _REGISTERED.get(name) == task:
             continue
@@ -36,7 +46,6 @@ def register_tasks() -> dict[str, Task]:
             gym.register(id=name, entry_point=task.entry_point, vector_entry_point=task.vector_entry_point,
                          max_episode_steps=task.max_episode_steps, kwargs=dict(task.kwargs))
         _REGISTERED[name] = task
-    return tasks
 
 
 def find_task(name: str) -> Task | None:

@@ -54,3 +54,14 @@ def test_a_pybullet_task_without_pybullet_names_the_extra():
                               "try:\n    gym.make('ttr_tasks:TTRCar-v0').reset()\n"
                               "except MissingDependencyError as exc:\n    print('OK', exc)\n")
     assert 'OK the optional package \'pybullet\'' in done.stdout and 'ttr-shaping[pybullet]' in done.stdout, done.stderr
+
+
+def test_a_core_only_install_without_gymnasium_solves_and_lists_the_tasks(tmp_path):
+    """The tasks plugin loads without gymnasium (its records name the envs by path): `ttr plugins` lists
+    the tasks and `ttr solve` works."""
+    done = _run(["gymnasium"], "from ttr_core.cli.main import main\nsys.exit(main(['plugins']))")
+    assert done.returncode == 0, done.stderr
+    assert "TTRCar-v0            ttr_tasks.car:TTRCarEnv" in done.stdout
+    done = _run(["gymnasium"], "from ttr_core.cli.main import main\n"
+                               f"sys.exit(main(['solve', 'examples/point_ttr.yaml', '--cache-dir', {str(tmp_path)!r}]))")
+    assert done.returncode == 0, done.stderr
