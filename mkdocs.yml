@@ -97,6 +97,7 @@ nav:
       - Overview: api.md
       - ttr_core: reference/ttr_core.md
       - ttr_plugins: reference/ttr_plugins.md
+      - ttr_tasks: reference/ttr_tasks.md
       - ttr_adapters: reference/ttr_adapters.md
       - ttr_experiments: reference/ttr_experiments.md
   - Changelog: changelog.md

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-PACKAGES = ["ttr_core", "ttr_plugins", "ttr_adapters", "ttr_experiments"]
+PACKAGES = ["ttr_core", "ttr_plugins", "ttr_tasks", "ttr_adapters", "ttr_experiments"]
 
 
 @pytest.mark.parametrize("package", PACKAGES)

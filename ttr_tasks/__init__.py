@@ -20,11 +20,12 @@ from ttr_core.lazy import lazy_exports
 from ttr_tasks.builtin import TASKS
 from ttr_tasks.registration import find_task, make_batched, register_tasks, register_with_gymnasium
 
-__getattr__, __dir__, _LAZY_ALL = lazy_exports(__name__, {
+_LAZY = {
     "BatchedCarEnv": "ttr_tasks.batched_car",
     "MultiCarEnv": "ttr_tasks.multi_car",
     "PointGoalEnv": "ttr_tasks.point",
-})
+}
+__getattr__, __dir__, _LAZY_ALL = lazy_exports(__name__, _LAZY)
 __all__ = [*_LAZY_ALL, "find_task", "make_batched", "register_tasks", "register_with_gymnasium"]
 
 register_with_gymnasium(TASKS)  # the built-ins, for gym.make("ttr_tasks:TTRCar-v0"); the others: register_tasks()
