@@ -7,7 +7,9 @@
 # cannot have it. `quad_slab_narrow` is the first try, kept for the record: its TTR grid's
 # velocities stopped at 4 m/s, below what the quadrotor reaches, and the recipe learned to
 # climb into the slab (docs/results.md); only the recipe reads phi, so the other rewards
-# run on `quad_slab` alone.
+# run on `quad_slab` alone. `quad_slab_pitch` is the second try, after the first's diagnosis:
+# the same task with the pitch-aware point mass of examples/quad_slab_pointmass_pitch_ttr.yaml
+# (lateral acceleration 2 m/s^2, not 5).
 #
 # Rewards, fixed before any run on this layout: the recipe (TTR progress, at most
 # dt (1 + margin) of TTR per step, the env's +1000 / -400), the distance shaping in the same
@@ -24,6 +26,8 @@ eval_episodes: 20
 tasks:
   quad_slab: {env: "ttr_tasks:TTRPlanarQuad-v0", kwargs: {layout: slab},
               ttr_config: examples/quad_slab_pointmass_ttr.yaml, n_envs: 8, stratum: blocked}
+  quad_slab_pitch: {env: "ttr_tasks:TTRPlanarQuad-v0", kwargs: {layout: slab},
+                    ttr_config: examples/quad_slab_pointmass_pitch_ttr.yaml, n_envs: 8, stratum: blocked}
   quad_slab_narrow: {env: "ttr_tasks:TTRPlanarQuad-v0", kwargs: {layout: slab},
                      ttr_config: examples/quad_slab_pointmass_narrow_ttr.yaml, n_envs: 8, stratum: blocked}
 rewards:
@@ -38,3 +42,6 @@ grid:
   - {tasks: [quad_slab_narrow], rewards: [recipe], seeds: [0]}
   - {tasks: [quad_slab], rewards: [recipe, distance_progress, sparse], seeds: [0]}
   - {tasks: [quad_slab], rewards: [recipe, distance_progress, sparse], seeds: [1, 2]}
+  # the second try, after the first's diagnosis (the point mass pushed sideways at 5 m/s^2
+  # without pitching): the recipe on the pitch-aware TTR, the same task, PPO and seeds
+  - {tasks: [quad_slab_pitch], rewards: [recipe], seeds: [0, 1, 2]}

@@ -137,7 +137,9 @@ DERIVED = {
     60.0: "degrees of pitch at which the quadrotor's 1 m body fits a 0.5 m gap (finding 9, geometry)",
     6.5: "the top of the quadrotor's first box: its centre z = 6.0 plus its half height 0.5 (finding 9)",
     2000.0: "phi / (1 - gamma) for phi = 20 s and gamma = 0.99 (finding 1, arithmetic)",
-    500.0: "max_sweeps of the semi_lagrangian solver, the limit the dropped quad_slab variant's solve hit",
+    500.0: "max_sweeps of the semi_lagrangian solver, the limit the dropped quad_slab variants' solves hit",
+    767.0: "the sweeps the pitch-aware point mass's solve took (its solve_stats; the runs' cached TTR)",
+    12.0: "degrees of tilt whose g tan(pitch) is about 2 m/s^2 (arithmetic: 9.81 tan 12 deg = 2.09)",
 }
 """Numbers on docs/results.md that are derived in the text itself, each with its derivation."""
 
@@ -174,7 +176,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/quad_slab_pointmass_ttr.yaml",
-                   "examples/quad_slab_pointmass_narrow_ttr.yaml"):
+                   "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml"):
         stored |= _numbers((ROOT / source).read_text())
     claims = re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "models" / "diff-drive.md").read_text())
     claims += re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "results.md").read_text())
