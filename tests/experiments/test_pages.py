@@ -176,7 +176,8 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/quad_slab_pointmass_ttr.yaml",
-                   "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml"):
+                   "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
+                   "examples/quad_slab_pitch5_ttr.yaml"):
         stored |= _numbers((ROOT / source).read_text())
     claims = re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "models" / "diff-drive.md").read_text())
     claims += re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "results.md").read_text())

@@ -1,0 +1,72 @@
+# TTRPlanarQuad-v0, layout "slab", with a TTR that has the pitch: a 5-D point mass
+# (x, v_x, z, v_z, psi) pushed along its body axis by a total thrust a (per unit mass, up to
+# the two rotors' 29.4 m/s^2) and turned by a pitch rate w (at most 3 rad/s), so it must tilt
+# before it moves sideways, as the quadrotor must. The goal is the env's S_g with its pitch
+# band (0.45 <= psi <= 1.05); the obstacles, drag and velocity axes are those of
+# examples/quad_slab_pointmass_ttr.yaml. The pitch rate stands in for the quadrotor's
+# torque-driven pitch dynamics (it reaches high rates within a few steps).
+# Not trained yet: with the semi-Lagrangian solver its solve had not converged after 1,250
+# sweeps (10 minutes on 2 cores; the largest change per sweep stayed at the cap, so cells were
+# still turning reachable), and it was stopped (docs/results.md, the quadrotor behind a slab).
+env:
+  id: ttr_tasks:TTRPlanarQuad-v0
+  kwargs: {layout: slab}
+state:
+  source: obs
+  indices: [0, 1, 2, 3, 4]
+goal_detection: {source: info, key: is_success}
+collision_detection: {source: info, key: collision}
+transform:
+  name: progress
+  params: {scale: 100.0}
+gamma: 0.99
+model:
+  name: casadi
+  params:
+    states: [x, vx, z, vz, psi]
+    controls: [a, w]
+    f: [vx, a*sin(psi) - c*vx, vz, a*cos(psi) - g - c*vz, w]
+    constants: {c: 0.2, g: 9.81}
+    control_lower: [0.0, -3.0]
+    control_upper: [29.4, 3.0]
+grid:
+  lower: [0.0, -8.0, 0.0, -8.0, -1.5]
+  upper: [6.0, 8.0, 11.0, 8.0, 1.5]
+  shape: [25, 17, 41, 17, 13]
+goal:
+  type: box
+  lower: [3.5, 8.5, 0.45]
+  upper: [4.5, 9.5, 1.05]
+  dims: [0, 2, 4]
+obstacles:
+- type: box
+  lower: [-1.0, -1.0]
+  upper: [7.0, 0.35]
+  dims: [0, 2]
+- type: box
+  lower: [-1.0, 10.65]
+  upper: [7.0, 12.0]
+  dims: [0, 2]
+- type: box
+  lower: [-1.0, -1.0]
+  upper: [0.35, 12.0]
+  dims: [0, 2]
+- type: box
+  lower: [5.65, -1.0]
+  upper: [7.0, 12.0]
+  dims: [0, 2]
+- type: box
+  lower: [0.15, 5.15]
+  upper: [2.35, 6.85]
+  dims: [0, 2]
+- type: box
+  lower: [4.65, 3.65]
+  upper: [6.35, 5.35]
+  dims: [0, 2]
+- type: box
+  lower: [1.65, 6.45]
+  upper: [4.75, 7.55]
+  dims: [0, 2]
+solver:
+  name: semi_lagrangian
+  settings: {tol: 0.001, control_samples: 2, max_sweeps: 2000}
