@@ -5,9 +5,11 @@
 # band (0.45 <= psi <= 1.05); the obstacles, drag and velocity axes are those of
 # examples/quad_slab_pointmass_ttr.yaml. The pitch rate stands in for the quadrotor's
 # torque-driven pitch dynamics (it reaches high rates within a few steps).
-# Not trained yet: with the semi-Lagrangian solver its solve had not converged after 1,250
-# sweeps (10 minutes on 2 cores; the largest change per sweep stayed at the cap, so cells were
-# still turning reachable), and it was stopped (docs/results.md, the quadrotor behind a slab).
+# Not trained yet: its semi-Lagrangian solve does not converge (docs/results.md, the quadrotor
+# behind a slab). On this grid it was stopped after 1,250 sweeps (10 minutes on 2 cores); on a
+# 13x9x21x9x9 grid it ran the 3,000 sweeps of a raised cap with the largest change at the cap
+# (1e6) in every sweep, so some cells flip between the cap and a value. Without the obstacles
+# the same coarse grid converges in 66 sweeps; with the pitch rate fixed at 0, in 17.
 env:
   id: ttr_tasks:TTRPlanarQuad-v0
   kwargs: {layout: slab}
