@@ -137,12 +137,8 @@ class RslRlTTRReward(VecEnv):
         spec = self.config.state
         if spec.source == "info":  # no extras before the first step: checked at the first step
             return torch.zeros((self.num_envs, self._state_dim), device=self.device)
-        if spec.source != "obs":
-            raise ConfigError(
-                f"state.source={spec.source!r} cannot be read from an rsl-rl VecEnv; use 'obs' (an observation "
-                "group: state.key) or 'info' (an extras key, such as terminal_state)",
-                field="state.source", value=spec.source,
-            )  # fmt: skip
+        if spec.source != "obs":  # attr, callable, expression: the state reader refuses them for tensor envs
+            self.extract.read_tensors(obs, {})
         groups = list(obs.keys())
         self._group_key = spec.key if spec.key is not None else (groups[0] if len(groups) == 1 else None)
         if self._group_key not in groups:
