@@ -168,7 +168,14 @@ def test_search_finds_solver(server, browser):
     browser.find_element(By.CSS_SELECTOR, "label.md-search__icon, .md-header__button[for='__search']").click()
     box = WebDriverWait(browser, 10).until(expected_conditions.element_to_be_clickable((By.CSS_SELECTOR,
                                                                                       "input.md-search__input")))
+    from selenium.common.exceptions import StaleElementReferenceException
+
     box.send_keys("solver")
-    results = WebDriverWait(browser, 20).until(
-        lambda driver: driver.find_elements(By.CSS_SELECTOR, ".md-search-result__item"))
-    assert results and "solver" in results[0].text.lower()
+
+    def first_result(driver):  # the list re-renders while the query is typed: read it again until it settles
+        items = driver.find_elements(By.CSS_SELECTOR, ".md-search-result__item")
+        text = items[0].text.lower() if items else ""
+        return text if "solver" in text else None
+
+    text = WebDriverWait(browser, 20, ignored_exceptions=(StaleElementReferenceException,)).until(first_result)
+    assert "solver" in text
