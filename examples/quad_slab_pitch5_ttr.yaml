@@ -6,10 +6,17 @@
 # examples/quad_slab_pointmass_ttr.yaml. The pitch rate stands in for the quadrotor's
 # torque-driven pitch dynamics (it reaches high rates within a few steps).
 # Not trained yet: its semi-Lagrangian solve does not converge (docs/results.md, the quadrotor
-# behind a slab). On this grid it was stopped after 1,250 sweeps (10 minutes on 2 cores); on a
-# 13x9x21x9x9 grid it ran the 3,000 sweeps of a raised cap with the largest change at the cap
-# (1e6) in every sweep, so some cells flip between the cap and a value. Without the obstacles
-# the same coarse grid converges in 66 sweeps; with the pitch rate fixed at 0, in 17.
+# behind a slab). On this grid it was stopped after 1,250 sweeps (10 minutes on 2 cores). Why,
+# measured on a 13x9x21x9x9 grid (tol 1e-3; python with TTRProblem.from_config on this file,
+# the grid replaced): 112,104 of its 130,734 free cells end unreachable (their taint, the share
+# of their interpolated paths that end in never-reached cells, is above 0.5), and some 60,000
+# of them still fall every sweep, by about 50 in phi (5e-5 in taint times the cap 1e6) after
+# 200 sweeps. Before the fix those falls were reported as first reaches (a change of 1e6). Two
+# shortcuts converge and were rejected: a taint change weighed by the largest time (176
+# sweeps; the car_blocked TTR then differs from a tol-1e-9 solve by up to 0.55 s, against
+# 0.0095 s), and a candidate of taint above 0.5 refused (106 sweeps; 15,465 reachable cells
+# against 19,116). Without the obstacles the coarse grid converges in 66 sweeps; with the
+# pitch rate fixed at 0, in 17.
 env:
   id: ttr_tasks:TTRPlanarQuad-v0
   kwargs: {layout: slab}

@@ -225,3 +225,30 @@ def test_parallel_subsystems_match_a_sequential_solve():
     sequential = Sequential().solve(split, grid, goal, tol=1e-3, control_samples=2)
     for (_, a), (_, b) in zip(parallel.components, sequential.components, strict=True):
         np.testing.assert_array_equal(a.values, b.values)
+
+
+def test_a_sweep_reports_the_cap_only_when_a_cell_is_reached_for_the_first_time(monkeypatch):
+    """A cell whose value falls but stays above BIG/2 (its interpolated paths still end mostly in
+    never-reached cells) reports its real change: before, every such fall read as BIG, so a solve
+    with many such cells (the 5-D pitched quadrotor) said 'last max change 1e+06' forever."""
+    from ttr_core.problem.cells import BIG
+    from ttr_plugins.solvers.semi_lagrangian.sweep import SemiLagrangianRun
+
+    seen = []  # (reported change, any cell crossed below BIG/2, any polluted cell fell while staying above)
+    iterate = SemiLagrangianRun.iterate
+
+    def watched(run, n):
+        before = run.phi.copy()
+        change, converged = iterate(run, n)
+        crossed = np.any((before >= BIG / 2) & (run.phi < BIG / 2))
+        polluted = np.any((before >= BIG / 2) & (run.phi < before) & (run.phi >= BIG / 2))
+        seen.append((change, crossed, polluted))
+        return change, converged
+
+    monkeypatch.setattr(SemiLagrangianRun, "iterate", watched)
+    grid = Grid((-3.0, -3.0, -np.pi), (3.0, 3.0, np.pi), (41, 41, 32), periodic=(2,))
+    wall = Box((2.0, -3.5), (3.5, 3.5), dims=(0, 1))
+    SOLVER.solve(DubinsCar(), grid, Ball((-1.0, 0.0), 0.5, dims=(0, 1)), wall, tol=1e-4)
+    assert any(polluted and not crossed for _, crossed, polluted in seen)  # the case this test is about
+    for change, crossed, _ in seen:
+        assert (change == BIG) == crossed

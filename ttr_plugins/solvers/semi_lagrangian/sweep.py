@@ -105,7 +105,7 @@ def _best_value(phi, taint, base, idx, w, nnz, tau, best, best_taint):
 @numba.njit(cache=True, nogil=True)
 def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, ascending, lock_tol, radius, axis_only):
     """One Gauss-Seidel sweep in the ordering ``ascending``; returns the max decrease of phi
-    (BIG when a cell was reached for the first time).
+    (BIG when a cell was reached for the first time: from ``phi >= BIG/2`` to below).
 
     Args:
         phi, taint: ``(N,)`` values and taints, updated in place.
@@ -188,9 +188,9 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
             change = phi0 - best
             phi[flat] = best
             taint[flat] = best_taint
-            if phi0 >= BIG / 2:
+            if phi0 >= BIG / 2 and best < BIG / 2:  # reached for the first time
                 max_change = BIG
-            elif change > max_change:
+            elif change > max_change:  # a still-polluted cell's change is mostly its taint (x BIG)
                 max_change = change
             if change <= lock_tol:
                 continue
