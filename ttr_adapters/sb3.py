@@ -16,8 +16,8 @@ Example:
     >>> venv = VecNormalize(VecTTRReward(venv, "examples/point_ttr.yaml"))
     >>> _ = venv.reset()
     >>> _, rewards, dones, infos = venv.step(np.zeros((2, 2), dtype=np.float32))
-    >>> sorted(k for k in infos[0] if k.startswith("ttr"))
-    ['ttr', 'ttr/reward_original', 'ttr/ttr']
+    >>> sorted(k for k in infos[0] if k.startswith(("ttr", "reward")))
+    ['reward_original', 'ttr']
 """
 
 from __future__ import annotations
@@ -40,6 +40,9 @@ from ttr_core.errors import ConfigError
 from ttr_core.runtime.transform import RewardTransform
 
 __all__ = ["EPISODE_KEY", "TTRLoggerCallback", "VecTTRReward", "VectorEnvToSB3"]
+
+#: reward parts written under their own info key, not again as ``ttr/<part>``
+OWN_KEYS = frozenset({"ttr", "reward_original"})
 
 
 def _find_wrapper(venv: Any, kind: type) -> Any:
@@ -141,9 +144,12 @@ class VecTTRReward(VecEnvWrapper):
         parts = {name: np.asarray(value, dtype=float) for name, value in out.parts.items()}
         parts.setdefault("reward_original", env_reward)
         self._episode.add(shaped.astype(float), env_reward, parts)
-        # one info dict per env is SB3's API; fill them from Python lists (one C loop per column)
-        keys = ["ttr", "reward_original", *(f"ttr/{name}" for name in parts)]
-        columns = [parts["ttr"].tolist(), env_reward.tolist(), *(value.tolist() for value in parts.values())]
+        # one info dict per env is SB3's API; fill them from Python lists (one C loop per column).
+        # The parts with keys of their own (ttr, reward_original) are written once, as the
+        # one-env wrapper does: at 1,024 envs each key costs about 60 us a step
+        keys = ["ttr", "reward_original", *(f"ttr/{name}" for name in parts if name not in OWN_KEYS)]
+        columns = [parts["ttr"].tolist(), env_reward.tolist(),
+                   *(value.tolist() for name, value in parts.items() if name not in OWN_KEYS)]
         for key, column in zip(keys, columns, strict=True):  # column by column: 3.5x faster than a dict update per env
             for info, value in zip(infos, column, strict=True):
                 info[key] = value
@@ -154,9 +160,13 @@ class VecTTRReward(VecEnvWrapper):
                 infos[i][EPISODE_KEY] = {name: float(total[i]) for name, total in totals.items()}
             for detector in self.detectors.values():
                 detector.episode_ended()
-        # the next step's previous state: this step's observation (the reset one where done)
-        self._prev_states = states if not len(done_index) else self._states(obs, infos)
-        self._prev_ttr = parts["ttr"] if not len(done_index) else self.reward_fn.ttr.evaluate(self._prev_states)[0]
+        # the next step's previous state: this step's observation (the reset one where done),
+        # whose phi is this step's except where an env was reset
+        self._prev_states, self._prev_ttr = states, parts["ttr"]
+        if len(done_index):
+            self._prev_states = self._states(obs, infos)
+            self._prev_ttr = parts["ttr"].copy()
+            self._prev_ttr[done_index] = self.reward_fn.ttr.evaluate(self._prev_states[done_index])[0]
         return obs, shaped, dones, infos
 
     def __getstate__(self) -> dict:

@@ -101,4 +101,9 @@ grid:
   - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [2]}
   - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [0]}
   - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [1, 2]}
-  - {algorithms: [SAC], seeds: [0, 1, 2]}
+  # the off-policy learner, in the same order: the recipe against the best distance shaping
+  # one seed at a time, then the rest
+  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [0]}
+  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [1]}
+  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [2]}
+  - {algorithms: [SAC], rewards: [distance, ttr, sparse], seeds: [0, 1, 2]}
