@@ -86,7 +86,21 @@ def base_vec_env(task: TaskSpec, n_envs: int) -> VecEnv:
 
 
 def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float | None = None) -> dict:
-    """The task's TTR config with the run's transform and discount in place."""
+    """The task's TTR config with the run's transform, model and discount in place."""
+    config = task_ttr_config(task)
+    if reward.model is not None:
+        config["model"] = dict(reward.model)
+    params = dict(reward.params)
+    if scale is not None:
+        params["scale"] = scale
+    config["transform"] = {"name": reward.transform, "params": params}
+    config["gamma"] = gamma
+    return config
+
+
+def task_ttr_config(task: TaskSpec) -> dict:
+    """The task's own TTR config: its ``ttr_config`` with, under ``ttr_from_env``, the env's
+    obstacles, goal and grid (a generated layout's), and no ``env`` section."""
     if isinstance(task.ttr_config, dict):  # inline (ttr_experiments.portable)
         config = copy.deepcopy(task.ttr_config)
     else:
@@ -103,13 +117,6 @@ def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float
                               value=task.ttr_from_env)
         config.update(env.ttr_config(**task.ttr_from_env))
         env.close()
-    if reward.model is not None:
-        config["model"] = dict(reward.model)
-    params = dict(reward.params)
-    if scale is not None:
-        params["scale"] = scale
-    config["transform"] = {"name": reward.transform, "params": params}
-    config["gamma"] = gamma
     return config
 
 

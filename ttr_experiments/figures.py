@@ -144,38 +144,39 @@ def plot_learning_curves(rows: list[dict], path: Path) -> Path:
     return path
 
 
-def _plot_dims(config_path: str) -> tuple[int, int, int, list[str]]:
+def _plot_dims(problem: Any) -> tuple[int, int, int, list[str]]:
     """The position pair (the goal's first two dims) and a third dimension to slice and histogram:
     the goal's third (the cars' heading), else the last state dimension outside the pair (the
     point-mass quadrotor's vertical speed)."""
-    from ttr_core.pipeline import TTRProblem
-
-    problem = TTRProblem.from_config(_ttr_only(config_path))
     dims = list(problem.goal.to_dict().get("dims") or range(problem.grid.ndim))
     third = dims[2] if len(dims) > 2 else [d for d in range(problem.grid.ndim) if d not in dims[:2]][-1]
     return dims[0], dims[1], third, list(problem.model.state_names)
 
 
-def _ttr_only(config_path: str) -> dict:
-    import yaml
+def _task_problem(config: ExperimentConfig, task: str) -> Any:
+    """The TTR problem a task's figures show: the task's own (a generated layout's obstacles under
+    ``ttr_from_env``), with the model of the experiment's recipe where it names one."""
+    from ttr_core.pipeline import TTRProblem
+    from ttr_experiments.envs import task_ttr_config
 
-    with open(config_path) as handle:
-        data = yaml.safe_load(handle)
-    return {k: data[k] for k in ("model", "grid", "goal", "obstacles", "solver") if k in data}
+    data = task_ttr_config(config.tasks[task])
+    recipe = config.rewards.get(config.recipe) if config.recipe else None
+    if recipe is not None and recipe.model is not None:
+        data["model"] = dict(recipe.model)
+    return TTRProblem.from_config({k: data[k] for k in ("model", "grid", "goal", "obstacles", "solver") if k in data})
 
 
 def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:
     """Fig. 1: TTR slices at four angles, with the goal and (for the car) the start area;
     None for a TTR of fewer than three dimensions (no angle to slice along)."""
     from ttr_core.artifact.plotting import plot_slices
-    from ttr_core.pipeline import TTRProblem
 
     spec = config.tasks[task]
-    problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
+    problem = _task_problem(config, task)
     if problem.grid.ndim < 3:
         return None
     ttr, _ = problem.solve_cached()
-    px, py, angle, _ = _plot_dims(spec.ttr_config)
+    px, py, angle, _ = _plot_dims(problem)
     regions = []
     from ttr_experiments.envs import task_attribute
 
@@ -196,8 +197,8 @@ def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: s
                 path: Path, windows: int = 3) -> Path | None:
     """Fig. 5: visited positions (heatmaps) and angle log-densities, per reward and step window."""
     plt = _pyplot()
-    spec = config.tasks[task]
-    px, py, angle, names = _plot_dims(spec.ttr_config)
+    problem = _task_problem(config, task)
+    px, py, angle, names = _plot_dims(problem)
     seed = min(config.seeds)
     data = {}
     for reward in rewards:
@@ -206,9 +207,6 @@ def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: s
             data[reward] = np.load(file)["states"]
     if not data:
         return None
-    from ttr_core.pipeline import TTRProblem
-
-    problem = TTRProblem.from_config(_ttr_only(spec.ttr_config))
     grid = problem.grid
     extent = [[grid.lower[px], grid.upper[px]], [grid.lower[py], grid.upper[py]]]
     X, Y, blocked = _obstacle_mask(problem, px, py)

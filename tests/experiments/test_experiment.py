@@ -360,3 +360,33 @@ def test_the_ttr_figure_marks_the_start_area_the_env_states(tmp_path):
     assert task_attribute(quad, "start_area") == (tuple(START_LOWER), tuple(START_UPPER))
     point = TaskSpec(env="ttr_tasks:TTRPoint-v0", ttr_config="examples/point_ttr.yaml")
     assert task_attribute(point, "start_area") is None
+
+
+def test_a_generated_layouts_figures_show_its_own_obstacles_and_the_recipes_model():
+    """The TTR slices and visit maps of a ttr_from_env task use the layout's obstacles (each
+    generated layout its own), with the recipe's model; they used to show the ttr_config file's
+    obstacles for every layout."""
+    from ttr_experiments.config import ExperimentConfig
+    from ttr_experiments.figures import _task_problem
+    from ttr_tasks.batched_car import BatchedCarEnv
+
+    def task(seed):
+        return {"env": "batched_car", "kwargs": {"layout": {"generator": "mixed", "seed": seed}},
+                "ttr_config": "examples/car_trap_ttr.yaml", "ttr_from_env": {"shape": [21, 21, 8]}}
+
+    config = ExperimentConfig.model_validate({
+        "name": "tiny", "total_steps": 1, "eval_every": 1, "recipe": "recipe",
+        "tasks": {"a": task(1000), "b": task(1012)},
+        "rewards": {"recipe": {"transform": "progress", "model": {"name": "diff_drive", "params": {}}}},
+        "algorithms": {"PPO": {}},
+    })  # fmt: skip
+    seen = []
+    for name, seed in (("a", 1000), ("b", 1012)):
+        problem = _task_problem(config, name)
+        layout = BatchedCarEnv(num_envs=1, layout={"generator": "mixed", "seed": seed}).ttr_config(shape=[21, 21, 8])
+        boxes = [(list(box.lower), list(box.upper)) for box in problem.obstacles.sets]
+        assert boxes == [(o["lower"], o["upper"]) for o in layout["obstacles"]]
+        assert problem.grid.shape == (21, 21, 8)
+        assert type(problem.model).__name__ == "DifferentialDrive"
+        seen.append(boxes)
+    assert seen[0] != seen[1]
