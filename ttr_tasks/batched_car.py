@@ -294,6 +294,12 @@ class BatchedCarEnv(VectorEnv):
         """The TTR states ``(x, y, theta)`` of every env, shape ``(N, 3)``."""
         return self.state[:, :3].cpu().numpy()
 
+    @property
+    def distance_barrier(self) -> float:
+        """How far (m) following the distance to the goal must climb back up in this layout
+        (:mod:`ttr_tasks.layout_barrier`; the ``trap`` stratum of the benchmark)."""
+        return self._layout.distance_barrier
+
     def ttr_config(self, shape: tuple[int, int, int] = (81, 81, 48), inflate: float | None = None) -> dict:
         """The TTR config of this env's layout (the same as ``TTRCar-v0``'s for that layout)."""
         return car_ttr_config(self._layout, shape, self.max_speed, self.max_turn_rate, inflate)

@@ -179,6 +179,12 @@ class TTRCarEnv(ArenaTask):
         return obs, reward, terminated, False, info
 
     # -- geometry for the TTR config ---------------------------------------------------------
+    @property
+    def distance_barrier(self) -> float:
+        """How far (m) following the distance to the goal must climb back up in this layout
+        (:mod:`ttr_tasks.layout_barrier`; the ``trap`` stratum of the benchmark)."""
+        return self._layout.distance_barrier
+
     def ttr_config(self, shape: tuple[int, int, int] = (81, 81, 48), inflate: float | None = None) -> dict:
         """A TTR config dict (model, grid, goal, obstacles, solver) derived from this env's geometry.
 

@@ -28,6 +28,7 @@ goal's centre is free (``"open"``) or crosses a box (``"blocked"``): ``paper`` i
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -80,11 +81,23 @@ class Layout:
         name: where it came from (a name, ``"boxes"``, or ``"<generator>:<seed>"``).
         obstacles: its boxes.
         stratum: ``"open"`` or ``"blocked"`` (:func:`stratum`).
+        site: the site it was checked against (for :attr:`distance_barrier`).
     """
 
     name: str
     obstacles: tuple[BoxObstacle, ...]
     stratum: str
+    site: Site | None = None
+
+    @functools.cached_property
+    def distance_barrier(self) -> float:
+        """How far (m) a robot that follows the distance to the goal must climb back up to get out
+        of where that leaves it (:mod:`ttr_tasks.layout_barrier`); computed once, on first use."""
+        from ttr_tasks.layout_barrier import distance_barrier  # it builds on this module
+
+        if self.site is None:
+            raise ValueError(f"layout {self.name!r} was made without its site; pass site= to compute its barrier")
+        return distance_barrier(self.obstacles, self.site).barrier
 
 
 def _segment_hits(b: BoxObstacle, a: Sequence[float], c: Sequence[float], grow: float) -> bool:
@@ -112,7 +125,7 @@ def stratum(obstacles: Sequence[BoxObstacle], site: Site) -> str:
     return "blocked" if hit else "open"
 
 
-def _raster(obstacles: Sequence[BoxObstacle], site: Site) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def free_raster(obstacles: Sequence[BoxObstacle], site: Site) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Free cells of the arena for the robot's centre: ``(free (ny, nx) bool, xs, ys)``."""
     (ax0, ay0), (ax1, ay1) = site.arena
     r = site.body_radius
@@ -126,7 +139,8 @@ def _raster(obstacles: Sequence[BoxObstacle], site: Site) -> tuple[np.ndarray, n
     return free, xs, ys
 
 
-def _region(xs: np.ndarray, ys: np.ndarray, lower: Sequence[float], upper: Sequence[float]) -> np.ndarray:
+def region_mask(xs: np.ndarray, ys: np.ndarray, lower: Sequence[float], upper: Sequence[float]) -> np.ndarray:
+    """The raster cells ``(len(ys), len(xs))`` inside the box ``lower``-``upper``."""
     X, Y = np.meshgrid(xs, ys)
     return (X >= lower[0]) & (X <= upper[0]) & (Y >= lower[1]) & (Y <= upper[1])
 
@@ -152,10 +166,10 @@ def layout_problem(obstacles: Sequence[BoxObstacle], site: Site) -> tuple[int, s
 
 
 def _connected(obstacles: Sequence[BoxObstacle], site: Site) -> bool:
-    free, xs, ys = _raster(obstacles, site)
+    free, xs, ys = free_raster(obstacles, site)
     labels, _ = ndimage.label(free)
-    start = _region(xs, ys, site.start_lower, site.start_upper)
-    goal = _region(xs, ys, site.goal_lower, site.goal_upper)
+    start = region_mask(xs, ys, site.start_lower, site.start_upper)
+    goal = region_mask(xs, ys, site.goal_lower, site.goal_upper)
     start_labels = np.unique(labels[start])
     if (start_labels == 0).any() or len(start_labels) != 1:
         return False
@@ -194,7 +208,7 @@ def generate(generator: str, seed: int, site: Site) -> Layout:
         kind = sorted(GENERATORS)[int(rng.integers(len(GENERATORS)))] if generator == "mixed" else generator
         obstacles = tuple(GENERATORS[kind](rng))
         if layout_problem(obstacles, site) is None:
-            return Layout(f"{generator}:{seed}", obstacles, stratum(obstacles, site))
+            return Layout(f"{generator}:{seed}", obstacles, stratum(obstacles, site), site)
     raise ConfigError(f"layout: generator {generator!r} found no usable layout for seed {seed} in {MAX_ATTEMPTS} "
                       "draws; try another seed", field="layout.seed", value=seed)
 
@@ -244,13 +258,13 @@ def resolve_layout(spec: Any, named: dict[str, tuple[BoxObstacle, ...]], site: S
                               f"({{boxes: [{{lower: [x, y], upper: [x, y]}}]}}) or a generator "
                               f"({{generator: NAME, seed: N}}, NAME in {sorted([*GENERATORS, 'mixed'])})",
                               field=field, value=spec)
-        return Layout(spec, named[spec], stratum(named[spec], site))
+        return Layout(spec, named[spec], stratum(named[spec], site), site)
     if isinstance(spec, (list, tuple)):
         obstacles = _user_boxes(list(spec), site, field)
-        return Layout("boxes", obstacles, stratum(obstacles, site))
+        return Layout("boxes", obstacles, stratum(obstacles, site), site)
     if isinstance(spec, dict) and set(spec) == {"boxes"}:
         obstacles = _user_boxes(spec["boxes"], site, field)
-        return Layout("boxes", obstacles, stratum(obstacles, site))
+        return Layout("boxes", obstacles, stratum(obstacles, site), site)
     if isinstance(spec, dict) and set(spec) == {"generator", "seed"}:
         return generate(spec["generator"], spec["seed"], site)
     raise ConfigError(f"{field}: give a name, {{boxes: [...]}} or {{generator: NAME, seed: N}}; got {spec!r}",

@@ -14,6 +14,16 @@
 # 1 seed = 12 runs per reward and algorithm, at 100k steps) and trains at the factor with
 # the best mean success AUC there (results/benchmark/tuning/choice.md).
 #
+# The distance barrier, a confirmation (added 2026-12-22, before any of its runs). On the 24
+# layouts above, the recipe beat distance_progress where following the distance gets stuck
+# behind boxes and must climb back up by a margin (the layout's distance barrier,
+# ttr_tasks/layout_barrier.py), and tied or lost where it slides round them (an exploratory
+# finding: docs/results.md). Hypothesis, fixed before these runs: on fresh layouts with a
+# barrier of at least 0.25 m (stratum `trap`), P(recipe > distance_progress) >= 0.75 with the
+# interval's lower bound above 0.5; on `blocked` layouts with a barrier below 0.25 m (stratum
+# `no_trap`), no such separation. Tasks: generator `mixed` from seed 3000 on, the first 6 of
+# each (ttr_tasks.layout_barrier.confirmation_layouts), the same tuned scale factors.
+#
 #   ttr experiment examples/experiments/benchmark.yaml --plot   (resumable; hours on 2 cores)
 name: benchmark
 pages: [docs/results.md]
@@ -78,6 +88,30 @@ tasks:
             ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
   blocked1013: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 1013}}, ttr_config: examples/car_trap_ttr.yaml,
                ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32}
+  trap3000: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3000}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: trap}
+  notrap3002: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3002}}, ttr_config: examples/car_trap_ttr.yaml,
+              ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: no_trap}
+  trap3004: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3004}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: trap}
+  notrap3005: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3005}}, ttr_config: examples/car_trap_ttr.yaml,
+              ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: no_trap}
+  trap3007: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3007}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: trap}
+  notrap3012: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3012}}, ttr_config: examples/car_trap_ttr.yaml,
+              ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: no_trap}
+  trap3009: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3009}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: trap}
+  notrap3020: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3020}}, ttr_config: examples/car_trap_ttr.yaml,
+              ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: no_trap}
+  trap3010: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3010}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: trap}
+  notrap3024: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3024}}, ttr_config: examples/car_trap_ttr.yaml,
+              ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: no_trap}
+  trap3011: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3011}}, ttr_config: examples/car_trap_ttr.yaml,
+            ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: trap}
+  notrap3027: {env: batched_car, kwargs: {layout: {generator: mixed, seed: 3027}}, ttr_config: examples/car_trap_ttr.yaml,
+              ttr_from_env: {shape: [121, 121, 48], inflate: 0.17}, n_envs: 32, stratum: no_trap}
 rewards:
   recipe:
     transform: progress
@@ -96,14 +130,22 @@ tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0], 
 grid:
   # the recipe against the best distance shaping first, on every layout, one seed at a time,
   # to 3 seeds; then the paper's rewards and sparse
-  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [0]}
-  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [1]}
-  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [2]}
-  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [0]}
-  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [1, 2]}
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [0],
+     tasks: &layouts [open1007, blocked1000, open1011, blocked1001, open1015, blocked1002, open1019,
+       blocked1003, open1020, blocked1004, open1024, blocked1005, open1026, blocked1006, open1029,
+       blocked1008, open1031, blocked1009, open1032, blocked1010, open1041, blocked1012, open1045,
+       blocked1013]}
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [1], tasks: *layouts}
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [2], tasks: *layouts}
+  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [0], tasks: *layouts}
+  - {algorithms: [PPO], rewards: [distance, ttr, sparse], seeds: [1, 2], tasks: *layouts}
+  # the confirmation of the distance barrier (see the header): fresh layouts, the recipe against
+  # the best distance shaping, 3 seeds, the scale factors tuned above
+  - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [0, 1, 2],
+     tasks: [trap3000, notrap3002, trap3004, notrap3005, trap3007, notrap3012, trap3009, notrap3020, trap3010, notrap3024, trap3011, notrap3027]}
   # the off-policy learner, in the same order: the recipe against the best distance shaping
   # one seed at a time, then the rest
-  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [0]}
-  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [1]}
-  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [2]}
-  - {algorithms: [SAC], rewards: [distance, ttr, sparse], seeds: [0, 1, 2]}
+  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [0], tasks: *layouts}
+  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [1], tasks: *layouts}
+  - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [2], tasks: *layouts}
+  - {algorithms: [SAC], rewards: [distance, ttr, sparse], seeds: [0, 1, 2], tasks: *layouts}
