@@ -27,6 +27,7 @@ Example:
 from __future__ import annotations
 
 import math
+import functools
 from typing import Any
 
 import numpy as np
@@ -42,9 +43,11 @@ from ttr_tasks.batched_car_kernels import (
     reset_kernel,
     step_kernel,
 )
+from ttr_tasks import layout_barrier
 from ttr_tasks.car_layout import (
     ARENA,
     BODY_RADIUS,
+    CAR_SITE,
     GOAL_LOWER,
     GOAL_UPPER,
     START_LOWER,
@@ -294,11 +297,11 @@ class BatchedCarEnv(VectorEnv):
         """The TTR states ``(x, y, theta)`` of every env, shape ``(N, 3)``."""
         return self.state[:, :3].cpu().numpy()
 
-    @property
+    @functools.cached_property
     def distance_barrier(self) -> float:
         """How far (m) following the distance to the goal must climb back up in this layout
-        (:mod:`ttr_tasks.layout_barrier`; the ``trap`` stratum of the benchmark)."""
-        return self._layout.distance_barrier
+        (:mod:`ttr_tasks.layout_barrier`; the ``trap`` stratum of the benchmark), on first use."""
+        return layout_barrier.distance_barrier(self.obstacles, CAR_SITE).barrier
 
     def ttr_config(self, shape: tuple[int, int, int] = (81, 81, 48), inflate: float | None = None) -> dict:
         """The TTR config of this env's layout (the same as ``TTRCar-v0``'s for that layout)."""

@@ -14,15 +14,18 @@ wall or obstacle (both terminate); the time limit truncates.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
 from ttr_tasks._arena import Arena, ArenaTask, walls
+from ttr_tasks import layout_barrier
 from ttr_tasks.car_layout import (
     ARENA,
     BODY_RADIUS,
+    CAR_SITE,
     GOAL_LOWER,
     GOAL_UPPER,
     PAPER_OBSTACLES,
@@ -179,11 +182,11 @@ class TTRCarEnv(ArenaTask):
         return obs, reward, terminated, False, info
 
     # -- geometry for the TTR config ---------------------------------------------------------
-    @property
+    @functools.cached_property
     def distance_barrier(self) -> float:
         """How far (m) following the distance to the goal must climb back up in this layout
-        (:mod:`ttr_tasks.layout_barrier`; the ``trap`` stratum of the benchmark)."""
-        return self._layout.distance_barrier
+        (:mod:`ttr_tasks.layout_barrier`; the ``trap`` stratum of the benchmark), on first use."""
+        return layout_barrier.distance_barrier(self.obstacles, CAR_SITE).barrier
 
     def ttr_config(self, shape: tuple[int, int, int] = (81, 81, 48), inflate: float | None = None) -> dict:
         """A TTR config dict (model, grid, goal, obstacles, solver) derived from this env's geometry.

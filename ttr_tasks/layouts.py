@@ -28,7 +28,6 @@ goal's centre is free (``"open"``) or crosses a box (``"blocked"``): ``paper`` i
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -81,23 +80,11 @@ class Layout:
         name: where it came from (a name, ``"boxes"``, or ``"<generator>:<seed>"``).
         obstacles: its boxes.
         stratum: ``"open"`` or ``"blocked"`` (:func:`stratum`).
-        site: the site it was checked against (for :attr:`distance_barrier`).
     """
 
     name: str
     obstacles: tuple[BoxObstacle, ...]
     stratum: str
-    site: Site | None = None
-
-    @functools.cached_property
-    def distance_barrier(self) -> float:
-        """How far (m) a robot that follows the distance to the goal must climb back up to get out
-        of where that leaves it (:mod:`ttr_tasks.layout_barrier`); computed once, on first use."""
-        from ttr_tasks.layout_barrier import distance_barrier  # it builds on this module
-
-        if self.site is None:
-            raise ValueError(f"layout {self.name!r} was made without its site; pass site= to compute its barrier")
-        return distance_barrier(self.obstacles, self.site).barrier
 
 
 def _segment_hits(b: BoxObstacle, a: Sequence[float], c: Sequence[float], grow: float) -> bool:
@@ -208,7 +195,7 @@ def generate(generator: str, seed: int, site: Site) -> Layout:
         kind = sorted(GENERATORS)[int(rng.integers(len(GENERATORS)))] if generator == "mixed" else generator
         obstacles = tuple(GENERATORS[kind](rng))
         if layout_problem(obstacles, site) is None:
-            return Layout(f"{generator}:{seed}", obstacles, stratum(obstacles, site), site)
+            return Layout(f"{generator}:{seed}", obstacles, stratum(obstacles, site))
     raise ConfigError(f"layout: generator {generator!r} found no usable layout for seed {seed} in {MAX_ATTEMPTS} "
                       "draws; try another seed", field="layout.seed", value=seed)
 
@@ -258,13 +245,13 @@ def resolve_layout(spec: Any, named: dict[str, tuple[BoxObstacle, ...]], site: S
                               f"({{boxes: [{{lower: [x, y], upper: [x, y]}}]}}) or a generator "
                               f"({{generator: NAME, seed: N}}, NAME in {sorted([*GENERATORS, 'mixed'])})",
                               field=field, value=spec)
-        return Layout(spec, named[spec], stratum(named[spec], site), site)
+        return Layout(spec, named[spec], stratum(named[spec], site))
     if isinstance(spec, (list, tuple)):
         obstacles = _user_boxes(list(spec), site, field)
-        return Layout("boxes", obstacles, stratum(obstacles, site), site)
+        return Layout("boxes", obstacles, stratum(obstacles, site))
     if isinstance(spec, dict) and set(spec) == {"boxes"}:
         obstacles = _user_boxes(spec["boxes"], site, field)
-        return Layout("boxes", obstacles, stratum(obstacles, site), site)
+        return Layout("boxes", obstacles, stratum(obstacles, site))
     if isinstance(spec, dict) and set(spec) == {"generator", "seed"}:
         return generate(spec["generator"], spec["seed"], site)
     raise ConfigError(f"{field}: give a name, {{boxes: [...]}} or {{generator: NAME, seed: N}}; got {spec!r}",

@@ -47,11 +47,22 @@ def test_the_confirmation_layouts_are_the_first_of_each_kind_by_seed():
 
     chosen = confirmation_layouts()
     for seed in chosen["trap"]:
-        assert generate("mixed", seed, CAR_SITE).distance_barrier >= TRAP_THRESHOLD
+        assert distance_barrier(generate("mixed", seed, CAR_SITE).obstacles, CAR_SITE).barrier >= TRAP_THRESHOLD
     for seed in chosen["no_trap"]:
         layout = generate("mixed", seed, CAR_SITE)
-        assert layout.stratum == "blocked" and layout.distance_barrier < TRAP_THRESHOLD
+        assert layout.stratum == "blocked" and distance_barrier(layout.obstacles, CAR_SITE).barrier < TRAP_THRESHOLD
     text = open("examples/experiments/benchmark.yaml").read()
     for stratum, prefix in (("trap", "trap"), ("no_trap", "notrap")):
         listed = sorted(int(s) for s in re.findall(rf"^  {prefix}(\d+): .*\n.*stratum: {stratum}\}}", text, re.M))
         assert listed == chosen[stratum]
+
+
+def test_both_car_envs_report_their_layouts_barrier():
+    """The env says its barrier (the experiment runner reads it, as it reads the stratum)."""
+    from ttr_tasks.batched_car import BatchedCarEnv
+    from ttr_tasks.car_layout import CAR_SITE, car_layout
+
+    expected = distance_barrier(car_layout("trap").obstacles, CAR_SITE).barrier
+    assert expected > 1.0  # the U-shaped dead end is a deep trap
+    assert BatchedCarEnv(num_envs=1, layout="trap").distance_barrier == expected
+    assert BatchedCarEnv(num_envs=1, layout="paper").distance_barrier == 0.0
