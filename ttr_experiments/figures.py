@@ -6,6 +6,8 @@
 * ``visits_<task>_<algorithm>.png`` (Fig. 5): where training went, per reward and window of
   steps: a heatmap of the visited positions and the log-density of the angle.
 * ``summary.md``: steps to 90 % success and final success per (task, algorithm, reward).
+* ``barriers.md``: each reward's success by the layout's distance barrier, where the tasks'
+  envs report one (:mod:`ttr_experiments.barriers`).
 * ``curves.md`` and ``lengths.md``: the success rate and the mean episode length at every
   evaluation, one column per (task, algorithm, reward).
 """
@@ -272,6 +274,11 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
             path = plot_visits(out_dir, config, task, algorithm, rewards, out_dir / f"visits_{task}_{algorithm}.png")
             if path is not None:
                 written.append(path)
+    from ttr_experiments.barriers import write_barriers
+
+    barriers = write_barriers(config, rows, out_dir)
+    if barriers is not None:
+        written.append(barriers)
     if config.recipe is not None:
         try:
             from ttr_experiments.statistics import write_statistics
