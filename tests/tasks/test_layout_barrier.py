@@ -66,3 +66,13 @@ def test_both_car_envs_report_their_layouts_barrier():
     assert expected > 1.0  # the U-shaped dead end is a deep trap
     assert BatchedCarEnv(num_envs=1, layout="trap").distance_barrier == expected
     assert BatchedCarEnv(num_envs=1, layout="paper").distance_barrier == 0.0
+
+
+def test_the_car_page_quotes_the_named_layouts_barriers():
+    """docs/tasks/car.md's figures for the named layouts are what the code gives."""
+    from ttr_tasks.car_layout import CAR_SITE, car_layout
+
+    page = open("docs/tasks/car.md").read()
+    trap, blocked = (distance_barrier(car_layout(name).obstacles, CAR_SITE).barrier for name in ("trap", "blocked"))
+    assert f"`trap` has {trap:.1f} m and `blocked` {blocked:.1f} m" in page
+    assert distance_barrier(car_layout("paper").obstacles, CAR_SITE).barrier == 0.0
