@@ -72,7 +72,7 @@ def test_the_car_page_quotes_the_named_layouts_barriers():
     """docs/tasks/car.md's figures for the named layouts are what the code gives."""
     from ttr_tasks.car_layout import CAR_SITE, car_layout
 
-    page = open("docs/tasks/car.md").read()
+    page = " ".join(open("docs/tasks/car.md").read().split())
     trap, blocked = (distance_barrier(car_layout(name).obstacles, CAR_SITE).barrier for name in ("trap", "blocked"))
     assert f"`trap` has {trap:.1f} m and `blocked` {blocked:.1f} m" in page
     assert distance_barrier(car_layout("paper").obstacles, CAR_SITE).barrier == 0.0
