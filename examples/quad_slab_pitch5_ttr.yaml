@@ -16,7 +16,11 @@
 # sweeps; the car_blocked TTR then differs from a tol-1e-9 solve by up to 0.55 s, against
 # 0.0095 s), and a candidate of taint above 0.5 refused (106 sweeps; 15,465 reachable cells
 # against 19,116). Without the obstacles the coarse grid converges in 66 sweeps; with the
-# pitch rate fixed at 0, in 17.
+# pitch rate fixed at 0, in 17. With the fix, on this grid (`ttr solve` on this file, 2,000
+# sweeps, 622 s on 2 cores beside a running benchmark): the largest change is 1-10 s per sweep
+# at the cap, 2,720,627 of the 3,850,925 cells are unreachable, and the start area (x = 3,
+# z = 3, at rest, level) reads 89.26 s of a 90.83 s maximum: the time of its few paths that
+# avoid never-reached cells, not a way through the gap. It was not trained on.
 env:
   id: ttr_tasks:TTRPlanarQuad-v0
   kwargs: {layout: slab}
