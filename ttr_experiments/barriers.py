@@ -55,7 +55,7 @@ def barriers_markdown(rows: list[dict], recipe: str, barriers: dict[str, float])
     for algorithm in sorted(aucs):
         by_task = aucs[algorithm]
         rewards = sorted({r for task in by_task.values() for r in task}, key=lambda r: (r != recipe, r))
-        lines += [f"## {algorithm}", "", "Mean success AUC (runs) of each reward, by the layout's distance barrier.", "",
+        lines += [f"#### {algorithm}: mean success AUC (runs) of each reward, by the layout's distance barrier", "",
                   "| task | stratum | barrier (m) | " + " | ".join(rewards) + " |",
                   "| --- | --- | --- | " + " | ".join("---" for _ in rewards) + " |"]
         order = sorted(by_task, key=lambda t: (barriers[t], t))
@@ -82,5 +82,5 @@ def write_barriers(config: ExperimentConfig, rows: list[dict], out_dir: Path) ->
     if not barriers or config.recipe is None:
         return None
     path = Path(out_dir) / "barriers.md"
-    path.write_text("# Success by distance barrier\n\n" + barriers_markdown(rows, config.recipe, barriers))
+    path.write_text(barriers_markdown(rows, config.recipe, barriers))
     return path

@@ -55,6 +55,10 @@ SITUATIONS = (
               {"stratum": "open"}, BENCHMARK_REWARDS),
     Situation("straight line to the goal blocked (12 generated `blocked` layouts)", "results/benchmark", "PPO",
               {"stratum": "blocked"}, BENCHMARK_REWARDS),
+    Situation("following the distance gets stuck, barrier >= 0.25 m (6 fresh `trap` layouts)", "results/benchmark",
+              "PPO", {"stratum": "trap"}, BENCHMARK_REWARDS),
+    Situation("straight line blocked, barrier < 0.25 m (6 fresh `no_trap` layouts)", "results/benchmark", "PPO",
+              {"stratum": "no_trap"}, BENCHMARK_REWARDS),
     Situation("a dead end on the straight line (`car_trap`)", "results/paper", "PPO", {"task": "car_trap"},
               PAPER_REWARDS),
 )
@@ -139,22 +143,32 @@ if __name__ == "__main__":
 
 def headline(root: Path, reps: int = 2000) -> str:
     """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
-    success AUC under PPO, and P(recipe > distance_progress) on the runs both have."""
-    parts, seeds_seen = [], set()
-    for stratum, where in (("blocked", "where the straight line to the goal is blocked"),
-                           ("open", "where it is free")):
-        situation = Situation(where, "results/benchmark", "PPO", {"stratum": stratum}, BENCHMARK_REWARDS)
-        by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
-        recipe, distance = "progress (recipe)", "distance_progress"
-        if recipe not in by_reward or distance not in by_reward:
-            return "the benchmark has no stored runs yet"
-        first, second = pair_matrices(by_reward, recipe, distance)
-        estimates = interval_estimates({recipe: first, distance: second}, reps)
-        p = probability_of_improvement({recipe: first, distance: second}, recipe, reps)[distance]
-        seeds_seen.add(first.shape[0])
-        parts.append(f"{where} the recipe's IQM success AUC is {estimates[recipe][0]:.2f} against "
-                     f"{estimates[distance][0]:.2f} for `distance_progress` (P(recipe > distance) = {p[0]:.2f} "
-                     f"over {first.shape[1]} layouts)")
+    success AUC under PPO, and P(recipe > distance_progress) on the runs both have; the 24 layouts by
+    the straight line, then the fresh layouts of the confirmation by their distance barrier."""
+    groups = ((("blocked", "where the straight line to the goal is blocked"), ("open", "where it is free")),
+              (("trap", "where following the distance gets stuck"), ("no_trap", "where it does not")))
+    sentences, seeds_seen = [], set()
+    for group in groups:
+        parts = []
+        for stratum, where in group:
+            situation = Situation(where, "results/benchmark", "PPO", {"stratum": stratum}, BENCHMARK_REWARDS)
+            by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
+            recipe, distance = "progress (recipe)", "distance_progress"
+            if recipe not in by_reward or distance not in by_reward:
+                break
+            first, second = pair_matrices(by_reward, recipe, distance)
+            estimates = interval_estimates({recipe: first, distance: second}, reps)
+            p = probability_of_improvement({recipe: first, distance: second}, recipe, reps)[distance]
+            seeds_seen.add(first.shape[0])
+            parts.append(f"{where} the recipe's IQM success AUC is {estimates[recipe][0]:.2f} against "
+                         f"{estimates[distance][0]:.2f} for `distance_progress` (P(recipe > distance) = {p[0]:.2f} "
+                         f"over {first.shape[1]} layouts)")
+        if len(parts) == len(group):
+            sentences.append(", and ".join(parts))
+    if not sentences:
+        return "the benchmark has no stored runs yet"
     seeds = min(seeds_seen)
-    return (f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), "
-            + ", and ".join(parts))
+    text = f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), " + sentences[0]
+    if len(sentences) > 1:
+        text += "; on 12 fresh layouts picked by their distance barrier, " + sentences[1]
+    return text
