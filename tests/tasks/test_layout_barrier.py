@@ -66,6 +66,15 @@ def test_both_car_envs_report_their_layouts_barrier():
     assert expected > 1.0  # the U-shaped dead end is a deep trap
     assert BatchedCarEnv(num_envs=1, layout="trap").distance_barrier == expected
     assert BatchedCarEnv(num_envs=1, layout="paper").distance_barrier == 0.0
+    import gymnasium as gym
+
+    import ttr_tasks  # noqa: F401 (registers the envs)
+
+    env = gym.make("ttr_tasks:TTRCar-v0", layout="trap")
+    try:
+        assert env.unwrapped.distance_barrier == expected
+    finally:
+        env.close()
 
 
 def test_the_car_page_quotes_the_named_layouts_barriers():
