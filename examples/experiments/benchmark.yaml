@@ -124,7 +124,10 @@ rewards:
   sparse: {transform: sparse}
 algorithms:
   PPO: {kwargs: {n_steps: 64, batch_size: 256}}
-  SAC: {n_envs: 8, kwargs: {learning_starts: 1000, policy_kwargs: {net_arch: [64, 64]}}}
+  # as many gradient steps as env steps: with one per vector step (one per 8 env steps) SAC
+  # learned nothing in its first 10 runs (results/benchmark/sac_first_setting/,
+  # examples/experiments/sac_pilot.yaml)
+  SAC: {n_envs: 8, kwargs: {learning_starts: 1000, gradient_steps: -1, policy_kwargs: {net_arch: [64, 64]}}}
 seeds: [0, 1, 2]
 tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0], algorithms: [PPO], seeds: [0], total_steps: 100000}
 grid:

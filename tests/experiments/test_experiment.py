@@ -3,6 +3,7 @@
 import csv
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import yaml
@@ -390,3 +391,11 @@ def test_a_generated_layouts_figures_show_its_own_obstacles_and_the_recipes_mode
         assert type(problem.model).__name__ == "DifferentialDrive"
         seen.append(boxes)
     assert seen[0] != seen[1]
+
+
+@pytest.mark.parametrize("path", sorted(Path("examples/experiments").glob("*.yaml")), ids=lambda p: p.stem)
+def test_every_example_experiment_loads_and_has_runs(path):
+    """Each shipped experiment config validates, and its grid names at least one run."""
+    from ttr_experiments.config import load_experiment, run_specs
+
+    assert run_specs(load_experiment(path))
