@@ -162,7 +162,8 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
         text = text[:block.start] + text[block.end:]
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
-    for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab"):
+    for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
+                 "sac_pilot"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -177,7 +178,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
-                   "examples/quad_slab_pitch5_ttr.yaml"):
+                   "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):
         stored |= _numbers((ROOT / source).read_text())
     claims = re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "models" / "diff-drive.md").read_text())
     claims += re.findall(r"<!-- claim:\S+ -->(.*?)<!-- /claim -->", (ROOT / "docs" / "results.md").read_text())
