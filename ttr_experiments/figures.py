@@ -165,7 +165,7 @@ def _task_problem(config: ExperimentConfig, task: str) -> Any:
     recipe = config.rewards.get(config.recipe) if config.recipe else None
     if recipe is not None and recipe.model is not None:
         data["model"] = dict(recipe.model)
-    return TTRProblem.from_config({k: data[k] for k in ("model", "grid", "goal", "obstacles", "solver") if k in data})
+    return TTRProblem.from_config(data)  # it reads a whole TTR config, state and transform sections too
 
 
 def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:

@@ -57,7 +57,7 @@ def distance_barrier(obstacles: Sequence[BoxObstacle], site: Site) -> DistanceBa
     X, Y = np.meshgrid(xs, ys)
     distance = np.hypot(X - gx, Y - gy)
     goal = region_mask(xs, ys, site.goal_lower, site.goal_upper) & free
-    i, j = _nearest_free(free, xs, ys, site.start_center)
+    i, j = _nearest_free(free, X, Y, site.start_center)
     while not goal[i, j]:  # steepest descent over the 8 neighbours, sliding along boxes
         best = (distance[i, j], i, j)
         for di, dj in _NEIGHBOURS:
@@ -82,9 +82,8 @@ def distance_barrier(obstacles: Sequence[BoxObstacle], site: Site) -> DistanceBa
     return DistanceBarrier(high - here, stuck, here)
 
 
-def _nearest_free(free: np.ndarray, xs: np.ndarray, ys: np.ndarray, point: tuple[float, float]) -> tuple[int, int]:
-    """The free raster cell nearest ``point``, as ``(row, column)``."""
-    X, Y = np.meshgrid(xs, ys)
+def _nearest_free(free: np.ndarray, X: np.ndarray, Y: np.ndarray, point: tuple[float, float]) -> tuple[int, int]:
+    """The free raster cell nearest ``point`` (``X``, ``Y``: the raster's coordinates), as ``(row, column)``."""
     gap = np.where(free, np.hypot(X - point[0], Y - point[1]), np.inf)
     row, column = np.unravel_index(int(np.argmin(gap)), gap.shape)
     return int(row), int(column)
