@@ -26,8 +26,8 @@ Example:
 
 from __future__ import annotations
 
-import math
 import functools
+import math
 from typing import Any
 
 import numpy as np
@@ -36,6 +36,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ttr_core.jit import compile_notice
+from ttr_tasks import layout_barrier
 from ttr_tasks.batched_car_geometry import disk_collides, lidar_ranges
 from ttr_tasks.batched_car_kernels import (
     observe_kernel,
@@ -43,7 +44,6 @@ from ttr_tasks.batched_car_kernels import (
     reset_kernel,
     step_kernel,
 )
-from ttr_tasks import layout_barrier
 from ttr_tasks.car_layout import (
     ARENA,
     BODY_RADIUS,

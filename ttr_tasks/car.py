@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ttr_tasks._arena import Arena, ArenaTask, walls
 from ttr_tasks import layout_barrier
+from ttr_tasks._arena import Arena, ArenaTask, walls
 from ttr_tasks.car_layout import (
     ARENA,
     BODY_RADIUS,
