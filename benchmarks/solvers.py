@@ -119,6 +119,10 @@ def run_hj_reachability(shape: tuple[int, int, int], accuracy: str, horizon: flo
             "ns_per_cell_pass": 1e9 * elapsed / (steps * ours.size), "mean": mean, "max": worst, "converged": True}
 
 
+QUAD_GOAL_S = 5.0
+"""The decomposed quadrotor's goal on 2 cores (issue 27; it was 10 s)."""
+
+
 def quadrotor(points: int) -> dict:
     """The paper's decomposed planar quadrotor: two 4-D subsystems at ``points`` per axis."""
     quad = PlanarQuadrotor()
@@ -130,7 +134,7 @@ def quadrotor(points: int) -> dict:
     elapsed = time.perf_counter() - start
     sweeps = [c.metadata["solve_stats"]["sweeps"] for _, c in phi.components]
     print(f"\ndecomposed planar quadrotor, 2 subsystems of {points}^4 = {points**4:,} cells, semi_lagrangian "
-          f"(bang-bang thrust corners): {elapsed:.1f} s, sweeps {sweeps}; goal <= 10 s, the paper: 90 s "
+          f"(bang-bang thrust corners): {elapsed:.1f} s, sweeps {sweeps}; goal <= {QUAD_GOAL_S:g} s, the paper: 90 s "
           f"(ratio to the paper {elapsed / 90:.2f}x)")
     start_phi = float(phi(np.array([3.0, 0, 3.0, 0, 0, 0])))
     print(f"  phi at the start-area centre (x=3, z=3, at rest): {start_phi:.3f} s")
@@ -214,8 +218,9 @@ def main() -> None:
               f"{r['ns_per_cell_pass']:.1f}", f"{r['mean']:.2f} %"] for r in scaling])
     quad = quadrotor(args.quad_points) if args.quad else None
     if quad:
-        goals.append([f"decomposed quadrotor, 2 x {quad['points']}^4, <= 10 s (the paper: 90 s)",
-                      f"{quad['seconds']:.1f} s, sweeps {quad['sweeps']}", "met" if quad["seconds"] <= 10 else "NOT met"])
+        goals.append([f"decomposed quadrotor, 2 x {quad['points']}^4, <= {QUAD_GOAL_S:g} s (the paper: 90 s)",
+                      f"{quad['seconds']:.1f} s, sweeps {quad['sweeps']}",
+                      "met" if quad["seconds"] <= QUAD_GOAL_S else "NOT met"])
     tables["goals"] = record.table(["goal", "measured", "verdict"], goals)
     record.save(args, "solvers", {"dubins": main_rows, "baseline": hj_rows, "scaling": scaling, "quadrotor": quad},
                 tables)

@@ -92,3 +92,17 @@ def build_cell_readers(cells, corner_idx, nnz, n_cells):
             n += 1
         out_start[t + 1] = n
     return out_start, readers[:n].copy()
+
+
+def mirrored_lists(start: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Lists in compressed form (row ``r`` is ``values[start[r]:start[r + 1]]``, ``R`` rows) with
+    the rows in reverse order: row ``R - 1 - r`` of the result is row ``r``.
+
+    Example:
+        >>> mirrored_lists(np.array([0, 2, 3]), np.array([5, 6, 7]))
+        (array([0, 1, 3]), array([7, 5, 6]))
+    """
+    counts = np.diff(start)[::-1]
+    out_start = np.concatenate(([0], np.cumsum(counts))).astype(start.dtype)
+    source = np.repeat(start[:-1][::-1] - out_start[:-1], counts) + np.arange(out_start[-1])
+    return out_start, values[source]

@@ -61,7 +61,9 @@ class SemiLagrangianSettings:
             (then a sweep over every cell verifies convergence). Without precomputed
             stencils ``"readers"`` falls back to block up to 3-D and axes above.
         stencil_memory_mb: precompute every cell's landing stencils when they fit
-            in this many MiB (several times faster per sweep); else recompute them.
+            in this many MiB (several times faster per sweep); else recompute them. When
+            twice the tables fit, a mirrored copy lets the sweeps down the last axis read
+            them forward (about 2x faster on those sweeps, the same results).
         integrator: landing points by ``"rk2"`` (explicit midpoint, default) or ``"euler"``.
         taint_tol: a cell whose interpolated paths end in never-reached cells with more
             than this probability is reported unreachable (inf).

@@ -47,6 +47,11 @@ class StencilSet(NamedTuple):
         return cls(np.zeros((rows, n_controls, 2**n), dtype=index_dtype), np.zeros((rows, n_controls, 2**n)),
                    np.zeros((rows, n_controls), dtype=np.int32), np.full((rows, n_controls), np.inf))
 
+    def mirrored(self) -> StencilSet:
+        """The rows in reverse order, so that a sweep that visits them in descending order reads
+        its tables forward: on this hardware a backward stream of stencils is 2-3x slower."""
+        return StencilSet(*(np.ascontiguousarray(t[::-1]) for t in self))
+
     def trimmed(self) -> StencilSet:
         """The tables cut to the widest stencil in use (often ``2^(n-1)``: the fastest dimension lands
         on a grid line), so that each visit streams half the memory."""
@@ -61,6 +66,9 @@ class StencilTables(NamedTuple):
 
     Attributes:
         precomputed: whether the class stencils fit in memory (else every cell rebuilds).
+        mirrored: whether ``class_mirror`` and ``cell_mirror`` hold the two stencil sets with
+            their rows reversed (:meth:`StencilSet.mirrored`), for the sweeps that run down the
+            last axis; built when they fit in the memory budget too, else empty.
         cell_row: per cell, CLASS, REBUILD or its row in ``cell_stencils``, ``(N,)`` int32.
         class_stencils: the classes' stencils, as flat offsets from the cell, ``(C, ...)``.
         cell_stencils: the stencils of the cells with their own, as flat indices, ``(M, ...)``.
@@ -72,6 +80,11 @@ class StencilTables(NamedTuple):
     cell_row: np.ndarray
     class_stencils: StencilSet
     cell_stencils: StencilSet
+    mirrored: bool
+    class_mirror: StencilSet
+    cell_mirror: StencilSet
+    dep_start_mirror: np.ndarray
+    dep_off_mirror: np.ndarray
     dep_start: np.ndarray
     dep_off: np.ndarray
     reader_start: np.ndarray
@@ -99,8 +112,8 @@ class StencilTables(NamedTuple):
         cell_row = np.full(grid.size, REBUILD, dtype=np.int32)
         class_tables = StencilSet.empty(classes.count if precomputed else 0, n_controls, n, offset_dtype)
         cell_tables = StencilSet.empty(0, n_controls, n, offset_dtype)
-        dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
-        reader_start, readers = np.zeros(grid.size + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        dep_start, dep_off = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=offset_dtype)
+        reader_start, readers = np.zeros(grid.size + 1, dtype=np.int32), np.zeros(0, dtype=offset_dtype)
         if precomputed:
             tables = tuple(class_tables)
             run_rows(len(classes.rep_cells), lambda a, b: build_class_stencils(
@@ -119,10 +132,19 @@ class StencilTables(NamedTuple):
                 cell_row[own] = np.arange(len(own), dtype=np.int32)
                 reader_start, readers = readers_of.build_cell_readers(own, cell_tables.index, cell_tables.count,
                                                                       grid.size)
+                if len(readers) < 2**31:
+                    reader_start, readers = reader_start.astype(np.int32), readers.astype(offset_dtype)
             dep_start, dep_off = readers_of.build_dependents(
                 classes.rep_cells, shape, classes.class_strides, class_tables.index, class_tables.count
             )
-        return cls(precomputed, cell_row, class_tables, cell_tables, dep_start, dep_off, reader_start, readers)
+            dep_off = dep_off.astype(offset_dtype)  # half the memory each change streams (int32 offsets)
+        used = sum(t.nbytes for t in (*class_tables, *cell_tables))
+        mirrored = precomputed and 2 * used <= budget
+        class_mirror, cell_mirror = (t.mirrored() if mirrored else StencilSet(*(a[:0] for a in t))
+                                     for t in (class_tables, cell_tables))
+        dep_mirror = readers_of.mirrored_lists(dep_start, dep_off) if mirrored else (dep_start[:1], dep_off[:0])
+        return cls(precomputed, cell_row, class_tables, cell_tables, mirrored, class_mirror, cell_mirror, *dep_mirror,
+                   dep_start, dep_off, reader_start, readers)
 
 
 @numba.njit(cache=True)

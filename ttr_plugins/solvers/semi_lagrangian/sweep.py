@@ -128,11 +128,16 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
     """
     shape, strides, periodic = layout
     class_strides, delta, step = landing
-    corner_off, corner_w, nnz, tau = tables.class_stencils
-    cell_idx, cell_w, cell_nnz, cell_tau = tables.cell_stencils
-    cell_row, dep_start, dep_off = tables.cell_row, tables.dep_start, tables.dep_off
-    reader_start, readers = tables.reader_start, tables.readers
     d = shape.shape[0]
+    # down the last axis, read the mirrored tables (rows reversed), so that they stream forward
+    flip = tables.mirrored and not ascending[d - 1]
+    corner_off, corner_w, nnz, tau = tables.class_mirror if flip else tables.class_stencils
+    cell_idx, cell_w, cell_nnz, cell_tau = tables.cell_mirror if flip else tables.cell_stencils
+    class_top = corner_off.shape[0] - 1 if flip else 0
+    cell_top = cell_idx.shape[0] - 1 if flip else 0
+    cell_row = tables.cell_row
+    dep_start, dep_off = (tables.dep_start_mirror, tables.dep_off_mirror) if flip else (tables.dep_start, tables.dep_off)
+    reader_start, readers = tables.reader_start, tables.readers
     n_cells = phi.shape[0]
     n_controls = step.shape[1]
     counter = np.zeros(d, dtype=np.int64)
@@ -174,10 +179,12 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
             phi0 = phi[flat]
             row = cell_row[flat]
             if row == CLASS:
-                best, best_taint = _best_value(phi, taint, flat, corner_off[cls], corner_w[cls], nnz[cls], tau[cls],
+                r = class_top - cls if flip else cls
+                best, best_taint = _best_value(phi, taint, flat, corner_off[r], corner_w[r], nnz[r], tau[r],
                                                phi0, taint[flat])
             elif row >= 0:
-                best, best_taint = _best_value(phi, taint, 0, cell_idx[row], cell_w[row], cell_nnz[row], cell_tau[row],
+                r = cell_top - row if flip else row
+                best, best_taint = _best_value(phi, taint, 0, cell_idx[r], cell_w[r], cell_nnz[r], cell_tau[r],
                                                phi0, taint[flat])
             else:
                 cell_stencils(flat, cur, delta[cls], step[cls], shape, strides, periodic, status, True,
@@ -195,9 +202,10 @@ def sweep(phi, taint, status, active, near_rebuild, layout, landing, tables, asc
             if change <= lock_tol:
                 continue
             if not near_rebuild[flat]:
-                for e in range(dep_start[cls], dep_start[cls + 1]):
+                r = class_top - cls if flip else cls
+                for e in range(dep_start[r], dep_start[r + 1]):
                     j = flat + dep_off[e]
-                    if 0 <= j < n_cells and status[j] == FREE:
+                    if 0 <= j < n_cells:  # goal and obstacle cells too: iterate() masks them out
                         active[j] = True
                 for e in range(reader_start[flat], reader_start[flat + 1]):
                     active[readers[e]] = True
@@ -245,6 +253,7 @@ class SemiLagrangianRun(SolverRun):
         change = float(sweep(self.phi, self.taint, self.status, self.active, self.near_rebuild, self.layout,
                              self.landing, self.tables, self.orderings[(n - 1) % len(self.orderings)], self.tol,
                              self.radius, self.locking == "axes"))
+        np.logical_and(self.active, self.free, out=self.active)  # the sweep unlocks readers whatever their status
         if self.active.any():
             self.verifying = False
             return change, False
