@@ -23,6 +23,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from ttr_adapters.config import EnvTTRConfig, load_env_config
+from ttr_adapters.goal_target import resolve_goal_target
 from ttr_adapters.goals import PerGoalRegion, PerGoalTTR, check_goal_frame
 from ttr_adapters.grid_watch import GridWatch
 from ttr_adapters.nan_policy import NaNPolicy
@@ -140,7 +141,8 @@ class TTRRewardFunction:
         self.ttr = ttr
         if transform is None:
             spec = self.config.transform
-            transform = instantiate(get_registry().transform(spec.name), spec.params, "transform.params",
+            params = resolve_goal_target(spec.params, self.problem.goal, self.problem.grid, conditioning is not None)
+            transform = instantiate(get_registry().transform(spec.name), params, "transform.params",
                                     f"transform {spec.name!r}")
         self.transform = transform
         self.gamma = self.config.gamma

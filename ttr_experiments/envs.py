@@ -16,7 +16,6 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
 
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
-from ttr_core.plugins.registry import get_registry
 from ttr_experiments.config import RewardSpec, TaskSpec
 from ttr_tasks import find_task, make_batched, register_tasks
 
@@ -137,7 +136,7 @@ def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: i
         states.append(extract(None, venv.reset(), {}, batched=True))
     venv.close()
     states = np.concatenate(states)[:samples]
-    transform = get_registry().transform(reward.transform)(**reward.params)
+    transform = function.transform  # as the run builds it (target: goal resolved)
     if hasattr(transform, "distance"):
         return float(np.mean(transform.distance(states)))
     return float(np.mean(function.ttr.evaluate(states)[0]))

@@ -83,6 +83,11 @@ class Box(_FormulaSet):
                 value=list(dims),
             )
 
+    def centre(self, grid: Grid | None = None) -> np.ndarray:
+        """The box's centre on ``dims``, ``(len(dims),)``; across the seam of a periodic ``grid``
+        dimension where ``lower > upper`` there."""
+        return self._centre_half(grid.periods if grid is not None else None)[0].copy()
+
     def _centre_half(self, periods: tuple | None) -> tuple[np.ndarray, np.ndarray]:
         """The box's centre and half-widths on ``dims``, each ``(len(dims),)``, computed once per
         grid's ``periods`` (None: no grid)."""
@@ -170,6 +175,10 @@ class Ball(_FormulaSet):
             )
         if not self.radius > 0:
             raise ConfigError(f"Ball radius must be positive; got {self.radius}", field="radius", value=self.radius)
+
+    def centre(self, grid: Grid | None = None) -> np.ndarray:
+        """The ball's centre on ``dims``, ``(len(dims),)``."""
+        return np.asarray(self.center, dtype=float)
 
     def signed_distance(self, states: np.ndarray, grid: Grid | None = None) -> np.ndarray:
         states = self._states(states, self.dims)
