@@ -53,9 +53,18 @@ def steps_to_target(points: list[tuple[int, float]]) -> float:
     return 1.0 if first is None or last <= 0 else first / last
 
 
+def final_success(points: list[tuple[int, float]]) -> float:
+    """The success rate at the last evaluation."""
+    return float(points[-1][1])
+
+
+METRICS = {"auc": success_auc, "steps": steps_to_target, "final": final_success}
+"""The per-run scores :func:`run_scores` knows, by name."""
+
+
 def run_scores(rows: list[dict], metric: str) -> dict[tuple[str, str], dict[str, dict[tuple[str, int], float]]]:
-    """``group -> reward -> {(task, seed): score}`` of every run."""
-    measure = success_auc if metric == "auc" else steps_to_target
+    """``group -> reward -> {(task, seed): score}`` of every run; ``metric`` a name of :data:`METRICS`."""
+    measure = METRICS[metric]
     found: dict[tuple[str, str], dict[str, dict[tuple[str, int], float]]] = defaultdict(lambda: defaultdict(dict))
     for (group, reward, task, seed), points in _runs(rows).items():
         found[group][reward][(task, seed)] = measure(points)
@@ -78,7 +87,7 @@ def rectangle(scores: dict[tuple[str, int], float]) -> np.ndarray | None:
 
 
 def score_matrices(rows: list[dict], metric: str = "auc") -> dict[tuple[str, str], dict[str, np.ndarray]]:
-    """``(algorithm, stratum) -> reward -> (seeds, tasks)`` scores, ``metric`` ``"auc"`` or ``"steps"``.
+    """``(algorithm, stratum) -> reward -> (seeds, tasks)`` scores, ``metric`` a name of :data:`METRICS`.
 
     Only the tasks and seeds that every reward of a group has enter its matrices, so the
     rewards are compared on the same runs (:func:`pair_matrices` compares two on what they share).
@@ -140,35 +149,45 @@ def statistics_markdown(rows: list[dict], recipe: str, reps: int = 2000) -> str:
     that the recipe improves on a reward is over the runs both have (shown), so a partial
     experiment compares what it has.
     """
-    auc, steps = run_scores(rows, "auc"), run_scores(rows, "steps")
+    auc, steps, final = run_scores(rows, "auc"), run_scores(rows, "steps"), run_scores(rows, "final")
     lines = []
     for group in sorted(auc):
         algorithm, stratum = group
         by_reward = auc[group]
         own = {reward: rectangle(scores) for reward, scores in by_reward.items()}
-        own_steps = {reward: rectangle(scores) for reward, scores in steps[group].items()}
         own = {r: m for r, m in own.items() if m is not None}
         tasks = len({task for scores in by_reward.values() for task, _ in scores})
         lines += [f"### {algorithm}, {stratum} ({tasks} tasks)", "",
                   "| reward | runs (tasks x seeds) | IQM success AUC [95 % CI] | IQM steps to 90 %, fraction of the "
-                  f"budget [95 % CI] | P({recipe} > reward) [95 % CI] | on (tasks x seeds) |",
-                  "| --- | --- | --- | --- | --- | --- |"]
+                  f"budget [95 % CI] | P({recipe} > reward) [95 % CI] | on (tasks x seeds) | IQM final success "
+                  f"[95 % CI] | P({recipe} > reward), final success [95 % CI] |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- |"]
         estimates = interval_estimates(own, reps)
-        step_estimates = interval_estimates({r: own_steps[r] for r in own}, reps)
+        step_estimates = interval_estimates({r: rectangle(steps[group][r]) for r in own}, reps)
+        final_estimates = interval_estimates({r: rectangle(final[group][r]) for r in own}, reps)
         for reward in sorted(own):
-            iqm, lo, hi = estimates[reward]
-            s_iqm, s_lo, s_hi = step_estimates[reward]
-            p_text, on = "-", "-"
+            p_text, on, p_final = "-", "-", "-"
             if recipe in by_reward and reward != recipe:
                 pair = pair_matrices(by_reward, recipe, reward)
                 if pair is not None:
-                    p = probability_of_improvement({recipe: pair[0], reward: pair[1]}, recipe, reps)[reward]
-                    p_text, on = f"{p[0]:.2f} [{p[1]:.2f}, {p[2]:.2f}]", f"{pair[0].shape[1]} x {pair[0].shape[0]}"
+                    p_text, on = _improvement(pair, recipe, reward, reps), f"{pair[0].shape[1]} x {pair[0].shape[0]}"
+                    p_final = _improvement(pair_matrices(final[group], recipe, reward), recipe, reward, reps)
             shape = own[reward].shape
-            lines.append(f"| {reward} | {shape[1]} x {shape[0]} | {iqm:.2f} [{lo:.2f}, {hi:.2f}] | "
-                         f"{s_iqm:.2f} [{s_lo:.2f}, {s_hi:.2f}] | {p_text} | {on} |")
+            lines.append(f"| {reward} | {shape[1]} x {shape[0]} | {_estimate(estimates[reward])} | "
+                         f"{_estimate(step_estimates[reward])} | {p_text} | {on} | "
+                         f"{_estimate(final_estimates[reward])} | {p_final} |")
         lines.append("")
     return "\n".join(lines)
+
+
+def _estimate(value: tuple[float, float, float]) -> str:
+    """``point [lower, upper]``, two decimals."""
+    return f"{value[0]:.2f} [{value[1]:.2f}, {value[2]:.2f}]"
+
+
+def _improvement(pair: tuple[np.ndarray, np.ndarray], recipe: str, reward: str, reps: int) -> str:
+    """P(recipe > reward) [95 % CI] of a pair of ``(seeds, tasks)`` matrices, as text."""
+    return _estimate(probability_of_improvement({recipe: pair[0], reward: pair[1]}, recipe, reps)[reward])
 
 
 def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) -> Path | None:

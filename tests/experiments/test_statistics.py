@@ -81,3 +81,23 @@ def test_plot_writes_the_statistics_and_the_profiles(tmp_path):
     written = write_statistics(rows_of(runs), "recipe", tmp_path, reps=200)
     assert [p.name for p in written] == ["statistics.md", "performance_profiles.png"]
     assert (tmp_path / "performance_profiles.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_final_success_separates_what_the_auc_does_not_and_the_reverse():
+    """A reward that ends at full success late loses on the AUC and ties on final success; one that never
+    learns loses on both. The last two columns are the final success's IQM and P(recipe > reward)."""
+    runs = {}
+    for task in ("trap_1", "trap_2"):
+        for seed in range(3):
+            runs[("recipe", task, seed)] = curve(20)
+            runs[("late", task, seed)] = curve(80)
+            runs[("never", task, seed)] = curve(None)
+    text = statistics_markdown(rows_of(runs), "recipe", reps=200)
+    header = next(row for row in text.splitlines() if row.startswith("| reward |")).split("|")
+    assert header[7].strip() == "IQM final success [95 % CI]"
+    assert header[8].strip() == "P(recipe > reward), final success [95 % CI]"
+    late = next(row for row in text.splitlines() if row.startswith("| late |")).split("|")
+    never = next(row for row in text.splitlines() if row.startswith("| never |")).split("|")
+    assert late[5].strip().startswith("1.00") and late[8].strip().startswith("0.50")
+    assert late[7].strip().startswith("1.00") and never[7].strip().startswith("0.00")
+    assert never[5].strip().startswith("1.00") and never[8].strip().startswith("1.00")
