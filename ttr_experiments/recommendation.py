@@ -47,6 +47,8 @@ class Situation:
 
 BENCHMARK_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress",
                      "distance": "distance", "ttr": "ttr", "sparse": "sparse"}
+OUTSIDE_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress", "sparse": "sparse",
+                   "env": "env (the env's own)"}
 PAPER_REWARDS = {"ttr_progress": "progress (recipe)", "distance_progress": "distance_progress",
                  "distance_l1": "distance", "ttr": "ttr", "sparse": "sparse"}
 
@@ -61,6 +63,12 @@ SITUATIONS = (
               {"stratum": "no_trap"}, BENCHMARK_REWARDS),
     Situation("a dead end on the straight line (`car_trap`)", "results/paper", "PPO", {"task": "car_trap"},
               PAPER_REWARDS),
+    Situation("outside env, a wall between start and goal (PointMaze U maze)", "results/outside", "PPO",
+              {"task": "maze_u"}, OUTSIDE_REWARDS),
+    Situation("outside env, nothing in the way (PointMaze open maze)", "results/outside", "PPO",
+              {"task": "maze_open"}, OUTSIDE_REWARDS),
+    Situation("outside env, back away to gain momentum (MountainCarContinuous)", "results/outside", "PPO",
+              {"task": "mountain_car"}, OUTSIDE_REWARDS),
 )
 """The situations of the table, in its order."""
 
@@ -171,4 +179,23 @@ def headline(root: Path, reps: int = 2000) -> str:
     text = f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), " + sentences[0]
     if len(sentences) > 1:
         text += "; on 12 fresh layouts picked by their distance barrier, " + sentences[1]
-    return text
+    return text + _outside_clause(root, reps)
+
+
+def _outside_clause(root: Path, reps: int) -> str:
+    """The headline's clause on the U maze of the outside envs: the recipe against the distance and sparse."""
+    situation = Situation("", "results/outside", "PPO", {"task": "maze_u"}, OUTSIDE_REWARDS)
+    by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
+    recipe, names = "progress (recipe)", ("distance_progress", "sparse")
+    if recipe not in by_reward or any(name not in by_reward for name in names):
+        return ""
+    found = {}
+    for name in names:
+        first, second = pair_matrices(by_reward, recipe, name)
+        estimates = interval_estimates({recipe: first, name: second}, reps)
+        p = probability_of_improvement({recipe: first, name: second}, recipe, reps)[name]
+        found[name] = (estimates[recipe][0], estimates[name][0], p[0], first.shape[0])
+    (mine, dist, p_dist, seeds), (_, sparse, p_sparse, _) = found["distance_progress"], found["sparse"]
+    return (f"; in PointMaze's U maze, an env the project did not write, with the wall between start and goal "
+            f"({seeds} seeds), the recipe's IQM success AUC is {mine:.2f} against {dist:.2f} for `distance_progress` "
+            f"(P = {p_dist:.2f}) and {sparse:.2f} for `sparse` (P = {p_sparse:.2f})")
