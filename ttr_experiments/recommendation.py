@@ -191,7 +191,10 @@ def _outside_clause(root: Path, reps: int) -> str:
         return ""
     found = {}
     for name in names:
-        first, second = pair_matrices(by_reward, recipe, name)
+        pair = pair_matrices(by_reward, recipe, name)
+        if pair is None:  # no runs in common yet
+            return ""
+        first, second = pair
         estimates = interval_estimates({recipe: first, name: second}, reps)
         p = probability_of_improvement({recipe: first, name: second}, recipe, reps)[name]
         found[name] = (estimates[recipe][0], estimates[name][0], p[0], first.shape[0])
