@@ -93,3 +93,16 @@ def test_readme_benchmark_sentence_is_what_the_stored_benchmark_gives():
     from ttr_experiments.recommendation import headline
 
     assert _claim((ROOT / "README.md").read_text(), "benchmark") == " ".join(headline(ROOT).split())
+
+
+def test_readme_benchmark_sentence_names_the_outside_maze_runs(tmp_path):
+    """The sentence's U-maze clause counts the stored seeds of results/outside; with no stored runs it is left out."""
+    from ttr_experiments.recommendation import _outside_clause
+    from ttr_experiments.statistics import rectangle, run_scores
+    from ttr_experiments.store import read_results
+
+    rows = [row for row in read_results(ROOT / "results" / "outside") if row["task"] == "maze_u"]
+    seeds = rectangle(run_scores(rows, "auc")[("PPO", "trap")]["recipe"]).shape[0]
+    assert f"in PointMaze's U maze, an env the project did not write, with the wall between start and goal ({seeds} " \
+           "seeds)" in _claim((ROOT / "README.md").read_text(), "benchmark")
+    assert _outside_clause(tmp_path, reps=50) == ""
