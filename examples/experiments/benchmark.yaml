@@ -146,9 +146,11 @@ grid:
   # the best distance shaping, 3 seeds, the scale factors tuned above
   - {algorithms: [PPO], rewards: [recipe, distance_progress], seeds: [0, 1, 2],
      tasks: [trap3000, notrap3002, trap3004, notrap3005, trap3007, notrap3012, trap3009, notrap3020, trap3010, notrap3024, trap3011, notrap3027]}
-  # the off-policy learner, in the same order: the recipe against the best distance shaping
-  # one seed at a time, then the rest
+  # the off-policy learner, in the same order: the recipe against the best distance shaping,
+  # one seed at a time. The paper's rewards and sparse are not run under SAC (dropped
+  # 2026-12-22, before any of those runs): 216 runs of about 15 min each, for rewards the
+  # recipe beats under PPO with P >= 0.84 in every stratum; issue 25's off-policy goal
+  # compares the recipe with the best distance shaping only.
   - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [0], tasks: *layouts}
   - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [1], tasks: *layouts}
   - {algorithms: [SAC], rewards: [recipe, distance_progress], seeds: [2], tasks: *layouts}
-  - {algorithms: [SAC], rewards: [distance, ttr, sparse], seeds: [0, 1, 2], tasks: *layouts}
