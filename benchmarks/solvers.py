@@ -139,7 +139,74 @@ def quadrotor(points: int) -> dict:
     start_phi = float(phi(np.array([3.0, 0, 3.0, 0, 0, 0])))
     print(f"  phi at the start-area centre (x=3, z=3, at rest): {start_phi:.3f} s")
     return {"points": points, "cells_per_subsystem": points**4, "seconds": elapsed, "sweeps": sweeps,
-            "phi_start": start_phi}
+            "phi_start": start_phi, "bandwidth": sweep_bandwidth(quad, grid, goal)}
+
+
+def copy_bandwidth(mb: int = 256, repeats: int = 5) -> float:
+    """GB/s of one thread's numpy copy of ``mb`` MB (read plus write), best of ``repeats``."""
+    source = np.ones(mb * 2**20 // 8)
+    target = np.empty_like(source)
+    best = min(_timed(lambda: np.copyto(target, source)) for _ in range(repeats))
+    return 2 * source.nbytes / best / 1e9
+
+
+def _timed(call) -> float:  # noqa: ANN001
+    start = time.perf_counter()
+    call()
+    return time.perf_counter() - start
+
+
+def sweep_bandwidth(quad: PlanarQuadrotor, grid: Grid, goal: Box) -> dict:
+    """The first subsystem's full sweep (every cell visited) against the memory bandwidth, one thread.
+
+    A sweep that visits every free cell once streams its class stencil tables once per cell
+    (``stencil_bytes_per_visit``); dividing those bytes by the sweep's time gives the table
+    bandwidth it reaches, set against a numpy copy in the same run. Ascending and descending
+    last axis are timed apart (the mirrored tables bring them closer), and a sweep with no unlocking.
+    """
+    from ttr_core.problem.cells import cell_status
+    from ttr_plugins.solvers.semi_lagrangian.solver import (
+        SemiLagrangianSettings,
+        SemiLagrangianSolver,
+    )
+    from ttr_plugins.solvers.semi_lagrangian.sweep import sweep
+
+    model = Decomposed(quad, quad.default_subsystems).subsystem_model(0)
+    dims = list(quad.default_subsystems[0])
+    sub_grid = Grid(tuple(grid.lower[d] for d in dims), tuple(grid.upper[d] for d in dims),
+                    tuple(grid.shape[d] for d in dims))
+    sub_goal = goal.project(tuple(dims))
+    states = sub_grid.states()
+    status = cell_status(sub_grid, states, sub_goal, None)
+    settings = SemiLagrangianSettings(tol=1e-3, control_samples=2)
+    run = SemiLagrangianSolver()._start(model, sub_grid, sub_goal, states, status, settings)
+    for n in range(1, 11):  # ten sweeps in: values and taints as mid-solve
+        run.iterate(n)
+    phi, taint = run.phi.copy(), run.taint.copy()
+    row_bytes = sum(a[:1].nbytes for a in run.tables.class_stencils)
+    visits = int(run.free.sum())
+    seconds = {}
+    cases = (("ascending", run.orderings[0], run.tol), ("descending", run.orderings[1], run.tol),
+             ("ascending, no unlocking", run.orderings[0], np.inf))  # lock_tol inf: no change unlocks a reader
+    for label, ordering, lock_tol in cases:
+        times = []
+        for _ in range(3):
+            run.phi[:], run.taint[:], run.active[:] = phi, taint, run.free
+            times.append(_timed(lambda o=ordering, t=lock_tol: sweep(
+                run.phi, run.taint, run.status, run.active, run.near_rebuild, run.layout, run.landing, run.tables, o,
+                t, run.radius, False)))
+        seconds[label] = min(times)
+    copy = copy_bandwidth()
+    table_gb = visits * row_bytes / 1e9
+    rates = {label: table_gb / t for label, t in seconds.items()}
+    print(f"  one full sweep of subsystem 0 ({visits:,} cells, {row_bytes} bytes of class stencil per visit, "
+          f"{table_gb:.2f} GB): ascending last axis {1e3 * seconds['ascending']:.0f} ms = "
+          f"{rates['ascending']:.1f} GB/s of tables, descending {1e3 * seconds['descending']:.0f} ms = "
+          f"{rates['descending']:.1f} GB/s; a numpy copy in this run: {copy:.1f} GB/s (one thread; "
+          f"ratio {rates['ascending'] / copy:.2f}); with no unlocking {1e3 * seconds['ascending, no unlocking']:.0f} ms "
+          f"(unlocking: {1 - seconds['ascending, no unlocking'] / seconds['ascending']:.0%} of the sweep)")
+    return {"cells": visits, "bytes_per_visit": row_bytes, "sweep_ms": {k: 1e3 * v for k, v in seconds.items()},
+            "table_gb_per_s": rates, "copy_gb_per_s": copy}
 
 
 def main() -> None:
@@ -222,6 +289,14 @@ def main() -> None:
                       f"{quad['seconds']:.1f} s, sweeps {quad['sweeps']}",
                       "met" if quad["seconds"] <= QUAD_GOAL_S else "NOT met"])
     tables["goals"] = record.table(["goal", "measured", "verdict"], goals)
+    if quad:
+        band = quad["bandwidth"]
+        tables["bandwidth"] = record.table(
+            ["full sweep of one 41^4 subsystem", "time", "class-stencil bytes read", "GB/s", "of a numpy copy"],
+            [[f"last axis {k}", f"{band['sweep_ms'][k]:.0f} ms", f"{band['cells']:,} x {band['bytes_per_visit']} B",
+              f"{band['table_gb_per_s'][k]:.1f}", f"{band['table_gb_per_s'][k] / band['copy_gb_per_s']:.2f}x"]
+             for k in ("ascending", "descending", "ascending, no unlocking")]
+            + [["numpy copy, one thread (read + write)", "", "", f"{band['copy_gb_per_s']:.1f}", "1.00x"]])
     record.save(args, "solvers", {"dubins": main_rows, "baseline": hj_rows, "scaling": scaling, "quadrotor": quad},
                 tables)
 
