@@ -118,9 +118,7 @@ class SemiLagrangianSolver(Solver):
         else:  # every cell unlocks its block (or axes)
             near_rebuild = np.ones(grid.size, dtype=np.bool_)
             locking = locking if locking != "readers" else ("block" if grid.ndim <= 3 else "axes")
-        row_bytes = sum(a[:1].nbytes for a in tables.class_stencils) if tables.precomputed else 0
         stats = {"controls": len(controls), "precomputed_stencils": tables.precomputed,
-                 "stencil_bytes_per_visit": row_bytes, "mirrored_stencils": tables.mirrored,
                  "stencil_classes": classes.count, "invariant_axes": [k for k, inv in enumerate(invariant) if inv]}
         # stage 4: the sweeps
         return SemiLagrangianRun(phi, status, grid.kernel_layout(), Landing(classes.class_strides, delta, step),
