@@ -13,8 +13,12 @@ For 1, 1024 and 4096 envs on the CPU (and on CUDA when available) it prints:
 Then the ratios against issue 27's goals (:data:`GOALS`), from the same table.
 
 Goals (issue 13): wrapper overhead <= 10 % at 4096 envs; >= 1 M env steps/s at 4096 envs
-on the CPU for the bare car. Each rate is the best of ``--repeats`` timings; with
-``--load N`` the whole table is repeated with N CPU-bound processes running.
+on the CPU for the bare car. Each of ``--repeats`` rounds times a block of steps of every
+stack in turn; a rate is from the stack's median block, and each goal's ratio (the overhead
+column too) is the median of its per-round ratios, so that the machine's drift cancels
+within a round (the best of separate timings, used before 2026-12-23, let one slow block of
+the bare VecEnv read as a ratio of 1.01x at 4,096 envs, and 1.21x to 1.27x in the next runs).
+With ``--load N`` the whole table is repeated with N CPU-bound processes running.
 
 Stores the figures in ``results/bench/batched_env.json`` (:mod:`record`).
 
@@ -24,6 +28,7 @@ Run: python benchmarks/batched_env.py [--steps 50] [--torch] [--load 2] [--no-sa
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 from collections.abc import Callable
 
@@ -39,42 +44,50 @@ from ttr_tasks.batched_car import BatchedCarEnv
 CONFIG = "examples/car_rsl_rl.yaml"
 
 
-def best_rate(step: Callable[[], object], n: int, steps: int, repeats: int, device: str) -> float:
-    """Best env steps/s of ``steps`` calls of ``step`` over ``repeats`` timings."""
-    step()
-    best = 0.0
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(steps):
-            step()
-        if device == "cuda":
-            torch.cuda.synchronize()
-        best = max(best, n * steps / (time.perf_counter() - start))
-    return best
+def block_seconds(step: Callable[[], object], steps: int, device: str) -> float:
+    """Seconds per call of ``steps`` calls of ``step``."""
+    start = time.perf_counter()
+    for _ in range(steps):
+        step()
+    if device == "cuda":
+        torch.cuda.synchronize()
+    return (time.perf_counter() - start) / steps
 
 
-def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> dict[str, float]:
+def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> tuple[dict[str, float], dict[str, float]]:
+    """Env steps/s of each stack at ``n`` envs, and the goals' ratios, from ``repeats`` rounds that time every
+    stack in turn (a block of ``steps`` calls each): the rates from each stack's median block, each ratio the
+    median of its per-round ratios, so that the machine's drift cancels within a round."""
     actions = torch.tensor([[1.0, 0.3]], device=device).repeat(n, 1)
-    out: dict[str, float] = {}
+    stacks: dict[str, tuple[Callable[[], object], int]] = {}
     backends = ["auto"] + (["torch"] if with_torch and device == "cpu" else [])
     for backend in backends:
         env = BatchedCarEnv(num_envs=n, device=device, backend=backend)
         env.reset_tensors(seed=0)
-        out[f"bare ({env.backend})"] = best_rate(lambda env=env: env.step_tensors(actions), n, steps, repeats, device)
+        stacks[f"bare ({env.backend})"] = (lambda env=env: env.step_tensors(actions), steps)
     plain = TensorEnvToRslRl(BatchedCarEnv(num_envs=n, device=device), seed=0)
-    out["rsl-rl VecEnv"] = best_rate(lambda: plain.step(actions), n, steps, repeats, device)
+    stacks["rsl-rl VecEnv"] = (lambda: plain.step(actions), steps)
     wrapped = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=n, device=device), seed=0), CONFIG)
-    out["rsl-rl + RslRlTTRReward"] = best_rate(lambda: wrapped.step(actions), n, steps, repeats, device)
+    stacks["rsl-rl + RslRlTTRReward"] = (lambda: wrapped.step(actions), steps)
     config = yaml.safe_load(open(CONFIG))
     config["state"] = {"source": "obs", "indices": [0, 1, 2]}
     np_actions = actions.cpu().numpy()
     sb3_plain = VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device))
     sb3_plain.reset()
-    out["sb3 VecEnv"] = best_rate(lambda: sb3_plain.step(np_actions), n, max(2, steps // 4), repeats, device)
+    stacks["sb3 VecEnv"] = (lambda: sb3_plain.step(np_actions), max(2, steps // 4))
     sb3 = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device)), config)
     sb3.reset()
-    out["sb3 VecTTRReward"] = best_rate(lambda: sb3.step(np_actions), n, max(2, steps // 4), repeats, device)
-    return out
+    stacks["sb3 VecTTRReward"] = (lambda: sb3.step(np_actions), max(2, steps // 4))
+    for step, _ in stacks.values():
+        step()  # compile and warm
+    times: dict[str, list[float]] = {name: [] for name in stacks}
+    for _ in range(repeats):
+        for name, (step, count) in stacks.items():
+            times[name].append(block_seconds(step, count, device))
+    rate = {name: n / statistics.median(seconds) for name, seconds in times.items()}
+    per_round = {"rsl-rl time ratio": [w / p for w, p in zip(times["rsl-rl + RslRlTTRReward"], times["rsl-rl VecEnv"], strict=True)],
+                 "sb3 throughput ratio": [p / w for w, p in zip(times["sb3 VecTTRReward"], times["sb3 VecEnv"], strict=True)]}
+    return rate, {name: statistics.median(values) for name, values in per_round.items()}
 
 
 #: issue 27's goals, on the CPU: RslRlTTRReward's time per step over the bare rsl-rl VecEnv's (at most),
@@ -88,9 +101,7 @@ def goal_lines(found: list[dict]) -> list[str]:
     for f in found:
         if f["device"] != "cpu":
             continue
-        r = f["rates"]
-        ratios = {"rsl-rl time ratio": r["rsl-rl VecEnv"] / r["rsl-rl + RslRlTTRReward"],
-                  "sb3 throughput ratio": r["sb3 VecTTRReward"] / r["sb3 VecEnv"]}
+        ratios = f["ratios"]
         for name, (goal, sizes) in GOALS.items():
             if f["envs"] in sizes:
                 met = ratios[name] <= goal if name.startswith("rsl-rl") else ratios[name] >= goal
@@ -103,16 +114,16 @@ def goal_lines(found: list[dict]) -> list[str]:
 def table(args: argparse.Namespace, label: str) -> list[dict]:
     """Print one table of rates; returns its rows (device, envs, rates, overhead)."""
     devices = ["cpu"] + (["cuda"] if torch.cuda.is_available() else [])
-    print(f"\n{label}: env steps/s (best of {args.repeats})")
+    print(f"\n{label}: env steps/s (median of {args.repeats} rounds, the stacks timed in turn in each)")
     found = []
     for device in devices:
         for n in (1, 1024, 4096):
             steps = max(args.steps, 2000 // n)
-            r = rates(n, steps, args.repeats, device, args.torch)
-            overhead = 100 * (r["rsl-rl VecEnv"] / r["rsl-rl + RslRlTTRReward"] - 1)
+            r, ratios = rates(n, steps, args.repeats, device, args.torch)
+            overhead = 100 * (ratios["rsl-rl time ratio"] - 1)
             cells = "  ".join(f"{name} {value:11,.0f}" for name, value in r.items())
             print(f"{device:>4} {n:>5} envs: {cells}  | TTR wrapper overhead {overhead:5.1f} %")
-            found.append({"device": device, "envs": n, "rates": r, "overhead_percent": overhead})
+            found.append({"device": device, "envs": n, "rates": r, "ratios": ratios, "overhead_percent": overhead})
     print("goals (issue 27), ratios from this table:", *goal_lines(found), sep="\n")
     return found
 
@@ -124,14 +135,14 @@ def rows_of(found: list[dict]) -> tuple[list[str], list[list]]:
     rows = []
     for f in found:
         rows.append([f["device"], f"{f['envs']:,}", *(f"{f['rates'].get(n, float('nan')):,.0f}" for n in names),
-                     f"{f['overhead_percent']:.1f} %", f"{f['rates']['sb3 VecTTRReward'] / f['rates']['sb3 VecEnv']:.2f}x"])
+                     f"{f['overhead_percent']:.1f} %", f"{f['ratios']['sb3 throughput ratio']:.2f}x"])
     return columns, rows
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=50)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--torch", action="store_true", help="also time the tensor-op backend on the CPU")
     parser.add_argument("--load", type=int, default=0, help="CPU-bound background processes for a second table")
     record.add_arguments(parser, "batched_env")

@@ -61,9 +61,16 @@ class FusedStepper:
         self._reset_known = wrapper.config.state.source == "obs"
         self._from_info = not self._reset_known
         self._parts = np.empty((3, n))
+        # the kernel's output (reward, phi, then the sums of the episodes that ended), reused: what leaves a
+        # step is copied out of it
+        self._out = np.empty((2 + len(self.sum_names), n), dtype=np.float32)
         self._owned: dict[str, tuple[torch.Tensor, np.ndarray]] = {}
         self._sums: torch.Tensor | None = None
         self._sums_view: np.ndarray | None = None
+        self._columns = wrapper._index  # a slice (scattered columns do not qualify), or None
+        self._log_keys = [f"/ttr/ep_{name}" for name in self.sum_names]
+        self._previous: tuple = ()  # the wrapper's three previous-step tensors, as last owned
+        self._previous_views: tuple = ()
 
     def _own(self, name: str, dtype: torch.dtype) -> np.ndarray:
         """The wrapper's previous-step tensor ``name`` as a numpy view of a buffer this stepper owns
@@ -75,6 +82,17 @@ class FusedStepper:
             setattr(self.wrapper, name, value)
             owned = self._owned[name] = (value, value.numpy())
         return owned[1]
+
+    def _previous_buffers(self) -> tuple:
+        """``(prev_ttr, prev_valid, prev_states)`` as numpy views of buffers this stepper owns (:meth:`_own`),
+        checked against the wrapper's attributes in one test per step."""
+        wrapper, previous = self.wrapper, self._previous
+        if (not previous or previous[0] is not wrapper._prev_ttr or previous[1] is not wrapper._prev_valid
+                or previous[2] is not wrapper._prev_states):  # fmt: skip
+            self._previous_views = (self._own("_prev_ttr", torch.float32), self._own("_prev_valid", torch.bool),
+                                    self._own("_prev_states", torch.float32))
+            self._previous = (wrapper._prev_ttr, wrapper._prev_valid, wrapper._prev_states)
+        return self._previous_views
 
     def _flag(self, which: int, extras: dict) -> tuple[int, np.ndarray]:
         mode, key = self._flags[which]
@@ -98,28 +116,28 @@ class FusedStepper:
         goal_mode, goal = self._flag(0, extras)
         collision_mode, collided = self._flag(1, extras)
         self.fused.lookup(states, self._phi_obs, self._outside_obs)
-        wrapper.reward_fn.grid_watch.check(states, self._outside_obs)
+        watch = wrapper.reward_fn.grid_watch
+        if not watch.warned and self._outside_obs.any():
+            watch.check(states, self._outside_obs)
         sums = wrapper._sums
-        if sums is None or wrapper._sum_names != self.sum_names or sums.shape[1] != n:
+        if sums is None or sums is not self._sums and (wrapper._sum_names != self.sum_names or sums.shape[1] != n):
             sums = wrapper._sums = torch.zeros((len(self.sum_names), n))
             wrapper._sum_names = self.sum_names
         if self._sums is not sums:
             self._sums, self._sums_view = sums, sums.numpy()
-        out = torch.empty((2 + len(self.sum_names), n))  # reward, phi, then the sums of the episodes that ended
+        out = self._out
         ended = self.fused.step(
             states, final, use_final, done, time_outs, goal_mode, goal, collision_mode, collided, _host(rewards),
-            self._gamma, self._phi_obs, self._outside_obs, self._own("_prev_ttr", torch.float32),
-            self._own("_prev_valid", torch.bool), self._own("_prev_states", torch.float32), self._reset_known,
-            out.numpy(), self._parts, self._sums_view,
+            self._gamma, self._phi_obs, self._outside_obs, *self._previous_buffers(), self._reset_known,
+            out, self._parts, self._sums_view,
         )  # fmt: skip
         if ended < 0:
             return None
-        extras["ttr"], extras["reward_original"] = out[1], rewards
+        extras["ttr"], extras["reward_original"] = torch.from_numpy(out[1].copy()), rewards
         if ended:
             target = extras.setdefault("episode" if "episode" in extras else "log", {})
-            for k, name in enumerate(self.sum_names):
-                target[f"/ttr/ep_{name}"] = out[2 + k, :ended]
-        return out[0]
+            target.update(zip(self._log_keys, torch.from_numpy(out[2:, :ended].copy()).unbind(0), strict=True))
+        return torch.from_numpy(out[0].copy())
 
     def _states(self, obs: Any, extras: dict, done: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
         """``(states, final_states, use_final)``: the rows :func:`~ttr_plugins.transforms.fused.vec_step` reads."""
@@ -127,10 +145,10 @@ class FusedStepper:
         if self._from_info:
             after = _host(wrapper._states_after(obs, extras, None))
             return after, after, False
-        states = _host(wrapper._read(obs))
+        states = self._rows(obs)
         final = extras.get("final_obs")
         if final is not None:
-            return states, _host(wrapper._read(final)), True
+            return states, self._rows(final), True
         if "terminal_state" in extras:
             return states, _host(extras["terminal_state"]), True
         if not done.any():
@@ -139,9 +157,16 @@ class FusedStepper:
             return states, self._own("_prev_states", torch.float32).copy(), True
         raise wrapper.missing_terminal_error()
 
+    def _rows(self, obs: Any) -> np.ndarray:
+        """The state columns ``(N, n)`` of an observation ``TensorDict``, as a numpy view (no torch indexing)."""
+        rows = _host(obs[self.wrapper._group_key])
+        return rows if self._columns is None else rows[:, self._columns]
+
 
 def _host(tensor: torch.Tensor) -> np.ndarray:
     """A CPU tensor as a numpy view, of its own dtype (the kernel reads any); a flag column ``(N, 1)`` as ``(N,)``."""
-    if tensor.dim() == 2 and tensor.shape[1] == 1:
-        tensor = tensor.reshape(-1)
-    return tensor.detach().numpy()
+    try:
+        array = tensor.numpy()
+    except RuntimeError:  # a tensor that requires grad
+        array = tensor.detach().numpy()
+    return array.reshape(-1) if array.ndim == 2 and array.shape[1] == 1 else array
