@@ -10,7 +10,9 @@ For 1, 1024 and 4096 envs on the CPU (and on CUDA when available) it prints:
 * ``sb3``: ``VectorEnvToSB3(env)`` bare (numpy observations and one info dict per env, as
   SB3 wants them), and under ``VecTTRReward``.
 
-Then the ratios against issue 27's goals (:data:`GOALS`), from the same table.
+Then the ratios against issue 27's goals (:data:`GOALS`), from the same table, and where the
+wrapper's time goes at 1,024 and 4,096 envs (:func:`reward_split`: the env's step, the reward,
+and in it the lookup and the transform's kernel, timed inside the step loop).
 
 Goals (issue 13): wrapper overhead <= 10 % at 4096 envs; >= 1 M env steps/s at 4096 envs
 on the CPU for the bare car. Each of ``--repeats`` rounds times a block of steps of every
@@ -90,6 +92,38 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> tu
     return rate, {name: statistics.median(values) for name, values in per_round.items()}
 
 
+def reward_split(n: int, steps: int = 2000) -> dict[str, float]:
+    """Where ``RslRlTTRReward``'s time goes at ``n`` envs, timed inside the step loop (us per step, medians):
+    the env's step, the wrapper's reward, and in it the compiled lookup and the transform's kernel (the rest
+    is the Python and torch calls that hand them the tensors)."""
+    wrapped = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=n), seed=0), CONFIG)
+    stepper, clock = wrapped._fused, time.perf_counter
+    fused = stepper.fused
+    lookup, kernel = fused.lookup, fused.step
+    times: dict[str, list[float]] = {"env step": [], "reward": [], "lookup": [], "kernel": []}
+
+    def timed(name: str, call: Callable) -> Callable:
+        def run(*args: object) -> object:
+            start = clock()
+            result = call(*args)
+            times[name].append(clock() - start)
+            return result
+        return run
+
+    fused.lookup, fused.step = timed("lookup", lookup), timed("kernel", kernel)  # on this instance only
+    actions = torch.tensor([[1.0, 0.3]]).repeat(n, 1)
+    for _ in range(steps):
+        start = clock()
+        obs, rewards, dones, extras = wrapped.env.step(actions)
+        middle = clock()
+        stepper.step(obs, rewards, dones, extras)
+        times["env step"].append(middle - start)
+        times["reward"].append(clock() - middle)
+    split = {name: 1e6 * statistics.median(values[steps // 10:]) for name, values in times.items()}
+    split["calls"] = split["reward"] - split["lookup"] - split["kernel"]
+    return split
+
+
 #: issue 27's goals, on the CPU: RslRlTTRReward's time per step over the bare rsl-rl VecEnv's (at most),
 #: and VecTTRReward's throughput over the SB3 VecEnv it wraps (at least)
 GOALS = {"rsl-rl time ratio": (1.10, (1024, 4096)), "sb3 throughput ratio": (0.5, (1024,))}
@@ -125,6 +159,11 @@ def table(args: argparse.Namespace, label: str) -> list[dict]:
             print(f"{device:>4} {n:>5} envs: {cells}  | TTR wrapper overhead {overhead:5.1f} %")
             found.append({"device": device, "envs": n, "rates": r, "ratios": ratios, "overhead_percent": overhead})
     print("goals (issue 27), ratios from this table:", *goal_lines(found), sep="\n")
+    for f in found:
+        if f["device"] == "cpu" and f["envs"] > 1:
+            f["reward_split_us"] = split = reward_split(f["envs"])
+            print(f"  where the reward's time goes at {f['envs']:,} envs (us per step, timed in the step loop): "
+                  + ", ".join(f"{name} {value:.0f}" for name, value in split.items()))
     return found
 
 
@@ -139,6 +178,15 @@ def rows_of(found: list[dict]) -> tuple[list[str], list[list]]:
     return columns, rows
 
 
+def split_rows(found: list[dict]) -> tuple[list[str], list[list]]:
+    """The docs' table of :func:`reward_split`: one row per env count."""
+    names = ["env step", "reward", "lookup", "kernel", "calls"]
+    rows = [[f"{f['envs']:,}", *(f"{f['reward_split_us'][name]:.0f}" for name in names),
+             f"{f['reward_split_us']['reward'] / f['reward_split_us']['env step']:.2f}"]
+            for f in found if "reward_split_us" in f]
+    return ["envs", *(f"{name} (us)" for name in names), "reward / env step"], rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=50)
@@ -150,7 +198,7 @@ def main() -> None:
     print(f"torch {torch.__version__}, {torch.get_num_threads()} threads; goals at 4096 envs on the CPU: bare "
           ">= 1,000,000 steps/s, TTR wrapper overhead <= 10 %")
     figures = {"quiet": table(args, "quiet")}
-    tables = {"quiet": record.table(*rows_of(figures["quiet"]))}
+    tables = {"quiet": record.table(*rows_of(figures["quiet"])), "split": record.table(*split_rows(figures["quiet"]))}
     if args.load:
         with Load(args.load):  # the same background load as benchmarks/wrapper_overhead.py
             figures["busy"] = table(args, f"busy ({args.load} CPU-bound processes)")
