@@ -53,11 +53,24 @@ class DistanceBarrier:
 def distance_barrier(obstacles: Sequence[BoxObstacle], site: Site) -> DistanceBarrier:
     """The distance barrier of a layout, from the start area's centre (see the module docstring)."""
     free, xs, ys = free_raster(obstacles, site)
-    gx, gy = site.goal_center
-    X, Y = np.meshgrid(xs, ys)
-    distance = np.hypot(X - gx, Y - gy)
     goal = region_mask(xs, ys, site.goal_lower, site.goal_upper) & free
-    i, j = _nearest_free(free, X, Y, site.start_center)
+    return raster_barrier(free, xs, ys, site.start_center, goal, site.goal_center)
+
+
+def raster_barrier(free: np.ndarray, xs: np.ndarray, ys: np.ndarray, start: tuple[float, float],
+                   goal: np.ndarray, goal_center: tuple[float, float]) -> DistanceBarrier:
+    """The distance barrier on a free-space raster (any map: a car layout, a maze).
+
+    Args:
+        free: ``(len(ys), len(xs))`` bool, the cells the robot's centre may occupy.
+        xs, ys: the raster's cell centres along x and y (``RASTER`` apart).
+        start: ``(x, y)`` the descent starts from (its nearest free cell).
+        goal: ``(len(ys), len(xs))`` bool, the goal's free cells.
+        goal_center: ``(x, y)`` the distance is measured to.
+    """
+    X, Y = np.meshgrid(xs, ys)
+    distance = np.hypot(X - goal_center[0], Y - goal_center[1])
+    i, j = _nearest_free(free, X, Y, start)
     while not goal[i, j]:  # steepest descent over the 8 neighbours, sliding along boxes
         best = (distance[i, j], i, j)
         for di, dj in _NEIGHBOURS:

@@ -1,0 +1,23 @@
+# gymnasium-robotics' PointMaze_Medium-v3 with a fixed goal and start picked by ttr_tasks.maze_traps.trap_pairs
+# (pair 2 of medium: goal cell (1, 2), start cell (3, 4), 4 moves through the maze,
+# a distance barrier of 0.53 m). As point_maze_u_ttr.yaml: time in env steps, a point at up to
+# 0.05 m per step, the goal a 0.1 m disk round the goal cell's centre, the walls grown by 0.1 m.
+state: {source: obs, key: observation, indices: [0, 1]}
+goal_detection: {source: info, key: success}
+collision_detection: {source: none}
+model: {name: isotropic, params: {dim: 2, max_speed: 0.05}}
+grid: {lower: [-4.0, -4.0], upper: [4.0, 4.0], shape: [161, 161]}
+goal: {type: ball, center: [-1.5, 2.5], radius: 0.1}
+obstacles:
+  - type: occupancy
+    map: [[1, 1, 1, 1, 1, 1, 1, 1],
+          [1, 0, 0, 1, 1, 0, 0, 1],
+          [1, 0, 0, 1, 0, 0, 0, 1],
+          [1, 1, 0, 0, 0, 1, 1, 1],
+          [1, 0, 0, 1, 0, 0, 0, 1],
+          [1, 0, 1, 0, 0, 1, 0, 1],
+          [1, 0, 0, 0, 1, 0, 0, 1],
+          [1, 1, 1, 1, 1, 1, 1, 1]]
+    cell_size: 1.0
+    inflate: 0.1
+solver: {name: semi_lagrangian}
