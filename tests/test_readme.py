@@ -96,7 +96,8 @@ def test_readme_benchmark_sentence_is_what_the_stored_benchmark_gives():
 
 
 def test_readme_benchmark_sentence_names_the_outside_maze_runs(tmp_path):
-    """The sentence's U-maze clause counts the stored seeds of results/outside; with no stored runs it is left out."""
+    """The sentence's maze clauses count the stored seeds of results/outside (the U maze) and
+    results/outside_mazes (the four dead ends); with no stored runs they are left out."""
     from ttr_experiments.recommendation import _outside_clause
     from ttr_experiments.statistics import rectangle, run_scores
     from ttr_experiments.store import read_results
@@ -105,4 +106,8 @@ def test_readme_benchmark_sentence_names_the_outside_maze_runs(tmp_path):
     seeds = rectangle(run_scores(rows, "auc")[("PPO", "trap")]["recipe"]).shape[0]
     assert f"in PointMaze's U maze, an env the project did not write, with the wall between start and goal ({seeds} " \
            "seeds)" in _claim((ROOT / "README.md").read_text(), "benchmark")
+    rows = read_results(ROOT / "results" / "outside_mazes")
+    seeds = rectangle(run_scores(rows, "auc")[("PPO", "trap")]["recipe"]).shape[0]
+    assert f"on four dead ends picked by a rule in its medium and large mazes ({seeds} seeds)" \
+           in _claim((ROOT / "README.md").read_text(), "benchmark")
     assert _outside_clause(tmp_path, reps=50) == ""

@@ -65,6 +65,8 @@ SITUATIONS = (
               PAPER_REWARDS),
     Situation("outside env, a wall between start and goal (PointMaze U maze)", "results/outside", "PPO",
               {"task": "maze_u"}, OUTSIDE_REWARDS),
+    Situation("outside env, dead ends picked by a rule (4 PointMaze medium and large tasks)", "results/outside_mazes",
+              "PPO", {"stratum": "trap"}, OUTSIDE_REWARDS),
     Situation("outside env, nothing in the way (PointMaze open maze)", "results/outside", "PPO",
               {"task": "maze_open"}, OUTSIDE_REWARDS),
     Situation("outside env, back away to gain momentum (MountainCarContinuous)", "results/outside", "PPO",
@@ -183,22 +185,37 @@ def headline(root: Path, reps: int = 2000) -> str:
 
 
 def _outside_clause(root: Path, reps: int) -> str:
-    """The headline's clause on the U maze of the outside envs: the recipe against the distance and sparse."""
-    situation = Situation("", "results/outside", "PPO", {"task": "maze_u"}, OUTSIDE_REWARDS)
+    """The headline's clauses on the outside mazes: the U maze, then the four dead ends picked by a rule
+    (each left out until its runs are stored), the recipe against the distance and sparse."""
+    clauses = (("results/outside", {"task": "maze_u"}, "in PointMaze's U maze, an env the project did not write, "
+                "with the wall between start and goal"),
+               ("results/outside_mazes", {"stratum": "trap"}, "on four dead ends picked by a rule in its medium and "
+                "large mazes"))
+    text = ""
+    for results, where, label in clauses:
+        found = _recipe_against(Situation("", results, "PPO", where, OUTSIDE_REWARDS), root, reps)
+        if found is None:
+            continue
+        (mine, dist, p_dist, seeds), (_, sparse, p_sparse, _) = found["distance_progress"], found["sparse"]
+        text += (f"; {label} ({seeds} seeds), the recipe's IQM success AUC is {mine:.2f} against {dist:.2f} for "
+                 f"`distance_progress` (P = {p_dist:.2f}) and {sparse:.2f} for `sparse` (P = {p_sparse:.2f})")
+    return text
+
+
+def _recipe_against(situation: Situation, root: Path, reps: int) -> dict | None:
+    """``{reward: (recipe IQM, its IQM, P(recipe > it), seeds)}`` for ``distance_progress`` and ``sparse`` on the
+    runs both have, or None before both have runs in common with the recipe."""
     by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
     recipe, names = "progress (recipe)", ("distance_progress", "sparse")
     if recipe not in by_reward or any(name not in by_reward for name in names):
-        return ""
+        return None
     found = {}
     for name in names:
         pair = pair_matrices(by_reward, recipe, name)
         if pair is None:  # no runs in common yet
-            return ""
+            return None
         first, second = pair
         estimates = interval_estimates({recipe: first, name: second}, reps)
         p = probability_of_improvement({recipe: first, name: second}, recipe, reps)[name]
         found[name] = (estimates[recipe][0], estimates[name][0], p[0], first.shape[0])
-    (mine, dist, p_dist, seeds), (_, sparse, p_sparse, _) = found["distance_progress"], found["sparse"]
-    return (f"; in PointMaze's U maze, an env the project did not write, with the wall between start and goal "
-            f"({seeds} seeds), the recipe's IQM success AUC is {mine:.2f} against {dist:.2f} for `distance_progress` "
-            f"(P = {p_dist:.2f}) and {sparse:.2f} for `sparse` (P = {p_sparse:.2f})")
+    return found

@@ -163,7 +163,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside"):
+                 "sac_pilot", "outside", "outside_mazes"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -173,7 +173,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     stored |= _numbers((ROOT / "results" / "which_reward.md").read_text())
     for source in ("examples/experiments/paper.yaml", "examples/experiments/pilot.yaml", "examples/car_ttr.yaml",
                    "examples/experiments/benchmark.yaml", "examples/experiments/layouts_pilot.yaml",
-                   "examples/experiments/outside.yaml",
+                   "examples/experiments/outside.yaml", "examples/experiments/outside_mazes.yaml",
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
