@@ -3,7 +3,8 @@
 Registered on the ``ttr`` command line through the ``ttr_add_cli_commands`` hook; importing
 this module imports neither SB3 nor torch.
 
-    ttr experiment CONFIG [--workers N] [--ray ADDRESS] [--limit K] [--plot]   # train what is not done yet
+    ttr experiment CONFIG [--workers N] [--ray ADDRESS] [--limit K] [--plot] [--retrain-stale]
+                                                                     # train what is not done yet
     ttr experiment plot CONFIG                                       # figures and summary.md
 """
 
@@ -40,7 +41,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     from ttr_experiments.store import read_results
 
     config = load_experiment(args.target)
-    out = run_experiment(config, workers=args.workers, ray_address=args.ray, limit=args.limit)
+    out = run_experiment(config, workers=args.workers, ray_address=args.ray, limit=args.limit,
+                         retrain_stale=args.retrain_stale)
     if (out / "results.csv").exists() and (out / "results.csv").stat().st_size > 100:
         rows = read_results(out)
         print("success rate of the deterministic policy at each evaluation (mean over seeds):")
@@ -70,4 +72,7 @@ def ttr_add_cli_commands(subparsers: argparse._SubParsersAction) -> None:
                         help="run on Ray: 'auto', 'ray://host:10001', or 'local' for a local Ray instance")
     parser.add_argument("--limit", type=int, default=None, help="run at most this many pending runs")
     parser.add_argument("--plot", action="store_true", help="write the figures and summary.md when done")
+    parser.add_argument("--retrain-stale", action="store_true",
+                        help="move finished runs trained with other settings than the config's into "
+                             "<output>/superseded/ and train them again (without it they stop the experiment)")
     parser.set_defaults(func=_cmd_experiment)

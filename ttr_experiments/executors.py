@@ -18,6 +18,7 @@ import multiprocessing
 import os
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from ttr_experiments.config import ExperimentConfig, RunSpec, output_dir, run_specs
@@ -61,7 +62,7 @@ def _progress(total: int, initial: int):  # noqa: ANN202
 
 
 def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_address: str | None = None,
-                   limit: int | None = None) -> Path:
+                   limit: int | None = None, retrain_stale: bool = False) -> Path:
     """Train every run that is not done yet, then merge ``results.csv``.
 
     With a ``tuning`` section the tuning runs come first (in ``<output>/tuning/``); the
@@ -74,16 +75,24 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
         ray_address: run on a Ray cluster (``"auto"``, ``"ray://host:10001"``, or ``"local"``
             for a local Ray instance) instead of the local pool.
         limit: run at most this many of the pending runs (the rest stay pending).
+        retrain_stale: move finished runs whose recorded settings differ from the config's
+            into ``<output>/superseded/`` and train them again (:mod:`ttr_experiments.records`).
 
     Returns:
         The experiment's output folder.
+
+    Raises:
+        ConfigError: finished runs were trained with other settings (and not ``retrain_stale``).
     """
     from ttr_experiments import tuning
 
     out = output_dir(config)
     out.mkdir(parents=True, exist_ok=True)
     tuning_runs, tuning_out = tuning.tuning_specs(config), out / tuning.FOLDER
+    _check_stale(tuning_out, config, tuning_runs, retrain_stale)
     specs = run_specs(config)
+    if not tuning_runs:  # with a tuning, the evaluation runs are checked once their scale factors are known
+        _check_stale(out, config, specs, retrain_stale)
     total = len(tuning_runs) + len(specs)
     tuning_todo = pending_runs(tuning_out, tuning_runs)
     done = len(tuning_runs) - len(tuning_todo) + len(specs) - len(pending_runs(out, specs))
@@ -109,6 +118,7 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
                 rows = read_results(tuning_out)
                 bar.write(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
                 specs = tuning.with_factors(specs, tuning.choose_factors(rows))
+                _check_stale(out, config, specs, retrain_stale, bar.write)
         todo = pending_runs(out, specs)[: None if limit is None else max(limit - ran, 0)]
         failed += _execute(config, data, todo, out, workers, ray_address, bar)
         ran += len(todo)
@@ -124,6 +134,20 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
         raise TTRError(f"{len(failed)} of {ran} runs failed (they stay pending; fix and run again):\n  "
                        + "\n  ".join(failed))
     return out
+
+
+def _check_stale(out: Path, config: ExperimentConfig, specs: list[RunSpec], retrain: bool,
+                 say: Callable[..., None] = print) -> None:
+    """Refuse finished runs trained with other settings, or with ``retrain`` set them aside to train anew."""
+    from ttr_experiments import records
+
+    stale = records.stale_runs(out, config, specs)
+    if not stale:
+        return
+    if not retrain:
+        raise records.stale_error(out, stale)
+    folder = records.set_aside(out, list(stale))
+    say(f"{len(stale)} runs trained with other settings moved to {folder}; they train again", file=sys.stderr)
 
 
 def _restore(saved: dict[str, str | None]) -> None:

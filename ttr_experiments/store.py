@@ -3,7 +3,8 @@
 Layout of an experiment's output folder::
 
     runs/<run_id>.csv     one row per evaluation (appended as it happens)
-    runs/<run_id>.done    written last: the run is complete
+    runs/<run_id>.done    written last: the run is complete, with the settings it ran with
+                          (:mod:`ttr_experiments.records`)
     states/<run_id>.npz   visited low-dimensional states, rows (step, s~...)
     results.csv           every complete run's rows (task, reward, algorithm, seed, step, ..., scale, stratum)
 
@@ -21,6 +22,7 @@ import numpy as np
 
 from ttr_core.files import replacing
 from ttr_experiments.config import RunSpec
+from ttr_experiments.records import marker_text
 
 COLUMNS = ["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate", "mean_length",
            "mean_return", "wall_s", "scale", "stratum"]
@@ -29,8 +31,9 @@ COLUMNS = ["task", "reward", "algorithm", "seed", "step", "success_rate", "colli
 class RunWriter:
     """Appends one run's evaluation rows to ``runs/<run_id>.csv``, flushed at once."""
 
-    def __init__(self, out_dir: Path, spec: RunSpec, extra: dict[str, Any] | None = None) -> None:
-        self.out_dir, self.spec, self.extra = Path(out_dir), spec, extra or {}
+    def __init__(self, out_dir: Path, spec: RunSpec, extra: dict[str, Any] | None = None,
+                 settings: dict[str, Any] | None = None) -> None:
+        self.out_dir, self.spec, self.extra, self.settings = Path(out_dir), spec, extra or {}, settings
         (self.out_dir / "runs").mkdir(parents=True, exist_ok=True)
         self.path = self.out_dir / "runs" / f"{spec.run_id}.csv"
         self._file = open(self.path, "w", newline="")
@@ -51,12 +54,13 @@ class RunWriter:
         self.last_step = step
 
     def finish(self, states: np.ndarray) -> None:
-        """Save the visited states, close the CSV and mark the run done."""
+        """Save the visited states, close the CSV and mark the run done (with its settings, when given)."""
         (self.out_dir / "states").mkdir(exist_ok=True)
         with replacing(self.out_dir / "states" / f"{self.spec.run_id}.npz") as handle:
             np.savez_compressed(handle, states=states)
         self._file.close()
-        (self.out_dir / "runs" / f"{self.spec.run_id}.done").write_text("done\n")
+        with replacing(self.out_dir / "runs" / f"{self.spec.run_id}.done", "w") as handle:
+            handle.write(marker_text(self.settings) if self.settings is not None else "done\n")
 
 
 def is_done(out_dir: Path, spec: RunSpec) -> bool:

@@ -20,6 +20,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from ttr_experiments.config import ALGORITHMS, ExperimentConfig, RunSpec
+from ttr_experiments.records import run_settings
 from ttr_experiments.store import RunWriter
 
 OFF_POLICY = ("DDPG", "TD3", "SAC")
@@ -113,7 +114,7 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path, ttr: Any =
     from ttr_experiments.evaluation import evaluate
 
     writer = RunWriter(out_dir, spec, extra={"scale": scale if scale is not None else reward.params.get("scale", ""),
-                                             "stratum": task_stratum(task)})
+                                             "stratum": task_stratum(task)}, settings=run_settings(config, spec))
     started = time.perf_counter()
 
     def evaluate_at(step: int) -> None:
