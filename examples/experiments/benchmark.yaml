@@ -10,8 +10,8 @@
 # Rewards: the recipe (`recipe`: TTR progress of the differential-drive model, at most
 # dt (1 + margin) of TTR per step, the env's +1000 / -400), the best distance shaping of the
 # paper grid (`distance_progress`), the paper's `distance` and `ttr`, and `sparse`. Every
-# scaled reward gets the same tuning budget for its scale (tuning: 3 factors x 4 layouts x
-# 1 seed = 12 runs per reward and algorithm, at 100k steps) and trains at the factor with
+# scaled reward gets the same tuning budget for its scale (tuning: 4 factors x 4 layouts x
+# 1 seed = 16 runs per reward and algorithm, at 100k steps) and trains at the factor with
 # the best mean success AUC there (results/benchmark/tuning/choice.md).
 #
 # The distance barrier, a confirmation (added 2026-12-22, before any of its runs). On the 24
@@ -23,6 +23,13 @@
 # interval's lower bound above 0.5; on `blocked` layouts with a barrier below 0.25 m (stratum
 # `no_trap`), no such separation. Tasks: generator `mixed` from seed 3000 on, the first 6 of
 # each (ttr_tasks.layout_barrier.confirmation_layouts), the same tuned scale factors.
+#
+# The tuning's edge (added 2026-12-24, before any of its runs). Both progress forms chose the
+# largest of the three factors (x5), so their best scale may lie beyond the range tried. Every
+# scaled reward gets a fourth factor, x25 (4 more runs each: the budget stays equal). Rule,
+# fixed now: where a reward's choice moves, all of its PPO evaluation runs train again at the
+# new factor (`--retrain-stale`; the x5 runs are kept in results/benchmark/superseded/), and
+# the pages report the new choice; where it stays, x5 was the best of the four.
 #
 #   ttr experiment examples/experiments/benchmark.yaml --plot   (resumable; hours on 2 cores)
 name: benchmark
@@ -129,7 +136,7 @@ algorithms:
   # examples/experiments/sac_pilot.yaml)
   SAC: {n_envs: 8, kwargs: {learning_starts: 1000, gradient_steps: -1, policy_kwargs: {net_arch: [64, 64]}}}
 seeds: [0, 1, 2]
-tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0], algorithms: [PPO], seeds: [0], total_steps: 100000}
+tuning: {tasks: [tune502, tune504, tune500, tune501], factors: [0.2, 1.0, 5.0, 25.0], algorithms: [PPO], seeds: [0], total_steps: 100000}
 grid:
   # the recipe against the best distance shaping first, on every layout, one seed at a time,
   # to 3 seeds; then the paper's rewards and sparse
