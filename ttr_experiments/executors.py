@@ -118,7 +118,9 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
                 rows = read_results(tuning_out)
                 bar.write(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
                 specs = tuning.with_factors(specs, tuning.choose_factors(rows))
-                _check_stale(out, config, specs, retrain_stale, bar.write)
+                moved = _check_stale(out, config, specs, retrain_stale, bar.write)
+                bar.n -= moved  # counted as done above, they are pending again
+                bar.refresh()
         todo = pending_runs(out, specs)[: None if limit is None else max(limit - ran, 0)]
         failed += _execute(config, data, todo, out, workers, ray_address, bar)
         ran += len(todo)
@@ -137,17 +139,19 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
 
 
 def _check_stale(out: Path, config: ExperimentConfig, specs: list[RunSpec], retrain: bool,
-                 say: Callable[..., None] = print) -> None:
-    """Refuse finished runs trained with other settings, or with ``retrain`` set them aside to train anew."""
+                 say: Callable[..., None] = print) -> int:
+    """Refuse finished runs trained with other settings, or with ``retrain`` set them aside to train anew;
+    returns how many were set aside."""
     from ttr_experiments import records
 
     stale = records.stale_runs(out, config, specs)
     if not stale:
-        return
+        return 0
     if not retrain:
         raise records.stale_error(out, stale)
     folder = records.set_aside(out, list(stale))
     say(f"{len(stale)} runs trained with other settings moved to {folder}; they train again", file=sys.stderr)
+    return len(stale)
 
 
 def _restore(saved: dict[str, str | None]) -> None:
