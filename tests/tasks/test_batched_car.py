@@ -64,6 +64,22 @@ def test_same_step_autoreset_keeps_the_real_last_observation():
     np.testing.assert_allclose(info["terminal_state"][0], [4.0, 4.0, 0.75], atol=1e-6)
 
 
+@pytest.mark.parametrize("backend", ["numba", "torch"])
+def test_a_step_leaves_the_tensors_it_returned_before_untouched(backend):
+    """Each step writes new state and observation tensors: what a learner kept from the last
+    step (the state, the final observation of an env that reset) does not change under it."""
+    env = BatchedCarEnv(num_envs=2, backend=backend)
+    env.reset(seed=0)
+    _place(env, [[4.0, 4.0, 0.75], [-3.0, -3.5, 0.0]])  # env 0 in the goal: it resets this step
+    state = env.state
+    kept = state.clone()
+    obs, _, _, _, info = env.step_tensors(np.array([[1.0, 0.5], [1.0, 0.5]]))
+    assert env.state is not state and bool((state == kept).all())
+    final = info["final_obs"].clone()
+    env.step_tensors(np.array([[1.0, 0.5], [1.0, 0.5]]))
+    assert bool((info["final_obs"] == final).all()) and obs.data_ptr() != info["final_obs"].data_ptr()
+
+
 def test_time_limit_truncates():
     """An episode that neither collides nor succeeds is truncated after max_episode_steps."""
     env = BatchedCarEnv(num_envs=1, max_episode_steps=5)

@@ -13,7 +13,14 @@ with warnings.catch_warnings():
     from gymnasium_robotics.envs.maze.maps import LARGE_MAZE, MEDIUM_MAZE, U_MAZE
 
 from ttr_tasks.layout_barrier import TRAP_THRESHOLD
-from ttr_tasks.maze_traps import cell_centre, free_raster, maze_barrier, path_lengths, trap_pairs, with_pair
+from ttr_tasks.maze_traps import (
+    cell_centre,
+    free_raster,
+    maze_barrier,
+    path_lengths,
+    trap_pairs,
+    with_pair,
+)
 
 OPEN = [[1, 1, 1, 1, 1, 1, 1], [1, 0, 0, 0, 0, 0, 1], [1, 0, 0, 0, 0, 0, 1], [1, 0, 0, 0, 0, 0, 1],
         [1, 1, 1, 1, 1, 1, 1]]
