@@ -13,6 +13,8 @@ from ttr_experiments.store import read_results
 
 ROOT = Path(__file__).resolve().parents[2]
 RESULT_DIRS = sorted(p.parent for p in (ROOT / "results").glob("*/results.csv"))
+SUPERSEDED_DIRS = sorted(p.parent for p in (ROOT / "results").glob("*/superseded/*/results.csv"))
+"""Runs set aside by ``--retrain-stale`` that the pages still quote (with their statistics and barriers)."""
 
 
 @pytest.mark.parametrize("out_dir", RESULT_DIRS, ids=lambda p: p.name)
@@ -153,6 +155,18 @@ def _numbers(text: str) -> set[float]:
     return found
 
 
+@pytest.mark.parametrize("out_dir", [d for d in SUPERSEDED_DIRS if (d / "barriers.md").exists()], ids=lambda p: p.name)
+def test_superseded_barriers_equal_what_their_csv_gives(out_dir):
+    """A superseded folder's barriers.md is barriers_markdown() of its own results.csv, with the barriers of the
+    benchmark's current barriers.md (a layout's barrier is geometry: it does not change with a reward's scale)."""
+    from ttr_experiments.barriers import barriers_markdown
+
+    current = (out_dir.parent.parent / "barriers.md").read_text()
+    barriers = {m.group(1): float(m.group(2)) for m in re.finditer(r"^\| (\w+) \| \w+ \| ([\d.]+) \|", current, re.M)}
+    header, table = (out_dir / "barriers.md").read_text().split("\n", 1)
+    assert header.startswith("<!--") and table == barriers_markdown(read_results(out_dir), "recipe", barriers)
+
+
 def test_every_number_on_the_results_page_comes_from_a_stored_file():
     """Outside its generated tables, each number of docs/results.md is in the stored results (tables, CSVs,
     per-run values), in the configs and task definitions the experiments ran, in a figure another test ties
@@ -163,7 +177,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -188,7 +202,8 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     assert sorted(_numbers(text) - stored - set(DERIVED)) == []
 
 
-@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "statistics.md").exists()], ids=lambda p: p.name)
+@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS + SUPERSEDED_DIRS if (d / "statistics.md").exists()],
+                         ids=lambda p: p.name)
 def test_stored_statistics_list_the_csvs_rewards_and_runs(out_dir):
     """The fast check (the bootstrap itself is in make test-all): every group of results.csv is a section of
     statistics.md, with each reward's complete runs (tasks x seeds) as the CSV gives them."""
@@ -203,7 +218,8 @@ def test_stored_statistics_list_the_csvs_rewards_and_runs(out_dir):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "statistics.md").exists()], ids=lambda p: p.name)
+@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS + SUPERSEDED_DIRS if (d / "statistics.md").exists()],
+                         ids=lambda p: p.name)
 def test_stored_statistics_equal_what_the_csv_gives(out_dir):
     """results/<name>/statistics.md is statistics_markdown() of results.csv (same bootstrap seed), to the character."""
     from ttr_experiments.statistics import statistics_markdown
