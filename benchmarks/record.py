@@ -67,11 +67,24 @@ def table(columns: list[str], rows: list[list[Any]]) -> dict[str, list]:
     return {"columns": list(columns), "rows": [list(row) for row in rows]}
 
 
+def _without_output(argv: list[str]) -> list[str]:
+    """The command line less ``--output PATH`` or ``--output=PATH`` (where a run stores its figures is not part of it)."""
+    kept, skip = [], False
+    for arg in argv:
+        if skip:
+            skip = False
+        elif arg == "--output":
+            skip = True
+        elif not arg.startswith("--output="):
+            kept.append(arg)
+    return kept
+
+
 def save(args: argparse.Namespace, name: str, figures: dict[str, Any], tables: dict[str, dict]) -> Path | None:
     """Write the benchmark's figures and tables to ``args.output`` (atomically) unless ``--no-save``."""
     if args.no_save:
         return None
-    argv = " ".join(a for a in sys.argv[1:] if not a.startswith("--output"))
+    argv = " ".join(_without_output(sys.argv[1:]))
     data = {
         "benchmark": name,
         "command": f"python benchmarks/{name}.py {argv}".strip(),

@@ -1,0 +1,41 @@
+"""The benchmarks' stored JSON (benchmarks/record.py) and the prose figures quoted from it."""
+
+import importlib.util
+import json
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _record_module():
+    spec = importlib.util.spec_from_file_location("bench_record", ROOT / "benchmarks" / "record.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_stored_command_leaves_out_the_output_path_in_both_spellings():
+    without = _record_module()._without_output
+    assert without(["--load", "2", "--output", "/tmp/x.json", "--torch"]) == ["--load", "2", "--torch"]
+    assert without(["--output=/tmp/x.json", "--steps", "5"]) == ["--steps", "5"]
+    assert without(["--load", "2"]) == ["--load", "2"]
+
+
+def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
+    """The figures docs/rsl-rl.md gives for the batched car's clone fix are the stored runs' rates at 4,096 envs."""
+    text = (ROOT / "docs" / "rsl-rl.md").read_text()
+    paragraph = text.split("Under load the overhead now reads", 1)[1].split("\n\n", 1)[0]
+    quoted = {int(n.replace(",", "")) for n in re.findall(r"\d{1,3}(?:,\d{3})+", paragraph)}
+
+    def rates(name, table):
+        data = json.loads((ROOT / "results" / "bench" / name).read_text())
+        row = next(r for r in data["figures"][table] if r["envs"] == 4096)
+        return {round(row["rates"]["bare (numba)"]), round(row["rates"]["rsl-rl VecEnv"])}
+
+    before = rates("batched_env_7ec77a5.json", "busy")
+    after = rates("batched_env.json", "busy")
+    quiet = {round(json.loads((ROOT / "results" / "bench" / name).read_text())["figures"]["quiet"][2]["rates"]
+                   ["bare (numba)"]) for name in ("batched_env_7ec77a5.json", "batched_env.json")}
+    assert {4096} | before | after | quiet == quoted
+    assert min(after) > max(before)  # the fix's claim: faster under load
