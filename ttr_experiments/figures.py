@@ -8,6 +8,8 @@
 * ``summary.md``: steps to 90 % success and final success per (task, algorithm, reward).
 * ``barriers.md``: each reward's success by the layout's distance barrier, where the tasks'
   envs report one (:mod:`ttr_experiments.barriers`).
+* ``outcomes.md``: how each reward's runs end, goal, collision or time limit
+  (:mod:`ttr_experiments.outcomes`).
 * ``curves.md`` and ``lengths.md``: the success rate and the mean episode length at every
   evaluation, one column per (task, algorithm, reward).
 """
@@ -279,6 +281,11 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
     barriers = write_barriers(config, rows, out_dir)
     if barriers is not None:
         written.append(barriers)
+    from ttr_experiments.outcomes import write_outcomes
+
+    outcomes = write_outcomes(rows, config.recipe, out_dir)
+    if outcomes is not None:
+        written.append(outcomes)
     if config.recipe is not None:
         try:
             from ttr_experiments.statistics import write_statistics
