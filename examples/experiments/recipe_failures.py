@@ -1,0 +1,152 @@
+"""Why the recipe's failed benchmark runs fail, and a pilot of the TTR model that might fix it.
+
+Two steps, each storing what docs/results.md quotes ("Why the recipe's learners time out"):
+
+``diagnose`` trains again, from the same specs and seeds, every PPO run of the recipe in
+``results/benchmark`` that ended timing out (final success below one half and collisions at
+most 0.05), keeping the states visited in training. It checks that each rerun's evaluations
+equal the stored run's (training is deterministic on the CPU), then writes
+``results/recipe_failures/diagnosis.md`` (and the states it reads, ``near_goal.npz``): where each learner spent the last third of its
+training, how much of it within 1 m of the goal and inside the goal's position box, and which
+headings it had there (the goal region ``S_g`` is a box in ``(x, y, theta)``: the position
+box [3.7, 4.3]^2 and headings in [0.45, 1.05] rad). A state in the box with its heading in
+the window ends the episode in success, and the step that ends an episode records the reset
+state, so every recorded state in the box has a heading outside the window: the table says
+on which side.
+
+``pilot``, exploratory, on the benchmark's four tuning layouts only (never on an evaluated
+one): the recipe against the same reward with a TTR model that cannot turn in place,
+``min_speed`` 0.5 and the Dubins car (``min_speed = max_speed``), which would steer the
+learner into the goal with its heading; 3 seeds, 150k steps, the recipe's tuned x25 for all.
+Results: ``results/recipe_failures/results.csv`` and ``summary.md``.
+
+    python examples/experiments/recipe_failures.py diagnose   # ~10 runs, minutes on 2 cores
+    python examples/experiments/recipe_failures.py pilot      # 36 runs, about 10 minutes
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import csv
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+BENCHMARK = Path("examples/experiments/benchmark.yaml")
+OUT = Path("results/recipe_failures")
+GOAL_LOWER, GOAL_UPPER = np.array([3.7, 3.7, 0.45]), np.array([4.3, 4.3, 1.05])
+TUNED_FACTOR = 25.0  # results/benchmark/tuning/choice.md: the recipe's factor
+VARIANTS = {"recipe_min_speed_0.5": 0.5, "recipe_dubins": 1.0}
+PILOT_TASKS = ("tune501", "tune500", "tune502", "tune504")
+
+
+def experiment() -> object:
+    """The benchmark's config, plus the pilot's two variants of the recipe (only the TTR model's ``min_speed``)."""
+    from ttr_experiments.config import load_experiment
+
+    raw = yaml.safe_load(BENCHMARK.read_text())
+    for name, min_speed in VARIANTS.items():
+        reward = copy.deepcopy(raw["rewards"]["recipe"])
+        reward["model"]["params"]["min_speed"] = min_speed
+        raw["rewards"][name] = reward
+    raw["name"] = OUT.name
+    return load_experiment(raw)
+
+
+def timed_out_runs() -> list[tuple[str, int, str]]:
+    """``(task, seed, stratum)`` of the recipe's PPO benchmark runs that ended timing out."""
+    from ttr_experiments.outcomes import FAILED_BELOW, final_evaluations
+    from ttr_experiments.store import read_results
+
+    found = []
+    for (algorithm, stratum), by_reward in final_evaluations(read_results(Path("results/benchmark"))).items():
+        for row in by_reward.get("recipe", []) if algorithm == "PPO" else []:
+            if float(row["success_rate"]) < FAILED_BELOW and float(row["collision_rate"]) <= 0.05:
+                found.append((row["task"], int(row["seed"]), stratum))
+    return sorted(found)
+
+
+def _train(job: tuple[str, str, int, str]) -> str:
+    from ttr_experiments.config import RunSpec
+    from ttr_experiments.training import train_run
+
+    task, reward, seed, out = job
+    spec = RunSpec(task=task, reward=reward, algorithm="PPO", seed=seed, total_steps=150_000,
+                   scale_factor=TUNED_FACTOR)
+    if not (Path(out) / "runs" / f"{spec.run_id}.done").exists():
+        train_run(experiment(), spec, Path(out))
+    return spec.run_id
+
+
+def _train_all(jobs: list[tuple[str, str, int, str]]) -> None:
+    with ProcessPoolExecutor(2) as pool:
+        for run_id in pool.map(_train, jobs):
+            print("done", run_id, flush=True)
+
+
+def _evaluations(path: Path) -> list[tuple[str, ...]]:
+    return [(r["step"], r["success_rate"], r["collision_rate"], r["mean_length"]) for r in csv.DictReader(open(path))]
+
+
+def near_goal_states(runs: list[tuple[str, int, str]], reruns: Path) -> dict[str, np.ndarray]:
+    """Per rerun, the number of states of the last third of its training (``<run_id>__late``) and those of
+    them within 1 m of the goal's centre, ``(M, 3)`` ``(x, y, theta)`` (``<run_id>__near``): what the
+    diagnosis reads, small enough to store (``near_goal.npz``) where the full states are not."""
+    found = {}
+    for task, seed, _ in runs:
+        run_id = f"{task}__recipe__PPO__s{seed}"
+        states = np.load(reruns / "states" / f"{run_id}.npz")["states"]
+        late = states[states[:, 0] >= states[:, 0].max() * 2 / 3, 1:4]
+        found[f"{run_id}__late"] = np.array(len(late))
+        found[f"{run_id}__near"] = late[np.hypot(late[:, 0] - 4.0, late[:, 1] - 4.0) < 1.0]
+    return found
+
+
+def diagnosis_markdown(runs: list[tuple[str, int, str]], reruns: Path, near_goal: dict[str, np.ndarray]) -> str:
+    """The table of the module docstring, from the reruns' near-goal states and the stored benchmark runs."""
+    lines = ["| task | stratum | seed | final success | reproduces the stored run | last third: within 1 m of the goal "
+             "| in the goal's position box | of those, heading above the window | their median heading (rad) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for task, seed, stratum in runs:
+        run_id = f"{task}__recipe__PPO__s{seed}"
+        stored = _evaluations(Path("results/benchmark/runs") / f"{run_id}.csv")
+        same = stored == _evaluations(reruns / "runs" / f"{run_id}.csv")
+        late, near = int(near_goal[f"{run_id}__late"]), near_goal[f"{run_id}__near"]
+        in_box = ((near[:, :2] >= GOAL_LOWER[:2]) & (near[:, :2] <= GOAL_UPPER[:2])).all(1)
+        headings = near[in_box, 2]
+        above = f"{(headings > GOAL_UPPER[2]).mean():.2f}" if len(headings) else "-"
+        median = f"{np.median(headings):.2f}" if len(headings) else "-"
+        lines.append(f"| {task} | {stratum} | {seed} | {float(stored[-1][1]):.2f} | {'yes' if same else 'NO'} "
+                     f"| {len(near) / late:.2f} | {in_box.sum() / late:.3f} | {above} | {median} |")
+    return "\n".join(lines) + "\n"
+
+
+def diagnose() -> None:
+    runs = timed_out_runs()
+    reruns = OUT / "reruns"
+    _train_all([(task, "recipe", seed, str(reruns)) for task, seed, _ in runs])
+    near_goal = near_goal_states(runs, reruns)
+    OUT.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(OUT / "near_goal.npz", **near_goal)
+    (OUT / "diagnosis.md").write_text(diagnosis_markdown(runs, reruns, near_goal))
+    print(f"wrote {OUT / 'diagnosis.md'} and {OUT / 'near_goal.npz'}")
+
+
+def pilot() -> None:
+    from ttr_experiments.figures import summarize, summary_markdown
+    from ttr_experiments.store import merge, read_results
+
+    rewards = ("recipe", *VARIANTS)
+    _train_all([(task, reward, seed, str(OUT)) for seed in (0, 1, 2) for task in PILOT_TASKS for reward in rewards])
+    merge(OUT)
+    (OUT / "summary.md").write_text(summary_markdown(summarize(read_results(OUT))))
+    print(f"wrote {OUT / 'results.csv'} and {OUT / 'summary.md'}")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    parser.add_argument("step", choices=["diagnose", "pilot"])
+    {"diagnose": diagnose, "pilot": pilot}[parser.parse_args().step]()

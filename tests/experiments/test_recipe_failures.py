@@ -1,0 +1,65 @@
+"""examples/experiments/recipe_failures.py: the diagnosis of the recipe's timed-out runs, and its pilot."""
+
+import csv
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+OUT = ROOT / "results" / "recipe_failures"
+
+
+@pytest.fixture(scope="module")
+def study(monkeypatch_module):
+    spec = importlib.util.spec_from_file_location("recipe_failures", ROOT / "examples" / "experiments" / "recipe_failures.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def monkeypatch_module():
+    with pytest.MonkeyPatch.context() as patch:
+        patch.chdir(ROOT)  # the study reads and writes paths relative to the repository root
+        yield patch
+
+
+def _diagnosed():
+    rows = [line.strip("| \n").split(" | ") for line in (OUT / "diagnosis.md").read_text().splitlines()[2:]]
+    return [(row[0], int(row[2]), row[1]) for row in rows]
+
+
+def test_the_diagnosed_runs_are_every_timed_out_recipe_run_of_the_benchmark(study):
+    """The rule (final success < 0.5, collisions <= 0.05) applied to the stored benchmark gives the table's runs."""
+    assert _diagnosed() == study.timed_out_runs() and len(_diagnosed()) >= 5
+
+
+def test_each_rerun_reproduces_its_stored_benchmark_run():
+    """Training is deterministic on the CPU: every evaluation of a rerun equals the stored run's, so the
+    diagnosis's states are those of the runs the benchmark counted."""
+    for task, seed, _ in _diagnosed():
+        name = f"{task}__recipe__PPO__s{seed}.csv"
+        rerun = list(csv.DictReader(open(OUT / "reruns" / "runs" / name)))
+        stored = list(csv.DictReader(open(ROOT / "results" / "benchmark" / "runs" / name)))
+        columns = ("step", "success_rate", "collision_rate", "mean_length")
+        assert [[r[c] for c in columns] for r in rerun] == [[r[c] for c in columns] for r in stored], name
+
+
+def test_the_diagnosis_table_is_what_its_stored_states_give(study):
+    near_goal = dict(np.load(OUT / "near_goal.npz"))
+    text = study.diagnosis_markdown(_diagnosed(), OUT / "reruns", near_goal)
+    assert (OUT / "diagnosis.md").read_text() == text
+    for task, seed, _ in _diagnosed():  # the stored states are what the table says: all within 1 m of the goal
+        near = near_goal[f"{task}__recipe__PPO__s{seed}__near"]
+        assert near.shape[1] == 3 and (np.hypot(near[:, 0] - 4, near[:, 1] - 4) < 1.0).all()
+
+
+def test_the_pilot_trained_on_tuning_layouts_only(study):
+    """Exploratory runs must not touch an evaluated layout: every task of the pilot is a tuning task."""
+    config = study.experiment()
+    tasks = {row["task"] for row in csv.DictReader(open(OUT / "results.csv"))}
+    assert tasks == set(study.PILOT_TASKS) and tasks <= set(config.tuning.tasks)
+    rewards = {row["reward"] for row in csv.DictReader(open(OUT / "results.csv"))}
+    assert rewards == {"recipe", *study.VARIANTS}
