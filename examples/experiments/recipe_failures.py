@@ -17,11 +17,13 @@ on which side.
 ``pilot``, exploratory, on the benchmark's four tuning layouts only (never on an evaluated
 one): the recipe against the same reward with a TTR model that cannot turn in place,
 ``min_speed`` 0.5 and the Dubins car (``min_speed = max_speed``), which would steer the
-learner into the goal with its heading; 3 seeds, 150k steps, the recipe's tuned x25 for all.
+learner into the goal with its heading, each at the recipe's tuned x25; and the recipe's own
+scale with a goal reward that grows with it (25,000 instead of 1,000, at x1: the same
+progress per step), which pays the last turn into the goal 25 times more. 3 seeds, 150k steps.
 Results: ``results/recipe_failures/results.csv`` and ``summary.md``.
 
     python examples/experiments/recipe_failures.py diagnose   # ~10 runs, minutes on 2 cores
-    python examples/experiments/recipe_failures.py pilot      # 36 runs, about 10 minutes
+    python examples/experiments/recipe_failures.py pilot      # 48 runs, about 15 minutes
 """
 
 from __future__ import annotations
@@ -39,7 +41,13 @@ BENCHMARK = Path("examples/experiments/benchmark.yaml")
 OUT = Path("results/recipe_failures")
 GOAL_LOWER, GOAL_UPPER = np.array([3.7, 3.7, 0.45]), np.array([4.3, 4.3, 1.05])
 TUNED_FACTOR = 25.0  # results/benchmark/tuning/choice.md: the recipe's factor
-VARIANTS = {"recipe_min_speed_0.5": 0.5, "recipe_dubins": 1.0}
+VARIANTS = {  # name: (the TTR model's min_speed, the transform's goal_reward, the scale factor)
+    "recipe_min_speed_0.5": (0.5, 1000.0, TUNED_FACTOR),
+    "recipe_dubins": (1.0, 1000.0, TUNED_FACTOR),
+    # the recipe's scale (scale_to_goal makes it goal_reward / phi(start): 25,000 here at x1 is the recipe's
+    # 1,000 at x25) with a goal reward that grows with it: 25,000 instead of 1,000
+    "recipe_goal_25000": (0.0, 25 * 1000.0, 1.0),
+}
 PILOT_TASKS = ("tune501", "tune500", "tune502", "tune504")
 
 
@@ -48,9 +56,11 @@ def experiment() -> object:
     from ttr_experiments.config import load_experiment
 
     raw = yaml.safe_load(BENCHMARK.read_text())
-    for name, min_speed in VARIANTS.items():
+    for name, (min_speed, goal_reward, _factor) in VARIANTS.items():
         reward = copy.deepcopy(raw["rewards"]["recipe"])
         reward["model"]["params"]["min_speed"] = min_speed
+        if goal_reward != 1000.0:
+            reward["params"]["goal_reward"] = goal_reward
         raw["rewards"][name] = reward
     raw["name"] = OUT.name
     return load_experiment(raw)
@@ -74,8 +84,8 @@ def _train(job: tuple[str, str, int, str]) -> str:
     from ttr_experiments.training import train_run
 
     task, reward, seed, out = job
-    spec = RunSpec(task=task, reward=reward, algorithm="PPO", seed=seed, total_steps=150_000,
-                   scale_factor=TUNED_FACTOR)
+    factor = VARIANTS[reward][2] if reward in VARIANTS else TUNED_FACTOR
+    spec = RunSpec(task=task, reward=reward, algorithm="PPO", seed=seed, total_steps=150_000, scale_factor=factor)
     if not (Path(out) / "runs" / f"{spec.run_id}.done").exists():
         train_run(experiment(), spec, Path(out))
     return spec.run_id

@@ -177,7 +177,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -191,7 +191,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
-                   "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/quad_slab_pointmass_ttr.yaml",
+                   "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
                    "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):
         stored |= _numbers((ROOT / source).read_text())
@@ -215,6 +215,18 @@ def test_stored_statistics_list_the_csvs_rewards_and_runs(out_dir):
         for reward, scores in by_reward.items():
             seeds, tasks = rectangle(scores).shape
             assert f"| {reward} | {tasks} x {seeds} |" in section, (stratum, reward)
+
+
+@pytest.mark.slow
+def test_the_goal_reward_pooled_statistics_equal_what_the_csv_gives():
+    """results/goal_reward/statistics_pooled.md (the confirmation's measure) is statistics_markdown() of the
+    evaluation rows with both strata as one."""
+    from ttr_experiments.statistics import statistics_markdown
+
+    out_dir = ROOT / "results" / "goal_reward"
+    rows = [dict(r, stratum="all 12 layouts") for r in read_results(out_dir) if r["task"].startswith(("trap", "notrap"))]
+    header, table = (out_dir / "statistics_pooled.md").read_text().split("\n", 1)
+    assert header.startswith("<!--") and table == statistics_markdown(rows, "recipe_goal")
 
 
 @pytest.mark.slow
@@ -267,10 +279,12 @@ def test_stored_tuning_choice_is_what_the_tuning_csv_gives(out_dir):
     rows = read_results(out_dir / "tuning")
     assert (out_dir / "tuning" / "choice.md").read_text().endswith(choice_markdown(config, rows))
     choice = choose_factors(rows)
-    checked = 0
+    checked, scales = 0, {}
     for row in read_results(out_dir):
         reward = config.rewards[row["reward"]]
         if (row["reward"], row["algorithm"]) in choice and not reward.scale_to_goal:
             assert float(row["scale"]) == pytest.approx(choice[(row["reward"], row["algorithm"])] * reward.params["scale"])
             checked += 1
-    assert checked > 0
+        elif reward.scale_to_goal:  # goal_reward / phi(start) times the factor: one scale per task, every seed
+            assert scales.setdefault((row["task"], row["reward"], row["algorithm"]), row["scale"]) == row["scale"]
+    assert checked > 0 or all(config.rewards[name].scale_to_goal for name, _ in choice)
