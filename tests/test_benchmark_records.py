@@ -39,3 +39,8 @@ def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
                    ["bare (numba)"]) for name in ("batched_env_7ec77a5.json", "batched_env.json")}
     assert {4096} | before | after | quiet == quoted
     assert min(after) > max(before)  # the fix's claim: faster under load
+    busy = json.loads((ROOT / "results" / "bench" / "batched_env.json").read_text())["figures"]["busy"]
+    overhead = next(r["overhead_percent"] for r in busy if r["envs"] == 4096)
+    assert f"({overhead:.1f} % at 4,096 envs, busy)" in paragraph
+    speedups = [a / b for a, b in zip(sorted(after, reverse=True), sorted(before, reverse=True), strict=True)]
+    assert f"about {speedups[0]:.1f}x and {speedups[1]:.1f}x" in paragraph  # bare, then the rsl-rl VecEnv

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ttr_experiments.config import ExperimentConfig
-from ttr_experiments.store import read_results
+from ttr_experiments.store import last_evaluations, read_results
 
 SUCCESS_TARGET = 0.9
 
@@ -51,11 +51,7 @@ def summarize(rows: list[dict]) -> list[dict[str, Any]]:
     (and for each seed, None where it never did), final mean success and final collision
     rate (at each run's last evaluation)."""
     table = curves(rows)
-    last: dict[tuple[str, str, str, int], dict] = {}
-    for row in rows:
-        key = (row["task"], row["algorithm"], row["reward"], row["seed"])
-        if key not in last or row["step"] > last[key]["step"]:
-            last[key] = row
+    last = last_evaluations(rows)
     summary = []
     for (task, algorithm, reward), by_step in sorted(table.items()):
         finals = [r for k, r in last.items() if k[:3] == (task, algorithm, reward)]
@@ -66,7 +62,7 @@ def summarize(rows: list[dict]) -> list[dict[str, Any]]:
             if key[:3] != (task, algorithm, reward):
                 continue
             steps = sorted((r["step"], r["success_rate"]) for r in rows
-                           if (r["task"], r["algorithm"], r["reward"], r["seed"]) == key)
+                           if (r["task"], r["algorithm"], r["reward"], int(r["seed"])) == key)
             per_seed.append(next((step for step, rate in steps if rate >= SUCCESS_TARGET), None))
         summary.append({
             "task": task, "algorithm": algorithm, "reward": reward, "seeds": len(finals),

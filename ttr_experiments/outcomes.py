@@ -19,20 +19,22 @@ from pathlib import Path
 
 import numpy as np
 
+from ttr_experiments.store import last_evaluations
+
 FAILED_BELOW = 0.5
 """A run whose final success rate is below this counts as failed."""
 
 
 def final_evaluations(rows: list[dict]) -> dict[tuple[str, str], dict[str, list[dict]]]:
     """``(algorithm, stratum) -> reward -> [last row of each run]``, runs ordered by task and seed."""
-    last: dict[tuple, dict] = {}
+    by_stratum: dict[str, list[dict]] = defaultdict(list)
     for row in rows:
-        key = (row["algorithm"], row.get("stratum") or "all", row["reward"], row["task"], int(row["seed"]))
-        if key not in last or int(row["step"]) > int(last[key]["step"]):
-            last[key] = row
+        by_stratum[row.get("stratum") or "all"].append(row)
     groups: dict[tuple[str, str], dict[str, list[dict]]] = defaultdict(lambda: defaultdict(list))
-    for (algorithm, stratum, reward, _task, _seed), row in sorted(last.items()):
-        groups[(algorithm, stratum)][reward].append(row)
+    for stratum, stratum_rows in sorted(by_stratum.items()):
+        last = last_evaluations(stratum_rows)
+        for task, algorithm, reward, seed in sorted(last, key=lambda k: (k[1], k[2], k[0], k[3])):
+            groups[(algorithm, stratum)][reward].append(last[(task, algorithm, reward, seed)])
     return groups
 
 

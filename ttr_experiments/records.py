@@ -20,6 +20,7 @@ Example:
 
 from __future__ import annotations
 
+import functools
 import json
 import shutil
 import time
@@ -39,11 +40,10 @@ EVALUATION = ("eval_every", "eval_episodes", "eval_seed", "normalize", "gamma")
 def run_settings(config: ExperimentConfig, spec: RunSpec) -> dict[str, Any]:
     """The settings one run's results depend on, as JSON data (defaults left out, so a field
     added to the config schema later does not make old runs stale)."""
-    from ttr_core.config.yaml_reader import read_yaml
-
     task = config.tasks[spec.task].model_dump(mode="json", exclude_defaults=True, exclude=set(TASK_LABELS))
     if isinstance(task.get("ttr_config"), str):  # by content: a driver's path and a worker's inlined copy agree
-        task["ttr_config"] = read_yaml(Path(task["ttr_config"]))
+        path = Path(task["ttr_config"])
+        task["ttr_config"] = json.loads(_file_contents(str(path.resolve()), path.stat().st_mtime_ns))
     return {
         "task": task,
         "reward": config.rewards[spec.reward].model_dump(mode="json", exclude_defaults=True),
@@ -51,6 +51,15 @@ def run_settings(config: ExperimentConfig, spec: RunSpec) -> dict[str, Any]:
         "seed": spec.seed, "total_steps": spec.total_steps, "scale_factor": spec.scale_factor,
         **{name: getattr(config, name) for name in EVALUATION},
     }  # fmt: skip
+
+
+@functools.lru_cache(maxsize=64)
+def _file_contents(path: str, mtime_ns: int) -> str:
+    """A YAML file's data as JSON text, read once per version of the file (a resume checks every run of a
+    grid against its task's ``ttr_config``; most share one file)."""
+    from ttr_core.config.yaml_reader import read_yaml
+
+    return json.dumps(read_yaml(Path(path)))
 
 
 def marker_text(settings: dict[str, Any]) -> str:

@@ -87,6 +87,16 @@ def merge(out_dir: Path) -> Path:
     return out_dir / "results.csv"
 
 
+def last_evaluations(rows: list[dict[str, Any]]) -> dict[tuple[str, str, str, int], dict[str, Any]]:
+    """``(task, algorithm, reward, seed) -> row`` of each run's last evaluation (its highest step)."""
+    last: dict[tuple[str, str, str, int], dict[str, Any]] = {}
+    for row in rows:
+        key = (row["task"], row["algorithm"], row["reward"], int(row["seed"]))
+        if key not in last or int(row["step"]) > int(last[key]["step"]):
+            last[key] = row
+    return last
+
+
 def read_results(out_dir: Path) -> list[dict[str, Any]]:
     """The rows of ``results.csv`` with numbers as numbers.
 

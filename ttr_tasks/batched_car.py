@@ -61,6 +61,15 @@ _WARM_DTYPES: set[str] = set()
 SPARSE_GOAL, SPARSE_COLLISION = 1000.0, -400.0
 
 
+def _numpy_copy(tensor: Any) -> Any:
+    """A CPU tensor's copy made by numpy on this thread. Not ``Tensor.clone``: torch splits a large copy over
+    its intra-op threads, which on cores busy with training wait for each other (3x slower steps at 4,096
+    envs under load, ``benchmarks/batched_env.py --load 2``)."""
+    import torch
+
+    return torch.from_numpy(tensor.numpy().copy())
+
+
 class BatchedCarEnv(VectorEnv):
     """``num_envs`` cars to the paper's goal region, sparse reward, 8-beam lidar, in torch.
 
@@ -233,7 +242,7 @@ class BatchedCarEnv(VectorEnv):
         if len(reset):  # only the reset envs need a new observation
             starts = self._sample_starts(len(reset))
             if self.backend == "numba":
-                obs = torch.from_numpy(final_obs.numpy().copy())  # numpy copies in this thread (see _step_numba)
+                obs = _numpy_copy(final_obs)
                 reset_kernel(s.numpy(), reset.numpy(), starts.numpy(), self.episode_length.numpy(), self._sensor(),
                              self.boxes.numpy(), self._arena, obs.numpy())
             else:
@@ -268,9 +277,7 @@ class BatchedCarEnv(VectorEnv):
     def _step_numba(self, command: Any) -> tuple[Any, tuple, Any, Any]:
         """The same step in one compiled loop (:func:`~ttr_tasks.batched_car_kernels.step_kernel`)."""
         torch, n = self.torch, self.num_envs
-        # numpy's copy, not Tensor.clone: torch splits a large copy over its intra-op threads, which on
-        # cores busy with training wait for each other (3x slower steps at 4,096 envs under load)
-        s = torch.from_numpy(self.state.numpy().copy())
+        s = _numpy_copy(self.state)
         outcome = (torch.empty(n, dtype=torch.float32), *(torch.empty(n, dtype=torch.bool) for _ in range(4)))
         final_obs = torch.empty((n, 5 + RAY_COUNT), dtype=torch.float32)
         pose = torch.empty((n, 3), dtype=self.dtype)
