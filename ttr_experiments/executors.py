@@ -91,10 +91,12 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
     tuning_runs, tuning_out = tuning.tuning_specs(config), out / tuning.FOLDER
     _check_stale(tuning_out, config, tuning_runs, retrain_stale)
     specs = run_specs(config)
-    if not tuning_runs:  # with a tuning, the evaluation runs are checked once their scale factors are known
-        _check_stale(out, config, specs, retrain_stale)
-    total = len(tuning_runs) + len(specs)
     tuning_todo = pending_runs(tuning_out, tuning_runs)
+    if not tuning_runs:
+        _check_stale(out, config, specs, retrain_stale)
+    elif not tuning_todo:  # the tuning is complete: the scale factors, and so the stale runs, are known now
+        specs, _ = _tuned(config, out, specs, retrain_stale, print)
+    total = len(tuning_runs) + len(specs)
     done = len(tuning_runs) - len(tuning_todo) + len(specs) - len(pending_runs(out, specs))
     now = total - done if limit is None else min(limit, total - done)
     print(f"experiment {config.name!r}: {total} runs ({len(tuning_runs)} of them tuning), {done} done, "
@@ -104,7 +106,7 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
     started, ran, failed = time.perf_counter(), 0, []
     saved = {name: os.environ.get(name) for name in SINGLE_THREAD}
     try:
-        if tuning_runs:
+        if tuning_todo:  # the evaluation runs are checked once the tuning has chosen their scale factors
             todo = tuning_todo[:limit]
             failed += _execute(config, data, todo, tuning_out, workers, ray_address, bar)
             ran += len(todo)
@@ -113,12 +115,7 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
                           "grid starts when they are done", file=sys.stderr)
                 specs = []
             else:
-                from ttr_experiments.store import read_results
-
-                rows = read_results(tuning_out)
-                bar.write(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
-                specs = tuning.with_factors(specs, tuning.choose_factors(rows))
-                moved = _check_stale(out, config, specs, retrain_stale, bar.write)
+                specs, moved = _tuned(config, out, specs, retrain_stale, bar.write)
                 bar.n -= moved  # counted as done above, they are pending again
                 bar.refresh()
         todo = pending_runs(out, specs)[: None if limit is None else max(limit - ran, 0)]
@@ -136,6 +133,19 @@ def run_experiment(config: ExperimentConfig, workers: int | None = None, ray_add
         raise TTRError(f"{len(failed)} of {ran} runs failed (they stay pending; fix and run again):\n  "
                        + "\n  ".join(failed))
     return out
+
+
+def _tuned(config: ExperimentConfig, out: Path, specs: list[RunSpec], retrain: bool,
+           say: Callable[..., None]) -> tuple[list[RunSpec], int]:
+    """The evaluation runs at the scale factors of the complete tuning (its choice written), after the
+    stale check at those factors; returns them and how many finished runs were set aside."""
+    from ttr_experiments import tuning
+    from ttr_experiments.store import read_results
+
+    rows = read_results(out / tuning.FOLDER)
+    say(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
+    specs = tuning.with_factors(specs, tuning.choose_factors(rows))
+    return specs, _check_stale(out, config, specs, retrain, say)
 
 
 def _check_stale(out: Path, config: ExperimentConfig, specs: list[RunSpec], retrain: bool,

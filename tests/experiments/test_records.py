@@ -98,3 +98,35 @@ def test_old_markers_are_taken_as_they_are_and_a_corrupted_one_is_named(tmp_path
     _mark(out, config, spec, '{"settings": [1, 2')
     with pytest.raises(ConfigError, match=r"car__ttr__PPO__s0\.done: not a run's done marker .*delete it"):
         stale_runs(out, config, [spec])
+
+
+def test_the_header_counts_the_runs_a_completed_tuning_makes_stale(tmp_path, capsys):
+    """With the tuning already complete, the stale check at its chosen factors runs before the header,
+    so ``N to run now`` counts the runs that ``retrain_stale`` sets aside (it read 0 before)."""
+    from ttr_experiments import tuning
+    from ttr_experiments.store import merge
+
+    data = yaml.safe_load(open(SMOKE))
+    data.update(output=str(tmp_path / "out"), total_steps=512, eval_every=512)
+    data["tasks"]["tune"] = dict(data["tasks"]["car"])
+    data["rewards"] = {"ttr": {"transform": "ttr", "params": {"scale": 0.5}}}
+    data["tuning"] = {"tasks": ["tune"], "factors": [0.5, 2.0]}
+    config = load_experiment(data)
+    out = tmp_path / "out"
+    for spec in tuning.tuning_specs(config):  # a finished tuning in which x2 wins
+        _mark(out / tuning.FOLDER, config, spec)
+        success = 1.0 if spec.scale_factor == 2.0 else 0.0
+        with open(out / tuning.FOLDER / "runs" / f"{spec.run_id}.csv", "w", newline="") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate",
+                             "mean_length", "mean_return", "wall_s", "scale", "stratum"])
+            writer.writerow([spec.task, spec.label, "PPO", 0, 512, success, 0.0, 10, 0.0, 1.0, 0.5, ""])
+    merge(out / tuning.FOLDER)
+    [spec] = run_specs(config)
+    _mark(out, config, dataclasses.replace(spec, scale_factor=0.5))  # trained at the old choice
+    (out / "runs" / f"{spec.run_id}.csv").write_text("task\n")
+    run_experiment(config, workers=1, retrain_stale=True)
+    header = next(line for line in capsys.readouterr().err.splitlines() if "to run now" in line)
+    assert "3 runs (2 of them tuning), 2 done, 1 to run now" in header
+    assert read_marker(out / "runs" / f"{spec.run_id}.done")["scale_factor"] == 2.0
+    assert list((out / "superseded").glob(f"*/runs/{spec.run_id}.done"))
