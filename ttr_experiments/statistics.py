@@ -111,10 +111,20 @@ def pair_matrices(by_reward: dict[str, dict[tuple[str, int], float]], a: str, b:
     return first, rectangle({key: by_reward[b][key] for key in common})
 
 
-def _iqm(scores: np.ndarray) -> np.ndarray:
-    from rliable import metrics
+def iqm(scores: np.ndarray) -> float:
+    """``rliable.metrics.aggregate_iqm`` (SciPy's 25 % ``trim_mean`` over all entries), to the bit: the same
+    partition and mean, without SciPy's per-call dispatch (the bootstrap calls it ``reps`` times per group)."""
+    flat = np.ravel(scores)
+    if flat.size == 0:
+        return np.nan
+    low = int(0.25 * flat.size)
+    high = flat.size - low
+    trimmed = np.partition(flat, (low, high - 1))[low:high]
+    return np.mean(trimmed if np.issubdtype(trimmed.dtype, np.floating) else trimmed.astype(np.float64))
 
-    return np.array([metrics.aggregate_iqm(scores)])
+
+def _iqm(scores: np.ndarray) -> np.ndarray:
+    return np.array([iqm(scores)])
 
 
 def interval_estimates(matrices: dict[str, np.ndarray], reps: int = 2000, seed: int = 0) -> dict[str, tuple]:
@@ -127,17 +137,30 @@ def interval_estimates(matrices: dict[str, np.ndarray], reps: int = 2000, seed: 
     return {r: (float(np.ravel(point[r])[0]), float(bounds[r][0]), float(bounds[r][1])) for r in matrices}
 
 
+def improvement_probability(scores_x: np.ndarray, scores_y: np.ndarray) -> float:
+    """``rliable.metrics.probability_of_improvement`` of ``(runs_x, tasks)`` over ``(runs_y, tasks)``, to the bit,
+    without a SciPy call per task: per task the Mann-Whitney U statistic (the pairs with ``x > y`` plus
+    half the ties, exact in floats) over ``runs_x runs_y``, averaged over tasks. The bootstrap calls it
+    ``reps`` times per pair; rliable's loop of ``mannwhitneyu`` calls took most of ``ttr experiment plot``."""
+    if np.isnan(scores_x).any() or np.isnan(scores_y).any():  # SciPy's NaN policy decides
+        from rliable import metrics
+
+        return metrics.probability_of_improvement(scores_x, scores_y)
+    x, y = scores_x[:, None, :], scores_y[None, :, :]
+    u = np.count_nonzero(x > y, axis=(0, 1)) + 0.5 * np.count_nonzero(x == y, axis=(0, 1))
+    return np.mean(u / (scores_x.shape[0] * scores_y.shape[0]))
+
+
 def probability_of_improvement(matrices: dict[str, np.ndarray], recipe: str, reps: int = 2000,
                                seed: int = 0) -> dict[str, tuple[float, float, float]]:
     """P(recipe > other) with its 95 % interval, per other reward (higher scores are better)."""
     from rliable import library as rly
-    from rliable import metrics
 
     pairs = {other: (matrices[recipe], matrices[other]) for other in matrices if other != recipe}
     if not pairs:
         return {}
     np.random.seed(seed)
-    point, interval = rly.get_interval_estimates(pairs, metrics.probability_of_improvement, reps=reps)
+    point, interval = rly.get_interval_estimates(pairs, improvement_probability, reps=reps)
     bounds = {o: np.ravel(interval[o]) for o in pairs}
     return {o: (float(np.ravel(point[o])[0]), float(bounds[o][0]), float(bounds[o][1])) for o in pairs}
 

@@ -6,6 +6,8 @@ import pytest
 pytest.importorskip("rliable")
 
 from ttr_experiments.statistics import (  # noqa: E402
+    improvement_probability,
+    iqm,
     score_matrices,
     statistics_markdown,
     steps_to_target,
@@ -101,3 +103,35 @@ def test_final_success_separates_what_the_auc_does_not_and_the_reverse():
     assert late[5].strip().startswith("1.00") and late[8].strip().startswith("0.50")
     assert late[7].strip().startswith("1.00") and never[7].strip().startswith("0.00")
     assert never[5].strip().startswith("1.00") and never[8].strip().startswith("1.00")
+
+
+def test_the_improvement_probability_is_rliables_to_the_bit():
+    """The vectorized Mann-Whitney form equals rliable's per-task SciPy loop exactly: with ties, equal
+    columns (0.5), unequal run counts, and NaN (left to rliable)."""
+    from rliable import metrics
+
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        runs_x, runs_y, tasks = rng.integers(1, 6), rng.integers(1, 6), rng.integers(1, 8)
+        x = rng.integers(0, 4, size=(runs_x, tasks)) / 3  # few values: many ties
+        y = rng.integers(0, 4, size=(runs_y, tasks)) / 3
+        if runs_x == runs_y and rng.random() < 0.3:
+            y[:, 0] = x[:, 0]  # rliable's array_equal shortcut
+        assert improvement_probability(x, y) == metrics.probability_of_improvement(x, y)
+    x = rng.random((3, 4))
+    assert improvement_probability(x, x) == 0.5
+    assert improvement_probability(np.ones((3, 2)), np.zeros((3, 2))) == 1.0
+    with_nan = x.copy()
+    with_nan[0, 0] = np.nan
+    assert np.isnan(improvement_probability(with_nan, x)) == np.isnan(metrics.probability_of_improvement(with_nan, x))
+
+
+def test_the_iqm_is_rliables_to_the_bit():
+    """The IQM without SciPy's dispatch equals rliable's aggregate_iqm exactly, for any shape and for ints."""
+    from rliable import metrics
+
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        scores = rng.random((rng.integers(1, 6), rng.integers(1, 9)))
+        assert iqm(scores) == metrics.aggregate_iqm(scores)
+    assert iqm(np.arange(8).reshape(2, 4)) == metrics.aggregate_iqm(np.arange(8).reshape(2, 4)) == 3.5
