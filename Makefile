@@ -52,6 +52,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/wrapper_overhead.py
 	$(PY) benchmarks/envs.py
 	$(PY) benchmarks/batched_env.py --load 2
+	$(PY) benchmarks/plot_statistics.py
 
 clean:
 	rm -rf $(VENV) out

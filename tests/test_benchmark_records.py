@@ -44,3 +44,17 @@ def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
     assert f"({overhead:.1f} % at 4,096 envs, busy)" in paragraph
     speedups = [a / b for a, b in zip(sorted(after, reverse=True), sorted(before, reverse=True), strict=True)]
     assert f"about {speedups[0]:.1f}x and {speedups[1]:.1f}x" in paragraph  # bare, then the rsl-rl VecEnv
+
+
+def test_the_experiments_page_quotes_the_statistics_benchmark_from_its_file():
+    """The run count, draws, times and speed-ups docs/experiments.md gives are results/bench/plot_statistics.json's."""
+    text = (ROOT / "docs" / "experiments.md").read_text()
+    paragraph = text.split("Each interval takes 2,000 bootstrap draws.", 1)[1].split("\n\n", 1)[0]
+    paragraph = " ".join(paragraph.split())
+    figures = json.loads((ROOT / "results" / "bench" / "plot_statistics.json").read_text())["figures"]
+    quiet, busy = figures["quiet"], figures["busy"]
+    assert quiet["tables_equal"] and busy["tables_equal"]
+    assert (f"On the benchmark's {figures['runs']} evaluation runs, at {figures['reps']} draws per interval, the "
+            f"tables take {quiet['ttr_experiments']['wall_s']:.1f} s against {quiet['rliable']['wall_s']:.1f} s with "
+            f"rliable's functions ({quiet['speedup_wall']:.1f}x; {busy['speedup_wall']:.1f}x on a busy machine)"
+            ) in paragraph
