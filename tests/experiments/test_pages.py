@@ -288,3 +288,14 @@ def test_stored_tuning_choice_is_what_the_tuning_csv_gives(out_dir):
         elif reward.scale_to_goal:  # goal_reward / phi(start) times the factor: one scale per task, every seed
             assert scales.setdefault((row["task"], row["reward"], row["algorithm"]), row["scale"]) == row["scale"]
     assert checked > 0 or all(config.rewards[name].scale_to_goal for name, _ in choice)
+
+
+def test_the_sac_runs_train_at_the_plain_scale_the_page_says():
+    """docs/results.md says both rewards train at x1 under SAC: every stored SAC run's marker records it, and
+    the tuning's choice names no SAC row."""
+
+    markers = sorted((ROOT / "results" / "benchmark" / "runs").glob("*__SAC__*.done"))
+    assert markers
+    assert {json.loads(m.read_text())["settings"]["scale_factor"] for m in markers} == {1.0}
+    assert "| SAC |" not in (ROOT / "results" / "benchmark" / "tuning" / "choice.md").read_text()
+    assert "under SAC both rewards train at x1" in " ".join((ROOT / "docs" / "results.md").read_text().split())
