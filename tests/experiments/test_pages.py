@@ -293,7 +293,6 @@ def test_stored_tuning_choice_is_what_the_tuning_csv_gives(out_dir):
 def test_the_sac_runs_train_at_the_plain_scale_the_page_says():
     """docs/results.md says both rewards train at x1 under SAC: every stored SAC run's marker records it, and
     the tuning's choice names no SAC row."""
-
     markers = sorted((ROOT / "results" / "benchmark" / "runs").glob("*__SAC__*.done"))
     assert markers
     assert {json.loads(m.read_text())["settings"]["scale_factor"] for m in markers} == {1.0}
