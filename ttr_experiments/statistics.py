@@ -213,6 +213,12 @@ def _improvement(pair: tuple[np.ndarray, np.ndarray], recipe: str, reward: str, 
     return _estimate(probability_of_improvement({recipe: pair[0], reward: pair[1]}, recipe, reps)[reward])
 
 
+def score_distribution(scores: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
+    """``rliable.library.score_distributions``, to the bit: the share of ``scores`` (any shape) above each
+    threshold, ``(T,)``, in one comparison instead of a vectorized Python call per threshold."""
+    return np.mean(np.ravel(scores)[None, :] > np.asarray(thresholds)[:, None], axis=1)
+
+
 def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) -> Path | None:
     """The success-AUC performance profiles (fraction of runs above each threshold), a panel per group,
     each reward over its own complete runs."""
@@ -232,7 +238,8 @@ def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) ->
     fig, axes = plt.subplots(1, len(matrices), figsize=(4.5 * len(matrices), 3.4), squeeze=False)
     for ax, group in zip(axes[0], sorted(matrices), strict=True):
         np.random.seed(0)
-        profiles, intervals = rly.create_performance_profile(matrices[group], thresholds, reps=reps)
+        profiles, intervals = rly.create_performance_profile(matrices[group], thresholds, reps=reps,
+                                                             custom_profile_func=score_distribution)
         for reward in sorted(profiles):
             line = ax.plot(thresholds, profiles[reward], label=reward)[0]
             ax.fill_between(thresholds, intervals[reward][0], intervals[reward][1], color=line.get_color(), alpha=0.15)

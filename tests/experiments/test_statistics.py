@@ -8,6 +8,7 @@ pytest.importorskip("rliable")
 from ttr_experiments.statistics import (  # noqa: E402
     improvement_probability,
     iqm,
+    score_distribution,
     score_matrices,
     statistics_markdown,
     steps_to_target,
@@ -135,3 +136,14 @@ def test_the_iqm_is_rliables_to_the_bit():
         scores = rng.random((rng.integers(1, 6), rng.integers(1, 9)))
         assert iqm(scores) == metrics.aggregate_iqm(scores)
     assert iqm(np.arange(8).reshape(2, 4)) == metrics.aggregate_iqm(np.arange(8).reshape(2, 4)) == 3.5
+
+
+def test_the_score_distribution_is_rliables_to_the_bit():
+    """The performance profile's share of runs above each threshold equals rliable's score_distributions."""
+    from rliable import library
+
+    rng = np.random.default_rng(2)
+    thresholds = np.linspace(0.0, 1.0, 41)
+    for _ in range(50):
+        scores = np.round(rng.random((rng.integers(1, 6), rng.integers(1, 9))), 1)  # ties at the thresholds
+        assert np.array_equal(score_distribution(scores, thresholds), library.score_distributions(scores, thresholds))
