@@ -175,7 +175,6 @@ def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:
     problem = _task_problem(config, task)
     if problem.grid.ndim < 3:
         return None
-    ttr, _ = problem.solve_cached()
     px, py, angle, _ = _plot_dims(problem)
     regions = []
     from ttr_experiments.envs import task_attribute
@@ -190,7 +189,45 @@ def plot_ttr(config: ExperimentConfig, task: str, path: Path) -> Path | None:
         regions.append(([lower[dims.index(px)], lower[dims.index(py)]], [upper[dims.index(px)], upper[dims.index(py)]],
                         "goal"))
     angles = [-math.pi / 4, 0.0, math.pi / 2, 3 * math.pi / 4] if problem.grid.upper[angle] > 3 else [-0.5, 0.0, 0.5, 0.75]
-    return plot_slices(ttr, problem, path, slice_values=angles, dims=(px, py), slice_dim=angle, regions=regions)
+    key = _drawing_key(problem.key, regions, angles, (px, py, angle))
+    if _drawn_with(Path(path), key):  # the same TTR, drawn the same way: the figure stands
+        return Path(path)
+    ttr, _ = problem.solve_cached()
+    return plot_slices(ttr, problem, path, slice_values=angles, dims=(px, py), slice_dim=angle, regions=regions,
+                       metadata={DRAWING_KEY: key})
+
+
+DRAWING_KEY = "ttr-drawing"
+"""The PNG text entry of a TTR figure: what it was drawn from (:func:`_drawing_key`)."""
+
+
+def _drawing_key(ttr_key: str, regions: list, angles: list[float], dims: tuple[int, int, int]) -> str:
+    """A hash of everything a TTR figure shows: the TTR's cache key, the regions, the slices, and the
+    drawing code and matplotlib version (a change to either draws it again)."""
+    import hashlib
+    import inspect
+    import json
+
+    import matplotlib
+
+    from ttr_core.artifact import plotting
+
+    data = {"ttr": ttr_key, "regions": regions, "angles": angles, "dims": list(dims),
+            "code": inspect.getsource(plotting) + inspect.getsource(plot_ttr), "matplotlib": matplotlib.__version__}
+    return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _drawn_with(path: Path, key: str) -> bool:
+    """Whether the PNG at ``path`` exists, reads, and was drawn from ``key``."""
+    if not path.is_file():
+        return False
+    try:
+        from PIL import Image
+
+        with Image.open(path) as image:
+            return image.text.get(DRAWING_KEY) == key
+    except (OSError, ValueError, SyntaxError):  # not a PNG (or a truncated one): draw it again
+        return False
 
 
 def plot_visits(out_dir: Path, config: ExperimentConfig, task: str, algorithm: str, rewards: list[str],

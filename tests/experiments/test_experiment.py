@@ -399,3 +399,27 @@ def test_every_example_experiment_loads_and_has_runs(path):
     from ttr_experiments.config import load_experiment, run_specs
 
     assert run_specs(load_experiment(path))
+
+
+def test_a_ttr_figure_is_drawn_again_only_when_what_it_shows_changed(tmp_path):
+    """plot_ttr records what it drew from in the PNG; a second plot leaves the file as it is, and a PNG
+    drawn from something else (or not a PNG at all) is drawn again."""
+    from PIL import Image
+
+    from ttr_experiments.figures import DRAWING_KEY, plot_ttr
+
+    config = load_experiment({**yaml.safe_load(open(SMOKE)), "output": str(tmp_path / "out")})
+    path = tmp_path / "ttr_car.png"
+    assert plot_ttr(config, "car", path) == path
+    with Image.open(path) as image:
+        key = image.text[DRAWING_KEY]
+    drawn = path.stat().st_mtime_ns
+    assert plot_ttr(config, "car", path) == path and path.stat().st_mtime_ns == drawn
+    Image.new("RGB", (4, 4)).save(path)  # a figure without the record
+    plot_ttr(config, "car", path)
+    with Image.open(path) as image:
+        assert image.size != (4, 4) and image.text[DRAWING_KEY] == key
+    path.write_bytes(b"not a png")
+    plot_ttr(config, "car", path)
+    with Image.open(path) as image:
+        assert image.text[DRAWING_KEY] == key

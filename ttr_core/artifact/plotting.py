@@ -19,6 +19,7 @@ def plot_slices(
     resolution: int = 200,
     slice_dim: int | None = None,
     regions: list[tuple[list[float], list[float], str]] | None = None,
+    metadata: dict[str, str] | None = None,
 ) -> Path:
     """Write a PNG with one panel per value of the remaining dimension.
 
@@ -35,6 +36,7 @@ def plot_slices(
         slice_dim: the sliced dimension (default: the first one not in ``dims``).
         regions: extra rectangles ``(lower, upper, label)`` on ``dims`` to outline in every
             panel (a start area, say).
+        metadata: text entries for the PNG (matplotlib's ``savefig`` metadata).
     """
     matplotlib = require("matplotlib", "plotting a TTR")
     matplotlib.use("Agg")
@@ -76,6 +78,6 @@ def plot_slices(
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, metadata=metadata)
     plt.close(fig)
     return path
