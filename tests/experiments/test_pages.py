@@ -298,3 +298,55 @@ def test_the_sac_runs_train_at_the_plain_scale_the_page_says():
     assert {json.loads(m.read_text())["settings"]["scale_factor"] for m in markers} == {1.0}
     assert "| SAC |" not in (ROOT / "results" / "benchmark" / "tuning" / "choice.md").read_text()
     assert "under SAC both rewards train at x1" in " ".join((ROOT / "docs" / "results.md").read_text().split())
+
+
+def test_the_sac_prose_quotes_the_stored_runs():
+    """The SAC bullet of docs/results.md: its run and layout counts, each quoted success AUC, the
+    recipe's peak on blocked1002, the barriers and the run time are what the stored runs give."""
+    from ttr_experiments.statistics import run_scores
+
+    text = " ".join((ROOT / "docs" / "results.md").read_text().split())
+    bullet = text.split("- The SAC grid's first ", 1)[1].split("rows as they grow.", 1)[0]
+    rows = [r for r in read_results(ROOT / "results" / "benchmark") if r["algorithm"] == "SAC"]
+    runs = {(r["task"], r["reward"], r["seed"]) for r in rows}
+    words = {7: "seven", 8: "eight", 9: "nine", 10: "ten", 14: "fourteen", 16: "sixteen", 18: "eighteen", 20: "twenty"}
+    layouts = words[len({t for t, _, _ in runs})]
+    assert bullet.startswith(f"{words[len(runs)]} runs (seed 0 on the first {layouts} layouts")
+    assert f"Under SAC the recipe has shown no lasting gain so far. {layouts.capitalize()} layouts" in bullet
+    scores = run_scores(rows, "auc")
+
+    def auc(task, reward):
+        stratum = "open" if task.startswith("open") else "blocked"
+        return f"{scores[('SAC', stratum)][reward][(task, 0)]:.2f}"
+
+    opens = ", ".join(f"{auc(t, 'recipe')} against {auc(t, 'distance_progress')}"
+                      for t in ("open1007", "open1011", "open1015", "open1019"))
+    assert f"(success AUCs {opens})" in bullet
+    assert f"(AUCs {auc('blocked1002', 'recipe')} against {auc('blocked1002', 'distance_progress')})" in bullet
+    peak = max((r for r in rows if r["task"] == "blocked1002" and r["reward"] == "recipe"),
+               key=lambda r: r["success_rate"])
+    assert f"rises to {peak['success_rate']:.2f} at {peak['step']:,} steps" in bullet
+    assert all(r["success_rate"] == 0 for r in rows if r["task"] in ("blocked1001", "blocked1003"))  # "never pass 0.00"
+    barriers = (ROOT / "results" / "benchmark" / "barriers.md").read_text().split("SAC", 1)[1]
+    quoted = re.search(r"barriers of ([\d.]+) and ([\d.]+) m", bullet).groups()
+    for task, barrier in zip(("blocked1001", "blocked1003"), quoted, strict=True):
+        assert f"| {task} | blocked | {barrier} |" in barriers
+    last = {}
+    for r in rows:
+        key = (r["task"], r["reward"])
+        last[key] = max(last.get(key, 0.0), r["wall_s"])
+    assert "about 18 minutes each" in bullet and round(min(last.values()) / 60) == 18
+
+
+def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
+    """docs/experiments.md names the number of TTR figures a benchmark re-plot keeps; each records what it was drawn from."""
+    from PIL import Image
+
+    from ttr_experiments.figures import DRAWING_KEY
+
+    figures = sorted((ROOT / "results" / "benchmark").glob("ttr_*.png"))
+    text = " ".join((ROOT / "docs" / "experiments.md").read_text().split())
+    assert f"drawing the benchmark's {len(figures)} TTR figures" in text
+    for figure in figures:
+        with Image.open(figure) as image:
+            assert len(image.text[DRAWING_KEY]) == 64
