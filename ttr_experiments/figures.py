@@ -204,17 +204,16 @@ DRAWING_KEY = "ttr-drawing"
 def _drawing_key(ttr_key: str, regions: list, angles: list[float], dims: tuple[int, int, int]) -> str:
     """A hash of everything a TTR figure shows: the TTR's cache key, the regions, the slices, and the
     drawing code and matplotlib version (a change to either draws it again)."""
-    import hashlib
     import inspect
-    import json
 
     import matplotlib
 
     from ttr_core.artifact import plotting
+    from ttr_core.hashing import stable_hash
 
-    data = {"ttr": ttr_key, "regions": regions, "angles": angles, "dims": list(dims),
-            "code": inspect.getsource(plotting) + inspect.getsource(plot_ttr), "matplotlib": matplotlib.__version__}
-    return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()
+    return stable_hash({"ttr": ttr_key, "regions": regions, "angles": angles, "dims": list(dims),
+                        "code": inspect.getsource(plotting) + inspect.getsource(plot_ttr),
+                        "matplotlib": matplotlib.__version__}, length=64)
 
 
 def _drawn_with(path: Path, key: str) -> bool:
