@@ -350,3 +350,23 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
     for figure in figures:
         with Image.open(figure) as image:
             assert len(image.text[DRAWING_KEY]) == 64
+
+
+@pytest.mark.parametrize(("start", "end", "sources"), [
+    ("### Why the recipe's learners time out", "### A goal reward that grows",
+     ["results/recipe_failures/diagnosis.md", "results/recipe_failures/summary.md",
+      "examples/car_trap_ttr.yaml", "examples/experiments/benchmark.yaml"]),
+    ("### A goal reward that grows with the scale: not confirmed", "\n## ",
+     ["results/goal_reward/statistics_pooled.md", "results/goal_reward/statistics.md",
+      "results/goal_reward/tuning/choice.md", "examples/experiments/goal_reward.yaml",
+      "examples/experiments/benchmark.yaml"]),
+])  # fmt: skip
+def test_the_prose_numbers_of_the_diagnosis_and_the_goal_reward_sections_are_in_their_files(start, end, sources):
+    """Every number the prose of these two results.md sections quotes (outside the generated tables)
+    appears in the stored results or the config it names: a number that drifts from its file fails."""
+    text = (ROOT / "docs" / "results.md").read_text().split(start, 1)[1].split(end, 1)[0]
+    prose = re.sub(r"<!-- generated from.*?<!-- end generated -->", "", text, flags=re.S)
+    backing = " ".join((ROOT / source).read_text() for source in sources)
+    numbers = set(re.findall(r"\d[\d,]*\.\d+|\d+(?:,\d{3})*", prose))
+    assert numbers
+    assert sorted(n for n in numbers if n not in backing and n.replace(",", "") not in backing) == []
