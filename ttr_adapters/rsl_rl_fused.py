@@ -2,7 +2,7 @@
 
 On CPU tensors the wrapper's whole reward (the state that ended each env's step, the lookup,
 the transform, the flags, the episode sums and the next step's previous values) runs as
-two compiled calls over the tensors' memory (:mod:`ttr_plugins.transforms.fused`), instead
+one compiled call over the tensors' memory (:mod:`ttr_plugins.transforms.fused`), instead
 of some forty torch operations of a few microseconds each. :func:`fused_stepper` says
 whether a wrapper qualifies: a built-in transform, a plain TTR, flags from ``extras``,
 termination or nowhere (not the TTR's sets), and ``state.nan: raise``. A step with a NaN
@@ -56,11 +56,9 @@ class FusedStepper:
         self._flags = [(_FLAG_MODES[wrapper.detectors[which].kernel_mode], getattr(wrapper.config, which).key)
                        for which in ("goal_detection", "collision_detection")]
         self._no_flags = np.zeros(n, dtype=np.bool_)
-        self._phi_obs, self._outside_obs = np.empty(n), np.empty(n, dtype=np.bool_)
         self._gamma = float(wrapper.reward_fn.gamma)
         self._reset_known = wrapper.config.state.source == "obs"
         self._from_info = not self._reset_known
-        self._parts = np.empty((3, n))
         # the kernel's output (reward, phi, then the sums of the episodes that ended), reused: what leaves a
         # step is copied out of it
         self._out = np.empty((2 + len(self.sum_names), n), dtype=np.float32)
@@ -115,29 +113,35 @@ class FusedStepper:
         states, final, use_final = self._states(obs, extras, done)
         goal_mode, goal = self._flag(0, extras)
         collision_mode, collided = self._flag(1, extras)
-        self.fused.lookup(states, self._phi_obs, self._outside_obs)
-        watch = wrapper.reward_fn.grid_watch
-        if not watch.warned and self._outside_obs.any():
-            watch.check(states, self._outside_obs)
-        sums = wrapper._sums
-        if sums is None or sums is not self._sums and (wrapper._sum_names != self.sum_names or sums.shape[1] != n):
-            sums = wrapper._sums = torch.zeros((len(self.sum_names), n))
-            wrapper._sum_names = self.sum_names
-        if self._sums is not sums:
-            self._sums, self._sums_view = sums, sums.numpy()
         out = self._out
         ended = self.fused.step(
             states, final, use_final, done, time_outs, goal_mode, goal, collision_mode, collided, _host(rewards),
-            self._gamma, self._phi_obs, self._outside_obs, *self._previous_buffers(), self._reset_known,
-            out, self._parts, self._sums_view,
+            self._gamma, *self._previous_buffers(), self._reset_known, out, self._sums_buffer(),
         )  # fmt: skip
         if ended < 0:
             return None
+        watch = wrapper.reward_fn.grid_watch
+        if self.fused.beyond and not watch.warned:  # which states: a lookup of their own, once per wrapper
+            phi, outside = np.empty(n), np.empty(n, dtype=np.bool_)
+            self.fused.lookup(states, phi, outside)
+            watch.check(states, outside)
         extras["ttr"], extras["reward_original"] = torch.from_numpy(out[1].copy()), rewards
         if ended:
             target = extras.setdefault("episode" if "episode" in extras else "log", {})
             target.update(zip(self._log_keys, torch.from_numpy(out[2:, :ended].copy()).unbind(0), strict=True))
         return torch.from_numpy(out[0].copy())
+
+    def _sums_buffer(self) -> np.ndarray:
+        """The wrapper's episode sums ``(T, N)`` as a numpy view (new zeros where the general path's sums
+        have other rows)."""
+        wrapper = self.wrapper
+        sums = wrapper._sums
+        if sums is None or sums is not self._sums:
+            if sums is None or wrapper._sum_names != self.sum_names or sums.shape[1] != wrapper.num_envs:
+                sums = wrapper._sums = torch.zeros((len(self.sum_names), wrapper.num_envs))
+                wrapper._sum_names = self.sum_names
+            self._sums, self._sums_view = sums, sums.numpy()
+        return self._sums_view
 
     def _states(self, obs: Any, extras: dict, done: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
         """``(states, final_states, use_final)``: the rows :func:`~ttr_plugins.transforms.fused.vec_step` reads."""

@@ -116,3 +116,19 @@ def test_the_previous_state_buffers_never_alias_the_envs_observation():
     for _ in range(3):
         obs, *_ = env.step(torch.ones(8, 2))
         assert not np.shares_memory(env._prev_states.numpy(), obs["policy"].numpy())
+
+
+@pytest.mark.parametrize("dims", [2, 4])
+def test_the_kernels_lookup_serves_2_and_4_dimensional_ttrs(dims):
+    """The compiled call looks phi up with the unrolled kernel of the TTR's dimension: a 2-D isotropic TTR on the
+    car's (x, y), and a 4-D one on (x, y, theta, v), give the general path's rewards, phi and logs."""
+    lower, upper = [-5.0] * dims, [5.0] * dims
+    lower[2:], upper[2:] = [-3.5, -0.5][: dims - 2], [3.5, 1.5][: dims - 2]
+    config = _config("progress", state={"source": "obs", "key": "policy", "indices": list(range(dims))})
+    config.update(model={"name": "isotropic", "params": {"dim": dims, "max_speed": 1.0}},
+                  grid={"lower": lower, "upper": upper, "shape": [13] * dims},
+                  goal={"type": "ball", "center": [4.0, 4.0, 0.0, 0.5][:dims], "radius": 1.2},
+                  obstacles=None, solver={"name": "lax_friedrichs"})  # (semi_lagrangian: 13,857 controls in 4-D)
+    fused, general = _pair(config, n=24)
+    assert fused._fused.fused.ttr.grid.ndim == dims
+    _run_both(fused, general)

@@ -1,4 +1,4 @@
-"""The batched TTR reward of a vectorized env in compiled code: one kernel after the lookup, no per-op dispatch.
+"""The batched TTR reward of a vectorized env in compiled code: one call per step, lookup included.
 
 A vector env of ``N`` envs steps; its states, flags and rewards are arrays in memory (numpy,
 or CPU torch tensors viewed as numpy). :func:`vec_step` reads them and, for each env,
@@ -15,9 +15,10 @@ or CPU torch tensors viewed as numpy). :func:`vec_step` reads them and, for each
    episode ended).
 
 phi of the observation rows comes from the unrolled lookup kernels of
-:mod:`ttr_core.artifact.multilinear`, called just before (:class:`FusedVecReward`). A state whose
-phi is NaN stops the kernel before it writes anything (it returns -1), so the caller can
-take the general path, with its NaN policy, for that step.
+:mod:`ttr_core.artifact.multilinear`, run by the same compiled call (one call per step: each
+call of a compiled function costs a few microseconds of argument checks). A state whose phi
+is NaN stops the kernel before it writes any state (it returns -1), so the caller can take
+the general path, with its NaN policy, for that step.
 
 :class:`FusedVecReward` serves a built-in transform (a :class:`~ttr_plugins.transforms.step.FormulaTransform`)
 on a plain :class:`~ttr_core.artifact.ttr.TTRFunction` of 2 to 4 dimensions; :func:`fused_reward` returns
@@ -32,7 +33,7 @@ import numba
 import numpy as np
 
 from ttr_core.artifact.interpolate import _multilinear_point, _scratch, grid_arrays
-from ttr_core.artifact.multilinear import KERNELS
+from ttr_core.artifact.multilinear import KERNELS, range2, range3, range4
 from ttr_core.jit import compile_notice
 from ttr_plugins.transforms.rewards import (
     DISTANCE,
@@ -85,11 +86,34 @@ def _formula(kind, p, x):  # noqa: ANN001, ANN202
     return distance_progress_step(x, p[0], p[1], p[2])
 
 
+@numba.njit(cache=True)
+def _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi, outside):  # noqa: ANN001, ANN202
+    """phi and the outside flags of every row of ``states`` ``(N, n)``, ``n`` of 2 to 4 (the unrolled kernels)."""
+    n, ndim = states.shape
+    if ndim == 3:
+        range3(values, lower, spacing, shape, strides, periodic, states, phi, outside, 0, n)
+    elif ndim == 2:
+        range2(values, lower, spacing, shape, strides, periodic, states, phi, outside, 0, n)
+    else:
+        range4(values, lower, spacing, shape, strides, periodic, states, phi, outside, 0, n)
+
+
+@numba.njit(inline="always")
+def _part(row, a, b, c, phi):  # noqa: ANN001, ANN202
+    """Row ``row`` of an episode sum: part ``row < 3`` of the step, or phi (3)."""
+    if row == 0:
+        return a
+    if row == 1:
+        return b
+    return c if row == 2 else phi
+
+
 @numba.njit(cache=True, nogil=True)
 def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done, time_outs, goal_mode, goal,
-             collision_mode, collided, env_reward, gamma, phi_obs, outside_obs, prev_phi, prev_valid, prev_states,
-             reset_known, out, out_parts, sums, sum_rows):  # noqa: ANN001, ANN201
-    """One step of ``N`` envs (module docstring); returns the number of envs whose episode ended, or -1.
+             collision_mode, collided, env_reward, gamma, prev_phi, prev_valid, prev_states, reset_known, out, sums,
+             sum_rows, counts):  # noqa: ANN001, ANN201
+    """One step of ``N`` envs (module docstring), lookup included; returns the number of envs whose episode
+    ended, or -1.
 
     Args:
         kind, p: the transform's code and numbers (:class:`FormulaTransform`).
@@ -100,31 +124,35 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
         done, time_outs: ``(N,)`` flags of the env's step.
         goal_mode, goal, collision_mode, collided: each flag's source (``FLAG_*``) and array ``(N,)``.
         env_reward: the env's reward ``(N,)``; ``gamma`` the discount.
-        phi_obs, outside_obs: phi and the outside flag of ``states`` ``(N,)``.
         prev_phi, prev_valid, prev_states: the previous step's, updated in place.
         reset_known: True when ``states`` holds the reset state of an env whose episode ended.
         out: ``(2 + T, N)``: the reward, phi (the transform's ``ttr`` part where it has one),
-            and in the first columns the episode sums of the
-            envs whose episode ended (in env order; their sums are then reset to 0).
-        out_parts: ``(3, N)`` scratch for the parts.
+            and in the first columns the episode sums of the envs whose episode ended (in env
+            order; their sums are then reset to 0).
         sums, sum_rows: episode sums ``(T, N)``, added to: the reward, the env's reward, then
             per row ``sum_rows[k]`` (``(T - 2,)``): part ``k < 3``, or phi (3).
+        counts: out, ``(1,)`` int64: how many rows of ``states`` lie outside the grid (for
+            the caller's :class:`~ttr_adapters.grid_watch.GridWatch`).
     """
     n, ndim = states.shape
     lower, spacing, shape, strides, periodic = grid
     dims, target, weights, angles = terms
     uses_distance = kind == DISTANCE or kind == DISTANCE_POTENTIAL or kind == DISTANCE_PROGRESS
+    phi_obs, outside_obs, outside = np.empty(n), np.empty(n, np.bool_), np.empty(n, np.bool_)
+    _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi_obs, outside_obs)
     scratch = _scratch(ndim)
-    outside = np.empty(n, np.bool_)
-    for i in range(n):  # pass 1: phi after the step; stop before writing anything at a NaN
+    beyond = 0
+    for i in range(n):  # pass 1: phi after the step; stop before writing any state at a NaN
+        beyond += outside_obs[i]
         if use_final and done[i]:
             value, outside[i] = _multilinear_point(values, lower, spacing, shape, strides, periodic, final_states, i,
                                                    scratch)
         else:
             value, outside[i] = phi_obs[i], outside_obs[i]
-        if value != value:
+        if value != value or phi_obs[i] != phi_obs[i]:
             return -1
         out[1, i] = value
+    counts[0] = beyond
     ended = 0
     n_sums = sums.shape[0]
     for i in range(n):  # pass 2: the reward, the episode sums, the next step's previous values
@@ -146,13 +174,13 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
         x = Step(phi, previous, bool(prev_valid[i]), reached, hit, terminated, bool(outside[i]),
                  float(env_reward[i]), dist, prev_dist, gamma)
         r, a, b, c = _formula(kind, p, x)
-        out[0, i], out_parts[0, i], out_parts[1, i], out_parts[2, i] = r, a, b, c
+        out[0, i] = r
         if kind == TTR or kind == POTENTIAL or kind == PROGRESS:
             out[1, i] = a  # the transform's own phi part (capped), as the general path reports it
         sums[0, i] += r
         sums[1, i] += env_reward[i]
         for k in range(n_sums - 2):
-            sums[2 + k, i] += out_parts[sum_rows[k], i] if sum_rows[k] < 3 else phi
+            sums[2 + k, i] += _part(sum_rows[k], a, b, c, phi)
         if ended_here:
             for k in range(n_sums):
                 out[2 + k, ended] = sums[k, i]
@@ -161,10 +189,7 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
         if ended_here and not reset_known:
             prev_valid[i] = False
             continue
-        if ended_here:
-            prev_phi[i] = phi_obs[i]
-        else:
-            prev_phi[i] = phi
+        prev_phi[i] = phi_obs[i] if ended_here else phi
         for d in range(ndim):
             prev_states[i, d] = states[i, d]
         prev_valid[i] = True
@@ -199,19 +224,27 @@ class FusedVecReward:
         logged = [*transform.parts[:-1], *(("ttr",) if "ttr" not in transform.parts else ())]
         self.sum_names = ("shaped", "original", *logged)
         self.sum_rows = np.asarray([self.parts.index(name) if name in self.parts else 3 for name in logged], np.int64)
+        self.counts = np.zeros(1, np.int64)  # the kernel's count of states beyond the grid
         self._compiled = False
+
+    @property
+    def beyond(self) -> int:
+        """How many observation states of the last :meth:`step` lie beyond the grid."""
+        return int(self.counts[0])
 
     def lookup(self, states: np.ndarray, phi: np.ndarray, outside: np.ndarray) -> None:
         """phi and the outside flags of ``states`` ``(N, n)`` into ``phi``, ``outside`` ``(N,)``."""
         self._lookup(self._flat, *self._grid, states, phi, outside)
 
     def step(self, *arrays: Any) -> int:
-        """:func:`vec_step` with this transform and TTR; ``arrays`` are its arguments from ``states`` to
-        ``sums``, in order."""
+        """:func:`vec_step` with this transform and TTR (lookup included); ``arrays`` are its arguments from
+        ``states`` to ``sums``, in order. :attr:`beyond` then counts the states beyond the grid."""
         if self._compiled:
-            return vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows)
+            return vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows,
+                            self.counts)
         with compile_notice("the fused TTR reward kernel"):
-            ended = vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows)
+            ended = vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows,
+                             self.counts)
         self._compiled = True
         return ended
 
