@@ -12,7 +12,7 @@ For 1, 1024 and 4096 envs on the CPU (and on CUDA when available) it prints:
 
 Then the ratios against issue 27's goals (:data:`GOALS`), from the same table, and where the
 wrapper's time goes at 1,024 and 4,096 envs (:func:`reward_split`: the env's step, the reward,
-and in it the lookup and the transform's kernel, timed inside the step loop).
+and in it the compiled call of lookup and transform, timed inside the step loop).
 
 Goals (issue 13): wrapper overhead <= 10 % at 4096 envs; >= 1 M env steps/s at 4096 envs
 on the CPU for the bare car. Each of ``--repeats`` rounds times a block of steps of every
@@ -94,13 +94,13 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> tu
 
 def reward_split(n: int, steps: int = 2000) -> dict[str, float]:
     """Where ``RslRlTTRReward``'s time goes at ``n`` envs, timed inside the step loop (us per step, medians):
-    the env's step, the wrapper's reward, and in it the compiled lookup and the transform's kernel (the rest
-    is the Python and torch calls that hand them the tensors)."""
+    the env's step, the wrapper's reward, and in it the compiled call (the lookup and the transform; the
+    rest is the Python and torch calls that hand it the tensors and wrap its results)."""
     wrapped = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=n), seed=0), CONFIG)
     stepper, clock = wrapped._fused, time.perf_counter
     fused = stepper.fused
-    lookup, kernel = fused.lookup, fused.step
-    times: dict[str, list[float]] = {"env step": [], "reward": [], "lookup": [], "kernel": []}
+    kernel = fused.step
+    times: dict[str, list[float]] = {"env step": [], "reward": [], "kernel": []}
 
     def timed(name: str, call: Callable) -> Callable:
         def run(*args: object) -> object:
@@ -110,7 +110,7 @@ def reward_split(n: int, steps: int = 2000) -> dict[str, float]:
             return result
         return run
 
-    fused.lookup, fused.step = timed("lookup", lookup), timed("kernel", kernel)  # on this instance only
+    fused.step = timed("kernel", kernel)  # on this instance only
     actions = torch.tensor([[1.0, 0.3]]).repeat(n, 1)
     for _ in range(steps):
         start = clock()
@@ -120,7 +120,7 @@ def reward_split(n: int, steps: int = 2000) -> dict[str, float]:
         times["env step"].append(middle - start)
         times["reward"].append(clock() - middle)
     split = {name: 1e6 * statistics.median(values[steps // 10:]) for name, values in times.items()}
-    split["calls"] = split["reward"] - split["lookup"] - split["kernel"]
+    split["calls"] = split["reward"] - split["kernel"]
     return split
 
 
@@ -180,11 +180,12 @@ def rows_of(found: list[dict]) -> tuple[list[str], list[list]]:
 
 def split_rows(found: list[dict]) -> tuple[list[str], list[list]]:
     """The docs' table of :func:`reward_split`: one row per env count."""
-    names = ["env step", "reward", "lookup", "kernel", "calls"]
+    names = ["env step", "reward", "kernel", "calls"]
     rows = [[f"{f['envs']:,}", *(f"{f['reward_split_us'][name]:.0f}" for name in names),
              f"{f['reward_split_us']['reward'] / f['reward_split_us']['env step']:.2f}"]
             for f in found if "reward_split_us" in f]
-    return ["envs", *(f"{name} (us)" for name in names), "reward / env step"], rows
+    headers = {"kernel": "kernel, lookup included (us)"}
+    return ["envs", *(headers.get(name, f"{name} (us)") for name in names), "reward / env step"], rows
 
 
 def main() -> None:

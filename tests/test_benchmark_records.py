@@ -25,7 +25,7 @@ def test_the_stored_command_leaves_out_the_output_path_in_both_spellings():
 def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
     """The figures docs/rsl-rl.md gives for the batched car's clone fix are the stored runs' rates at 4,096 envs."""
     text = (ROOT / "docs" / "rsl-rl.md").read_text()
-    paragraph = text.split("Under load the overhead now reads", 1)[1].split("\n\n", 1)[0]
+    paragraph = text.split("Under load the overhead reads as it does quiet", 1)[1].split("\n\n", 1)[0]
     quoted = {int(n.replace(",", "")) for n in re.findall(r"\d{1,3}(?:,\d{3})+", paragraph)}
 
     def rates(name, table):
@@ -34,16 +34,54 @@ def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
         return {round(row["rates"]["bare (numba)"]), round(row["rates"]["rsl-rl VecEnv"])}
 
     before = rates("batched_env_7ec77a5.json", "busy")
-    after = rates("batched_env.json", "busy")
+    after = rates("batched_env_f66d923.json", "busy")
     quiet = {round(json.loads((ROOT / "results" / "bench" / name).read_text())["figures"]["quiet"][2]["rates"]
-                   ["bare (numba)"]) for name in ("batched_env_7ec77a5.json", "batched_env.json")}
+                   ["bare (numba)"]) for name in ("batched_env_7ec77a5.json", "batched_env_f66d923.json")}
     assert {4096} | before | after | quiet == quoted
     assert min(after) > max(before)  # the fix's claim: faster under load
-    busy = json.loads((ROOT / "results" / "bench" / "batched_env.json").read_text())["figures"]["busy"]
+    busy = json.loads((ROOT / "results" / "bench" / "batched_env_f66d923.json").read_text())["figures"]["busy"]
     overhead = next(r["overhead_percent"] for r in busy if r["envs"] == 4096)
-    assert f"({overhead:.1f} % at 4,096 envs, busy)" in paragraph
+    assert f"({overhead:.1f} % at 4,096 envs, busy, in" in paragraph
     speedups = [a / b for a, b in zip(sorted(after, reverse=True), sorted(before, reverse=True), strict=True)]
     assert f"about {speedups[0]:.1f}x and {speedups[1]:.1f}x" in paragraph  # bare, then the rsl-rl VecEnv
+
+
+def _batched(name):
+    return json.loads((ROOT / "results" / "bench" / name).read_text())["figures"]
+
+
+def test_the_rsl_rl_page_quotes_the_compiled_calls_before_and_after_from_their_files():
+    """The rewards per step and the overheads docs/rsl-rl.md gives for the one-call kernel are the quiet rows of the
+    run at the commit before (batched_env_ca3bc2f.json) and of the current run (batched_env.json)."""
+    text = " ".join((ROOT / "docs" / "rsl-rl.md").read_text().split())
+    paragraph = text.split("On 2026-12-24 the lookup moved into the transform's kernel", 1)[1].split("Under load", 1)[0]
+
+    def quiet(name, envs):
+        return next(r for r in _batched(name)["quiet"] if r["envs"] == envs)
+
+    (b1, b4), (a1, a4) = ((quiet(name, 1024), quiet(name, 4096)) for name in ("batched_env_ca3bc2f.json",
+                                                                             "batched_env.json"))
+    reward = [round(r["reward_split_us"]["reward"]) for r in (b1, b4, a1, a4)]
+    assert (f"reward of {reward[0]} us a step at 1,024 envs and {reward[1]} us at 4,096, against {reward[2]} and "
+            f"{reward[3]} us now") in paragraph
+    overheads = [f"{r['overhead_percent']:.1f} %" for r in (b1, b4, a1, a4)]
+    assert (f"overheads of {overheads[0]} and {overheads[1]} against {overheads[2]} and {overheads[3]}") in paragraph
+    saved = [1 - a["reward_split_us"]["reward"] / b["reward_split_us"]["reward"] for a, b in ((a1, b1), (a4, b4))]
+    assert all(0.05 < share < 0.15 for share in saved), saved  # "about a tenth of the reward's time"
+
+
+def test_the_rsl_rl_page_quotes_the_sb3_ratios_of_the_stored_runs():
+    """VecTTRReward keeps more than half the SB3 VecEnv's throughput at 1,024 envs in the current run, quiet and
+    busy, and the range quoted for 4,096 envs under load is the stored runs' range."""
+    text = " ".join((ROOT / "docs" / "rsl-rl.md").read_text().split())
+    current = _batched("batched_env.json")
+    assert all(r["ratios"]["sb3 throughput ratio"] > 0.5 for table in ("quiet", "busy") for r in current[table]
+               if r["envs"] == 1024)
+    runs = sorted((ROOT / "results" / "bench").glob("batched_env*.json"))
+    busy = [next(r for r in _batched(p.name)["busy"] if r["envs"] == 4096)["ratios"]["sb3 throughput ratio"]
+            for p in runs]
+    number = {2: "two", 3: "three", 4: "four", 5: "five"}[len(runs)]
+    assert f"read from {min(busy):.2f}x to {max(busy):.2f}x in the {number} stored runs" in text
 
 
 def test_the_experiments_page_quotes_the_statistics_benchmark_from_its_file():
