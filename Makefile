@@ -53,6 +53,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/envs.py
 	$(PY) benchmarks/batched_env.py --load 2
 	$(PY) benchmarks/plot_statistics.py
+	$(PY) benchmarks/ball_controls.py --load 2
 
 clean:
 	rm -rf $(VENV) out

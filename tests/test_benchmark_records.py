@@ -96,3 +96,22 @@ def test_the_experiments_page_quotes_the_statistics_benchmark_from_its_file():
             f"tables take {quiet['ttr_experiments']['wall_s']:.1f} s against {quiet['rliable']['wall_s']:.1f} s with "
             f"rliable's functions ({quiet['speedup_wall']:.1f}x; {busy['speedup_wall']:.1f}x on a busy machine)"
             ) in paragraph
+
+
+def test_the_solvers_page_quotes_the_ball_control_benchmark_from_its_file():
+    """The 4-D speed-ups and errors docs/solvers.md gives for the ball sample's default are ball_controls.json's, and
+    the stored default rows are what control_points gives now."""
+    from ttr_core.problem.dynamics import control_points
+    from ttr_plugins.models.simple import Isotropic
+
+    text = " ".join((ROOT / "docs" / "solvers.md").read_text().split())
+    figures = json.loads((ROOT / "results" / "bench" / "ball_controls.json").read_text())["figures"]
+    quiet = {(r["dim"], r["points"]): r for r in figures["quiet"]}
+    new, old = quiet[(4, 7)], quiet[(4, 11)]
+    assert new["default"] and not old["default"] and old["directions"] == 13_857
+    assert (f"In 4-D the default solves {figures['speedup_quiet']['4-D']:.1f}x faster than the old one quiet and "
+            f"{figures['speedup_busy']['4-D']:.1f}x busy (wall time), for a mean error of "
+            f"{100 * new['mean_rel_error']:.2f} % of the mean TTR against {100 * old['mean_rel_error']:.2f} %") in text
+    assert "a 4-D ball had 13,857 sampled controls" in text
+    for row in figures["quiet"]:
+        assert row["default"] == (row["points"] == control_points(Isotropic(dim=row["dim"], max_speed=1.0), None))

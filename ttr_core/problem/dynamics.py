@@ -260,18 +260,32 @@ MAX_CONTROL_SAMPLES = 1_000_000
 """The most control samples a solve may use (``points ** m``): beyond it the sample alone would not fit."""
 
 
+BALL_SAMPLE_POINTS = 7**4
+"""The most grid points of a ball control set's default sample (:func:`control_points`), which the
+solvers map onto the sphere: 11 per dimension up to 3 controls, 7 for 4, 3 for 5 and 6."""
+
+
 def control_points(model: Dynamics, points: int | None) -> int:
     """Points per control dimension: the solver's ``control_samples`` if set, else the model's own.
 
     The one knob of docs/solvers.md: a model that is not control-affine samples its controls
     with its ``control_points_per_dim`` (default 11), and every solver uses that unless its
     ``control_samples`` setting overrides it. A box-constrained control-affine model needs
-    only the box's corners and centre (3), where the minimum of a linear function lies.
+    only the box's corners and centre (3), where the minimum of a linear function lies. A
+    ball-constrained one needs only the sphere, sampled by the grid's points mapped onto it:
+    the model's points per dimension, but at most :data:`BALL_SAMPLE_POINTS` points in all, and
+    an odd number (so that the axes' own directions are in the sample). ``benchmarks/ball_controls.py``
+    measured 11^4 points (13,857 directions, each a landing stencil per cell and sweep) against 7^4.
     """
     if points is not None:
         return int(points)
-    if isinstance(model, ControlAffineDynamics) and model.control_set == "box":
-        return 3
+    if isinstance(model, ControlAffineDynamics):
+        if model.control_set == "box":
+            return 3
+        within = int(getattr(model, "control_points_per_dim", 11))
+        while within > 3 and (within**model.control_dim > BALL_SAMPLE_POINTS or within % 2 == 0):
+            within -= 1
+        return within
     return int(getattr(model, "control_points_per_dim", 11))
 
 
