@@ -128,7 +128,7 @@ def test_the_kernels_lookup_serves_2_and_4_dimensional_ttrs(dims):
     config.update(model={"name": "isotropic", "params": {"dim": dims, "max_speed": 1.0}},
                   grid={"lower": lower, "upper": upper, "shape": [13] * dims},
                   goal={"type": "ball", "center": [4.0, 4.0, 0.0, 0.5][:dims], "radius": 1.2},
-                  obstacles=None, solver={"name": "lax_friedrichs"})  # (semi_lagrangian: 13,857 controls in 4-D)
+                  obstacles=None, solver={"name": "lax_friedrichs"})  # an isotropic model's fastest solve
     fused, general = _pair(config, n=24)
     assert fused._fused.fused.ttr.grid.ndim == dims
     _run_both(fused, general)

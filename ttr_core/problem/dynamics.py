@@ -262,7 +262,9 @@ MAX_CONTROL_SAMPLES = 1_000_000
 
 BALL_SAMPLE_POINTS = 7**4
 """The most grid points of a ball control set's default sample (:func:`control_points`), which the
-solvers map onto the sphere: 11 per dimension up to 3 controls, 7 for 4, 3 for 5 and 6."""
+solvers map onto the sphere: 11 per dimension up to 3 controls, 7 for 4, 3 for 5 to 7. From 8
+controls on even 3 per dimension exceed it, and the model's own points apply (which
+:func:`check_control_samples` refuses beyond :data:`MAX_CONTROL_SAMPLES`, naming the setting)."""
 
 
 def control_points(model: Dynamics, points: int | None) -> int:
@@ -282,10 +284,10 @@ def control_points(model: Dynamics, points: int | None) -> int:
     if isinstance(model, ControlAffineDynamics):
         if model.control_set == "box":
             return 3
-        within = int(getattr(model, "control_points_per_dim", 11))
+        own = within = int(getattr(model, "control_points_per_dim", 11))
         while within > 3 and (within**model.control_dim > BALL_SAMPLE_POINTS or within % 2 == 0):
             within -= 1
-        return within
+        return within if within**model.control_dim <= BALL_SAMPLE_POINTS or within == own else own
     return int(getattr(model, "control_points_per_dim", 11))
 
 

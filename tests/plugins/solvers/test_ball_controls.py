@@ -11,13 +11,14 @@ from ttr_plugins.models.simple import Isotropic
 from ttr_plugins.solvers.sampled_dynamics import control_set_samples
 
 
-@pytest.mark.parametrize(("dim", "points"), [(1, 11), (2, 11), (3, 11), (4, 7), (5, 3), (6, 3)])
+@pytest.mark.parametrize(("dim", "points"), [(1, 11), (2, 11), (3, 11), (4, 7), (5, 3), (7, 3), (8, 11), (12, 11)])
 def test_the_default_keeps_the_models_points_within_the_budget(dim, points):
     """11 per control up to 3 controls (as before), then the most odd number whose grid stays within 7^4 points
-    (odd: the axes' own directions stay in the sample), and never fewer than 3."""
+    (odd: the axes' own directions stay in the sample); where even 3 exceed it (8 controls on), the model's own 11,
+    which the sample-size check then refuses by name (tests/reliability/test_config_values.py)."""
     model = Isotropic(dim=dim, max_speed=1.0)
     assert control_points(model, None) == points and points % 2 == 1
-    assert points == 3 or points**dim <= BALL_SAMPLE_POINTS
+    assert points**dim <= BALL_SAMPLE_POINTS or 3**dim > BALL_SAMPLE_POINTS and points == 11
     assert points == 11 or (points + 2) ** dim > BALL_SAMPLE_POINTS
     assert control_points(model, 8) == 8  # the solver's setting wins
 
