@@ -105,17 +105,23 @@ def test_a_model_infinite_at_grid_nodes_is_refused(tmp_path, capsys):
 
 
 VI_PEAK = """
-import resource, sys, warnings, yaml, torch
+import re, sys, warnings, yaml, torch
 torch.set_num_threads(1)
 from ttr_core.pipeline import TTRProblem
+
+
+def status_kb(name):  # this process's own memory (ru_maxrss would start at the forking parent's size)
+    return int(re.search(name + r":\\s+(\\d+) kB", open("/proc/self/status").read()).group(1))
+
+
 config = yaml.safe_load(open("examples/dubins.yaml"))
 config["grid"]["shape"] = [41, 41, 32]
 config["solver"] = {"name": "value_iteration", "settings": {"max_iterations": 3}}
 problem = TTRProblem.from_config(config)
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+before = status_kb("VmRSS")
 warnings.simplefilter("ignore")
 problem.solve()
-print(problem.size().bytes, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024)
+print(problem.size().bytes, (status_kb("VmHWM") - before) * 1024)
 """
 
 
