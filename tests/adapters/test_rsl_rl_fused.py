@@ -132,3 +132,20 @@ def test_the_kernels_lookup_serves_2_and_4_dimensional_ttrs(dims):
     fused, general = _pair(config, n=24)
     assert fused._fused.fused.ttr.grid.ndim == dims
     _run_both(fused, general)
+
+
+def test_states_beyond_the_grid_warn_once_on_the_compiled_path():
+    """A grid narrower than the arena: the kernel counts the states beyond it, the wrapper names one of them in a
+    single OutsideGridWarning (not one per step), and the rewards still equal the general path's."""
+    from ttr_adapters.grid_watch import OutsideGridWarning
+
+    config = _config("progress")
+    config["grid"] = {"lower": [-2.0, -2.0, "-pi"], "upper": [5.0, 5.0, "pi"], "shape": [36, 36, 24],
+                      "periodic": [2]}
+    config["obstacles"] = [o for o in config["obstacles"] if o["lower"][0] > -6.0 and o["upper"][0] < 6.0]
+    fused, general = _pair(config, n=16)
+    assert fused._fused is not None
+    with pytest.warns(OutsideGridWarning, match=r"beyond the TTR grid: (x|y) \(dimension [01]\)") as caught:
+        _run_both(fused, general, steps=12)
+    assert sum(w.category is OutsideGridWarning for w in caught) == 2  # one per wrapper: fused and general
+    assert fused.reward_fn.grid_watch.warned and fused._fused.fused.beyond > 0
