@@ -301,41 +301,65 @@ def test_the_sac_runs_train_at_the_plain_scale_the_page_says():
 
 
 def test_the_sac_prose_quotes_the_stored_runs():
-    """The SAC bullet of docs/results.md: its run and layout counts, each quoted success AUC, the
-    recipe's peak on blocked1002, the barriers and the run time are what the stored runs give."""
+    """The SAC bullet of docs/results.md: its run and layout counts, the layouts where each reward is ahead, each
+    quoted success AUC, final success and step to 90 %, the recipe's peak on blocked1002, the barriers and the run
+    time are what the stored runs give."""
     from ttr_experiments.statistics import run_scores
 
     text = " ".join((ROOT / "docs" / "results.md").read_text().split())
     bullet = text.split("- The SAC grid's first ", 1)[1].split("rows as they grow.", 1)[0]
     rows = [r for r in read_results(ROOT / "results" / "benchmark") if r["algorithm"] == "SAC"]
     runs = {(r["task"], r["reward"], r["seed"]) for r in rows}
-    words = {7: "seven", 8: "eight", 9: "nine", 10: "ten", 14: "fourteen", 16: "sixteen", 18: "eighteen", 20: "twenty"}
-    layouts = words[len({t for t, _, _ in runs})]
+    words = {7: "seven", 8: "eight", 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 14: "fourteen",
+             16: "sixteen", 18: "eighteen", 20: "twenty", 22: "twenty-two", 24: "twenty-four"}
+    tasks = sorted({t for t, _, _ in runs})
+    layouts = words[len(tasks)]
     assert bullet.startswith(f"{words[len(runs)]} runs (seed 0 on the first {layouts} layouts")
-    assert f"Under SAC the recipe has shown no lasting gain so far. {layouts.capitalize()} layouts" in bullet
+    assert "Under SAC the recipe ended at 1.00" in bullet and f"{layouts.capitalize()} layouts and one seed" in bullet
     scores = run_scores(rows, "auc")
 
     def auc(task, reward):
         stratum = "open" if task.startswith("open") else "blocked"
         return f"{scores[('SAC', stratum)][reward][(task, 0)]:.2f}"
 
+    def curve(task, reward):
+        return sorted((r for r in rows if r["task"] == task and r["reward"] == reward), key=lambda r: r["step"])
+
+    def final(task, reward):
+        return curve(task, reward)[-1]["success_rate"]
+
+    ahead_or_level = sum(auc(t, "distance_progress") >= auc(t, "recipe") for t in tasks)
+    assert f"distance ahead or level on {words[ahead_or_level]} of the {layouts}" in bullet
     opens = ", ".join(f"{auc(t, 'recipe')} against {auc(t, 'distance_progress')}"
                       for t in ("open1007", "open1011", "open1015", "open1019"))
     assert f"(success AUCs {opens})" in bullet
-    assert f"(AUCs {auc('blocked1002', 'recipe')} against {auc('blocked1002', 'distance_progress')})" in bullet
-    peak = max((r for r in rows if r["task"] == "blocked1002" and r["reward"] == "recipe"),
-               key=lambda r: r["success_rate"])
+    for task in ("open1020", "open1024", "blocked1002", "blocked1005"):
+        assert f"(AUCs {auc(task, 'recipe')} against {auc(task, 'distance_progress')})" in bullet
+    assert final("open1020", "recipe") == 1.0 and final("open1020", "distance_progress") == 0.0
+    first_90 = [next(r["step"] for r in curve("open1024", w) if r["success_rate"] >= 0.9)
+                for w in ("recipe", "distance_progress")]
+    assert f"first at 90 % at {first_90[0]:,} steps and the distance at {first_90[1]:,}" in bullet
+    peak = max(curve("blocked1002", "recipe"), key=lambda r: r["success_rate"])
     assert f"rises to {peak['success_rate']:.2f} at {peak['step']:,} steps" in bullet
-    assert all(r["success_rate"] == 0 for r in rows if r["task"] in ("blocked1001", "blocked1003"))  # "never pass 0.00"
+    reached = next(r for r in curve("blocked1005", "recipe") if r["success_rate"] == 1.0)
+    assert f"the recipe reaches 1.00 at {reached['step']:,} steps" in bullet and final("blocked1005", "recipe") == 1.0
+    never = ("blocked1001", "blocked1003", "blocked1004")
+    assert all(r["success_rate"] == 0 for r in rows if r["task"] in never)  # "never pass 0.00"
+    assert all(r["success_rate"] == 0 for r in curve("blocked1005", "distance_progress"))
+    ended = {t for t in tasks if final(t, "recipe") == 1.0 and final(t, "distance_progress") == 0.0}
+    assert ended == {"open1020", "blocked1005"}
+    assert [t for t in tasks if final(t, "distance_progress") > final(t, "recipe")] == ["blocked1000"]
+    assert f"(`blocked1000`, {final('blocked1000', 'distance_progress'):.2f} against 0.00)" in bullet
     barriers = (ROOT / "results" / "benchmark" / "barriers.md").read_text().split("SAC", 1)[1]
-    quoted = re.search(r"barriers of ([\d.]+) and ([\d.]+) m", bullet).groups()
-    for task, barrier in zip(("blocked1001", "blocked1003"), quoted, strict=True):
+    quoted = re.search(r"barriers of ([\d.]+), ([\d.]+) and ([\d.]+) m", bullet).groups()
+    for task, barrier in zip(never, quoted, strict=True):
         assert f"| {task} | blocked | {barrier} |" in barriers
+    assert "| blocked1005 | blocked | 0.00 |" in barriers  # "(no barrier)"
     last = {}
     for r in rows:
         key = (r["task"], r["reward"])
         last[key] = max(last.get(key, 0.0), r["wall_s"])
-    assert "about 18 minutes each" in bullet and round(min(last.values()) / 60) == 18
+    assert "about 16 minutes each" in bullet and round(min(last.values()) / 60) == 16
 
 
 def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
