@@ -113,5 +113,9 @@ def test_the_solvers_page_quotes_the_ball_control_benchmark_from_its_file():
             f"{figures['speedup_busy']['4-D']:.1f}x busy (wall time), for a mean error of "
             f"{100 * new['mean_rel_error']:.2f} % of the mean TTR against {100 * old['mean_rel_error']:.2f} %") in text
     assert "a 4-D ball had 13,857 sampled controls" in text
+    changelog = " ".join((ROOT / "CHANGELOG.md").read_text().split())
+    assert (f"13,857 sampled controls before, {new['directions']:,} now; `semi_lagrangian` "
+            f"{figures['speedup_quiet']['4-D']:.1f}x faster in 4-D for {100 * new['mean_rel_error']:.2f} % against "
+            f"{100 * old['mean_rel_error']:.2f} % mean error") in changelog
     for row in figures["quiet"]:
         assert row["default"] == (row["points"] == control_points(Isotropic(dim=row["dim"], max_speed=1.0), None))
