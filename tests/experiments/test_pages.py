@@ -310,8 +310,9 @@ def test_the_sac_prose_quotes_the_stored_runs():
     bullet = text.split("- The SAC grid's first ", 1)[1].split("rows as they grow.", 1)[0]
     rows = [r for r in read_results(ROOT / "results" / "benchmark") if r["algorithm"] == "SAC"]
     runs = {(r["task"], r["reward"], r["seed"]) for r in rows}
-    words = {7: "seven", 8: "eight", 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 14: "fourteen",
-             16: "sixteen", 18: "eighteen", 20: "twenty", 22: "twenty-two", 24: "twenty-four"}
+    words = {7: "seven", 8: "eight", 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 13: "thirteen",
+             14: "fourteen", 16: "sixteen", 18: "eighteen", 20: "twenty", 22: "twenty-two", 24: "twenty-four",
+             26: "twenty-six", 28: "twenty-eight"}
     tasks = sorted({t for t, _, _ in runs})
     layouts = words[len(tasks)]
     assert bullet.startswith(f"{words[len(runs)]} runs (seed 0 on the first {layouts} layouts")
@@ -333,12 +334,16 @@ def test_the_sac_prose_quotes_the_stored_runs():
     opens = ", ".join(f"{auc(t, 'recipe')} against {auc(t, 'distance_progress')}"
                       for t in ("open1007", "open1011", "open1015", "open1019"))
     assert f"(success AUCs {opens})" in bullet
-    for task in ("open1020", "open1024", "blocked1002", "blocked1005"):
+    for task in ("open1020", "open1024", "open1026", "blocked1002", "blocked1005"):
         assert f"(AUCs {auc(task, 'recipe')} against {auc(task, 'distance_progress')})" in bullet
     assert final("open1020", "recipe") == 1.0 and final("open1020", "distance_progress") == 0.0
     first_90 = [next(r["step"] for r in curve("open1024", w) if r["success_rate"] >= 0.9)
                 for w in ("recipe", "distance_progress")]
     assert f"first at 90 % at {first_90[0]:,} steps and the distance at {first_90[1]:,}" in bullet
+    both_90 = {next(r["step"] for r in curve("open1026", w) if r["success_rate"] >= 0.9)
+               for w in ("recipe", "distance_progress")}
+    assert len(both_90) == 1 and f"at the same evaluation, {both_90.pop():,} steps" in bullet
+    assert final("open1026", "recipe") == final("open1026", "distance_progress") == 1.0
     peak = max(curve("blocked1002", "recipe"), key=lambda r: r["success_rate"])
     assert f"rises to {peak['success_rate']:.2f} at {peak['step']:,} steps" in bullet
     reached = next(r for r in curve("blocked1005", "recipe") if r["success_rate"] == 1.0)
