@@ -8,7 +8,10 @@ For 1, 1024 and 4096 envs on the CPU (and on CUDA when available) it prints:
   ``RslRlTTRReward`` (the TTR progress reward of ``examples/car_rsl_rl.yaml``), with the
   wrapper's overhead over the bare VecEnv;
 * ``sb3``: ``VectorEnvToSB3(env)`` bare (numpy observations and one info dict per env, as
-  SB3 wants them), and under ``VecTTRReward``.
+  SB3 wants them), and under ``VecTTRReward``;
+* on the CPU, the numpy wrappers' compiled step (:mod:`ttr_adapters.fused_arrays`) against
+  their general path, in the same rounds: ``VecTTRReward`` with and without it, and the
+  env as a gymnasium ``VectorEnv``, bare and under ``TTRRewardVector`` with and without it.
 
 Then the ratios against issue 27's goals (:data:`GOALS`), from the same table, and where the
 wrapper's time goes at 1,024 and 4,096 envs (:func:`reward_split`: the env's step, the reward,
@@ -39,6 +42,7 @@ import torch
 import yaml
 from wrapper_overhead import Load
 
+from ttr_adapters.gymnasium_vector import TTRRewardVector
 from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
 from ttr_adapters.sb3 import VectorEnvToSB3, VecTTRReward
 from ttr_tasks.batched_car import BatchedCarEnv
@@ -80,6 +84,20 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> tu
     sb3 = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=n, device=device)), config)
     sb3.reset()
     stacks["sb3 VecTTRReward"] = (lambda: sb3.step(np_actions), max(2, steps // 4))
+    if device == "cpu":  # the numpy wrappers' compiled step against their general path (ttr_adapters.fused_arrays)
+        sb3_general = VecTTRReward(VectorEnvToSB3(BatchedCarEnv(num_envs=n)), config, ttr=sb3.reward_fn.ttr)
+        sb3_general._fused = None
+        sb3_general.reset()
+        stacks["sb3 VecTTRReward, general path"] = (lambda: sb3_general.step(np_actions), max(2, steps // 4))
+        vector = BatchedCarEnv(num_envs=n)
+        vector.reset(seed=0)
+        stacks["gymnasium VectorEnv"] = (lambda: vector.step(np_actions), max(2, steps // 4))
+        for name, fused in (("gymnasium TTRRewardVector", True), ("gymnasium TTRRewardVector, general path", False)):
+            wrapped_vector = TTRRewardVector(BatchedCarEnv(num_envs=n), config, ttr=sb3.reward_fn.ttr)
+            if not fused:
+                wrapped_vector._fused = None
+            wrapped_vector.reset(seed=0)
+            stacks[name] = (lambda w=wrapped_vector: w.step(np_actions), max(2, steps // 4))
     for step, _ in stacks.values():
         step()  # compile and warm
     times: dict[str, list[float]] = {name: [] for name in stacks}
@@ -87,8 +105,10 @@ def rates(n: int, steps: int, repeats: int, device: str, with_torch: bool) -> tu
         for name, (step, count) in stacks.items():
             times[name].append(block_seconds(step, count, device))
     rate = {name: n / statistics.median(seconds) for name, seconds in times.items()}
-    per_round = {"rsl-rl time ratio": [w / p for w, p in zip(times["rsl-rl + RslRlTTRReward"], times["rsl-rl VecEnv"], strict=True)],
-                 "sb3 throughput ratio": [p / w for w, p in zip(times["sb3 VecTTRReward"], times["sb3 VecEnv"], strict=True)]}
+    per_round = {"rsl-rl time ratio": [w / p for w, p in zip(times["rsl-rl + RslRlTTRReward"], times["rsl-rl VecEnv"], strict=True)]}
+    for ratio, (wrapped_name, plain_name) in THROUGHPUT_RATIOS.items():
+        if wrapped_name in times:
+            per_round[ratio] = [p / w for w, p in zip(times[wrapped_name], times[plain_name], strict=True)]
     return rate, {name: statistics.median(values) for name, values in per_round.items()}
 
 
@@ -122,6 +142,18 @@ def reward_split(n: int, steps: int = 2000) -> dict[str, float]:
     split = {name: 1e6 * statistics.median(values[steps // 10:]) for name, values in times.items()}
     split["calls"] = split["reward"] - split["kernel"]
     return split
+
+
+#: each throughput ratio: (wrapped stack, the stack it wraps)
+THROUGHPUT_RATIOS = {
+    "sb3 throughput ratio": ("sb3 VecTTRReward", "sb3 VecEnv"),
+    "sb3 general path throughput ratio": ("sb3 VecTTRReward, general path", "sb3 VecEnv"),
+    "gymnasium throughput ratio": ("gymnasium TTRRewardVector", "gymnasium VectorEnv"),
+    "gymnasium general path throughput ratio": ("gymnasium TTRRewardVector, general path", "gymnasium VectorEnv"),
+}
+#: the stacks of the docs' first table (rsl-rl and SB3); numpy_rows() gives the numpy wrappers' own
+MAIN_STACKS = ("bare (numba)", "bare (torch)", "rsl-rl VecEnv", "rsl-rl + RslRlTTRReward", "sb3 VecEnv",
+               "sb3 VecTTRReward")
 
 
 #: issue 27's goals, on the CPU: RslRlTTRReward's time per step over the bare rsl-rl VecEnv's (at most),
@@ -169,12 +201,24 @@ def table(args: argparse.Namespace, label: str) -> list[dict]:
 
 def rows_of(found: list[dict]) -> tuple[list[str], list[list]]:
     """The docs' table: one row per device and env count, steps/s per stack, and the overheads."""
-    names = list(found[0]["rates"])
+    names = [name for name in found[0]["rates"] if name in MAIN_STACKS]
     columns = ["device", "envs", *names, "RslRlTTRReward overhead", "VecTTRReward / SB3 VecEnv"]
     rows = []
     for f in found:
         rows.append([f["device"], f"{f['envs']:,}", *(f"{f['rates'].get(n, float('nan')):,.0f}" for n in names),
                      f"{f['overhead_percent']:.1f} %", f"{f['ratios']['sb3 throughput ratio']:.2f}x"])
+    return columns, rows
+
+
+def numpy_rows(found: list[dict]) -> tuple[list[str], list[list]]:
+    """The docs' table of the numpy wrappers at each env count: throughput over the VecEnv they wrap, the compiled
+    step against the general path (the same run)."""
+    columns = ["envs", "VecTTRReward / SB3 VecEnv", "general path", "TTRRewardVector / gymnasium VectorEnv",
+               "general path"]
+    names = ["sb3 throughput ratio", "sb3 general path throughput ratio", "gymnasium throughput ratio",
+             "gymnasium general path throughput ratio"]
+    rows = [[f"{f['envs']:,}", *(f"{f['ratios'][name]:.2f}x" for name in names)]
+            for f in found if f["device"] == "cpu" and names[-1] in f["ratios"]]
     return columns, rows
 
 
@@ -199,11 +243,13 @@ def main() -> None:
     print(f"torch {torch.__version__}, {torch.get_num_threads()} threads; goals at 4096 envs on the CPU: bare "
           ">= 1,000,000 steps/s, TTR wrapper overhead <= 10 %")
     figures = {"quiet": table(args, "quiet")}
-    tables = {"quiet": record.table(*rows_of(figures["quiet"])), "split": record.table(*split_rows(figures["quiet"]))}
+    tables = {"quiet": record.table(*rows_of(figures["quiet"])), "split": record.table(*split_rows(figures["quiet"])),
+              "numpy_quiet": record.table(*numpy_rows(figures["quiet"]))}
     if args.load:
         with Load(args.load):  # the same background load as benchmarks/wrapper_overhead.py
             figures["busy"] = table(args, f"busy ({args.load} CPU-bound processes)")
         tables["busy"] = record.table(*rows_of(figures["busy"]))
+        tables["numpy_busy"] = record.table(*numpy_rows(figures["busy"]))
     record.save(args, "batched_env", figures, tables)
 
 

@@ -14,6 +14,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
 from pydantic import BaseModel
 
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.fused_arrays import fused_arrays
 from ttr_adapters.wrapper_logic import WrapperLogic
 from ttr_core.errors import ConfigError
 from ttr_core.runtime.transform import RewardTransform
@@ -54,6 +55,7 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
         self._prev_ttr = None
         self._needs_reset = np.zeros(env.num_envs, dtype=bool)
         self._episode = EpisodeSums(env.num_envs)
+        self._fused = fused_arrays(self.reward_fn, env.num_envs)  # the compiled step, where it applies
 
     def reset(self, *, seed: Any = None, options: dict | None = None) -> tuple[Any, dict]:
         obs, info = self.env.reset(seed=seed, options=options)
@@ -61,6 +63,9 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
         self._prev_ttr = self.ttr.evaluate(self._prev_state)[0]
         self._needs_reset[:] = False
         self._episode.reset()
+        if self._fused is not None:  # its buffers are the previous values from here on
+            self._fused.start(self._prev_state, self._prev_ttr)
+            self._prev_state, self._prev_ttr = self._fused.prev_states, self._fused.prev_phi
         info = dict(info)
         info["ttr"] = self._prev_ttr
         return obs, info
@@ -70,35 +75,65 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
         states = self.extract(self.env, obs, info, batched=True)
         done = np.asarray(terminated) | np.asarray(truncated)
         last_states, last_info = states, info
-        if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
+        same_step = self.autoreset_mode == AutoresetMode.SAME_STEP
+        if same_step and done.any():
             # the returned obs and info are the reset ones: read the step's from final_obs and final_info
             last_states, last_info = states.copy(), _last_info(info, done)
             final = info["final_obs"]
             for j in np.flatnonzero(done):
                 info_j = {k: v[j] for k, v in last_info.items() if isinstance(v, np.ndarray) and v.shape[:1] == done.shape}
                 last_states[j] = self.extract(self.env, final[j], info_j, batched=False)
-        valid = ~self._needs_reset
-        out, phi = self._reward(
-            self.env, obs, last_info, last_states, np.asarray(rewards, dtype=float), np.asarray(terminated),
-            self._prev_state, self._prev_ttr, valid,
-        )
         original = np.asarray(rewards, dtype=float)
-        shaped = np.where(valid, out.reward, original)
+        result = None
+        if self._fused is not None:  # the compiled step (ttr_adapters.fused_arrays); None: a NaN state
+            result = self._fused_step(obs, last_info, states, last_states, done, truncated, terminated, original)
+        if result is None:
+            result = self._general_step(obs, last_info, states, last_states, done, terminated, original)
+        shaped, phi, parts, totals = result
         info = dict(info)
         info["ttr"], info["reward_original"], info["reward_shaped"] = phi, original, shaped
-        parts = {name: np.where(valid, np.asarray(value, dtype=float), 0.0) for name, value in out.parts.items()}
         for name, value in parts.items():
             info[f"ttr/{name}"] = value
+        if done.any():
+            info[EPISODE_KEY], info[f"_{EPISODE_KEY}"] = totals, done.copy()
+            self._episode_ended()
+        self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
+        return obs, shaped, terminated, truncated, info
+
+    def _fused_step(self, obs: Any, info: dict, states: np.ndarray, last_states: np.ndarray, done: np.ndarray,
+                    truncated: Any, terminated: Any, original: np.ndarray) -> tuple | None:
+        """The step in compiled code: ``(shaped, phi, parts, totals)``, or None where a state has no TTR value."""
+        goal, collided = self._events(self.env, obs, info, last_states, np.asarray(terminated))
+        same_step = self.autoreset_mode == AutoresetMode.SAME_STEP
+        time_outs = np.asarray(truncated) & ~np.asarray(terminated)  # the kernel's: it ended by its time limit alone
+        out = self._fused.step(states, last_states if same_step and done.any() else None, done, time_outs, goal,
+                               collided, original, reset_known=same_step,
+                               skip=None if same_step else self._needs_reset)  # fmt: skip
+        if out is None:
+            return None
+        totals = {}
+        if done.any():
+            for name, column in zip(self._fused.sum_names, out.totals, strict=True):
+                totals[name] = np.zeros(len(done))
+                totals[name][done] = column
+        parts = {name: value.copy() for name, value in out.parts.items()}
+        return out.reward.copy(), out.phi.copy(), parts, totals
+
+    def _general_step(self, obs: Any, info: dict, states: np.ndarray, last_states: np.ndarray, done: np.ndarray,
+                      terminated: Any, original: np.ndarray) -> tuple:
+        """The step by :class:`~ttr_adapters.batch.TTRRewardFunction`: ``(shaped, phi, parts, totals)``."""
+        valid = ~self._needs_reset
+        out, phi = self._reward(self.env, obs, info, last_states, original, np.asarray(terminated),
+                                self._prev_state, self._prev_ttr, valid)  # fmt: skip
+        shaped = np.where(valid, out.reward, original)
+        parts = {name: np.where(valid, np.asarray(value, dtype=float), 0.0) for name, value in out.parts.items()}
         # a NEXT_STEP reset step belongs to no episode: it adds nothing to the sums
         self._episode.add(np.where(valid, shaped, 0.0), np.where(valid, original, 0.0), parts)
-        if done.any():
-            info[EPISODE_KEY], info[f"_{EPISODE_KEY}"] = self._episode.pop_done(done), done.copy()
-            self._episode_ended()
+        totals = self._episode.pop_done(done) if done.any() else {}
         # the next step's previous state: the reset state where this step ended an episode (SAME_STEP)
         self._prev_state = states
         self._prev_ttr = self.ttr.evaluate(states)[0] if self.autoreset_mode == AutoresetMode.SAME_STEP else phi
-        self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
-        return obs, shaped, terminated, truncated, info
+        return shaped, phi, parts, totals
 
 
 def _last_info(info: dict, done: np.ndarray) -> dict:

@@ -34,6 +34,7 @@ from ttr_adapters.batch import TTRRewardFunction
 from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
 from ttr_adapters.events import EventDetector
 from ttr_adapters.extract import StateExtractor
+from ttr_adapters.fused_arrays import fused_arrays
 from ttr_adapters.sb3_vector_env import VectorEnvToSB3
 from ttr_adapters.state_checks import check_expression_names, check_observation_indices
 from ttr_core.errors import ConfigError
@@ -100,6 +101,7 @@ class VecTTRReward(VecEnvWrapper):
         self._prev_states: np.ndarray | None = None
         self._prev_ttr: np.ndarray | None = None
         self._episode = EpisodeSums(venv.num_envs)
+        self._fused = fused_arrays(self.reward_fn, venv.num_envs)  # the compiled step, where it applies
         self._vector_venv = isinstance(venv, VectorEnvToSB3)  # its step's info arrays can be read whole
 
     # -- helpers -----------------------------------------------------------------------------
@@ -121,29 +123,31 @@ class VecTTRReward(VecEnvWrapper):
         self._prev_states = self._states(obs, self.venv.reset_infos if self.config.state.source == "info" else None)
         self._prev_ttr = self.reward_fn.ttr.evaluate(self._prev_states)[0]
         self._episode.reset()
+        if self._fused is not None:  # its buffers are the previous values from here on
+            self._fused.start(self._prev_states, self._prev_ttr)
+            self._prev_states, self._prev_ttr = self._fused.prev_states, self._fused.prev_phi
         return obs
 
     def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict]]:
         obs, rewards, dones, infos = self.venv.step_wait()
-        done_index = np.flatnonzero(dones)
+        done = np.asarray(dones, dtype=bool)
+        done_index = np.flatnonzero(done)
         last_obs = _with_terminal_observations(obs, infos, done_index) if len(done_index) else obs
         states = self._states(last_obs, infos)
         truncated = self.venv.time_limit if self._vector_venv else None
         if truncated is None:
             truncated = np.fromiter((bool(info.get("TimeLimit.truncated", False)) for info in infos), dtype=bool,
                                     count=len(infos))
-        terminated = np.asarray(dones, dtype=bool) & ~truncated
+        terminated = done & ~truncated
         collided = self._flags("collision_detection", last_obs, states, infos, terminated)
         goal = self._flags("goal_detection", last_obs, states, infos, terminated, other=collided)
         env_reward = np.asarray(rewards, dtype=float)
-        out = self.reward_fn(
-            states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
-            prev_states=self._prev_states, prev_ttr=self._prev_ttr, valid_prev=np.ones(len(states), dtype=bool),
-        )  # fmt: skip
-        shaped = np.asarray(out.reward, dtype=np.float32)
-        parts = {name: np.asarray(value, dtype=float) for name, value in out.parts.items()}
-        parts.setdefault("reward_original", env_reward)
-        self._episode.add(shaped.astype(float), env_reward, parts)
+        result = None
+        if self._fused is not None:  # the compiled step (ttr_adapters.fused_arrays); None: a NaN state
+            result = self._fused_step(obs, infos, states, done, truncated, goal, collided, env_reward)
+        if result is None:
+            result = self._general_step(obs, infos, states, done, terminated, goal, collided, env_reward)
+        shaped, parts, totals = result
         # one info dict per env is SB3's API; fill them from Python lists (one C loop per column).
         # The parts with keys of their own (ttr, reward_original) are written once, as the
         # one-env wrapper does: at 1,024 envs each key costs about 60 us a step
@@ -154,12 +158,41 @@ class VecTTRReward(VecEnvWrapper):
             for info, value in zip(infos, column, strict=True):
                 info[key] = value
         if len(done_index):
-            done = np.asarray(dones, dtype=bool)
-            totals = self._episode.pop_done(done)
-            for i in done_index:
-                infos[i][EPISODE_KEY] = {name: float(total[i]) for name, total in totals.items()}
+            for i, episode in zip(done_index, totals, strict=True):
+                infos[i][EPISODE_KEY] = episode
             for detector in self.detectors.values():
                 detector.episode_ended()
+        return obs, shaped, dones, infos
+
+    def _fused_step(self, obs: Any, infos: list[dict], states: np.ndarray, done: np.ndarray, truncated: np.ndarray,
+                    goal: Any, collided: Any, env_reward: np.ndarray) -> tuple | None:
+        """The step in compiled code: ``(shaped, parts, totals)``, or None where a state has no TTR value."""
+        reset_states = self._states(obs, infos) if done.any() else states  # the next step's previous states
+        fused = self._fused
+        out = fused.step(reset_states, states if done.any() else None, done, truncated, goal, collided, env_reward,
+                         reset_known=True)
+        if out is None:
+            return None
+        names = fused.sum_names
+        totals = [dict(zip(names, row, strict=True)) for row in out.totals.T.tolist()]  # Python floats
+        return np.asarray(out.reward, dtype=np.float32), {**out.parts, "reward_original": env_reward}, totals
+
+    def _general_step(self, obs: Any, infos: list[dict], states: np.ndarray, done: np.ndarray,
+                      terminated: np.ndarray, goal: Any, collided: Any, env_reward: np.ndarray) -> tuple:
+        """The step by :class:`~ttr_adapters.batch.TTRRewardFunction`: ``(shaped, parts, totals)``."""
+        out = self.reward_fn(
+            states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
+            prev_states=self._prev_states, prev_ttr=self._prev_ttr, valid_prev=np.ones(len(states), dtype=bool),
+        )  # fmt: skip
+        shaped = np.asarray(out.reward, dtype=np.float32)
+        parts = {name: np.asarray(value, dtype=float) for name, value in out.parts.items()}
+        parts.setdefault("reward_original", env_reward)
+        self._episode.add(shaped.astype(float), env_reward, parts)
+        done_index = np.flatnonzero(done)
+        totals = []
+        if len(done_index):
+            ended = self._episode.pop_done(done)
+            totals = [{name: float(total[i]) for name, total in ended.items()} for i in done_index]
         # the next step's previous state: this step's observation (the reset one where done),
         # whose phi is this step's except where an env was reset
         self._prev_states, self._prev_ttr = states, parts["ttr"]
@@ -167,7 +200,7 @@ class VecTTRReward(VecEnvWrapper):
             self._prev_states = self._states(obs, infos)
             self._prev_ttr = parts["ttr"].copy()
             self._prev_ttr[done_index] = self.reward_fn.ttr.evaluate(self._prev_states[done_index])[0]
-        return obs, shaped, dones, infos
+        return shaped, parts, totals
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()

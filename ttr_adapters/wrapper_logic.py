@@ -43,10 +43,15 @@ class WrapperLogic:
         self.detect_goal.episode_ended()
         self.detect_collision.episode_ended()
 
+    def _events(self, env: Any, obs: Any, info: dict, states: np.ndarray,
+                terminated: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The step's ``(goal, collided)`` flags ``(N,)``; a collision is never also a goal."""
+        collided = self.detect_collision(env, obs, info, states, terminated)
+        return self.detect_goal(env, obs, info, states, terminated, other=collided), collided
+
     def _reward(self, env: Any, obs: Any, info: dict, states: np.ndarray, env_reward: np.ndarray,
                 terminated: np.ndarray, prev_states: Any, prev_ttr: Any, valid_prev: Any) -> tuple[Any, Any]:
-        collided = self.detect_collision(env, obs, info, states, terminated)
-        goal = self.detect_goal(env, obs, info, states, terminated, other=collided)
+        goal, collided = self._events(env, obs, info, states, terminated)
         out = self.reward_fn(
             states, env_reward=env_reward, terminated=terminated, reached_goal=goal, collided=collided,
             prev_states=prev_states, prev_ttr=prev_ttr, valid_prev=valid_prev,

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import yaml
 
 torch = pytest.importorskip("torch")
 pytest.importorskip("rsl_rl")
@@ -11,25 +10,10 @@ from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl  # noqa: E402
 from ttr_plugins.transforms.fused import FusedVecReward  # noqa: E402
 from ttr_tasks.batched_car import BatchedCarEnv  # noqa: E402
 
-CONFIG = "examples/car_rsl_rl.yaml"
-TARGET = {"target": [4.0, 4.0, 0.75], "weights": [1, 1, 1], "angle_dims": [2]}
-TRANSFORMS = {
-    "progress": {"name": "progress", "params": {"scale": 100.0, "dt": 0.1}},
-    "potential": {"name": "potential", "params": {"scale": 10.0}},
-    "ttr": {"name": "ttr", "params": {"scale": 2.0, "cap": 8.0}},
-    "sparse": {"name": "sparse"},
-    "env": {"name": "env"},
-    "distance": {"name": "distance", "params": {**TARGET, "scale": 3.0}},
-    "distance_potential": {"name": "distance_potential", "params": {**TARGET, "scale": 5.0}},
-    "distance_progress": {"name": "distance_progress", "params": {**TARGET, "scale": 50.0, "goal_reward": 900.0}},
-}
+from .fused_cases import CAR_CONFIG, TRANSFORMS, car_config  # noqa: E402
 
-
-def _config(transform="progress", **changes):
-    config = yaml.safe_load(open(CONFIG))
-    config["transform"] = TRANSFORMS[transform]
-    config.update(changes)
-    return config
+CONFIG = CAR_CONFIG
+_config = car_config
 
 
 def _pair(config, n=32, env_type=TensorEnvToRslRl, **kwargs):

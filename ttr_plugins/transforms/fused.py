@@ -32,7 +32,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from ttr_core.artifact.interpolate import _multilinear_point, _scratch, grid_arrays
+from ttr_core.artifact.interpolate import grid_arrays
 from ttr_core.artifact.multilinear import KERNELS, range2, range3, range4
 from ttr_core.jit import compile_notice
 from ttr_plugins.transforms.rewards import (
@@ -87,15 +87,16 @@ def _formula(kind, p, x):  # noqa: ANN001, ANN202
 
 
 @numba.njit(cache=True)
-def _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi, outside):  # noqa: ANN001, ANN202
-    """phi and the outside flags of every row of ``states`` ``(N, n)``, ``n`` of 2 to 4 (the unrolled kernels)."""
-    n, ndim = states.shape
+def _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi, outside, start, stop):  # noqa: ANN001, ANN202
+    """phi and the outside flags of rows ``start:stop`` of ``states`` ``(N, n)``, ``n`` of 2 to 4 (the unrolled
+    kernels, which the one-env wrapper's lookup runs too: the same bits)."""
+    ndim = states.shape[1]
     if ndim == 3:
-        range3(values, lower, spacing, shape, strides, periodic, states, phi, outside, 0, n)
+        range3(values, lower, spacing, shape, strides, periodic, states, phi, outside, start, stop)
     elif ndim == 2:
-        range2(values, lower, spacing, shape, strides, periodic, states, phi, outside, 0, n)
+        range2(values, lower, spacing, shape, strides, periodic, states, phi, outside, start, stop)
     else:
-        range4(values, lower, spacing, shape, strides, periodic, states, phi, outside, 0, n)
+        range4(values, lower, spacing, shape, strides, periodic, states, phi, outside, start, stop)
 
 
 @numba.njit(inline="always")
@@ -111,7 +112,7 @@ def _part(row, a, b, c, phi):  # noqa: ANN001, ANN202
 @numba.njit(cache=True, nogil=True)
 def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done, time_outs, goal_mode, goal,
              collision_mode, collided, env_reward, gamma, prev_phi, prev_valid, prev_states, reset_known, out, sums,
-             sum_rows, counts):  # noqa: ANN001, ANN201
+             sum_rows, counts, skip, step_parts):  # noqa: ANN001, ANN201
     """One step of ``N`` envs (module docstring), lookup included; returns the number of envs whose episode
     ended, or -1.
 
@@ -133,20 +134,24 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
             per row ``sum_rows[k]`` (``(T - 2,)``): part ``k < 3``, or phi (3).
         counts: out, ``(1,)`` int64: how many rows of ``states`` lie outside the grid (for
             the caller's :class:`~ttr_adapters.grid_watch.GridWatch`).
+        skip: ``(N,)`` flags of the envs whose step only reset them (a ``NEXT_STEP`` vector env):
+            their reward is the env's, their parts 0, and their episode sums do not change.
+        step_parts: out, ``(P, N)``: the step's parts ``0..P-1`` (0 where ``skip``); ``P = 0``
+            writes none.
     """
     n, ndim = states.shape
     lower, spacing, shape, strides, periodic = grid
     dims, target, weights, angles = terms
     uses_distance = kind == DISTANCE or kind == DISTANCE_POTENTIAL or kind == DISTANCE_PROGRESS
     phi_obs, outside_obs, outside = np.empty(n), np.empty(n, np.bool_), np.empty(n, np.bool_)
-    _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi_obs, outside_obs)
-    scratch = _scratch(ndim)
+    _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi_obs, outside_obs, 0, n)
+    phi_final = np.empty(n)
     beyond = 0
     for i in range(n):  # pass 1: phi after the step; stop before writing any state at a NaN
         beyond += outside_obs[i]
         if use_final and done[i]:
-            value, outside[i] = _multilinear_point(values, lower, spacing, shape, strides, periodic, final_states, i,
-                                                   scratch)
+            _lookup_rows(values, lower, spacing, shape, strides, periodic, final_states, phi_final, outside, i, i + 1)
+            value = phi_final[i]
         else:
             value, outside[i] = phi_obs[i], outside_obs[i]
         if value != value or phi_obs[i] != phi_obs[i]:
@@ -154,7 +159,7 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
         out[1, i] = value
     counts[0] = beyond
     ended = 0
-    n_sums = sums.shape[0]
+    n_sums, n_parts = sums.shape[0], step_parts.shape[0]
     for i in range(n):  # pass 2: the reward, the episode sums, the next step's previous values
         ended_here = bool(done[i])
         terminated = ended_here and not time_outs[i]
@@ -174,13 +179,20 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
         x = Step(phi, previous, bool(prev_valid[i]), reached, hit, terminated, bool(outside[i]),
                  float(env_reward[i]), dist, prev_dist, gamma)
         r, a, b, c = _formula(kind, p, x)
-        out[0, i] = r
         if kind == TTR or kind == POTENTIAL or kind == PROGRESS:
             out[1, i] = a  # the transform's own phi part (capped), as the general path reports it
-        sums[0, i] += r
-        sums[1, i] += env_reward[i]
-        for k in range(n_sums - 2):
-            sums[2 + k, i] += _part(sum_rows[k], a, b, c, phi)
+        if skip[i]:  # a reset step belongs to no episode
+            out[0, i] = env_reward[i]
+            for k in range(n_parts):
+                step_parts[k, i] = 0.0
+        else:
+            out[0, i] = r
+            for k in range(n_parts):
+                step_parts[k, i] = _part(k, a, b, c, phi)
+            sums[0, i] += r
+            sums[1, i] += env_reward[i]
+            for k in range(n_sums - 2):
+                sums[2 + k, i] += _part(sum_rows[k], a, b, c, phi)
         if ended_here:
             for k in range(n_sums):
                 out[2 + k, ended] = sums[k, i]
@@ -225,6 +237,7 @@ class FusedVecReward:
         self.sum_names = ("shaped", "original", *logged)
         self.sum_rows = np.asarray([self.parts.index(name) if name in self.parts else 3 for name in logged], np.int64)
         self.counts = np.zeros(1, np.int64)  # the kernel's count of states beyond the grid
+        self._no_skip, self._no_parts = np.zeros(0, np.bool_), np.zeros((0, 0))
         self._compiled = False
 
     @property
@@ -236,15 +249,22 @@ class FusedVecReward:
         """phi and the outside flags of ``states`` ``(N, n)`` into ``phi``, ``outside`` ``(N,)``."""
         self._lookup(self._flat, *self._grid, states, phi, outside)
 
-    def step(self, *arrays: Any) -> int:
+    def step(self, *arrays: Any, skip: np.ndarray | None = None, step_parts: np.ndarray | None = None) -> int:
         """:func:`vec_step` with this transform and TTR (lookup included); ``arrays`` are its arguments from
-        ``states`` to ``sums``, in order. :attr:`beyond` then counts the states beyond the grid."""
+        ``states`` to ``sums``, in order, then ``skip`` (default: none) and ``step_parts`` (default: not
+        written). :attr:`beyond` then counts the states beyond the grid."""
+        n = len(arrays[0])
+        if skip is None or step_parts is None:
+            if self._no_skip.shape[0] != n:
+                self._no_skip, self._no_parts = np.zeros(n, np.bool_), np.zeros((0, n))
+            skip = self._no_skip if skip is None else skip
+            step_parts = self._no_parts if step_parts is None else step_parts
         if self._compiled:
             return vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows,
-                            self.counts)
+                            self.counts, skip, step_parts)
         with compile_notice("the fused TTR reward kernel"):
             ended = vec_step(self.kind, self.numbers, self.terms, self._grid, self._flat, *arrays, self.sum_rows,
-                             self.counts)
+                             self.counts, skip, step_parts)
         self._compiled = True
         return ended
 
