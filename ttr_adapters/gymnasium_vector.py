@@ -79,10 +79,7 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
         if same_step and done.any():
             # the returned obs and info are the reset ones: read the step's from final_obs and final_info
             last_states, last_info = states.copy(), _last_info(info, done)
-            final = info["final_obs"]
-            for j in np.flatnonzero(done):
-                info_j = {k: v[j] for k, v in last_info.items() if isinstance(v, np.ndarray) and v.shape[:1] == done.shape}
-                last_states[j] = self.extract(self.env, final[j], info_j, batched=False)
+            self._read_final(info["final_obs"], last_info, done, last_states)
         original = np.asarray(rewards, dtype=float)
         result = None
         if self._fused is not None:  # the compiled step (ttr_adapters.fused_arrays); None: a NaN state
@@ -99,6 +96,19 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
             self._episode_ended()
         self._needs_reset = done if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(done)
         return obs, shaped, terminated, truncated, info
+
+    def _read_final(self, final: Any, info: dict, done: np.ndarray, last_states: np.ndarray) -> None:
+        """Write the state of each done env's ``final_obs`` into ``last_states`` ``(N, n)``: in one batched read
+        where ``final`` is a numeric array (a batched simulator's), else env by env (an object array of
+        observations, as ``SyncVectorEnv`` gives)."""
+        rows = np.flatnonzero(done)
+        columns = {k: v for k, v in info.items() if isinstance(v, np.ndarray) and v.shape[:1] == done.shape}
+        if isinstance(final, np.ndarray) and final.dtype != object:
+            last_states[rows] = self.extract(self.env, final[rows], {k: v[rows] for k, v in columns.items()},
+                                             batched=True)
+            return
+        for j in rows:
+            last_states[j] = self.extract(self.env, final[j], {k: v[j] for k, v in columns.items()}, batched=False)
 
     def _fused_step(self, obs: Any, info: dict, states: np.ndarray, last_states: np.ndarray, done: np.ndarray,
                     truncated: Any, terminated: Any, original: np.ndarray) -> tuple | None:

@@ -10,19 +10,23 @@ or CPU torch tensors viewed as numpy). :func:`vec_step` reads them and, for each
 3. runs the transform's formula (:mod:`ttr_plugins.transforms.step`, the same code as the
    one-step and array paths), with the distance of :func:`~ttr_plugins.transforms.rewards.distance_row`
    for the distance transforms;
-4. adds the reward, the env's reward and the parts to the episode sums;
+4. writes the reward and, where the caller asks, the step's parts; adds the reward, the env's
+   reward and the parts to the episode sums (a reset step of a ``NEXT_STEP`` env, a row of
+   ``skip``, gets the env's reward and adds nothing);
 5. stores the previous state, phi and validity for the next step (the reset row where an
    episode ended).
 
-phi of the observation rows comes from the unrolled lookup kernels of
-:mod:`ttr_core.artifact.multilinear`, run by the same compiled call (one call per step: each
+phi of the observation rows and of the final states comes from the unrolled lookup kernels of
+:mod:`ttr_core.artifact.multilinear` (those of the one-env wrapper's lookup: the same bits), run by the same compiled call (one call per step: each
 call of a compiled function costs a few microseconds of argument checks). A state whose phi
 is NaN stops the kernel before it writes any state (it returns -1), so the caller can take
 the general path, with its NaN policy, for that step.
 
 :class:`FusedVecReward` serves a built-in transform (a :class:`~ttr_plugins.transforms.step.FormulaTransform`)
 on a plain :class:`~ttr_core.artifact.ttr.TTRFunction` of 2 to 4 dimensions; :func:`fused_reward` returns
-None for anything else, and the caller keeps its array path.
+None for anything else, and the caller keeps its array path. Its callers: rsl-rl's
+(:mod:`ttr_adapters.rsl_rl_fused`, on tensors) and the numpy vector wrappers'
+(:mod:`ttr_adapters.fused_arrays`: SB3's ``VecTTRReward`` and gymnasium's ``TTRRewardVector``).
 """
 
 from __future__ import annotations
