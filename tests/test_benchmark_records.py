@@ -52,7 +52,7 @@ def _batched(name):
 
 def test_the_rsl_rl_page_quotes_the_compiled_calls_before_and_after_from_their_files():
     """The rewards per step and the overheads docs/rsl-rl.md gives for the one-call kernel are the quiet rows of the
-    run at the commit before (batched_env_ca3bc2f.json) and of the current run (batched_env.json)."""
+    run at the commit before (batched_env_ca3bc2f.json) and of the run right after (batched_env_c3b08f8.json)."""
     text = " ".join((ROOT / "docs" / "rsl-rl.md").read_text().split())
     paragraph = text.split("On 2026-12-24 the lookup moved into the transform's kernel", 1)[1].split("Under load", 1)[0]
 
@@ -60,10 +60,10 @@ def test_the_rsl_rl_page_quotes_the_compiled_calls_before_and_after_from_their_f
         return next(r for r in _batched(name)["quiet"] if r["envs"] == envs)
 
     (b1, b4), (a1, a4) = ((quiet(name, 1024), quiet(name, 4096)) for name in ("batched_env_ca3bc2f.json",
-                                                                             "batched_env.json"))
+                                                                             "batched_env_c3b08f8.json"))
     reward = [round(r["reward_split_us"]["reward"]) for r in (b1, b4, a1, a4)]
     assert (f"reward of {reward[0]} us a step at 1,024 envs and {reward[1]} us at 4,096, against {reward[2]} and "
-            f"{reward[3]} us now") in paragraph
+            f"{reward[3]} us after") in paragraph
     overheads = [f"{r['overhead_percent']:.1f} %" for r in (b1, b4, a1, a4)]
     assert (f"overheads of {overheads[0]} and {overheads[1]} against {overheads[2]} and {overheads[3]}") in paragraph
     saved = [1 - a["reward_split_us"]["reward"] / b["reward_split_us"]["reward"] for a, b in ((a1, b1), (a4, b4))]
@@ -80,7 +80,7 @@ def test_the_rsl_rl_page_quotes_the_sb3_ratios_of_the_stored_runs():
     runs = sorted((ROOT / "results" / "bench").glob("batched_env*.json"))
     busy = [next(r for r in _batched(p.name)["busy"] if r["envs"] == 4096)["ratios"]["sb3 throughput ratio"]
             for p in runs]
-    number = {2: "two", 3: "three", 4: "four", 5: "five"}[len(runs)]
+    number = {2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}[len(runs)]
     assert f"read from {min(busy):.2f}x to {max(busy):.2f}x in the {number} stored runs" in text
 
 
@@ -119,3 +119,15 @@ def test_the_solvers_page_quotes_the_ball_control_benchmark_from_its_file():
             f"{100 * old['mean_rel_error']:.2f} % mean error") in changelog
     for row in figures["quiet"]:
         assert row["default"] == (row["points"] == control_points(Isotropic(dim=row["dim"], max_speed=1.0), None))
+
+
+def test_the_sb3_page_quotes_what_the_compiled_step_cuts_from_the_stored_run():
+    """What VecTTRReward and TTRRewardVector add to a step of the VecEnv they wrap, with the compiled step and with
+    the general path, at 1,024 envs quiet: docs/sb3.md's figures are batched_env.json's ratios."""
+    text = " ".join((ROOT / "docs" / "sb3.md").read_text().split())
+    ratios = next(r for r in _batched("batched_env.json")["quiet"] if r["envs"] == 1024)["ratios"]
+    added = {name: 1 / ratios[f"{name} throughput ratio"] - 1 for name in ("sb3", "sb3 general path", "gymnasium",
+                                                                          "gymnasium general path")}
+    assert (f"from {added['sb3 general path']:.2f} to {added['sb3']:.2f} of that step, and what `TTRRewardVector` adds "
+            f"from {added['gymnasium general path']:.2f} to {added['gymnasium']:.2f}") in text
+    assert added["sb3"] < added["sb3 general path"] and added["gymnasium"] < added["gymnasium general path"]
