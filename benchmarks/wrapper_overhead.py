@@ -168,6 +168,26 @@ class FloorWrapper(gym.Wrapper):
         return obs, reward, terminated, truncated, info
 
 
+#: issue 27's goal for the one-env wrapper: its overhead at most this many times the floor's, in thread CPU time
+FLOOR_GOAL = 1.5
+#: the cells its ratio is quoted for: the default config's (obs state, info events, the recipe's transform), the
+#: paper's transform, and over all cells the median and the worst
+FLOOR_CELLS = ("obs, info, progress", "obs, info, ttr", "median cell", "worst cell")
+
+
+def floor_ratios(results: dict, load: int) -> dict[str, dict[str, float]]:
+    """Per run (quiet, under load): :data:`FLOOR_CELLS`' overhead in thread CPU time over the floor row's."""
+    ratios = {}
+    for label, key in (("quiet", "quiet"), (f"busy ({load})", f"load {load}")):
+        rows = results[key]
+        floor = next(row[5] for row in rows if row[0] == "floor")
+        cells = {f"{state}, {events}, {transform}": cpu / floor for state, events, transform, _, _, cpu in rows
+                 if state != "floor"}
+        ratios[label] = {**{name: cells[name] for name in FLOOR_CELLS[:2] if name in cells},  # (--quick: no progress)
+                         "median cell": statistics.median(cells.values()), "worst cell": max(cells.values())}
+    return ratios
+
+
 def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float, float]]:
     cells = [("floor", "info", "ttr")]  # the reference row: FloorWrapper
     cells += [(s, e, "ttr") for s in STATE_SOURCES for e in EVENT_SOURCES]
@@ -262,6 +282,14 @@ def main() -> None:
           f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell); "
           f"the floor: quiet {floor['quiet']:.1f} us, busy {floor['busy']:.1f} us")
 
+    floor_ratio = floor_ratios(results, args.load)
+    print("issue 27's goal: each cell's overhead in thread CPU time at most "
+          f"{FLOOR_GOAL:g}x the floor's, quiet and under load:")
+    for label, ratios in floor_ratio.items():
+        met = all(ratio <= FLOOR_GOAL for ratio in ratios.values())
+        print(f"  {label}: " + ", ".join(f"{name} {ratio:.2f}x" for name, ratio in ratios.items())
+              + f" ({'met' if met else 'NOT met'})")
+
     vec = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
     raw_vec = gym.make_vec("ttr_tasks:TTRPoint-v0", num_envs=64, vectorization_mode="sync")
     wrapped_vec = TTRRewardVector(vec, config(STATE_SOURCES["obs"], EVENT_SOURCES["info"], "ttr"))
@@ -310,6 +338,9 @@ def main() -> None:
             ["median cell, overhead in thread CPU time us",
              f"{statistics.median(q[5] for q in results['quiet'] if q[0] != 'floor'):.1f}", f"{median_busy_cpu:.1f}"],
             ["worst cell, overhead us", f"{worst['quiet']:.1f}", f"{worst['busy']:.1f}"],
+            *([f"{name} over the floor's, thread CPU time (goal <= {FLOOR_GOAL:g}x)",
+               *(f"{floor_ratio[label][name]:.2f}x" for label in floor_ratio)]
+              for name in FLOOR_CELLS if name in floor_ratio["quiet"]),
             ["TTRRewardVector, 64 envs, overhead per env step us",
              f"{statistics.median(overheads):.1f} (raw {statistics.median(raws):.1f})", ""],
             ["batched lookup, default kernel, M states/s", f"{quiet['batched']:.1f}", f"{busy['batched']:.1f}"],
@@ -319,7 +350,8 @@ def main() -> None:
             ["one state per call (evaluate_one) us", f"{quiet['one_us']:.1f}", f"{busy['one_us']:.1f}"],
         ]),
     }
-    record.save(args, "wrapper_overhead", {"cells": results, "vector": {"raw_us": raws, "overhead_us": overheads},
+    record.save(args, "wrapper_overhead", {"cells": results, "floor_ratios": floor_ratio,
+                                           "vector": {"raw_us": raws, "overhead_us": overheads},
                                            "lookup": {"quiet": quiet, "busy": busy}}, tables)
 
 
