@@ -131,3 +131,23 @@ def test_the_sb3_page_quotes_what_the_compiled_step_cuts_from_the_stored_run():
     assert (f"from {added['sb3 general path']:.2f} to {added['sb3']:.2f} of that step, and what `TTRRewardVector` adds "
             f"from {added['gymnasium general path']:.2f} to {added['gymnasium']:.2f}") in text
     assert added["sb3"] < added["sb3 general path"] and added["gymnasium"] < added["gymnasium general path"]
+
+
+def test_the_gymnasium_page_quotes_the_one_env_goal_and_the_vector_figure_from_their_files():
+    """docs/gymnasium.md's ratios over the floor (issue 27's goal, not met) and the TTRRewardVector figure before and
+    after its compiled step are wrapper_overhead.json's and wrapper_overhead_111be32.json's."""
+    import statistics
+
+    text = " ".join((ROOT / "docs" / "gymnasium.md").read_text().split())
+    now = json.loads((ROOT / "results" / "bench" / "wrapper_overhead.json").read_text())["figures"]
+    before = json.loads((ROOT / "results" / "bench" / "wrapper_overhead_111be32.json").read_text())["figures"]
+    quiet, busy = now["floor_ratios"]["quiet"], now["floor_ratios"]["busy (2)"]
+    assert (f"`progress`) reads {quiet['obs, info, progress']:.2f}x quiet and {busy['obs, info, progress']:.2f}x busy, "
+            f"and the median cell {quiet['median cell']:.2f}x and {busy['median cell']:.2f}x") in text
+    assert min(quiet.values()) > 1.5 and min(busy.values()) > 1.5  # "not met"
+    sparse = next(row for row in now["cells"]["quiet"] if row[2] == "sparse")
+    others = [row[3] for row in now["cells"]["quiet"] if row[2] != "sparse"]
+    assert f"raw step read {sparse[3]:.1f} us, against about {round(statistics.median(others))} us" in text
+    assert quiet["worst cell"] == sparse[5] / next(row[5] for row in now["cells"]["quiet"] if row[0] == "floor")
+    after, earlier = (statistics.median(f["vector"]["overhead_us"]) for f in (now, before))
+    assert f"costs {after:.1f} us per env step beyond the raw one with its compiled step, against {earlier:.1f} us" in text
