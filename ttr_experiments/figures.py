@@ -10,6 +10,7 @@
   envs report one (:mod:`ttr_experiments.barriers`).
 * ``outcomes.md``: how each reward's runs end, goal, collision or time limit
   (:mod:`ttr_experiments.outcomes`).
+* ``head_to_head.md``: the recipe against each reward, task by task (:mod:`ttr_experiments.head_to_head`).
 * ``curves.md`` and ``lengths.md``: the success rate and the mean episode length at every
   evaluation, one column per (task, algorithm, reward).
 """
@@ -318,6 +319,11 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
     outcomes = write_outcomes(rows, config.recipe, out_dir)
     if outcomes is not None:
         written.append(outcomes)
+    from ttr_experiments.head_to_head import write_head_to_head
+
+    head_to_head = write_head_to_head(rows, config.recipe, out_dir)
+    if head_to_head is not None:
+        written.append(head_to_head)
     if config.recipe is not None:
         try:
             from ttr_experiments.statistics import write_statistics

@@ -301,65 +301,59 @@ def test_the_sac_runs_train_at_the_plain_scale_the_page_says():
 
 
 def test_the_sac_prose_quotes_the_stored_runs():
-    """The SAC bullet of docs/results.md: its run and layout counts, the layouts where each reward is ahead, each
-    quoted success AUC, final success and step to 90 %, the recipe's peak on blocked1002, the barriers and the run
-    time are what the stored runs give."""
-    from ttr_experiments.statistics import run_scores
+    """The SAC bullet of docs/results.md: its run and layout counts, the layouts in the grid's order, the task-by-task
+    counts and lists (head_to_head.md's, summed over the strata), the barriers and the run time are what the stored
+    runs give."""
+    import yaml
+
+    from ttr_experiments.outcomes import FAILED_BELOW
+    from ttr_experiments.store import last_evaluations
 
     text = " ".join((ROOT / "docs" / "results.md").read_text().split())
     bullet = text.split("- The SAC grid's first ", 1)[1].split("rows as they grow.", 1)[0]
     rows = [r for r in read_results(ROOT / "results" / "benchmark") if r["algorithm"] == "SAC"]
     runs = {(r["task"], r["reward"], r["seed"]) for r in rows}
-    words = {7: "seven", 8: "eight", 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 13: "thirteen",
-             14: "fourteen", 16: "sixteen", 18: "eighteen", 20: "twenty", 22: "twenty-two", 24: "twenty-four",
-             26: "twenty-six", 28: "twenty-eight"}
-    tasks = sorted({t for t, _, _ in runs})
-    layouts = words[len(tasks)]
-    assert bullet.startswith(f"{words[len(runs)]} runs (seed 0 on the first {layouts} layouts")
-    assert "Under SAC the recipe ended at 1.00" in bullet and f"{layouts.capitalize()} layouts and one seed" in bullet
-    scores = run_scores(rows, "auc")
+    words = {2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine", 10: "ten",
+             11: "eleven", 12: "twelve", 13: "thirteen", 14: "fourteen", 15: "fifteen", 16: "sixteen",
+             17: "seventeen", 18: "eighteen", 19: "nineteen", 20: "twenty", 21: "twenty-one", 22: "twenty-two",
+             23: "twenty-three", 24: "twenty-four", 26: "twenty-six", 28: "twenty-eight", 30: "thirty",
+             32: "thirty-two", 34: "thirty-four", 36: "thirty-six"}
+    tasks = {t for t, _, _ in runs}
+    config = yaml.safe_load((ROOT / "examples" / "experiments" / "benchmark.yaml").read_text())
+    order = next(entry["tasks"] for entry in config["grid"] if entry["algorithms"] == ["SAC"])
+    assert set(order[: len(tasks)]) == tasks  # the first layouts of the grid's order, nothing skipped
+    listed = ", ".join(f"`{t}`" for t in order[: len(tasks)])
+    assert bullet.startswith(f"{words[len(runs)]} runs: seed 0 on the first {words[len(tasks)]} layouts of its order "
+                             f"({listed}).")
+    assert f"{words[len(tasks)].capitalize()} layouts and one seed are no verdict" in bullet
+    by_stratum = [_head_to_head("SAC", stratum) for stratum in ("blocked", "open")]
+    higher, level, lower = (sum(int(row[column]) for row in by_stratum)
+                            for column in ("recipe's AUC higher", "level", "lower"))
+    assert (f"the recipe's success AUC is above the distance's on {words[higher]} of the {words[len(tasks)]}, level "
+            f"on {words[level]} and below on {words[lower]}") in bullet
 
-    def auc(task, reward):
-        stratum = "open" if task.startswith("open") else "blocked"
-        return f"{scores[('SAC', stratum)][reward][(task, 0)]:.2f}"
+    def names(column):
+        return [name.strip("`") for row in by_stratum for name in row[column].split(", ") if name != "-"]
 
-    def curve(task, reward):
-        return sorted((r for r in rows if r["task"] == task and r["reward"] == reward), key=lambda r: r["step"])
-
-    def final(task, reward):
-        return curve(task, reward)[-1]["success_rate"]
-
-    ahead_or_level = sum(auc(t, "distance_progress") >= auc(t, "recipe") for t in tasks)
-    assert f"distance ahead or level on {words[ahead_or_level]} of the {layouts}" in bullet
-    opens = ", ".join(f"{auc(t, 'recipe')} against {auc(t, 'distance_progress')}"
-                      for t in ("open1007", "open1011", "open1015", "open1019"))
-    assert f"(success AUCs {opens})" in bullet
-    for task in ("open1020", "open1024", "open1026", "blocked1002", "blocked1005"):
-        assert f"(AUCs {auc(task, 'recipe')} against {auc(task, 'distance_progress')})" in bullet
-    assert final("open1020", "recipe") == 1.0 and final("open1020", "distance_progress") == 0.0
-    first_90 = [next(r["step"] for r in curve("open1024", w) if r["success_rate"] >= 0.9)
-                for w in ("recipe", "distance_progress")]
-    assert f"first at 90 % at {first_90[0]:,} steps and the distance at {first_90[1]:,}" in bullet
-    both_90 = {next(r["step"] for r in curve("open1026", w) if r["success_rate"] >= 0.9)
-               for w in ("recipe", "distance_progress")}
-    assert len(both_90) == 1 and f"at the same evaluation, {both_90.pop():,} steps" in bullet
-    assert final("open1026", "recipe") == final("open1026", "distance_progress") == 1.0
-    peak = max(curve("blocked1002", "recipe"), key=lambda r: r["success_rate"])
-    assert f"rises to {peak['success_rate']:.2f} at {peak['step']:,} steps" in bullet
-    reached = next(r for r in curve("blocked1005", "recipe") if r["success_rate"] == 1.0)
-    assert f"the recipe reaches 1.00 at {reached['step']:,} steps" in bullet and final("blocked1005", "recipe") == 1.0
-    never = ("blocked1001", "blocked1003", "blocked1004")
-    assert all(r["success_rate"] == 0 for r in rows if r["task"] in never)  # "never pass 0.00"
-    assert all(r["success_rate"] == 0 for r in curve("blocked1005", "distance_progress"))
-    ended = {t for t in tasks if final(t, "recipe") == 1.0 and final(t, "distance_progress") == 0.0}
-    assert ended == {"open1020", "blocked1005"}
-    assert [t for t in tasks if final(t, "distance_progress") > final(t, "recipe")] == ["blocked1000"]
-    assert f"(`blocked1000`, {final('blocked1000', 'distance_progress'):.2f} against 0.00)" in bullet
-    barriers = (ROOT / "results" / "benchmark" / "barriers.md").read_text().split("SAC", 1)[1]
-    quoted = re.search(r"barriers of ([\d.]+), ([\d.]+) and ([\d.]+) m", bullet).groups()
-    for task, barrier in zip(never, quoted, strict=True):
-        assert f"| {task} | blocked | {barrier} |" in barriers
-    assert "| blocked1005 | blocked | 0.00 |" in barriers  # "(no barrier)"
+    learned, lost, neither = (names(c) for c in ("recipe learned, the other did not",
+                                                 "the other learned, the recipe did not", "neither ever succeeded"))
+    assert (f"The recipe learned {words[len(learned)]} layouts that the distance did not "
+            f"({', '.join(f'`{t}`' for t in sorted(learned, key=order.index))}), and the distance none") in bullet
+    assert not lost
+    barriers = (ROOT / "results" / "benchmark" / "barriers.md").read_text().split("#### SAC", 1)[1]
+    barrier = {t: re.search(rf"\| {t} \| blocked \| ([\d.]+) \|", barriers).group(1) for t in neither}
+    with_barrier = sorted((t for t in neither if float(barrier[t]) > 0), key=lambda t: -float(barrier[t]))
+    without = [t for t in neither if float(barrier[t]) == 0]
+    assert f"On {words[len(neither)]} blocked layouts neither ever succeeded" in bullet
+    assert (", ".join(f"`{t}`" for t in with_barrier[:-1]) + f" and `{with_barrier[-1]}`, with distance barriers of "
+            + ", ".join(barrier[t] for t in with_barrier[:-1]) + f" and {barrier[with_barrier[-1]]} m") in bullet
+    assert without == ["blocked1006"]
+    assert "`blocked1006`, with none, which under PPO each progress form learned in one seed of three" in bullet
+    ppo = last_evaluations([r for r in read_results(ROOT / "results" / "benchmark")
+                            if r["algorithm"] == "PPO" and r["task"] == "blocked1006"])
+    for reward in ("recipe", "distance_progress"):
+        finals = [float(r["success_rate"]) for (_, _, w, _), r in ppo.items() if w == reward]
+        assert len(finals) == 3 and sum(f >= FAILED_BELOW for f in finals) == 1, (reward, finals)
     last = {}
     for r in rows:
         key = (r["task"], r["reward"])
@@ -399,3 +393,28 @@ def test_the_prose_numbers_of_the_diagnosis_and_the_goal_reward_sections_are_in_
     numbers = set(re.findall(r"\d[\d,]*\.\d+|\d+(?:,\d{3})*", prose))
     assert numbers
     assert sorted(n for n in numbers if n not in backing and n.replace(",", "") not in backing) == []
+
+
+def _head_to_head(algorithm, stratum, other="distance_progress"):
+    """The benchmark's head_to_head row of the recipe against ``other``, as a dict of its columns."""
+    from ttr_experiments.head_to_head import COLUMNS, head_to_head_rows
+
+    table = head_to_head_rows(read_results(ROOT / "results" / "benchmark"), "recipe")[(algorithm, stratum)]
+    return dict(zip(COLUMNS, next(row for row in table if row[0] == other), strict=True))
+
+
+def test_the_task_by_task_prose_quotes_the_head_to_head_table():
+    """The paragraph under the benchmark's task-by-task table: PPO's counts and lists are head_to_head.md's."""
+    text = " ".join((ROOT / "docs" / "results.md").read_text().split())
+    paragraph = text.split("Under PPO this shows where the pooled numbers come from.", 1)[1].split("###", 1)[0]
+    words = {0: "none", 1: "one", 2: "2", 3: "three", 4: "four", 5: "five"}
+    blocked, opened = _head_to_head("PPO", "blocked"), _head_to_head("PPO", "open")
+    tasks, higher = int(blocked["tasks (seeds)"].split()[0]), "recipe's AUC higher"
+    assert f"above `distance_progress`'s on {blocked[higher]} of the {tasks} layouts and below it on {blocked['lower']}" \
+        in paragraph
+    learned = blocked["recipe learned, the other did not"].count("`") // 2
+    assert f"the recipe learned {words[learned]} layouts the distance did not" in paragraph
+    assert blocked["the other learned, the recipe did not"] == "-" and "the distance none that the recipe" in paragraph
+    assert (f"the distance's AUC is the higher on {opened['lower']} of the {opened['tasks (seeds)'].split()[0]} layouts "
+            f"and the recipe's on {opened[higher]}") in paragraph
+    assert opened["recipe learned, the other did not"] == opened["the other learned, the recipe did not"] == "-"
