@@ -151,3 +151,18 @@ def test_the_gymnasium_page_quotes_the_one_env_goal_and_the_vector_figure_from_t
     assert quiet["worst cell"] == sparse[5] / next(row[5] for row in now["cells"]["quiet"] if row[0] == "floor")
     after, earlier = (statistics.median(f["vector"]["overhead_us"]) for f in (now, before))
     assert f"costs {after:.1f} us per env step beyond the raw one with its compiled step, against {earlier:.1f} us" in text
+
+
+def test_the_rsl_rl_page_quotes_the_overhead_ranges_of_the_stored_runs():
+    """The busy range at 4,096 envs and the quiet range at 1,024 and 4,096 that docs/rsl-rl.md gives are those of the
+    stored batched_env runs; the last run's busy figure is the highest."""
+    text = " ".join((ROOT / "docs" / "rsl-rl.md").read_text().split())
+    runs = {p.name: _batched(p.name) for p in sorted((ROOT / "results" / "bench").glob("batched_env*.json"))}
+    busy = {name: next(r for r in f["busy"] if r["envs"] == 4096)["overhead_percent"] for name, f in runs.items()}
+    quiet = [r["overhead_percent"] for f in runs.values() for r in f["quiet"] if r["envs"] in (1024, 4096)]
+    number = {4: "four", 5: "five", 6: "six"}[len(runs)]
+    assert (f"the {number} stored runs (`results/bench/batched_env*.json`) read from {min(busy.values()):.1f} % to "
+            f"{max(busy.values()):.1f} %, the last one (the busy table above) the highest") in text
+    assert busy["batched_env.json"] == max(busy.values())
+    assert f"stays between {min(quiet):.1f} % and {max(quiet):.1f} %" in text
+    assert f"it read {busy['batched_env_f66d923.json']:.1f} % busy" in text
