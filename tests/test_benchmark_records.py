@@ -25,7 +25,7 @@ def test_the_stored_command_leaves_out_the_output_path_in_both_spellings():
 def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
     """The figures docs/rsl-rl.md gives for the batched car's clone fix are the stored runs' rates at 4,096 envs."""
     text = (ROOT / "docs" / "rsl-rl.md").read_text()
-    paragraph = text.split("Under load the overhead reads as it does quiet", 1)[1].split("\n\n", 1)[0]
+    paragraph = text.split("Under load the overhead is noisy", 1)[1].split("\n\n", 1)[0]
     quoted = {int(n.replace(",", "")) for n in re.findall(r"\d{1,3}(?:,\d{3})+", paragraph)}
 
     def rates(name, table):
