@@ -37,11 +37,13 @@ def test_the_rsl_rl_page_quotes_the_before_and_after_runs_from_their_files():
     after = rates("batched_env_f66d923.json", "busy")
     quiet = {round(json.loads((ROOT / "results" / "bench" / name).read_text())["figures"]["quiet"][2]["rates"]
                    ["bare (numba)"]) for name in ("batched_env_7ec77a5.json", "batched_env_f66d923.json")}
-    assert {4096} | before | after | quiet == quoted
+    assert {1024, 4096} | before | after | quiet == quoted
     assert min(after) > max(before)  # the fix's claim: faster under load
     busy = json.loads((ROOT / "results" / "bench" / "batched_env_f66d923.json").read_text())["figures"]["busy"]
     overhead = next(r["overhead_percent"] for r in busy if r["envs"] == 4096)
-    assert f"({overhead:.1f} % at 4,096 envs, busy, in" in paragraph
+    quiet_overhead = next(r["overhead_percent"] for r in json.loads((ROOT / "results" / "bench" / "batched_env_f66d923.json")
+                          .read_text())["figures"]["quiet"] if r["envs"] == 4096)
+    assert f"it read {overhead:.1f} % busy and {quiet_overhead:.1f} % quiet" in paragraph
     speedups = [a / b for a, b in zip(sorted(after, reverse=True), sorted(before, reverse=True), strict=True)]
     assert f"about {speedups[0]:.1f}x and {speedups[1]:.1f}x" in paragraph  # bare, then the rsl-rl VecEnv
 
@@ -165,4 +167,4 @@ def test_the_rsl_rl_page_quotes_the_overhead_ranges_of_the_stored_runs():
             f"{max(busy.values()):.1f} %, the last one (the busy table above) the highest") in text
     assert busy["batched_env.json"] == max(busy.values())
     assert f"stays between {min(quiet):.1f} % and {max(quiet):.1f} %" in text
-    assert f"it read {busy['batched_env_f66d923.json']:.1f} % busy" in text
+    assert f"it read {busy['batched_env_f66d923.json']:.1f} % busy and" in text
