@@ -91,6 +91,14 @@ def _formula(kind, p, x):  # noqa: ANN001, ANN202
 
 
 @numba.njit(cache=True)
+def _row(kind, p, phi, previous, valid, reached, hit, terminated, outside, env_reward, dist, prev_dist, gamma):  # noqa: ANN001, ANN202
+    """``(reward, part 0, part 1, part 2)`` of one env's step: scalars only, so that it compiles once whatever the
+    arrays of the caller (the formulas are most of :func:`vec_step`'s compile time)."""
+    return _formula(kind, p, Step(phi, previous, valid, reached, hit, terminated, outside, env_reward, dist, prev_dist,
+                                  gamma))
+
+
+@numba.njit(cache=True)
 def _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi, outside, start, stop):  # noqa: ANN001, ANN202
     """phi and the outside flags of rows ``start:stop`` of ``states`` ``(N, n)``, ``n`` of 2 to 4 (the unrolled
     kernels, which the one-env wrapper's lookup runs too: the same bits)."""
@@ -148,13 +156,21 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
     dims, target, weights, angles = terms
     uses_distance = kind == DISTANCE or kind == DISTANCE_POTENTIAL or kind == DISTANCE_PROGRESS
     phi_obs, outside_obs, outside = np.empty(n), np.empty(n, np.bool_), np.empty(n, np.bool_)
-    _lookup_rows(values, lower, spacing, shape, strides, periodic, states, phi_obs, outside_obs, 0, n)
+    # the states as float64 rows of their own: the lookups and distances then compile once, whatever the
+    # dtype and layout of the caller's arrays (each of their signatures costs seconds of compile time)
+    rows, finals, previous_row = np.empty((n, ndim)), np.empty((n, ndim)), np.empty(ndim)
+    for i in range(n):
+        for d in range(ndim):
+            rows[i, d] = states[i, d]
+    _lookup_rows(values, lower, spacing, shape, strides, periodic, rows, phi_obs, outside_obs, 0, n)
     phi_final = np.empty(n)
     beyond = 0
     for i in range(n):  # pass 1: phi after the step; stop before writing any state at a NaN
         beyond += outside_obs[i]
         if use_final and done[i]:
-            _lookup_rows(values, lower, spacing, shape, strides, periodic, final_states, phi_final, outside, i, i + 1)
+            for d in range(ndim):
+                finals[i, d] = final_states[i, d]
+            _lookup_rows(values, lower, spacing, shape, strides, periodic, finals, phi_final, outside, i, i + 1)
             value = phi_final[i]
         else:
             value, outside[i] = phi_obs[i], outside_obs[i]
@@ -174,15 +190,18 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
         dist = prev_dist = 0.0
         if uses_distance:  # (no array variable in this loop: each assignment costs two atomic refcounts)
             if use_final and ended_here:
-                dist = distance_row(final_states[i], dims, target, weights, angles)
+                dist = distance_row(finals[i], dims, target, weights, angles)
             else:
-                dist = distance_row(states[i], dims, target, weights, angles)
-            prev_dist = distance_row(prev_states[i], dims, target, weights, angles) if prev_valid[i] else dist
+                dist = distance_row(rows[i], dims, target, weights, angles)
+            prev_dist = dist
+            if prev_valid[i]:
+                for d in range(ndim):
+                    previous_row[d] = prev_states[i, d]
+                prev_dist = distance_row(previous_row, dims, target, weights, angles)
         phi = float(out[1, i])
         previous = float(prev_phi[i]) if prev_valid[i] else phi
-        x = Step(phi, previous, bool(prev_valid[i]), reached, hit, terminated, bool(outside[i]),
-                 float(env_reward[i]), dist, prev_dist, gamma)
-        r, a, b, c = _formula(kind, p, x)
+        r, a, b, c = _row(kind, p, phi, previous, bool(prev_valid[i]), reached, hit, terminated, bool(outside[i]),
+                          float(env_reward[i]), dist, prev_dist, float(gamma))
         if kind == TTR or kind == POTENTIAL or kind == PROGRESS:
             out[1, i] = a  # the transform's own phi part (capped), as the general path reports it
         if skip[i]:  # a reset step belongs to no episode
