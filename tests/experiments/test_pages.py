@@ -341,10 +341,10 @@ def test_the_sac_prose_quotes_the_stored_runs():
             f"({', '.join(f'`{t}`' for t in sorted(learned, key=order.index))}), and the distance none") in bullet
     assert not lost
     barriers = (ROOT / "results" / "benchmark" / "barriers.md").read_text().split("#### SAC", 1)[1]
-    barrier = {t: re.search(rf"\| {t} \| blocked \| ([\d.]+) \|", barriers).group(1) for t in neither}
+    barrier = {t: re.search(rf"\| {t} \| \w+ \| ([\d.]+) \|", barriers).group(1) for t in neither}
     with_barrier = sorted((t for t in neither if float(barrier[t]) > 0), key=lambda t: -float(barrier[t]))
     without = [t for t in neither if float(barrier[t]) == 0]
-    assert f"On {words[len(neither)]} blocked layouts neither ever succeeded" in bullet
+    assert f"On {words[len(neither)]} layouts neither ever succeeded" in bullet
     assert (", ".join(f"`{t}`" for t in with_barrier[:-1]) + f" and `{with_barrier[-1]}`, with distance barriers of "
             + ", ".join(barrier[t] for t in with_barrier[:-1]) + f" and {barrier[with_barrier[-1]]} m") in bullet
     assert without == ["blocked1006"]
