@@ -317,7 +317,7 @@ def test_the_sac_prose_quotes_the_stored_runs():
              11: "eleven", 12: "twelve", 13: "thirteen", 14: "fourteen", 15: "fifteen", 16: "sixteen",
              17: "seventeen", 18: "eighteen", 19: "nineteen", 20: "twenty", 21: "twenty-one", 22: "twenty-two",
              23: "twenty-three", 24: "twenty-four", 26: "twenty-six", 28: "twenty-eight", 30: "thirty",
-             32: "thirty-two", 34: "thirty-four", 36: "thirty-six"}
+             32: "thirty-two", 34: "thirty-four", 36: "thirty-six", 38: "thirty-eight", 40: "forty"}
     tasks = {t for t, _, _ in runs}
     config = yaml.safe_load((ROOT / "examples" / "experiments" / "benchmark.yaml").read_text())
     order = next(entry["tasks"] for entry in config["grid"] if entry["algorithms"] == ["SAC"])
