@@ -115,7 +115,8 @@ class FusedArrays:
             self.fused.lookup(states, phi, outside)
             watch.check(states, outside)
         parts = dict(zip(self._step_names, step_parts, strict=True))
-        parts["reward_original"] = np.where(self._no_flags if skip is None else skip, 0.0, env_reward)
+        env_reward = np.asarray(env_reward, dtype=np.float64)
+        parts["reward_original"] = env_reward if skip is None else np.where(skip, 0.0, env_reward)
         if "ttr" not in parts:  # as TTRRewardFunction adds it
             parts["ttr"] = out[1] if skip is None or not skip.any() else np.where(skip, 0.0, out[1])
         return FusedResult(out[0], out[1], parts, out[2:, :ended])
