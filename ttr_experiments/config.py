@@ -78,6 +78,10 @@ class RewardSpec(_Strict):
     ``scale_to_goal: true`` sets the transform's ``scale`` so that ``scale`` times the mean
     potential (phi, or the distance) over the task's start states equals the transform's
     goal reward (1000): the same rule for every potential, so none is tuned by hand.
+    ``scale_goal_reward: true`` multiplies the transform's ``goal_reward`` (1000 unless the
+    params give one) by the run's tuned scale factor as well, so that the tuning cannot change
+    what the goal pays against the progress: with ``scale_to_goal``, the goal then pays what
+    the progress of a mean episode from the start area pays, at every factor.
     ``model`` replaces the ``model`` section of the task's TTR config (the approximate
     model is a choice of the reward, not of the task).
     """
@@ -85,7 +89,21 @@ class RewardSpec(_Strict):
     transform: str
     params: dict[str, Any] = {}
     scale_to_goal: bool = False
+    scale_goal_reward: bool = False
     model: dict[str, Any] | None = None
+
+    @model_validator(mode="after")
+    def _goal_follows_a_scale(self) -> RewardSpec:
+        if self.scale_goal_reward and not (self.scale_to_goal or "scale" in self.params):
+            raise ValueError(f"scale_goal_reward: true needs a scale to follow, and the {self.transform!r} reward "
+                             "has none: add scale_to_goal: true or a params.scale, or drop scale_goal_reward")
+        return self
+
+    def goal_reward(self, factor: float) -> float | None:
+        """The run's ``goal_reward`` at the tuned scale ``factor`` (None: the params' own, or none)."""
+        if not self.scale_goal_reward:
+            return None
+        return float(self.params.get("goal_reward", 1000.0)) * factor
 
 
 class AlgorithmSpec(_Strict):
@@ -151,6 +169,10 @@ class ExperimentConfig(_Strict):
     recipe: str | None = None
     """The reward whose probability of improvement over every other reward ``ttr experiment plot``
     reports (``statistics.md``, :mod:`ttr_experiments.statistics`); None: no statistics."""
+    pooled_statistics: str | None = None
+    """A label for every task as one stratum (``"all 12 layouts"``): ``ttr experiment plot`` then also
+    writes ``statistics_pooled.md``, the statistics over the strata pooled (a confirmation's measure
+    where its hypothesis is about all its tasks); None: per stratum only."""
     tuning: TuningSpec | None = None
     """Tune each reward's scale on held-out tasks first, with the same budget for every reward."""
     pages: list[str] = []

@@ -253,10 +253,20 @@ def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) ->
     return path
 
 
-def write_statistics(rows: list[dict], recipe: str, out_dir: Path, reps: int = 2000) -> list[Any]:
-    """``statistics.md`` and ``performance_profiles.png`` in ``out_dir``; returns the paths written."""
+POOLED_HEADER = "<!-- the strata pooled: statistics_markdown of every task as one stratum -->\n"
+"""The first line of ``statistics_pooled.md`` (the tests read the table after it)."""
+
+
+def write_statistics(rows: list[dict], recipe: str, out_dir: Path, reps: int = 2000,
+                     pooled: str | None = None) -> list[Any]:
+    """``statistics.md`` and ``performance_profiles.png`` in ``out_dir``, and, with a ``pooled`` label,
+    ``statistics_pooled.md`` (every task as the one stratum ``pooled``); returns the paths written."""
     out_dir = Path(out_dir)
     (out_dir / "statistics.md").write_text(statistics_markdown(rows, recipe, reps))
     written = [out_dir / "statistics.md"]
+    if pooled is not None:
+        pooled_rows = [dict(row, stratum=pooled) for row in rows]
+        (out_dir / "statistics_pooled.md").write_text(POOLED_HEADER + statistics_markdown(pooled_rows, recipe, reps))
+        written.append(out_dir / "statistics_pooled.md")
     figure = plot_performance_profiles(rows, out_dir / "performance_profiles.png", reps)
     return written + ([figure] if figure else [])

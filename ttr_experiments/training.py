@@ -19,7 +19,7 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from ttr_experiments.config import ALGORITHMS, ExperimentConfig, RunSpec
+from ttr_experiments.config import ALGORITHMS, ExperimentConfig, RewardSpec, RunSpec
 from ttr_experiments.records import run_settings
 from ttr_experiments.store import RunWriter
 
@@ -73,6 +73,30 @@ class EvalAndLog(BaseCallback):
         return True
 
 
+def run_reward(config: ExperimentConfig, spec: RunSpec, ttr: Any = None) -> tuple[RewardSpec, float | None]:
+    """The reward one run trains with, and its transform's ``scale`` (None: the params' own).
+
+    ``scale_to_goal`` sets the scale to the goal reward over the mean potential of the task's
+    start states; the run's tuned factor (:mod:`ttr_experiments.tuning`) multiplies it, and,
+    with ``scale_goal_reward``, the goal reward too.
+    """
+    from ttr_experiments.envs import start_potential
+
+    task, reward = config.tasks[spec.task], config.rewards[spec.reward]
+    scale = None
+    if reward.scale_to_goal:
+        goal_reward = float(reward.params.get("goal_reward", 1000.0))
+        scale = goal_reward / start_potential(task, reward, config.gamma, ttr=ttr)
+    elif spec.scale_factor != 1.0:
+        scale = float(reward.params.get("scale", 1.0))
+    if scale is not None:
+        scale *= spec.scale_factor
+    tuned_goal = reward.goal_reward(spec.scale_factor)
+    if tuned_goal is not None:  # scale_goal_reward: the goal pays in proportion to the progress at every factor
+        reward = reward.model_copy(update={"params": {**reward.params, "goal_reward": tuned_goal}})
+    return reward, scale
+
+
 def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path, ttr: Any = None) -> Path:
     """Train one run and write its CSV rows, visited states and a done marker.
 
@@ -86,7 +110,7 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path, ttr: Any =
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from ttr_experiments.envs import base_vec_env, start_potential, task_stratum, training_vec_env
+    from ttr_experiments.envs import base_vec_env, task_stratum, training_vec_env
 
     torch.set_num_threads(1)
     if torch.get_num_interop_threads() > 1:
@@ -94,16 +118,9 @@ def train_run(config: ExperimentConfig, spec: RunSpec, out_dir: Path, ttr: Any =
             torch.set_num_interop_threads(1)
         except RuntimeError:  # already started in this process
             pass
-    task, reward, algo = config.tasks[spec.task], config.rewards[spec.reward], config.algorithms[spec.algorithm]
+    task, algo = config.tasks[spec.task], config.algorithms[spec.algorithm]
     n_envs = algo.n_envs or task.n_envs
-    scale = None
-    if reward.scale_to_goal:
-        goal_reward = float(reward.params.get("goal_reward", 1000.0))
-        scale = goal_reward / start_potential(task, reward, config.gamma, ttr=ttr)
-    elif spec.scale_factor != 1.0:
-        scale = float(reward.params.get("scale", 1.0))
-    if scale is not None:
-        scale *= spec.scale_factor  # the tuned factor (ttr_experiments.tuning)
+    reward, scale = run_reward(config, spec, ttr)
     venv = training_vec_env(task, reward, n_envs, spec.seed, config.gamma, scale, ttr=ttr)
     venv_config = venv.config
     state_indices = list(venv_config.state.indices or range(venv.reward_fn.problem.model.state_dim))

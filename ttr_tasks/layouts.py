@@ -200,6 +200,23 @@ def generate(generator: str, seed: int, site: Site) -> Layout:
                       "draws; try another seed", field="layout.seed", value=seed)
 
 
+def stratified_layouts(generator: str, first_seed: int, count: int, site: Site) -> dict[str, list[int]]:
+    """The seeds of a task set fixed by seed order alone, before any run: from ``first_seed`` on, the
+    first ``count`` ``open`` layouts of ``generator`` and the first ``count`` ``blocked`` ones.
+
+    Returns:
+        ``{"open": [...], "blocked": [...]}``, each in seed order.
+    """
+    chosen: dict[str, list[int]] = {"open": [], "blocked": []}
+    seed = first_seed
+    while min(len(seeds) for seeds in chosen.values()) < count:
+        seeds = chosen[generate(generator, seed, site).stratum]
+        if len(seeds) < count:
+            seeds.append(seed)
+        seed += 1
+    return chosen
+
+
 def _user_boxes(items: Any, site: Site, field: str) -> tuple[BoxObstacle, ...]:
     if not isinstance(items, (list, tuple)):
         raise ConfigError(f"{field}.boxes: a list of {{lower: [x, y], upper: [x, y]}}; got {type(items).__name__}",

@@ -153,3 +153,22 @@ def test_pybullet_car_builds_a_generated_layout():
         env.step(env.action_space.sample())
     finally:
         env.close()
+
+
+@pytest.mark.parametrize(("experiment", "first_seed", "count"), [("benchmark", 1000, 12), ("goal_tied", 7000, 6)])
+def test_experiment_layouts_are_the_first_of_each_stratum_by_seed(experiment, first_seed, count):
+    """An experiment's open and blocked tasks are what stratified_layouts picks by seed order alone, each task named
+    for its stratum, and each layout of the stratum it is filed under."""
+    import re
+
+    from ttr_tasks.car_layout import CAR_SITE
+    from ttr_tasks.layouts import generate, stratified_layouts
+
+    chosen = stratified_layouts("mixed", first_seed, count, CAR_SITE)
+    text = open(f"examples/experiments/{experiment}.yaml").read()
+    for stratum, seeds in chosen.items():
+        listed = sorted(int(s) for s in re.findall(rf"^  {stratum}(\d+): .*seed: (?:\d+)", text, re.M))
+        assert listed == seeds
+        assert all(generate("mixed", seed, CAR_SITE).stratum == stratum for seed in seeds)
+    first_open, first_blocked = chosen["open"][0], chosen["blocked"][0]
+    assert min(first_open, first_blocked) == first_seed  # nothing before the first seed, nothing skipped at the start
