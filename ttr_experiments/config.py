@@ -169,6 +169,9 @@ class ExperimentConfig(_Strict):
     recipe: str | None = None
     """The reward whose probability of improvement over every other reward ``ttr experiment plot``
     reports (``statistics.md``, :mod:`ttr_experiments.statistics`); None: no statistics."""
+    statistics_for: list[str] = []
+    """Further rewards whose probability of improvement over every other reward ``plot`` reports, each
+    in ``statistics_<reward>.md`` (a candidate is the ``recipe``; the incumbent's view of the same runs here)."""
     pooled_statistics: str | None = None
     """A label for every task as one stratum (``"all 12 layouts"``): ``ttr experiment plot`` then also
     writes ``statistics_pooled.md``, the statistics over the strata pooled (a confirmation's measure
@@ -210,6 +213,11 @@ class ExperimentConfig(_Strict):
                                      "train on the tasks its scales were tuned on (drop it from one list)")
         if self.recipe is not None and self.recipe not in self.rewards:
             raise ValueError(f"recipe: {self.recipe!r} is not in rewards (known: {sorted(self.rewards)})")
+        for name in self.statistics_for:
+            if name not in self.rewards:
+                raise ValueError(f"statistics_for names {name!r}, which is not in rewards (known: {sorted(self.rewards)})")
+        if (self.statistics_for or self.pooled_statistics) and self.recipe is None:
+            raise ValueError("statistics_for and pooled_statistics add to the recipe's statistics: name a recipe")
         for page in self.pages:
             if not Path(page).is_file():
                 raise ValueError(f"pages: no file {page!r} (paths are relative to the folder you run `ttr experiment` "

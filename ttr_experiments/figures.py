@@ -328,7 +328,8 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
         try:
             from ttr_experiments.statistics import write_statistics
 
-            written += write_statistics(rows, config.recipe, out_dir, pooled=config.pooled_statistics)
+            written += write_statistics(rows, config.recipe, out_dir, pooled=config.pooled_statistics,
+                                        others=tuple(config.statistics_for))
         except ImportError as exc:
             print(f"statistics.md not written: it needs rliable ({exc}); pip install \"ttr-shaping[stats]\"")
     from ttr_experiments.pages import refresh_page

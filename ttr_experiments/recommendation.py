@@ -49,6 +49,8 @@ BENCHMARK_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distan
                      "distance": "distance", "ttr": "ttr", "sparse": "sparse"}
 OUTSIDE_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress", "sparse": "sparse",
                    "env": "env (the env's own)"}
+FRESH_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress"}
+"""goal_tied's incumbents (its candidate, the recipe with a tied goal reward, is not another transform)."""
 PAPER_REWARDS = {"ttr_progress": "progress (recipe)", "distance_progress": "distance_progress",
                  "distance_l1": "distance", "ttr": "ttr", "sparse": "sparse"}
 
@@ -61,6 +63,10 @@ SITUATIONS = (
               "PPO", {"stratum": "trap"}, BENCHMARK_REWARDS),
     Situation("straight line blocked, barrier < 0.25 m (6 fresh `no_trap` layouts)", "results/benchmark", "PPO",
               {"stratum": "no_trap"}, BENCHMARK_REWARDS),
+    Situation("straight line to the goal free (6 more fresh `open` layouts)", "results/goal_tied", "PPO",
+              {"stratum": "open"}, FRESH_REWARDS),
+    Situation("straight line to the goal blocked (6 more fresh `blocked` layouts)", "results/goal_tied", "PPO",
+              {"stratum": "blocked"}, FRESH_REWARDS),
     Situation("a dead end on the straight line (`car_trap`)", "results/paper", "PPO", {"task": "car_trap"},
               PAPER_REWARDS),
     Situation("outside env, a wall between start and goal (PointMaze U maze)", "results/outside", "PPO",
@@ -151,17 +157,27 @@ if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
 
 
+HEADLINE_GROUPS = (
+    ("results/benchmark", "", (("blocked", "where the straight line to the goal is blocked"), ("open", "where it is free"))),
+    ("results/benchmark", "on 12 fresh layouts picked by their distance barrier, ",
+     (("trap", "where following the distance gets stuck"), ("no_trap", "where it does not"))),
+    ("results/goal_tied", "on 12 more fresh layouts picked by the straight line, ",
+     (("blocked", "where it is blocked"), ("open", "where it is free"))),
+)
+"""The headline's sentences: a results folder, the sentence's opening, and its strata with their words."""
+
+
 def headline(root: Path, reps: int = 2000) -> str:
     """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
     success AUC under PPO, and P(recipe > distance_progress) on the runs both have; the 24 layouts by
-    the straight line, then the fresh layouts of the confirmation by their distance barrier."""
-    groups = ((("blocked", "where the straight line to the goal is blocked"), ("open", "where it is free")),
-              (("trap", "where following the distance gets stuck"), ("no_trap", "where it does not")))
+    the straight line, the fresh layouts of the confirmation by their distance barrier, then the
+    fresh layouts of ``goal_tied`` by the straight line (:data:`HEADLINE_GROUPS`, each left out
+    until both its strata have runs)."""
     sentences, seeds_seen = [], set()
-    for group in groups:
+    for results, opening, group in HEADLINE_GROUPS:
         parts = []
         for stratum, where in group:
-            situation = Situation(where, "results/benchmark", "PPO", {"stratum": stratum}, BENCHMARK_REWARDS)
+            situation = Situation(where, results, "PPO", {"stratum": stratum}, BENCHMARK_REWARDS)
             by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
             recipe, distance = "progress (recipe)", "distance_progress"
             if recipe not in by_reward or distance not in by_reward:
@@ -174,13 +190,11 @@ def headline(root: Path, reps: int = 2000) -> str:
                          f"{estimates[distance][0]:.2f} for `distance_progress` (P(recipe > distance) = {p[0]:.2f} "
                          f"over {first.shape[1]} layouts)")
         if len(parts) == len(group):
-            sentences.append(", and ".join(parts))
+            sentences.append(opening + ", and ".join(parts))
     if not sentences:
         return "the benchmark has no stored runs yet"
     seeds = min(seeds_seen)
-    text = f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), " + sentences[0]
-    if len(sentences) > 1:
-        text += "; on 12 fresh layouts picked by their distance barrier, " + sentences[1]
+    text = f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), " + "; ".join(sentences)
     return text + _outside_clause(root, reps)
 
 

@@ -258,12 +258,17 @@ POOLED_HEADER = "<!-- the strata pooled: statistics_markdown of every task as on
 
 
 def write_statistics(rows: list[dict], recipe: str, out_dir: Path, reps: int = 2000,
-                     pooled: str | None = None) -> list[Any]:
-    """``statistics.md`` and ``performance_profiles.png`` in ``out_dir``, and, with a ``pooled`` label,
-    ``statistics_pooled.md`` (every task as the one stratum ``pooled``); returns the paths written."""
+                     pooled: str | None = None, others: tuple[str, ...] = ()) -> list[Any]:
+    """``statistics.md`` and ``performance_profiles.png`` in ``out_dir``; with a ``pooled`` label,
+    ``statistics_pooled.md`` (every task as the one stratum ``pooled``); for each reward of ``others``,
+    ``statistics_<reward>.md`` (its probability of improvement instead of the recipe's). Returns the paths written."""
     out_dir = Path(out_dir)
     (out_dir / "statistics.md").write_text(statistics_markdown(rows, recipe, reps))
     written = [out_dir / "statistics.md"]
+    for other in others:
+        path = out_dir / f"statistics_{other}.md"
+        path.write_text(statistics_markdown(rows, other, reps))
+        written.append(path)
     if pooled is not None:
         pooled_rows = [dict(row, stratum=pooled) for row in rows]
         (out_dir / "statistics_pooled.md").write_text(POOLED_HEADER + statistics_markdown(pooled_rows, recipe, reps))

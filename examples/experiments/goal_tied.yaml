@@ -25,10 +25,13 @@
 # the recipe stays. Reported either way, not decisive: the same per stratum, and against
 # distance_progress.
 #
-#   ttr experiment examples/experiments/goal_tied.yaml --plot   (resumable; about an hour on 2 cores)
+#   ttr experiment examples/experiments/goal_tied.yaml --plot   (resumable; about 25 minutes on 2 cores)
 name: goal_tied
 recipe: recipe_tied
 pooled_statistics: all 12 layouts
+# added after the runs, a view and not a hypothesis: the incumbent recipe's P(recipe > each other)
+# on these fresh layouts (statistics_recipe.md)
+statistics_for: [recipe]
 total_steps: 150000
 eval_every: 15000
 eval_episodes: 20

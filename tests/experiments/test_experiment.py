@@ -89,6 +89,10 @@ def test_unknown_names_are_config_errors():
         load_experiment({**base, "algorithms": {"PPOO": {}}})
     with pytest.raises(ConfigError, match="total_steps"):
         load_experiment({**base, "total_steps": 0})
+    with pytest.raises(ConfigError, match="statistics_for names 'ttrr'"):
+        load_experiment({**base, "recipe": "ttr", "statistics_for": ["ttrr"]})
+    with pytest.raises(ConfigError, match="name a recipe"):
+        load_experiment({**base, "pooled_statistics": "all"})
 
 
 def test_plot_without_results_is_one_clear_error(tmp_path):

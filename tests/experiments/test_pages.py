@@ -177,7 +177,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -191,7 +191,8 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
-                   "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/quad_slab_pointmass_ttr.yaml",
+                   "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml",
+                   "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
                    "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):
         stored |= _numbers((ROOT / source).read_text())
@@ -218,15 +219,30 @@ def test_stored_statistics_list_the_csvs_rewards_and_runs(out_dir):
 
 
 @pytest.mark.slow
-def test_the_goal_reward_pooled_statistics_equal_what_the_csv_gives():
-    """results/goal_reward/statistics_pooled.md (the confirmation's measure) is statistics_markdown() of the
-    evaluation rows with both strata as one."""
+@pytest.mark.parametrize("out_dir", [d for d in RESULT_DIRS if (d / "statistics_pooled.md").exists()],
+                         ids=lambda p: p.name)
+def test_stored_pooled_statistics_equal_what_the_csv_gives(out_dir):
+    """results/<name>/statistics_pooled.md (a confirmation's measure) is statistics_markdown() of the evaluation
+    rows with every task in the one stratum its section names, after a comment line, to the character."""
     from ttr_experiments.statistics import statistics_markdown
 
-    out_dir = ROOT / "results" / "goal_reward"
-    rows = [dict(r, stratum="all 12 layouts") for r in read_results(out_dir) if r["task"].startswith(("trap", "notrap"))]
     header, table = (out_dir / "statistics_pooled.md").read_text().split("\n", 1)
-    assert header.startswith("<!--") and table == statistics_markdown(rows, "recipe_goal")
+    label = re.search(r"^### \S+, (.+) \(\d+ tasks\)$", table, re.M).group(1)
+    recipe = re.search(r"\| P\((\S+) > reward\)", table).group(1)
+    rows = [dict(r, stratum=label) for r in read_results(out_dir)]
+    assert header.startswith("<!--") and table == statistics_markdown(rows, recipe)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", sorted(p for d in RESULT_DIRS for p in d.glob("statistics_*.md")
+                                        if p.name != "statistics_pooled.md"), ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_stored_statistics_of_other_rewards_equal_what_the_csv_gives(path):
+    """results/<name>/statistics_<reward>.md (statistics_for) is statistics_markdown() with that reward's
+    probability of improvement, to the character."""
+    from ttr_experiments.statistics import statistics_markdown
+
+    reward = path.stem.removeprefix("statistics_")
+    assert path.read_text() == statistics_markdown(read_results(path.parent), reward)
 
 
 @pytest.mark.slow
@@ -379,10 +395,15 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
     ("### Why the recipe's learners time out", "### A goal reward that grows",
      ["results/recipe_failures/diagnosis.md", "results/recipe_failures/summary.md",
       "examples/car_trap_ttr.yaml", "examples/experiments/benchmark.yaml"]),
-    ("### A goal reward that grows with the scale: not confirmed", "\n## ",
+    ("### A goal reward that grows with the scale: not confirmed", "### A goal reward tied to the tuned scale",
      ["results/goal_reward/statistics_pooled.md", "results/goal_reward/statistics.md",
       "results/goal_reward/tuning/choice.md", "examples/experiments/goal_reward.yaml",
       "examples/experiments/benchmark.yaml"]),
+    ("### A goal reward tied to the tuned scale: not confirmed either", "\n## ",
+     ["results/goal_tied/statistics_pooled.md", "results/goal_tied/statistics.md",
+      "results/goal_tied/statistics_recipe.md", "results/goal_tied/head_to_head.md",
+      "results/goal_tied/tuning/choice.md", "results/goal_tied/barriers.md", "results/goal_tied/summary.md",
+      "results/benchmark/barriers.md", "results/recipe_failures/summary.md", "examples/experiments/goal_tied.yaml"]),
 ])  # fmt: skip
 def test_the_prose_numbers_of_the_diagnosis_and_the_goal_reward_sections_are_in_their_files(start, end, sources):
     """Every number the prose of these two results.md sections quotes (outside the generated tables)
@@ -418,3 +439,18 @@ def test_the_task_by_task_prose_quotes_the_head_to_head_table():
     assert (f"the distance's AUC is the higher on {opened['lower']} of the {opened['tasks (seeds)'].split()[0]} layouts "
             f"and the recipe's on {opened[higher]}") in paragraph
     assert opened["recipe learned, the other did not"] == opened["the other learned, the recipe did not"] == "-"
+
+
+def test_the_which_reward_prose_quotes_the_fresh_blocked_row_and_its_barriers():
+    """docs/transforms.md's reading of the second fresh blocked set: its P(best > runner-up) from which_reward.md, and
+    how many of its blocked layouts have a distance barrier above a metre (results/goal_tied/barriers.md)."""
+    table = (ROOT / "results" / "which_reward.md").read_text()
+    row = next(line for line in table.splitlines() if "6 more fresh `blocked` layouts" in line)
+    p = re.search(r"\| ([0-9.]+) \[[0-9.]+, [0-9.]+\] \(6 x 3\) \|", row).group(1)
+    barriers = [float(b) for b in re.findall(r"^\| blocked\d+ \| blocked \| ([0-9.]+) \|",
+                                             (ROOT / "results" / "goal_tied" / "barriers.md").read_text(), re.M)]
+    words = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}
+    text = " ".join((ROOT / "docs" / "transforms.md").read_text().split())
+    assert len(barriers) == 6
+    assert (f"at {p} on six more fresh `blocked` layouts, {words[sum(b > 1.0 for b in barriers)]} of them with a "
+            "barrier above a metre") in text

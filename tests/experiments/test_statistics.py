@@ -149,18 +149,23 @@ def test_the_score_distribution_is_rliables_to_the_bit():
         assert np.array_equal(score_distribution(scores, thresholds), library.score_distributions(scores, thresholds))
 
 
-def test_a_pooled_label_adds_the_statistics_over_every_task_as_one_stratum(tmp_path):
+def test_a_pooled_label_and_other_rewards_add_their_own_statistics_files(tmp_path):
     """With ``pooled``, statistics_pooled.md holds one section over both strata's tasks (6 tasks), after its header,
     while statistics.md keeps a section per stratum (3 tasks each)."""
     from ttr_experiments.statistics import POOLED_HEADER
 
     runs = {(r, f"{stratum}_{i}", s): curve(reach) for r, reach in (("recipe", 20), ("other", 70))
             for stratum in ("open", "blocked") for i in range(3) for s in range(3)}
-    written = write_statistics(rows_of(runs), "recipe", tmp_path, reps=200, pooled="all 6 layouts")
-    assert [p.name for p in written] == ["statistics.md", "statistics_pooled.md", "performance_profiles.png"]
+    written = write_statistics(rows_of(runs), "recipe", tmp_path, reps=200, pooled="all 6 layouts", others=("other",))
+    assert [p.name for p in written] == ["statistics.md", "statistics_other.md", "statistics_pooled.md",
+                                         "performance_profiles.png"]
     pooled = (tmp_path / "statistics_pooled.md").read_text()
     assert pooled.startswith(POOLED_HEADER)
     assert "### PPO, all 6 layouts (6 tasks)" in pooled and "### PPO, open" not in pooled
     assert "| other | 6 x 3 |" in pooled
     per_stratum = (tmp_path / "statistics.md").read_text()
     assert "### PPO, open (3 tasks)" in per_stratum and "### PPO, blocked (3 tasks)" in per_stratum
+    other = (tmp_path / "statistics_other.md").read_text()  # the other reward's view: P(other > recipe), below 0.5
+    assert "| P(other > reward) [95 % CI] |" in other
+    recipe_row = next(row for row in other.splitlines() if row.startswith("| recipe |")).split("|")
+    assert float(recipe_row[5].split()[0]) < 0.5
