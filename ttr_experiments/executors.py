@@ -142,6 +142,7 @@ def _tuned(config: ExperimentConfig, out: Path, specs: list[RunSpec], retrain: b
     from ttr_experiments import tuning
     from ttr_experiments.store import read_results
 
+    merge(out / tuning.FOLDER)  # its complete runs, also those that did not run here (copied from another experiment)
     rows = read_results(out / tuning.FOLDER)
     say(f"tuning: scale factors in {tuning.write_choice(config, out, rows)}", file=sys.stderr)
     specs = tuning.with_factors(specs, tuning.choose_factors(rows))

@@ -130,3 +130,30 @@ def test_the_header_counts_the_runs_a_completed_tuning_makes_stale(tmp_path, cap
     assert "3 runs (2 of them tuning), 2 done, 1 to run now" in header
     assert read_marker(out / "runs" / f"{spec.run_id}.done")["scale_factor"] == 2.0
     assert list((out / "superseded").glob(f"*/runs/{spec.run_id}.done"))
+
+
+def test_a_complete_tuning_whose_results_csv_is_missing_still_chooses(tmp_path, capsys):
+    """Tuning runs that finished elsewhere (copied into tuning/runs, no tuning/results.csv yet) count: the
+    experiment merges them, writes the choice and goes on to the evaluation grid."""
+    from ttr_experiments import tuning
+
+    data = yaml.safe_load(open(SMOKE))
+    data.update(output=str(tmp_path / "out"), total_steps=512, eval_every=512)
+    data["tasks"]["tune"] = dict(data["tasks"]["car"])
+    data["rewards"] = {"ttr": {"transform": "ttr", "params": {"scale": 0.5}}}
+    data["tuning"] = {"tasks": ["tune"], "factors": [0.5, 2.0]}
+    config = load_experiment(data)
+    out = tmp_path / "out"
+    for spec in tuning.tuning_specs(config):  # x2 wins
+        _mark(out / tuning.FOLDER, config, spec)
+        with open(out / tuning.FOLDER / "runs" / f"{spec.run_id}.csv", "w", newline="") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate",
+                             "mean_length", "mean_return", "wall_s", "scale", "stratum"])
+            writer.writerow([spec.task, spec.label, "PPO", 0, 512, 1.0 if spec.scale_factor == 2.0 else 0.0, 0.0,
+                             10, 0.0, 1.0, 0.5, ""])
+    assert not (out / tuning.FOLDER / "results.csv").exists()
+    run_experiment(config, workers=1, limit=0)
+    err = capsys.readouterr().err
+    assert "tuning: scale factors in" in err and "3 runs (2 of them tuning), 2 done, 0 to run now" in err
+    assert "| ttr | PPO | 0.00 (1) | 1.00 (1) | x2 |" in (out / tuning.FOLDER / "choice.md").read_text()
