@@ -50,7 +50,8 @@ BENCHMARK_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distan
 OUTSIDE_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress", "sparse": "sparse",
                    "env": "env (the env's own)"}
 FRESH_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress"}
-"""goal_tied's incumbents (its candidate, the recipe with a tied goal reward, is not another transform)."""
+"""The rewards of the fresh-layout experiments (goal_tied's candidate, the recipe with a tied goal reward, is
+not another transform)."""
 PAPER_REWARDS = {"ttr_progress": "progress (recipe)", "distance_progress": "distance_progress",
                  "distance_l1": "distance", "ttr": "ttr", "sparse": "sparse"}
 
@@ -67,6 +68,8 @@ SITUATIONS = (
               {"stratum": "open"}, FRESH_REWARDS),
     Situation("straight line to the goal blocked (6 more fresh `blocked` layouts)", "results/goal_tied", "PPO",
               {"stratum": "blocked"}, FRESH_REWARDS),
+    Situation("following the distance gets stuck, barrier >= 0.25 m (12 more fresh `trap` layouts)",
+              "results/trap_replication", "PPO", {"stratum": "trap"}, FRESH_REWARDS),
     Situation("a dead end on the straight line (`car_trap`)", "results/paper", "PPO", {"task": "car_trap"},
               PAPER_REWARDS),
     Situation("outside env, a wall between start and goal (PointMaze U maze)", "results/outside", "PPO",
@@ -163,6 +166,8 @@ HEADLINE_GROUPS = (
      (("trap", "where following the distance gets stuck"), ("no_trap", "where it does not"))),
     ("results/goal_tied", "on 12 more fresh layouts picked by the straight line, ",
      (("blocked", "where it is blocked"), ("open", "where it is free"))),
+    ("results/trap_replication", "on 12 further fresh layouts picked by their barrier, ",
+     (("trap", "where following the distance gets stuck"),)),
 )
 """The headline's sentences: a results folder, the sentence's opening, and its strata with their words."""
 

@@ -177,7 +177,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "trap_replication"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -192,7 +192,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml",
-                   "examples/quad_slab_pointmass_ttr.yaml",
+                   "examples/experiments/trap_replication.yaml", "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
                    "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):
         stored |= _numbers((ROOT / source).read_text())
@@ -441,9 +441,10 @@ def test_the_task_by_task_prose_quotes_the_head_to_head_table():
     assert opened["recipe learned, the other did not"] == opened["the other learned, the recipe did not"] == "-"
 
 
-def test_the_which_reward_prose_quotes_the_fresh_blocked_row_and_its_barriers():
-    """docs/transforms.md's reading of the second fresh blocked set: its P(best > runner-up) from which_reward.md, and
-    how many of its blocked layouts have a distance barrier above a metre (results/goal_tied/barriers.md)."""
+def test_the_which_reward_prose_quotes_the_fresh_rows_and_their_barriers():
+    """docs/transforms.md's reading of the fresh sets: goal_tied's blocked P(best > runner-up) from which_reward.md
+    and how many of its blocked layouts have a distance barrier above a metre (results/goal_tied/barriers.md), and
+    trap_replication's P with the verdict its hypothesis (P >= 0.75, lower bound above 0.5) gives."""
     table = (ROOT / "results" / "which_reward.md").read_text()
     row = next(line for line in table.splitlines() if "6 more fresh `blocked` layouts" in line)
     p = re.search(r"\| ([0-9.]+) \[[0-9.]+, [0-9.]+\] \(6 x 3\) \|", row).group(1)
@@ -454,3 +455,7 @@ def test_the_which_reward_prose_quotes_the_fresh_blocked_row_and_its_barriers():
     assert len(barriers) == 6
     assert (f"at {p} on six more fresh `blocked` layouts, {words[sum(b > 1.0 for b in barriers)]} of them with a "
             "barrier above a metre") in text
+    row = next(line for line in table.splitlines() if "12 more fresh `trap` layouts" in line)
+    p = re.search(r"\| ([0-9.]+) \[([0-9.]+), [0-9.]+\] \(12 x 3\) \|", row)
+    verdict = "which passed" if float(p.group(1)) >= 0.75 and float(p.group(2)) > 0.5 else "which failed"
+    assert f"at {p.group(1)} on twelve more fresh `trap` layouts (a second confirmation, {verdict})" in text
