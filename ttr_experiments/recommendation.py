@@ -175,9 +175,9 @@ HEADLINE_GROUPS = (
 def headline(root: Path, reps: int = 2000) -> str:
     """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
     success AUC under PPO, and P(recipe > distance_progress) on the runs both have; the 24 layouts by
-    the straight line, the fresh layouts of the confirmation by their distance barrier, then the
-    fresh layouts of ``goal_tied`` by the straight line (:data:`HEADLINE_GROUPS`, each left out
-    until both its strata have runs)."""
+    the straight line, the fresh layouts of the confirmation by their distance barrier, the fresh
+    layouts of ``goal_tied`` by the straight line and those of ``trap_replication`` by their barrier
+    (:data:`HEADLINE_GROUPS`, each left out until every stratum of it has runs)."""
     sentences, seeds_seen = [], set()
     for results, opening, group in HEADLINE_GROUPS:
         parts = []
