@@ -85,3 +85,11 @@ def test_the_car_page_quotes_the_named_layouts_barriers():
     trap, blocked = (distance_barrier(car_layout(name).obstacles, CAR_SITE).barrier for name in ("trap", "blocked"))
     assert f"`trap` has {trap:.1f} m and `blocked` {blocked:.1f} m" in page
     assert distance_barrier(car_layout("paper").obstacles, CAR_SITE).barrier == 0.0
+
+
+def test_the_second_confirmations_layouts_are_the_first_traps_from_seed_8000():
+    """trap_replication's tasks are the first 12 layouts from seed 8000 on with a barrier of at least 0.25 m."""
+    chosen = confirmation_layouts(first_seed=8000, count=12)["trap"]
+    text = open("examples/experiments/trap_replication.yaml").read()
+    listed = [int(s) for s in re.findall(r"^  trap(\d+): .*\n.*stratum: trap\}", text, re.M)]
+    assert listed == chosen
