@@ -185,6 +185,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                 for key in ("step", "success_rate", "collision_rate", "mean_length"):
                     stored |= {round(float(row[key]), 6), round(round(float(row[key]), 2), 6)}
     stored |= _numbers((ROOT / "results" / "which_reward.md").read_text())
+    stored |= _numbers((ROOT / "results" / "barrier_gain.md").read_text())
     for source in ("examples/experiments/paper.yaml", "examples/experiments/pilot.yaml", "examples/car_ttr.yaml",
                    "examples/experiments/benchmark.yaml", "examples/experiments/layouts_pilot.yaml",
                    "examples/experiments/outside.yaml", "examples/experiments/outside_mazes.yaml",
