@@ -11,7 +11,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[all]"
 	touch $(STAMP)
 
-.PHONY: setup demo test test-all docs docs-check experiment bench clean clean-jit
+.PHONY: setup demo test test-all docs docs-check experiment pages bench clean clean-jit
 setup: $(STAMP)
 
 # the main job, short: solve the trap layout's TTR, train PPO with the TTR and the distance reward, compare
@@ -46,6 +46,13 @@ docs-check: $(STAMP)
 # the paper's experiments (hours; resumable: run it again to continue)
 experiment: $(STAMP)
 	$(VENV)/bin/ttr experiment examples/experiments/paper.yaml --plot
+
+# after new runs are stored and their experiment re-plotted (`ttr experiment plot CONFIG`): the tables and figures
+# drawn from several experiments (which reward when, the barrier figure), then every page's generated blocks
+pages: $(STAMP)
+	$(PY) -m ttr_experiments.recommendation
+	$(PY) -m ttr_experiments.barrier_figure
+	$(PY) -m ttr_experiments.pages
 
 bench: $(STAMP)
 	$(PY) benchmarks/solvers.py --scaling --quad
