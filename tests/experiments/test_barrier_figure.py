@@ -39,3 +39,5 @@ def test_the_stored_table_and_figure_are_what_the_barrier_tables_give():
     assert table == points_markdown(ROOT)
     with PIL.open(ROOT / f"{OUTPUT}.png") as image:
         assert image.text[POINTS_KEY] == stable_hash(table, length=64)
+    # the page shows a copy: the same bytes
+    assert (ROOT / "docs" / "images" / "barrier_gain.png").read_bytes() == (ROOT / f"{OUTPUT}.png").read_bytes()
