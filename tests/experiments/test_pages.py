@@ -317,6 +317,19 @@ def test_the_sac_runs_train_at_the_plain_scale_the_page_says():
     assert "under SAC both rewards train at x1" in " ".join((ROOT / "docs" / "results.md").read_text().split())
 
 
+def _number_word(n: int) -> str:
+    """``n`` (1-144) in words, as the prose writes counts: "twenty-three", "one hundred and four"."""
+    units = ["", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve",
+             "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"]
+    tens = ["", "", "twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety"]
+    if n >= 100:
+        rest = n % 100
+        return "one hundred" + (f" and {_number_word(rest)}" if rest else "")
+    if n < 20:
+        return units[n]
+    return tens[n // 10] + (f"-{units[n % 10]}" if n % 10 else "")
+
+
 def test_the_sac_prose_quotes_the_stored_runs():
     """The SAC bullet of docs/results.md: its run and layout counts, the layouts in the grid's order, the task-by-task
     counts and lists (head_to_head.md's, summed over the strata), the barriers and the run time are what the stored
@@ -330,11 +343,7 @@ def test_the_sac_prose_quotes_the_stored_runs():
     bullet = text.split("- The SAC grid's first ", 1)[1].split("rows as they grow.", 1)[0]
     rows = [r for r in read_results(ROOT / "results" / "benchmark") if r["algorithm"] == "SAC"]
     runs = {(r["task"], r["reward"], r["seed"]) for r in rows}
-    words = {2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine", 10: "ten",
-             11: "eleven", 12: "twelve", 13: "thirteen", 14: "fourteen", 15: "fifteen", 16: "sixteen",
-             17: "seventeen", 18: "eighteen", 19: "nineteen", 20: "twenty", 21: "twenty-one", 22: "twenty-two",
-             23: "twenty-three", 24: "twenty-four", 26: "twenty-six", 28: "twenty-eight", 30: "thirty",
-             32: "thirty-two", 34: "thirty-four", 36: "thirty-six", 38: "thirty-eight", 40: "forty"}
+    words = {n: _number_word(n) for n in range(1, 145)}
     tasks = {t for t, _, _ in runs}
     config = yaml.safe_load((ROOT / "examples" / "experiments" / "benchmark.yaml").read_text())
     order = next(entry["tasks"] for entry in config["grid"] if entry["algorithms"] == ["SAC"])
@@ -354,9 +363,12 @@ def test_the_sac_prose_quotes_the_stored_runs():
 
     learned, lost, neither = (names(c) for c in ("recipe learned, the other did not",
                                                  "the other learned, the recipe did not", "neither ever succeeded"))
-    assert (f"The recipe learned {words[len(learned)]} layouts that the distance did not "
-            f"({', '.join(f'`{t}`' for t in sorted(learned, key=order.index))}), and the distance none") in bullet
-    assert not lost
+    def listing(tasks):
+        return ", ".join(f"`{t}`" for t in sorted(tasks, key=order.index))
+
+    assert (f"The recipe learned {words[len(learned)]} layouts that the distance did not ({listing(learned)}), "
+            + (f"and the distance {words[len(lost)]} that the recipe did not ({listing(lost)})" if lost
+               else "and the distance none that the recipe did not")) in bullet
     barriers = (ROOT / "results" / "benchmark" / "barriers.md").read_text().split("#### SAC", 1)[1]
     barrier = {t: re.search(rf"\| {t} \| \w+ \| ([\d.]+) \|", barriers).group(1) for t in neither}
     with_barrier = sorted((t for t in neither if float(barrier[t]) > 0), key=lambda t: -float(barrier[t]))
@@ -375,7 +387,7 @@ def test_the_sac_prose_quotes_the_stored_runs():
     for r in rows:
         key = (r["task"], r["reward"])
         last[key] = max(last.get(key, 0.0), r["wall_s"])
-    assert "about 16 minutes each" in bullet and round(min(last.values()) / 60) == 16
+    assert int(re.search(r"of about (\d+) minutes each", bullet).group(1)) == round(min(last.values()) / 60)
 
 
 def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
