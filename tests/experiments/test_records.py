@@ -100,11 +100,10 @@ def test_old_markers_are_taken_as_they_are_and_a_corrupted_one_is_named(tmp_path
         stale_runs(out, config, [spec])
 
 
-def test_the_header_counts_the_runs_a_completed_tuning_makes_stale(tmp_path, capsys):
-    """With the tuning already complete, the stale check at its chosen factors runs before the header,
-    so ``N to run now`` counts the runs that ``retrain_stale`` sets aside (it read 0 before)."""
+def _finished_tuning(tmp_path):
+    """A config with a tuning (factors 0.5 and 2 on task ``tune``) whose runs are finished, x2 winning, with no
+    tuning/results.csv yet; returns the config and its output folder."""
     from ttr_experiments import tuning
-    from ttr_experiments.store import merge
 
     data = yaml.safe_load(open(SMOKE))
     data.update(output=str(tmp_path / "out"), total_steps=512, eval_every=512)
@@ -113,7 +112,7 @@ def test_the_header_counts_the_runs_a_completed_tuning_makes_stale(tmp_path, cap
     data["tuning"] = {"tasks": ["tune"], "factors": [0.5, 2.0]}
     config = load_experiment(data)
     out = tmp_path / "out"
-    for spec in tuning.tuning_specs(config):  # a finished tuning in which x2 wins
+    for spec in tuning.tuning_specs(config):
         _mark(out / tuning.FOLDER, config, spec)
         success = 1.0 if spec.scale_factor == 2.0 else 0.0
         with open(out / tuning.FOLDER / "runs" / f"{spec.run_id}.csv", "w", newline="") as handle:
@@ -121,6 +120,16 @@ def test_the_header_counts_the_runs_a_completed_tuning_makes_stale(tmp_path, cap
             writer.writerow(["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate",
                              "mean_length", "mean_return", "wall_s", "scale", "stratum"])
             writer.writerow([spec.task, spec.label, "PPO", 0, 512, success, 0.0, 10, 0.0, 1.0, 0.5, ""])
+    return config, out
+
+
+def test_the_header_counts_the_runs_a_completed_tuning_makes_stale(tmp_path, capsys):
+    """With the tuning already complete, the stale check at its chosen factors runs before the header,
+    so ``N to run now`` counts the runs that ``retrain_stale`` sets aside (it read 0 before)."""
+    from ttr_experiments import tuning
+    from ttr_experiments.store import merge
+
+    config, out = _finished_tuning(tmp_path)
     merge(out / tuning.FOLDER)
     [spec] = run_specs(config)
     _mark(out, config, dataclasses.replace(spec, scale_factor=0.5))  # trained at the old choice
@@ -137,21 +146,7 @@ def test_a_complete_tuning_whose_results_csv_is_missing_still_chooses(tmp_path, 
     experiment merges them, writes the choice and goes on to the evaluation grid."""
     from ttr_experiments import tuning
 
-    data = yaml.safe_load(open(SMOKE))
-    data.update(output=str(tmp_path / "out"), total_steps=512, eval_every=512)
-    data["tasks"]["tune"] = dict(data["tasks"]["car"])
-    data["rewards"] = {"ttr": {"transform": "ttr", "params": {"scale": 0.5}}}
-    data["tuning"] = {"tasks": ["tune"], "factors": [0.5, 2.0]}
-    config = load_experiment(data)
-    out = tmp_path / "out"
-    for spec in tuning.tuning_specs(config):  # x2 wins
-        _mark(out / tuning.FOLDER, config, spec)
-        with open(out / tuning.FOLDER / "runs" / f"{spec.run_id}.csv", "w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(["task", "reward", "algorithm", "seed", "step", "success_rate", "collision_rate",
-                             "mean_length", "mean_return", "wall_s", "scale", "stratum"])
-            writer.writerow([spec.task, spec.label, "PPO", 0, 512, 1.0 if spec.scale_factor == 2.0 else 0.0, 0.0,
-                             10, 0.0, 1.0, 0.5, ""])
+    config, out = _finished_tuning(tmp_path)
     assert not (out / tuning.FOLDER / "results.csv").exists()
     run_experiment(config, workers=1, limit=0)
     err = capsys.readouterr().err
