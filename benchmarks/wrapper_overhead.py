@@ -6,7 +6,10 @@ state and info events, on ``TTRPoint-v0`` (a numpy env of about 10-50 us per ste
 cell reports the wrapped env's step time minus the raw env's, both measured in the same
 run, in 15 alternating short blocks, and that overhead relative to the raw step. The first
 row is a floor: a hand-written wrapper (:class:`FloorWrapper`) doing only the work any TTR
-wrapper must. Each cell also gives the overhead in this thread's CPU time: under load it
+wrapper must; each cell times the floor in its own blocks too (raw, floor, wrapped in turn), and
+its ratio over the floor (issue 27's goal, in thread CPU time) is the median of the blocks'
+ratios, so that neither the machine's drift between cells nor a disturbed block enters it. Each
+cell also gives the overhead in this thread's CPU time: under load it
 leaves out the time the scheduler gives the background processes, so it shows the work a
 step does apart from its share of the cores. It runs twice: on a quiet machine, and with ``--load`` CPU-bound
 processes that the benchmark starts itself (a learner keeps the cores busy during
@@ -109,19 +112,26 @@ def time_steps(env: gym.Env, n: int) -> tuple[float, float]:
     return (time.perf_counter() - start) / n, (time.thread_time() - cpu) / n
 
 
-def overhead(raw: gym.Env, wrapped: gym.Env, n: int, pairs: int = 15) -> tuple[float, float, float]:
-    """Median raw step time, median wall-clock overhead and median CPU overhead (us) over ``pairs``
-    short blocks of ``n // 5`` steps, raw and wrapped alternating, so that the machine's drifting
-    speed cancels in each pair."""
+def overhead(raw: gym.Env, wrapped: gym.Env, floor: gym.Env, n: int, pairs: int = 15
+             ) -> tuple[float, float, float, float]:
+    """The raw step time, the wall-clock overhead and the CPU overhead (us), and the cell's CPU overhead over the
+    floor's, medians over ``pairs`` short blocks of ``n // 5`` steps, raw, floor and wrapped in turn.
+
+    The ratio is taken block by block, ``(wrapped - raw) / (floor - raw)`` in thread CPU time: a slowdown of the
+    machine that lasts the block scales all three and cancels, and the median leaves out a block disturbed
+    in part.
+    """
     block = max(200, n // 5)
-    raws, walls, cpus = [], [], []
+    raws, walls, cpus, ratios = [], [], [], []
     for _ in range(pairs):
         r, r_cpu = time_steps(raw, block)
+        _, f_cpu = time_steps(floor, block)
         w, w_cpu = time_steps(wrapped, block)
         raws.append(r)
         walls.append(w - r)
         cpus.append(w_cpu - r_cpu)
-    return 1e6 * statistics.median(raws), 1e6 * statistics.median(walls), 1e6 * statistics.median(cpus)
+        ratios.append((w_cpu - r_cpu) / (f_cpu - r_cpu) if f_cpu > r_cpu else float("inf"))
+    return (*(1e6 * statistics.median(v) for v in (raws, walls, cpus)), statistics.median(ratios))
 
 
 def busy(stop: mp.Event) -> None:
@@ -176,13 +186,12 @@ FLOOR_CELLS = ("obs, info, progress", "obs, info, ttr", "median cell", "worst ce
 
 
 def floor_ratios(results: dict, load: int) -> dict[str, dict[str, float]]:
-    """Per run (quiet, under load): :data:`FLOOR_CELLS`' overhead in thread CPU time over the floor row's."""
+    """Per run (quiet, under load): :data:`FLOOR_CELLS`' overhead in thread CPU time over the floor's, each cell
+    against the floor timed in its own blocks (:func:`overhead`)."""
     ratios = {}
     for label, key in (("quiet", "quiet"), (f"busy ({load})", f"load {load}")):
-        rows = results[key]
-        floor = next(row[5] for row in rows if row[0] == "floor")
-        cells = {f"{state}, {events}, {transform}": cpu / floor for state, events, transform, _, _, cpu in rows
-                 if state != "floor"}
+        cells = {f"{state}, {events}, {transform}": ratio
+                 for state, events, transform, _, _, _, ratio in results[key] if state != "floor"}
         ratios[label] = {**{name: cells[name] for name in FLOOR_CELLS[:2] if name in cells},  # (--quick: no progress)
                          "median cell": statistics.median(cells.values()), "worst cell": max(cells.values())}
     return ratios
@@ -196,14 +205,15 @@ def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float, float
     if quick:
         cells = cells[:3] + [("obs", "info", "potential")]
     rows = []
+    floor = None
     for state, events, transform in cells:
         raw = gym.wrappers.TimeLimit(PointWithInfo(), 60)
         wrapped = TTRReward(gym.wrappers.TimeLimit(PointWithInfo(), 60),
                             config(STATE_SOURCES.get(state, STATE_SOURCES["obs"]), EVENT_SOURCES[events], transform))
         if state == "floor":
-            wrapped = FloorWrapper(gym.wrappers.TimeLimit(PointWithInfo(), 60), wrapped.ttr)
+            floor = wrapped = FloorWrapper(gym.wrappers.TimeLimit(PointWithInfo(), 60), wrapped.ttr)
         time_steps(wrapped, 200)  # compile and warm
-        rows.append((state, events, transform, *overhead(raw, wrapped, n)))
+        rows.append((state, events, transform, *overhead(raw, wrapped, floor, n)))
     return rows
 
 
@@ -260,24 +270,28 @@ def main() -> None:
         results[f"load {args.load}"] = matrix(args.steps, args.quick)
     print(f"TTRReward overhead per step (us; goal <= {GOAL_US:g}), TTRPoint-v0, torch imported, median of 15 alternating blocks of "
           f"{max(200, args.steps // 5)} steps; raw = the unwrapped env's step time in the same run")
-    print("(the floor row is a hand-written wrapper doing the least work any TTR wrapper must; % = overhead "
+    print("(the floor row is a hand-written wrapper doing the least work any TTR wrapper must; /fl = the cell's CPU "
+          "overhead over the floor's, both timed in the cell's own blocks (raw, floor, wrapped in turn), median "
+          "of the blocks' ratios; % = overhead "
           "relative to the raw step, which drifts with this machine's speed; cpu = the overhead in this "
           "thread's CPU time, without the time the scheduler gave the background processes)")
-    print(f"{'state':>10} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>8} {'%':>4} {'cpu':>5} | "
-          f"{'busy raw':>8} {'overhead':>8} {'%':>4} {'cpu':>5}")
+    print(f"{'state':>10} {'events':>9} {'transform':>19} | {'quiet raw':>9} {'overhead':>8} {'%':>4} {'cpu':>5} "
+          f"{'/fl':>5} | {'busy raw':>8} {'overhead':>8} {'%':>4} {'cpu':>5} {'/fl':>5}")
     worst, floor, cell_rows = {}, {}, []
     for quiet, loaded in zip(results["quiet"], results[f"load {args.load}"], strict=True):
-        state, events, transform, raw_q, over_q, cpu_q = quiet
-        raw_l, over_l, cpu_l = loaded[3:]
+        state, events, transform, raw_q, over_q, cpu_q, ratio_q = quiet
+        raw_l, over_l, cpu_l, ratio_l = loaded[3:]
         if state == "floor":
             floor = {"quiet": over_q, "busy": over_l}
         else:
             worst["quiet"] = max(worst.get("quiet", 0.0), over_q)
             worst["busy"] = max(worst.get("busy", 0.0), over_l)
         print(f"{state:>10} {events:>9} {transform:>19} | {raw_q:9.1f} {over_q:8.1f} {100 * over_q / raw_q:3.0f}% "
-              f"{cpu_q:5.1f} | {raw_l:8.1f} {over_l:8.1f} {100 * over_l / raw_l:3.0f}% {cpu_l:5.1f}")
+              f"{cpu_q:5.1f} {ratio_q:5.2f} | {raw_l:8.1f} {over_l:8.1f} {100 * over_l / raw_l:3.0f}% {cpu_l:5.1f} "
+              f"{ratio_l:5.2f}")
         cell_rows.append([state, events, transform, f"{raw_q:.1f}", f"{over_q:.1f} ({100 * over_q / raw_q:.0f} %)",
-                          f"{cpu_q:.1f}", f"{raw_l:.1f}", f"{over_l:.1f} ({100 * over_l / raw_l:.0f} %)", f"{cpu_l:.1f}"])
+                          f"{cpu_q:.1f}", f"{ratio_q:.2f}x", f"{raw_l:.1f}",
+                          f"{over_l:.1f} ({100 * over_l / raw_l:.0f} %)", f"{cpu_l:.1f}", f"{ratio_l:.2f}x"])
     print(f"worst overhead: quiet {worst['quiet']:.1f} us, busy {worst['busy']:.1f} us "
           f"({'met' if max(worst.values()) <= GOAL_US else 'NOT met'}: goal <= {GOAL_US:g} us in every cell); "
           f"the floor: quiet {floor['quiet']:.1f} us, busy {floor['busy']:.1f} us")
@@ -327,12 +341,13 @@ def main() -> None:
     tables = {
         "transforms": record.table(["transform (obs state, info events)", "quiet overhead us", "busy overhead us",
                                     "busy cpu us"],
-                                   [["floor (the baseline)" if r[0] == "floor" else f"`{r[2]}`", r[4], r[7], r[8]]
+                                   [["floor (the baseline)" if r[0] == "floor" else f"`{r[2]}`", r[4], r[8], r[9]]
                                     for r in by_transform]),
         "cells": record.table(["state", "events", "transform", "quiet raw us", "quiet overhead us", "quiet cpu us",
-                               f"busy ({args.load}) raw us", "busy overhead us", "busy cpu us"], cell_rows),
+                               "quiet cpu / floor", f"busy ({args.load}) raw us", "busy overhead us", "busy cpu us",
+                               "busy cpu / floor"], cell_rows),
         "summary": record.table(["figure", "quiet", f"busy ({args.load} CPU-bound processes)"], [
-            ["floor (hand-written wrapper, the baseline), overhead us", floor_row[4], floor_row[7]],
+            ["floor (hand-written wrapper, the baseline), overhead us", floor_row[4], floor_row[8]],
             ["median cell, overhead us", f"{median_quiet:.1f}",
              f"{statistics.median(q[4] for q in results[f'load {args.load}'] if q[0] != 'floor'):.1f}"],
             ["median cell, overhead in thread CPU time us",

@@ -18,12 +18,21 @@ import numpy as np
 EPISODE_KEY = "ttr_episode"
 """The ``info`` key of the episode totals."""
 
+PART_PREFIX = "ttr/"
+"""What comes before a transform part's name in ``info`` (``info["ttr/progress"]``)."""
+
 
 class EpisodeSums:
     """Running sums of the reward terms of ``num_envs`` envs (floats for one env, ``(N,)`` arrays for more)."""
 
-    def __init__(self, num_envs: int | None = None) -> None:
-        self.num_envs = num_envs
+    def __init__(self, num_envs: int | None = None, part_prefix: str = "") -> None:
+        """
+        Args:
+            num_envs: None for one env (scalars), else the number of envs (arrays ``(N,)``).
+            part_prefix: one env: what comes before each recorded part's name (the parts as keyed in
+                ``info``); the totals are named without it.
+        """
+        self.num_envs, self.part_prefix = num_envs, part_prefix
         self.sums: dict[str, Any] = {}
         self._steps: list[tuple[float, float, dict]] = []  # one env: the steps, summed when the episode ends
 
@@ -51,13 +60,16 @@ class EpisodeSums:
         """The totals of the episode that just ended (one env), and start a new episode."""
         steps = self._steps.copy()
         self._steps.clear()  # the same list: a recorder() stays bound to it
-        totals = {"shaped": 0.0, "original": 0.0}
+        totals, prefix = {"shaped": 0.0, "original": 0.0}, self.part_prefix
+        skip = prefix + "reward_original"
         for shaped, original, parts in steps:  # in step order, as the running sums added them
             totals["shaped"] += shaped
             totals["original"] += original
             for name, value in parts.items():
-                if name != "reward_original":
+                if name != skip:
                     totals[name] = totals.get(name, 0.0) + value
+        if prefix:
+            totals = {name.removeprefix(prefix): value for name, value in totals.items()}
         return {name: float(value) for name, value in totals.items()}
 
     def pop_done(self, done: np.ndarray) -> dict[str, np.ndarray]:

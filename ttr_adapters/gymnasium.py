@@ -28,17 +28,18 @@ from typing import Any, SupportsFloat
 import gymnasium as gym
 import numpy as np
 from gymnasium.envs.registration import WrapperSpec
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import RecordConstructorArgs
 from gymnasium.vector import VectorEnv
 from pydantic import BaseModel
 
 from ttr_adapters.config import config_source, load_env_config
-from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.episodes import EPISODE_KEY, PART_PREFIX, EpisodeSums
 from ttr_adapters.gymnasium_vector import TTRRewardVector
 from ttr_adapters.relabel import PREV_KEY, GoalRelabeller
 from ttr_adapters.wrapper_logic import WrapperLogic
 from ttr_core.errors import ConfigError
-from ttr_core.runtime.transform import RewardTransform, Transition
+from ttr_core.runtime.transform import RewardTransform
 
 __all__ = ["TTRReward", "TTRRewardVector", "make", "wrap", "wrapper_spec"]
 
@@ -82,8 +83,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         self._setup(config, ttr, transform, env.observation_space)
         self._prev_ttr: float | None = None
         self._prev_state: np.ndarray | None = None
-        self._episode = EpisodeSums()
-        self._part_keys: dict[str, str] = {}
+        self._episode = EpisodeSums(part_prefix=PART_PREFIX)
         spaces = getattr(env.observation_space, "spaces", {})
         # a goal env's previous achieved goal goes into each info, for hindsight relabelling (ttr_adapters.relabel)
         self._track_achieved = self.config.goal_conditioned is not None and "achieved_goal" in spaces
@@ -112,7 +112,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         self._phi = self.ttr.one_state_function()
         self._collided = None if self.config.collision_detection.source == "none" else self.detect_collision.single()
         self._reached_goal = None if self.config.goal_detection.source == "none" else self.detect_goal.single()
-        self._reward_one = self.transform.single
+        self._reward_one = self.transform.step_function(self.gamma, PART_PREFIX)
         self._record = self._episode.recorder()
         self._count_nans = self.reward_fn.nan_policy.mode == "warn"
         self._relabel = None  # built at the first compute_reward
@@ -138,6 +138,9 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         return obs, info
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict]:
+        prev_ttr = self._prev_ttr
+        if prev_ttr is None:
+            raise ResetNeeded("TTRReward: call reset() before step(); the reward needs the state before the step")
         env = self.env
         obs, reward, terminated, truncated, info = env.step(action)
         state = self._read_state(env, obs, info)
@@ -145,21 +148,15 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         if outside:
             self.reward_fn.grid_watch.check_one(state, outside)
         if phi != phi:  # no value (ttr_adapters.nan_policy): raise, or read as the previous state
-            state, phi = self.reward_fn.nan_policy.one(state, phi, self._prev_state, self._prev_ttr)
+            state, phi = self.reward_fn.nan_policy.one(state, phi, self._prev_state, prev_ttr)
         collided = self._collided is not None and self._collided(env, obs, info, state, terminated)
         goal = not collided and self._reached_goal is not None and self._reached_goal(env, obs, info, state, terminated)
         env_reward = float(reward)
-        shaped, parts = self._reward_one(
-            Transition(state, phi, goal, collided, env_reward, self._prev_ttr, outside, bool(terminated),
-                       self._prev_state), self.gamma)  # fmt: skip
-        parts.setdefault("ttr", phi)  # as TTRRewardFunction does for the batched path
+        # the transform's step function, its parts keyed "ttr/<part>" (ttr/ttr included); the env's own info keys win
+        shaped, parts = self._reward_one(state, self._prev_state, phi, prev_ttr, goal, collided, bool(terminated),
+                                         outside, env_reward)
         self._prev_ttr, self._prev_state = phi, state
-        info = {**info, "ttr": phi, "reward_original": env_reward, "reward_shaped": shaped}
-        keys = self._part_keys
-        for name, value in parts.items():
-            key = keys.get(name) or keys.setdefault(name, f"ttr/{name}")
-            if key not in info:
-                info[key] = value
+        info = {**parts, **info, "ttr": phi, "reward_original": env_reward, "reward_shaped": shaped}
         if self._track_achieved:
             info[PREV_KEY], self._achieved = self._achieved, np.array(obs["achieved_goal"], dtype=float)
         if self._count_nans:

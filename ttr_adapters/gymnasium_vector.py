@@ -13,7 +13,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
 from pydantic import BaseModel
 
-from ttr_adapters.episodes import EPISODE_KEY, EpisodeSums
+from ttr_adapters.episodes import EPISODE_KEY, PART_PREFIX, EpisodeSums
 from ttr_adapters.fused_arrays import fused_arrays
 from ttr_adapters.wrapper_logic import WrapperLogic
 from ttr_core.errors import ConfigError
@@ -90,7 +90,7 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
         info = dict(info)
         info["ttr"], info["reward_original"], info["reward_shaped"] = phi, original, shaped
         for name, value in parts.items():
-            info[f"ttr/{name}"] = value
+            info[PART_PREFIX + name] = value
         if done.any():
             info[EPISODE_KEY], info[f"_{EPISODE_KEY}"] = totals, done.copy()
             self._episode_ended()

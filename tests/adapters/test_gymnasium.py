@@ -56,6 +56,20 @@ def test_goal_and_collision_terms_fire():
     assert terminated and reward == -400.0
 
 
+def test_a_step_before_reset_is_refused_before_the_env_steps():
+    """The reward needs the state before the step: a step before reset() raises ResetNeeded, and the env is not
+    stepped (a bare env, with no order enforcing of its own)."""
+    from gymnasium.error import ResetNeeded
+
+    from ttr_tasks.point import PointGoalEnv
+
+    env = TTRReward(PointGoalEnv(), CONFIG)
+    with pytest.raises(ResetNeeded, match=r"call reset\(\) before step\(\)"):
+        env.step(np.array([0.0, 0.0]))
+    env.reset(seed=SEED)
+    assert env.step(np.array([0.0, 0.0]))[4]["ttr"] > 0.0
+
+
 def test_spec_records_wrapper_and_rebuilds():
     """gym.make(env.spec) rebuilds the TTR wrapper from its serialisable kwargs."""
     env = TTRReward(gym.make("ttr_tasks:TTRPoint-v0"), CONFIG)

@@ -148,28 +148,45 @@ class _Fields(ast.NodeTransformer):
 
 
 def scalar_formula(formula: Callable, parts: tuple[str, ...] | None = None,
-                   fields: tuple[str, ...] | None = None) -> Callable:
-    """The scalar version of ``formula`` (module docstring); cached per function and ``parts``.
+                   fields: tuple[str, ...] | None = None, *, bind: dict[str, float] | None = None,
+                   signature: tuple[str, ...] | None = None, extra_parts: dict[str, str] | None = None) -> Callable:
+    """The scalar version of ``formula`` (module docstring); cached per function and options.
 
     Args:
         formula: a transform formula (assignments to names, then ``return reward, *parts``).
-        parts: if given, the version returns ``(reward, {part: value})`` instead of the flat tuple.
+        parts: if given, the version returns ``(reward, {part: value})`` instead of the flat tuple;
+            the names are the dict's keys (``"ttr/progress"`` as well as ``"progress"``).
         fields: if given, the fields of the formula's first argument (a named tuple): the version
-            takes them as separate arguments instead (no tuple to build per step).
+            takes them as separate arguments instead (no tuple to build per step), named
+            ``<argument>_<field>``.
+        bind: arguments (by their name after ``fields``) fixed to numbers: they become constants in
+            the code and leave the signature (a transform's parameters and ``gamma``, fixed for a run).
+        signature: the version's arguments in this order, instead of the formula's; names the body
+            does not read are accepted and ignored (so that every transform's version has one
+            signature).
+        extra_parts: with ``parts``, more entries ``{key: argument}`` of the returned dict, after the
+            formula's parts; a key the parts already have keeps the formula's value.
 
     Raises:
-        ValueError: the formula is not assignments followed by one return.
+        ValueError: the formula is not assignments followed by one return, an argument is neither
+            in ``signature`` nor in ``bind``, or ``extra_parts`` comes without ``parts``.
     """
-    key = (formula, parts, fields)
+    options = (tuple(sorted((name, repr(value)) for name, value in (bind or {}).items())), signature,
+               tuple((extra_parts or {}).items()))
+    key = (formula, parts, fields, options)
     if key in _SCALAR:
         return _SCALAR[key]
     body = _Body(formula, itertools.count())
     result = body.result
+    if extra_parts and parts is None:
+        raise ValueError(f"{formula.__qualname__}: extra_parts needs parts")
     if parts is not None:
         if not isinstance(result, ast.Tuple) or len(result.elts) != len(parts) + 1:
             raise ValueError(f"{formula.__qualname__}: returns no (reward, *parts) tuple of {len(parts) + 1}")
-        result = ast.Tuple(elts=[result.elts[0], ast.Dict(keys=[ast.Constant(p) for p in parts],
-                                                          values=result.elts[1:])], ctx=ast.Load())
+        extra = [(k, v) for k, v in (extra_parts or {}).items() if k not in parts]
+        result = ast.Tuple(elts=[result.elts[0], ast.Dict(
+            keys=[ast.Constant(p) for p in (*parts, *(k for k, _ in extra))],
+            values=[*result.elts[1:], *(ast.Name(id=v, ctx=ast.Load()) for _, v in extra)])], ctx=ast.Load())
     definition = body.definition
     definition.decorator_list, definition.body = [], [*body.statements, ast.Return(value=result)]
     if fields is not None:
@@ -179,6 +196,20 @@ def scalar_formula(formula: Callable, parts: tuple[str, ...] | None = None,
         if unpack.other_use:
             raise ValueError(f"{formula.__qualname__}: {first} is used other than by its fields")
         definition.args.args = [ast.arg(arg=f"{first}_{f}") for f in fields] + definition.args.args[1:]
+    if bind:
+        if any(name in body.locals for name in bind):
+            raise ValueError(f"{formula.__qualname__}: a bound argument is assigned in the body")
+        constants = _Rename({name: ast.Constant(float(value)) for name, value in bind.items()})
+        definition.body = [constants.visit(node) for node in definition.body]
+        definition.args.args = [a for a in definition.args.args if a.arg not in bind]
+    if signature is not None:
+        if any(name in body.locals for name in signature):
+            raise ValueError(f"{formula.__qualname__}: a signature name is assigned in the body")
+        missing = [a.arg for a in definition.args.args if a.arg not in signature]
+        if missing:
+            raise ValueError(f"{formula.__qualname__}: arguments {missing} are neither in the signature nor bound")
+        definition.args.args = [ast.arg(arg=name) for name in signature]
+    definition.args.defaults = []
     module = ast.fix_missing_locations(ast.Module(body=[definition], type_ignores=[]))
     namespace = dict(formula.__globals__)
     exec(compile(module, inspect.getsourcefile(formula) or "<formula>", "exec"), namespace)  # noqa: S102

@@ -7,6 +7,7 @@ reward and its parts, so wrappers can log every term and keep the original.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -124,3 +125,36 @@ class RewardTransform(ABC):
         """
         out = self(step.as_batch(), gamma)
         return float(out.reward[0]), {name: float(np.asarray(v)[0]) for name, v in out.parts.items()}
+
+    def step_function(self, gamma: float = 1.0, prefix: str = "") -> StepFunction:
+        """The reward of one step as one function, ``gamma`` fixed for the run: the single-env wrapper's path.
+
+        ``f(state, prev_state, ttr, prev_ttr, reached_goal, collided, terminated, outside, env_reward)
+        -> (reward, parts)`` gives :meth:`single`'s reward for the step that follows a valid one (the
+        wrapper has the state before every step, from its reset). The parts are keyed ``prefix +
+        name``, ready for ``info``, and always hold ``prefix + "ttr"`` (phi, where the transform has no
+        ``ttr`` part of its own).
+
+        The default calls :meth:`single`; built-in transforms return their formula compiled once with
+        their numbers as constants (:mod:`ttr_plugins.transforms.step`), and are tested to agree.
+
+        Args:
+            gamma: the discount factor of the run.
+            prefix: put before each part's name (the wrappers' ``"ttr/"``).
+        """
+        single, ttr_key = self.single, prefix + "ttr"
+
+        def step(state, prev_state, ttr, prev_ttr, reached_goal, collided, terminated, outside,  # noqa: ANN001, ANN202
+                 env_reward):
+            reward, parts = single(Transition(state, ttr, reached_goal, collided, env_reward, prev_ttr, outside,
+                                              terminated, prev_state), gamma)
+            keyed = {prefix + name: value for name, value in parts.items()}
+            keyed.setdefault(ttr_key, ttr)
+            return reward, keyed
+
+        return step
+
+
+StepFunction = Callable[..., tuple[float, dict[str, float]]]
+"""What :meth:`RewardTransform.step_function` returns: ``f(state, prev_state, ttr, prev_ttr, reached_goal,
+collided, terminated, outside, env_reward) -> (reward, parts)``."""

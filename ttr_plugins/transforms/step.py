@@ -22,6 +22,7 @@ Example:
 
 from __future__ import annotations
 
+import inspect
 import math
 from abc import abstractmethod
 from collections import namedtuple
@@ -35,7 +36,7 @@ from numba.extending import register_jitable
 from ttr_core.runtime.arrays import namespace
 from ttr_core.runtime.elementwise import where
 from ttr_core.runtime.scalar_formula import scalar_formula
-from ttr_core.runtime.transform import RewardOutput, RewardTransform, Transition, TransitionBatch
+from ttr_core.runtime.transform import RewardOutput, RewardTransform, StepFunction, Transition, TransitionBatch
 
 #: The inputs of one step (scalars, or arrays ``(N,)`` of one batch). ``prev_phi`` and
 #: ``prev_dist`` equal ``phi`` and ``dist`` where ``valid_prev`` is False (a reset);
@@ -120,6 +121,33 @@ class FormulaTransform(RewardTransform):
         return self._scalar(phi, phi if prev_ttr is None else float(prev_ttr), valid, step.reached_goal,
                             step.collided, step.terminated, step.outside, float(step.env_reward), dist, prev_dist,
                             gamma, *self._numbers)  # (reward, {part: value})
+
+    def step_function(self, gamma: float = 1.0, prefix: str = "") -> StepFunction:
+        # the formula's scalar version once more, with this transform's numbers and gamma as constants in the
+        # code and the parts keyed for info: a step pays for one call and its arithmetic
+        first, *names = inspect.signature(type(self).formula).parameters
+        fields = {f: f"{first}_{f}" for f in Step._fields}
+        bind = {**dict(zip(names, self._numbers, strict=True)), fields["gamma"]: float(gamma),
+                fields["valid_prev"]: True}  # the single-env wrapper has the state before every step
+        arguments = tuple(fields[f] for f in ("phi", "prev_phi", "reached_goal", "collided", "terminated", "outside",
+                                              "env_reward"))
+        options = {"parts": tuple(prefix + p for p in self.parts), "fields": Step._fields,
+                   "extra_parts": {prefix + "ttr": fields["phi"]}}
+        if not self.uses_distance:
+            bind[fields["dist"]] = bind[fields["prev_dist"]] = 0.0
+            return scalar_formula(type(self).formula, **options, bind=bind, signature=("state", "prev_state", *arguments))
+        scalar = scalar_formula(type(self).formula, **options, bind=bind,
+                                signature=(*arguments, fields["dist"], fields["prev_dist"]))
+        distance, last = self.distance_one, [None, 0.0]  # the last state's distance: the next step's previous one
+
+        def step(state, prev_state, ttr, prev_ttr, reached_goal, collided, terminated, outside,  # noqa: ANN001, ANN202
+                 env_reward):
+            prev_dist = last[1] if prev_state is last[0] else distance(prev_state)  # the same array, never written to
+            dist = distance(state)
+            last[0], last[1] = state, dist
+            return scalar(ttr, prev_ttr, reached_goal, collided, terminated, outside, env_reward, dist, prev_dist)
+
+        return step
 
     def _batch_step(self, batch: TransitionBatch, gamma: float) -> Step:
         """The :data:`Step` of a batch, as arrays ``(N,)`` of its namespace."""

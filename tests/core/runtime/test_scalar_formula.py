@@ -51,3 +51,26 @@ def test_selections_are_written_out():
     assert fast(3.0, 2.0, False) == 2.0 and fast(3.0, 2.0, True) == -1.0
     assert math.isnan(fast(math.nan, 2.0, False))
     assert "where" not in fast.__code__.co_names and "not_" not in fast.__code__.co_names
+
+
+def test_bound_arguments_become_constants_and_leave_the_signature():
+    """bind: the arguments fixed to numbers are constants in the code; signature: the given order, extra names
+    ignored; extra_parts: more dict entries, after the formula's parts."""
+    def f(a, b, c):
+        return where(a > b, a * c, b), a - b
+
+    fast = scalar_formula(f, parts=("diff",), bind={"c": 2.0}, signature=("b", "unused", "a"),
+                          extra_parts={"a_too": "a", "diff": "b"})
+    assert fast(1.0, None, 3.0) == (6.0, {"diff": 2.0, "a_too": 3.0})  # "diff" keeps the formula's value
+    assert fast(5.0, None, 3.0) == (5.0, {"diff": -2.0, "a_too": 3.0})
+    assert "c" not in fast.__code__.co_varnames and 2.0 in fast.__code__.co_consts
+
+
+def test_a_signature_must_name_every_argument_not_bound():
+    def f(a, b):
+        return a + b
+
+    with pytest.raises(ValueError, match=r"arguments \['b'\] are neither in the signature nor bound"):
+        scalar_formula(f, signature=("a",))
+    with pytest.raises(ValueError, match="extra_parts needs parts"):
+        scalar_formula(f, extra_parts={"x": "a"})
