@@ -36,7 +36,13 @@ from numba.extending import register_jitable
 from ttr_core.runtime.arrays import namespace
 from ttr_core.runtime.elementwise import where
 from ttr_core.runtime.scalar_formula import scalar_formula
-from ttr_core.runtime.transform import RewardOutput, RewardTransform, StepFunction, Transition, TransitionBatch
+from ttr_core.runtime.transform import (
+    RewardOutput,
+    RewardTransform,
+    StepFunction,
+    Transition,
+    TransitionBatch,
+)
 
 #: The inputs of one step (scalars, or arrays ``(N,)`` of one batch). ``prev_phi`` and
 #: ``prev_dist`` equal ``phi`` and ``dist`` where ``valid_prev`` is False (a reset);
