@@ -339,10 +339,10 @@ def main() -> None:
     median_busy_cpu = statistics.median(q[5] for q in results[f"load {args.load}"] if q[0] != "floor")
     by_transform = [r for r in cell_rows if r[0] == "floor" or (r[0], r[1]) == ("obs", "info")]
     tables = {
-        "transforms": record.table(["transform (obs state, info events)", "quiet overhead us", "busy overhead us",
-                                    "busy cpu us"],
-                                   [["floor (the baseline)" if r[0] == "floor" else f"`{r[2]}`", r[4], r[8], r[9]]
-                                    for r in by_transform]),
+        "transforms": record.table(["transform (obs state, info events)", "quiet overhead us", "quiet cpu / floor",
+                                    "busy overhead us", "busy cpu us", "busy cpu / floor"],
+                                   [["floor (the baseline)" if r[0] == "floor" else f"`{r[2]}`", r[4], r[6], r[8], r[9],
+                                     r[10]] for r in by_transform]),
         "cells": record.table(["state", "events", "transform", "quiet raw us", "quiet overhead us", "quiet cpu us",
                                "quiet cpu / floor", f"busy ({args.load}) raw us", "busy overhead us", "busy cpu us",
                                "busy cpu / floor"], cell_rows),
