@@ -136,21 +136,31 @@ def test_the_sb3_page_quotes_what_the_compiled_step_cuts_from_the_stored_run():
 
 
 def test_the_gymnasium_page_quotes_the_one_env_goal_and_the_vector_figure_from_their_files():
-    """docs/gymnasium.md's ratios over the floor (issue 27's goal, not met) and the TTRRewardVector figure before and
-    after its compiled step are wrapper_overhead.json's and wrapper_overhead_111be32.json's."""
+    """docs/gymnasium.md's ratios over the floor (issue 27's goal, not met) now and at 21a93e1, before the transforms'
+    step functions, its worst cells, and the TTRRewardVector figure before and after its compiled step are
+    wrapper_overhead.json's, wrapper_overhead_21a93e1.json's and wrapper_overhead_111be32.json's."""
     import statistics
 
     text = " ".join((ROOT / "docs" / "gymnasium.md").read_text().split())
-    now = json.loads((ROOT / "results" / "bench" / "wrapper_overhead.json").read_text())["figures"]
-    before = json.loads((ROOT / "results" / "bench" / "wrapper_overhead_111be32.json").read_text())["figures"]
+    bench = ROOT / "results" / "bench"
+    now = json.loads((bench / "wrapper_overhead.json").read_text())["figures"]
+    step_functions = json.loads((bench / "wrapper_overhead_21a93e1.json").read_text())
+    before = json.loads((bench / "wrapper_overhead_111be32.json").read_text())["figures"]
+    assert step_functions["commit"] == "21a93e1"
     quiet, busy = now["floor_ratios"]["quiet"], now["floor_ratios"]["busy (2)"]
     assert (f"`progress`) reads {quiet['obs, info, progress']:.2f}x quiet and {busy['obs, info, progress']:.2f}x busy, "
             f"and the median cell {quiet['median cell']:.2f}x and {busy['median cell']:.2f}x") in text
-    assert min(quiet.values()) > 1.5 and min(busy.values()) > 1.5  # "not met"
-    sparse = next(row for row in now["cells"]["quiet"] if row[2] == "sparse")
-    others = [row[3] for row in now["cells"]["quiet"] if row[2] != "sparse"]
-    assert f"raw step read {sparse[3]:.1f} us, against about {round(statistics.median(others))} us" in text
-    assert quiet["worst cell"] == sparse[5] / next(row[5] for row in now["cells"]["quiet"] if row[0] == "floor")
+    assert quiet["obs, info, progress"] > 1.5 and busy["obs, info, progress"] > 1.5  # "not met"
+    old_quiet, old_busy = (step_functions["figures"]["floor_ratios"][k] for k in ("quiet", "busy (2)"))
+    assert (f"read {old_quiet['obs, info, progress']:.2f}x and {old_busy['obs, info, progress']:.2f}x for the default "
+            f"cell, and {old_quiet['median cell']:.2f}x and {old_busy['median cell']:.2f}x for the median cell") in text
+    for run in ("quiet", "load 2"):  # the worst cells: the three distance transforms, then ttr_goal events
+        rows = now["cells"][run]
+        worst = sorted((row for row in rows if row[0] != "floor"), key=lambda row: -row[6])[:3]
+        assert {row[2] for row in worst} <= {"distance", "distance_potential", "distance_progress", "ttr"}
+        assert all(row[2].startswith("distance") or row[1] == "ttr_goal" for row in worst)
+        assert all(round(row[6], 1) in (2.2, 2.3, 2.4) for row in worst)  # "about 2.3x"
+        assert 0.9 < next(row[6] for row in rows if row[0] == "floor") < 1.15  # the floor's own ratio: "about 1.0"
     after, earlier = (statistics.median(f["vector"]["overhead_us"]) for f in (now, before))
     assert f"costs {after:.1f} us per env step beyond the raw one with its compiled step, against {earlier:.1f} us" in text
 
