@@ -67,8 +67,13 @@ class GridWatch:
                   and not lower[d] <= state[d] <= upper[d]]
         dim = beyond[0] if beyond else 0
         name = self.names[dim] if dim < len(self.names) else f"s[{dim}]"
+        value, bound = float(state[dim]), float(lower[dim] if state[dim] < lower[dim] else upper[dim])
+        shown = f"{value:.4g}"
+        if shown == f"{bound:.4g}":  # beyond by a rounding: a float32 observation at the bound (-1.2 reads -1.2000000477)
+            shown = f"{value!r}, {abs(value - bound):.2g} beyond the bound (an observation stored in float32 at the " \
+                    "bound rounds beyond it)"
         warnings.warn(
-            f"{count} of {total} state(s) lie beyond the TTR grid: {name} (dimension {dim}) = {state[dim]:.4g}, "
+            f"{count} of {total} state(s) lie beyond the TTR grid: {name} (dimension {dim}) = {shown}, "
             f"outside the grid's [{lower[dim]:.4g}, {upper[dim]:.4g}]. phi there is read at the grid's edge "
             f"(clamped), which can reward what the model cannot do; widen grid.lower / grid.upper to the range "
             "the env reaches (shown once per wrapper)", OutsideGridWarning, stacklevel=4)

@@ -48,3 +48,19 @@ def test_the_single_env_wrapper_warns_once_when_the_robot_leaves_the_grid():
     outside = [w for w in caught if issubclass(w.category, OutsideGridWarning)]
     assert len(outside) == 1 and "x1 (dimension 1)" in str(outside[0].message)
     assert "widen grid.lower / grid.upper" in str(outside[0].message)
+
+
+def test_a_float32_state_at_the_bound_is_shown_with_its_rounding():
+    """MountainCar's position -1.2 in float32 is -1.2000000477, beyond a grid that starts at -1.2: the message shows
+    the value in full and says why, instead of "-1.2, outside the grid's [-1.2, 0.6]"."""
+    from ttr_adapters.grid_watch import GridWatch
+    from ttr_core.problem.grid import Grid
+
+    watch = GridWatch(Grid((-1.2, -0.07), (0.6, 0.07), (61, 41)), ("x", "v"))
+    state = np.array([-1.2, 0.0], dtype=np.float32).astype(float)
+    with pytest.warns(OutsideGridWarning, match=r"x \(dimension 0\) = -1\.2000000476837158, 4\.8e-08 beyond the bound "
+                                                r"\(an observation stored in float32 at the bound rounds beyond it\)"):
+        watch.check_one(state, True)
+    far = GridWatch(Grid((-1.2, -0.07), (0.6, 0.07), (61, 41)), ("x", "v"))
+    with pytest.warns(OutsideGridWarning, match=r"x \(dimension 0\) = -1\.5, outside"):
+        far.check_one(np.array([-1.5, 0.0]), True)

@@ -347,11 +347,30 @@ def test_the_sac_prose_quotes_the_stored_runs():
     tasks = {t for t, _, _ in runs}
     config = yaml.safe_load((ROOT / "examples" / "experiments" / "benchmark.yaml").read_text())
     order = next(entry["tasks"] for entry in config["grid"] if entry["algorithms"] == ["SAC"])
-    assert set(order[: len(tasks)]) == tasks  # the first layouts of the grid's order, nothing skipped
-    listed = ", ".join(f"`{t}`" for t in order[: len(tasks)])
-    assert bullet.startswith(f"{words[len(runs)]} runs: seed 0 on the first {words[len(tasks)]} layouts of its order "
-                             f"({listed}).")
-    assert f"{words[len(tasks)].capitalize()} layouts and one seed are no verdict" in bullet
+    seeds = sorted({int(s) for _, _, s in runs})
+    by_seed = {seed: {t for t, _, s in runs if int(s) == seed} for seed in seeds}
+    assert seeds == list(range(len(seeds)))
+    for seed in seeds:  # seed-major: each seed on the first layouts of the grid's order, nothing skipped
+        assert set(order[: len(by_seed[seed])]) == by_seed[seed]
+        assert seed == seeds[-1] or by_seed[seed] == tasks  # a seed starts when the one before has every layout
+    assert all(len({r for t, r, s in runs if (t, int(s)) == key}) == 2 for key in {(t, int(s)) for t, _, s in runs})
+
+    def listed(names):
+        return ", ".join(f"`{t}`" for t in names)
+
+    if len(seeds) == 1:
+        start = f"seed 0 on the first {words[len(tasks)]} layouts of its order ({listed(order[: len(tasks)])})."
+        verdict = f"{words[len(tasks)].capitalize()} layouts and one seed are no verdict"
+    else:
+        last = len(by_seed[seeds[-1]])
+        complete = " and ".join(str(seed) for seed in seeds[:-1])
+        first = "the first of them" if last == 1 else f"the first {words[last]} of them"
+        start = (f"seed{'s' if len(seeds) > 2 else ''} {complete} on all {words[len(tasks)]} layouts of its order "
+                 f"({listed(order[: len(tasks)])}), and seed {seeds[-1]} on {first} ({listed(order[:last])}).")
+        verdict = (f"{words[len(tasks)].capitalize()} layouts, {words[last]} of them with seed {seeds[-1]} as well, "
+                   "are no verdict")
+    assert bullet.startswith(f"{words[len(runs)]} runs: {start}")
+    assert verdict in bullet
     by_stratum = [_head_to_head("SAC", stratum) for stratum in ("blocked", "open")]
     higher, level, lower = (sum(int(row[column]) for row in by_stratum)
                             for column in ("recipe's AUC higher", "level", "lower"))
