@@ -4,7 +4,8 @@ A vector env of ``N`` envs steps; its states, flags and rewards are arrays in me
 or CPU torch tensors viewed as numpy). :func:`vec_step` reads them and, for each env,
 
 1. takes the state that ended the step: the observation's row, or, where the episode ended
-   and the env gave one, the row of the final observation (looked up here, one state each);
+   and the env gave one, the row of the final observation (those rows gathered and looked up
+   in one call: a call per ended env paid for the lookup's scratch arrays each time);
 2. derives the flags: termination is ``done and not time_out``; the goal flag is cleared by
    a collision;
 3. runs the transform's formula (:mod:`ttr_plugins.transforms.step`, the same code as the
@@ -164,13 +165,24 @@ def vec_step(kind, p, terms, grid, values, states, final_states, use_final, done
             rows[i, d] = states[i, d]
     _lookup_rows(values, lower, spacing, shape, strides, periodic, rows, phi_obs, outside_obs, 0, n)
     phi_final = np.empty(n)
+    if use_final:  # the final states of the envs that ended, gathered and looked up in one call
+        ended_rows, n_final = np.empty(n, np.int64), 0
+        for i in range(n):
+            if done[i]:
+                for d in range(ndim):
+                    finals[n_final, d] = final_states[i, d]
+                ended_rows[n_final] = i
+                n_final += 1
+        _lookup_rows(values, lower, spacing, shape, strides, periodic, finals, phi_final, outside, 0, n_final)
+        for j in range(n_final - 1, -1, -1):  # then to each env's own row: row j <= env i, so backwards
+            i = ended_rows[j]
+            phi_final[i], outside[i] = phi_final[j], outside[j]
+            for d in range(ndim):
+                finals[i, d] = finals[j, d]
     beyond = 0
     for i in range(n):  # pass 1: phi after the step; stop before writing any state at a NaN
         beyond += outside_obs[i]
         if use_final and done[i]:
-            for d in range(ndim):
-                finals[i, d] = final_states[i, d]
-            _lookup_rows(values, lower, spacing, shape, strides, periodic, finals, phi_final, outside, i, i + 1)
             value = phi_final[i]
         else:
             value, outside[i] = phi_obs[i], outside_obs[i]
