@@ -149,6 +149,21 @@ class TuningSpec(_Strict):
         return self
 
 
+class HypothesisSpec(_Strict):
+    """A confirmation's hypothesis, as fixed in its config's header: ``P(recipe > against)`` in success AUC
+    over the runs both rewards have, in one stratum and for one learner, at least ``at_least`` with the
+    95 % interval's lower bound above ``lower_above``. ``ttr experiment plot`` writes its verdict,
+    from the unrounded estimate, to ``hypothesis.md`` (:mod:`ttr_experiments.hypothesis`)."""
+
+    against: str
+    stratum: str | None = None
+    """The stratum the hypothesis is about; None: every task as one."""
+    algorithm: str | None = None
+    """The learner; None: the config's one algorithm."""
+    at_least: float = Field(0.75, gt=0.5, le=1.0)
+    lower_above: float = Field(0.5, ge=0.0, lt=1.0)
+
+
 class ExperimentConfig(_Strict):
     """The whole experiment; see the module docstring."""
 
@@ -178,6 +193,8 @@ class ExperimentConfig(_Strict):
     where its hypothesis is about all its tasks); None: per stratum only."""
     tuning: TuningSpec | None = None
     """Tune each reward's scale on held-out tasks first, with the same budget for every reward."""
+    hypothesis: HypothesisSpec | None = None
+    """A confirmation's hypothesis about the ``recipe`` (:class:`HypothesisSpec`); ``plot`` writes its verdict."""
     pages: list[str] = []
     """Markdown pages whose generated blocks (:mod:`ttr_experiments.pages`) ``ttr experiment plot``
     refreshes after writing ``summary.md``, relative to the folder it runs from."""
@@ -218,6 +235,19 @@ class ExperimentConfig(_Strict):
                 raise ValueError(f"statistics_for names {name!r}, which is not in rewards (known: {sorted(self.rewards)})")
         if (self.statistics_for or self.pooled_statistics) and self.recipe is None:
             raise ValueError("statistics_for and pooled_statistics add to the recipe's statistics: name a recipe")
+        if self.hypothesis is not None:
+            hypothesis = self.hypothesis
+            if self.recipe is None:
+                raise ValueError("hypothesis: it is about the recipe; name a recipe")
+            if hypothesis.against not in self.rewards or hypothesis.against == self.recipe:
+                raise ValueError(f"hypothesis.against: {hypothesis.against!r} is not another reward of rewards "
+                                 f"(known: {sorted(set(self.rewards) - {self.recipe})})")
+            if hypothesis.algorithm is None and len(self.algorithms) > 1:
+                raise ValueError(f"hypothesis.algorithm: the config has {len(self.algorithms)} algorithms "
+                                 f"({sorted(self.algorithms)}); name the one the hypothesis is about")
+            if hypothesis.algorithm is not None and hypothesis.algorithm not in self.algorithms:
+                raise ValueError(f"hypothesis.algorithm: {hypothesis.algorithm!r} is not in algorithms "
+                                 f"(known: {sorted(self.algorithms)})")
         for page in self.pages:
             if not Path(page).is_file():
                 raise ValueError(f"pages: no file {page!r} (paths are relative to the folder you run `ttr experiment` "

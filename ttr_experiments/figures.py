@@ -330,6 +330,10 @@ def plot_experiment(config: ExperimentConfig, out_dir: Path) -> list[Path]:
 
             written += write_statistics(rows, config.recipe, out_dir, pooled=config.pooled_statistics,
                                         others=tuple(config.statistics_for))
+            if config.hypothesis is not None:
+                from ttr_experiments.hypothesis import write_hypothesis
+
+                written.append(write_hypothesis(rows, config.recipe, config.hypothesis, out_dir))
         except ImportError as exc:
             print(f"statistics.md not written: it needs rliable ({exc}); pip install \"ttr-shaping[stats]\"")
     from ttr_experiments.pages import refresh_page

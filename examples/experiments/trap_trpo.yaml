@@ -19,6 +19,9 @@
 #   ttr experiment examples/experiments/trap_trpo.yaml --plot   (resumable; about 25 minutes on 2 cores)
 name: trap_trpo
 recipe: recipe
+# the header's hypothesis as data (added after the runs, the same bar): `plot` writes its verdict, unrounded,
+# to hypothesis.md
+hypothesis: {against: distance_progress, stratum: trap, at_least: 0.75, lower_above: 0.5}
 total_steps: 150000
 eval_every: 15000
 eval_episodes: 20

@@ -177,7 +177,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "trap_replication"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -193,7 +193,8 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml",
-                   "examples/experiments/trap_replication.yaml", "examples/quad_slab_pointmass_ttr.yaml",
+                   "examples/experiments/trap_replication.yaml", "examples/experiments/trap_trpo.yaml",
+                   "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
                    "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):
         stored |= _numbers((ROOT / source).read_text())
