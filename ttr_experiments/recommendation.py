@@ -70,6 +70,8 @@ SITUATIONS = (
               {"stratum": "blocked"}, FRESH_REWARDS),
     Situation("following the distance gets stuck, barrier >= 0.25 m (12 more fresh `trap` layouts)",
               "results/trap_replication", "PPO", {"stratum": "trap"}, FRESH_REWARDS),
+    Situation("the same 12 `trap` layouts under TRPO (tuned under TRPO)", "results/trap_trpo", "TRPO",
+              {"stratum": "trap"}, FRESH_REWARDS),
     Situation("a dead end on the straight line (`car_trap`)", "results/paper", "PPO", {"task": "car_trap"},
               PAPER_REWARDS),
     Situation("outside env, a wall between start and goal (PointMaze U maze)", "results/outside", "PPO",

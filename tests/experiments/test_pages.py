@@ -492,3 +492,15 @@ def test_the_which_reward_prose_quotes_the_fresh_rows_and_their_barriers():
     p = re.search(r"\| ([0-9.]+) \[([0-9.]+), [0-9.]+\] \(12 x 3\) \|", row)
     verdict = "which passed" if float(p.group(1)) >= 0.75 and float(p.group(2)) > 0.5 else "which failed"
     assert f"at {p.group(1)} on twelve more fresh `trap` layouts (a second confirmation, {verdict})" in text
+    from ttr_experiments.config import HypothesisSpec
+    from ttr_experiments.hypothesis import hypothesis_verdict
+
+    row = next(line for line in table.splitlines() if "the same 12 `trap` layouts under TRPO" in line)
+    best, runner_up = re.findall(r"` ([0-9.]+) \[[0-9.]+, [0-9.]+\] \(12 x 3\)", row)
+    trpo = hypothesis_verdict(read_results(ROOT / "results" / "trap_trpo"), "recipe",
+                              HypothesisSpec(against="distance_progress", stratum="trap"))
+    assert (f"a larger gap in IQM success AUC ({best} against {runner_up}) and a probability of "
+            f"{trpo['probability']:.4f}, just short of the 0.75 fixed for that test") in text and not trpo["met"]
+    ppo = next(line for line in table.splitlines() if "12 more fresh `trap` layouts" in line)
+    ppo_best, ppo_runner_up = re.findall(r"` ([0-9.]+) \[[0-9.]+, [0-9.]+\] \(12 x 3\)", ppo)
+    assert float(best) - float(runner_up) > float(ppo_best) - float(ppo_runner_up)  # "a larger gap"
