@@ -120,8 +120,10 @@ def test_results_page_compute_times_are_the_csv_medians():
 
 def test_docs_result_figures_are_the_stored_ones():
     """docs/images/results/*.png are byte copies of results/paper's figures, docs/images/benchmark/*.png of
-    results/benchmark's, docs/images/quad_slab/*.png of results/quad_slab's (`ttr experiment plot`, then copy)."""
-    for folder, source, least in (("results", "paper", 5), ("benchmark", "benchmark", 2), ("quad_slab", "quad_slab", 2)):
+    results/benchmark's, docs/images/quad_slab/*.png of results/quad_slab's, docs/images/trap_trpo/*.png of
+    results/trap_trpo's (`ttr experiment plot`, then copy)."""
+    for folder, source, least in (("results", "paper", 5), ("benchmark", "benchmark", 2), ("quad_slab", "quad_slab", 2),
+                                  ("trap_trpo", "trap_trpo", 1)):
         figures = sorted((ROOT / "docs" / "images" / folder).glob("*.png"))
         assert len(figures) >= least
         for figure in figures:
