@@ -111,3 +111,18 @@ def test_readme_benchmark_sentence_names_the_outside_maze_runs(tmp_path):
     assert f"on four dead ends picked by a rule in its medium and large mazes ({seeds} seeds)" \
            in _claim((ROOT / "README.md").read_text(), "benchmark")
     assert _outside_clause(tmp_path, reps=50) == ""
+
+
+def test_readme_quotes_the_trpo_verdict_unrounded():
+    """The README's reading of the TRPO confirmation: its probability to four decimals and its verdict (not met)
+    are results/trap_trpo's, through the same code as hypothesis.md."""
+    from ttr_experiments.config import HypothesisSpec
+    from ttr_experiments.hypothesis import hypothesis_verdict
+    from ttr_experiments.store import read_results
+
+    verdict = hypothesis_verdict(read_results(ROOT / "results" / "trap_trpo"), "recipe",
+                                 HypothesisSpec(against="distance_progress", stratum="trap"))
+    text = " ".join((ROOT / "README.md").read_text().split())
+    assert (f"under TRPO on those twelve it is separated again with a wider gap, its probability "
+            f"{verdict['probability']:.4f} unrounded, just short of the 0.75 fixed for that test") in text
+    assert not verdict["met"] and verdict["lower"] > 0.5 and verdict["probability"] > 0.74

@@ -170,21 +170,24 @@ HEADLINE_GROUPS = (
      (("blocked", "where it is blocked"), ("open", "where it is free"))),
     ("results/trap_replication", "on 12 further fresh layouts picked by their barrier, ",
      (("trap", "where following the distance gets stuck"),)),
+    ("results/trap_trpo", "under TRPO on those 12, tuned under TRPO, ", (("trap", "where it gets stuck"),), "TRPO"),
 )
-"""The headline's sentences: a results folder, the sentence's opening, and its strata with their words."""
+"""The headline's sentences: a results folder, the sentence's opening, its strata with their words, and the
+learner where it is not PPO."""
 
 
 def headline(root: Path, reps: int = 2000) -> str:
     """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
     success AUC under PPO, and P(recipe > distance_progress) on the runs both have; the 24 layouts by
     the straight line, the fresh layouts of the confirmation by their distance barrier, the fresh
-    layouts of ``goal_tied`` by the straight line and those of ``trap_replication`` by their barrier
-    (:data:`HEADLINE_GROUPS`, each left out until every stratum of it has runs)."""
+    layouts of ``goal_tied`` by the straight line, those of ``trap_replication`` by their barrier, and
+    those again under TRPO (:data:`HEADLINE_GROUPS`, each left out until every stratum of it has runs)."""
     sentences, seeds_seen = [], set()
-    for results, opening, group in HEADLINE_GROUPS:
+    for results, opening, group, *learner in HEADLINE_GROUPS:
         parts = []
         for stratum, where in group:
-            situation = Situation(where, results, "PPO", {"stratum": stratum}, BENCHMARK_REWARDS)
+            situation = Situation(where, results, learner[0] if learner else "PPO", {"stratum": stratum},
+                                  BENCHMARK_REWARDS)
             by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
             recipe, distance = "progress (recipe)", "distance_progress"
             if recipe not in by_reward or distance not in by_reward:
