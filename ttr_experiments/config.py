@@ -160,7 +160,8 @@ class HypothesisSpec(_Strict):
     """The stratum the hypothesis is about; None: every task as one."""
     algorithm: str | None = None
     """The learner; None: the config's one algorithm."""
-    at_least: float = Field(0.75, gt=0.5, le=1.0)
+    at_least: float = Field(0.75, ge=0.5, le=1.0)
+    """The bar for the estimate (0.5 with ``lower_above: 0.5``: the interval alone decides)."""
     lower_above: float = Field(0.5, ge=0.0, lt=1.0)
 
 

@@ -35,6 +35,9 @@
 name: benchmark
 pages: [docs/results.md]
 recipe: recipe
+# the header's hypothesis as data (added after the runs, the same bar): `plot` writes its verdict, unrounded,
+# to hypothesis.md
+hypothesis: {against: distance_progress, stratum: trap, algorithm: PPO, at_least: 0.75, lower_above: 0.5}
 total_steps: 150000
 eval_every: 15000
 eval_episodes: 20

@@ -21,6 +21,9 @@
 #   ttr experiment examples/experiments/goal_reward.yaml --plot   (resumable; ~35 min on 2 cores)
 name: goal_reward
 recipe: recipe_goal
+# the header's hypothesis as data (added after the runs, the same bar): `plot` writes its verdict, unrounded,
+# to hypothesis.md
+hypothesis: {against: recipe, at_least: 0.5, lower_above: 0.5}
 total_steps: 150000
 eval_every: 15000
 eval_episodes: 20

@@ -28,6 +28,9 @@
 #   ttr experiment examples/experiments/goal_tied.yaml --plot   (resumable; about 25 minutes on 2 cores)
 name: goal_tied
 recipe: recipe_tied
+# the header's hypothesis as data (added after the runs, the same bar): `plot` writes its verdict, unrounded,
+# to hypothesis.md
+hypothesis: {against: recipe, at_least: 0.5, lower_above: 0.5}
 pooled_statistics: all 12 layouts
 # added after the runs, a view and not a hypothesis: the incumbent recipe's P(recipe > each other)
 # on these fresh layouts (statistics_recipe.md)

@@ -11,19 +11,25 @@ from ttr_experiments.store import read_results
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIRMATIONS = ("trap_trpo", "trap_replication")
+STORED = (*CONFIRMATIONS, "benchmark", "goal_tied", "goal_reward")
+"""Every experiment whose config states its hypothesis: each verdict as docs/results.md reports it."""
+VERDICTS = {"trap_trpo": "not met", "trap_replication": "met", "benchmark": "not met", "goal_tied": "not met",
+            "goal_reward": "not met"}
 
 
 def _config(name):
     return ExperimentConfig.model_validate(yaml.safe_load((ROOT / "examples" / "experiments" / f"{name}.yaml").read_text()))
 
 
-@pytest.mark.parametrize("name", CONFIRMATIONS)
+@pytest.mark.parametrize("name", STORED)
 def test_the_stored_verdict_is_what_the_csv_gives(name, monkeypatch):
-    """results/<name>/hypothesis.md is hypothesis_markdown() of the stored runs and the config's hypothesis."""
+    """results/<name>/hypothesis.md is hypothesis_markdown() of the stored runs and the config's hypothesis, and its
+    verdict is the one the results page reports for that test."""
     monkeypatch.chdir(ROOT)  # the config's ttr_config paths are relative to the repository
     config = _config(name)
     stored = (ROOT / "results" / name / "hypothesis.md").read_text()
     assert stored == hypothesis_markdown(read_results(ROOT / "results" / name), config.recipe, config.hypothesis)
+    assert stored.rstrip().endswith(f"| {VERDICTS[name]} |")
 
 
 def test_a_probability_that_rounds_to_the_bar_does_not_reach_it(monkeypatch):
