@@ -11,6 +11,8 @@
 * ``outcomes.md``: how each reward's runs end, goal, collision or time limit
   (:mod:`ttr_experiments.outcomes`).
 * ``head_to_head.md``: the recipe against each reward, task by task (:mod:`ttr_experiments.head_to_head`).
+* ``hypothesis.md``: where the config states a ``hypothesis``, its verdict from the unrounded estimate
+  (:mod:`ttr_experiments.hypothesis`).
 * ``curves.md`` and ``lengths.md``: the success rate and the mean episode length at every
   evaluation, one column per (task, algorithm, reward).
 """
