@@ -74,8 +74,10 @@ def test_skrls_ppo_trains_on_the_ttr_reward():
                 cfg={"rollouts": 16, "learning_epochs": 2, "mini_batches": 2, "experiment": {"write_interval": 0,
                                                                                             "checkpoint_interval": 0}})
     before = [p.detach().clone() for p in models["policy"].parameters()]
-    SequentialTrainer(env=env, agents=agent, cfg={"timesteps": 32, "headless": True,
-                                                  "disable_progressbar": True}).train()
+    # the test closes the env itself: skrl's exit hook would log to pytest's closed capture stream
+    SequentialTrainer(env=env, agents=agent, cfg={"timesteps": 32, "headless": True, "disable_progressbar": True,
+                                                  "close_environment_at_exit": False}).train()
+    env.close()
     moved = any(not torch.equal(a, b.detach()) for a, b in zip(before, models["policy"].parameters(), strict=True))
     assert moved
     rewards = memory.get_tensor_by_name("rewards")
