@@ -6,7 +6,10 @@ that reads a state the model cannot recover from as one it can, and a learner ex
 (``docs/results.md``: a quadrotor climbing at 5.75 m/s on a grid that stopped at 4 learned to
 fly into the slab). Every wrapper passes the lookup's ``outside`` flags here; the first
 outside state gets one :class:`OutsideGridWarning` naming the dimension, the value and the
-grid's range, and saying how to fix it.
+grid's range, and saying how to fix it. A state with no value (a NaN, or an infinite angle on a
+periodic axis) is not beyond the grid: it is the NaN policy's (:mod:`ttr_adapters.nan_policy`),
+which raises or reads it as the previous state, so it gets no warning here (the lookup flags it
+as outside, since no cell holds it).
 
 Example:
     >>> import warnings
@@ -52,12 +55,22 @@ class GridWatch:
             return
         flags = np.asarray(outside.detach().cpu() if hasattr(outside, "detach") else outside, dtype=bool)
         rows = np.asarray(states.detach().cpu() if hasattr(states, "detach") else states, dtype=float)
-        self._warn(rows[int(np.flatnonzero(flags)[0])], int(flags.sum()), len(flags))
+        flags = flags & self._have_values(rows)
+        if flags.any():
+            self._warn(rows[int(np.flatnonzero(flags)[0])], int(flags.sum()), len(flags))
 
     def check_one(self, state: np.ndarray, outside: bool) -> None:
         """One state ``(n,)`` and its flag (the single-env path: one bool test per step)."""
         if outside and not self.warned:
-            self._warn(np.asarray(state, dtype=float), 1, 1)
+            state = np.asarray(state, dtype=float)
+            if self._have_values(state[None])[0]:
+                self._warn(state, 1, 1)
+
+    def _have_values(self, rows: np.ndarray) -> np.ndarray:
+        """``(N,)``: the rows ``(N, n)`` with a value, neither NaN nor an infinite angle (those are the NaN
+        policy's, not beyond the grid)."""
+        periodic = list(self.grid.periodic)
+        return ~np.isnan(rows).any(axis=1) & np.isfinite(rows[:, periodic]).all(axis=1)
 
     def _warn(self, state: np.ndarray, count: int, total: int) -> None:
         self.warned = True

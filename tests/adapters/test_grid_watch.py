@@ -64,3 +64,48 @@ def test_a_float32_state_at_the_bound_is_shown_with_its_rounding():
     far = GridWatch(Grid((-1.2, -0.07), (0.6, 0.07), (61, 41)), ("x", "v"))
     with pytest.warns(OutsideGridWarning, match=r"x \(dimension 0\) = -1\.5, outside"):
         far.check_one(np.array([-1.5, 0.0]), True)
+
+
+def test_a_state_with_no_value_is_the_nan_policys_not_beyond_the_grid():
+    """The lookup flags a NaN state as outside (no bound holds it); the watch leaves it to the NaN policy, which
+    names it itself, and still warns for the first state that does lie beyond, counting only those."""
+    from ttr_adapters.grid_watch import GridWatch
+    from ttr_core.problem.grid import Grid
+
+    watch = GridWatch(Grid((-1.0, -1.0), (1.0, 1.0), (5, 5)), ("x", "y"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutsideGridWarning)
+        watch.check_one(np.array([np.nan, 0.0]), True)
+        watch.check(np.array([[0.0, np.nan], [0.0, 0.0]]), np.array([True, False]))
+    assert not watch.warned
+    angle = GridWatch(Grid((-1.0, 0.0), (1.0, 2 * np.pi), (5, 8), periodic=(1,)), ("x", "theta"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutsideGridWarning)
+        angle.check(np.array([[0.5, np.inf]]), np.array([True]))  # an infinite angle: no cell, no value
+    assert not angle.warned
+    with pytest.warns(OutsideGridWarning, match=r"1 of 3 state\(s\) .*y \(dimension 1\) = 1.5"):
+        watch.check(np.array([[np.nan, 0.0], [0.0, 1.5], [0.0, 0.0]]), np.array([True, True, False]))
+
+
+def test_a_nan_observation_under_the_raise_policy_gives_its_error_and_no_grid_warning():
+    """The single-env wrapper: a NaN state raises the NaN policy's error alone (before, an OutsideGridWarning
+    said the NaN was read at the grid's edge)."""
+    from ttr_adapters.nan_policy import RuntimeStateError
+
+    class NaNAtThirdStep(gym.Wrapper):
+        def reset(self, **kwargs):
+            self.steps = 0
+            return self.env.reset(**kwargs)
+
+        def step(self, action):
+            obs, *rest = self.env.step(action)
+            self.steps += 1
+            return (np.full_like(obs, np.nan) if self.steps == 3 else obs), *rest
+
+    env = TTRReward(NaNAtThirdStep(gym.make("ttr_tasks:TTRPoint-v0")), POINT)
+    env.reset(seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutsideGridWarning)
+        with pytest.raises(RuntimeStateError, match="no value"):
+            for _ in range(3):
+                env.step(np.zeros(2, dtype=np.float32))

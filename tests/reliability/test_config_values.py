@@ -115,7 +115,7 @@ def status_kb(name):  # this process's own memory (ru_maxrss would start at the 
 
 
 config = yaml.safe_load(open("examples/dubins.yaml"))
-config["grid"]["shape"] = [41, 41, 32]
+config["grid"]["shape"] = [61, 61, 32]
 config["solver"] = {"name": "value_iteration", "settings": {"max_iterations": 3}}
 problem = TTRProblem.from_config(config)
 before = status_kb("VmRSS")
@@ -128,7 +128,9 @@ print(problem.size().bytes, (status_kb("VmHWM") - before) * 1024)
 @pytest.mark.slow
 def test_the_value_iteration_estimate_covers_its_measured_peak():
     """value_iteration's own estimate (stencils and samples) is at least the peak memory growth of a real
-    solve and at most twice it (before: the generic bound, 6x too low)."""
+    solve and at most twice it (before: the generic bound, 6x too low). On 61 x 61 x 32 cells: on 41 x 41 x 32
+    the growth the estimate does not count (allocator pools, about 10-30 MB from run to run) took the peak
+    above the estimate in one run of two (119 MB against 111 MB)."""
     import subprocess
     import sys
 

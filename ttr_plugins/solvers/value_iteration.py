@@ -154,7 +154,8 @@ class ValueIterationSolver(Solver):
     def memory_bytes(self, model: Dynamics, grid: Grid, settings: ValueIterationSettings) -> int:
         """Per cell: the generic arrays, the sampled derivatives and landing points ``(K, n)``, and the
         stencils ``(K, 2^n)`` of index and weight, counted four times (built, and the gather and product
-        of each iteration). Measured on Dubins 81 x 81 x 32 (K = 3): 347 MB at peak, estimated 453 MB."""
+        of each iteration). Measured on Dubins 81 x 81 x 32 (K = 3): 350-359 MB at peak, estimated 432 MB;
+        it leaves out a fixed 10-30 MB (allocator pools), which a small grid's peak shows."""
         points = control_points(model, settings.control_samples)
         samples, n = points ** model.control_dim, grid.ndim
         itemsize = 4 if settings.dtype == "float32" else 8
