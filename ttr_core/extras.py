@@ -52,3 +52,10 @@ def require(module: str, purpose: str = "") -> ModuleType:
         purpose = f" (for {purpose})" if purpose else ""
         raise MissingDependencyError(f"the optional package {module.split('.')[0]!r}{purpose} is not installed: "
                                      f"{install_hint(module)}") from None
+
+
+def headless_pyplot(purpose: str = "") -> ModuleType:
+    """matplotlib's ``pyplot`` on its file-only ``Agg`` backend (figures are written, never shown), or
+    :class:`MissingDependencyError` saying what to install."""
+    require("matplotlib", purpose).use("Agg")
+    return importlib.import_module("matplotlib.pyplot")

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ttr_core.extras import headless_pyplot
+
 SETS = (
     ("results/benchmark", "benchmark (24 layouts and the first confirmation's 12)"),
     ("results/goal_tied", "goal_tied (12 fresh layouts)"),
@@ -79,12 +81,9 @@ def points_markdown(root: Path) -> str:
 
 def plot_points(root: Path, table: str, path: Path) -> Path:
     """The gain against the barrier, one marker per set, with the table's hash in the PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from ttr_core.hashing import stable_hash
+
+    plt = headless_pyplot("the barrier figure")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for (folder, label), marker in zip(SETS, ("o", "s", "^"), strict=True):

@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from ttr_core.extras import headless_pyplot
+
 SUCCESS_TARGET = 0.9
 
 
@@ -222,7 +224,6 @@ def score_distribution(scores: np.ndarray, thresholds: np.ndarray) -> np.ndarray
 def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) -> Path | None:
     """The success-AUC performance profiles (fraction of runs above each threshold), a panel per group,
     each reward over its own complete runs."""
-    import matplotlib
     from rliable import library as rly
 
     matrices = {}
@@ -232,8 +233,7 @@ def plot_performance_profiles(rows: list[dict], path: Path, reps: int = 2000) ->
             matrices[group] = {reward: m for reward, m in own.items() if m is not None}
     if not matrices:
         return None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = headless_pyplot("the performance profiles")
     thresholds = np.linspace(0.0, 1.0, 41)
     fig, axes = plt.subplots(1, len(matrices), figsize=(4.5 * len(matrices), 3.4), squeeze=False)
     for ax, group in zip(axes[0], sorted(matrices), strict=True):

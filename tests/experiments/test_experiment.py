@@ -236,7 +236,7 @@ def test_a_2d_ttr_has_no_slice_figure(tmp_path):
     """plot_ttr draws slices along an angle; for a 2-D TTR (MountainCar) it returns None instead of failing."""
     pytest.importorskip("casadi")
     from ttr_experiments.config import ExperimentConfig
-    from ttr_experiments.figures import plot_ttr
+    from ttr_experiments.maps import plot_ttr
 
     config = ExperimentConfig.model_validate({
         "name": "tiny", "total_steps": 1, "eval_every": 1,
@@ -372,7 +372,7 @@ def test_a_generated_layouts_figures_show_its_own_obstacles_and_the_recipes_mode
     generated layout its own), with the recipe's model; they used to show the ttr_config file's
     obstacles for every layout."""
     from ttr_experiments.config import ExperimentConfig
-    from ttr_experiments.figures import _task_problem
+    from ttr_experiments.maps import _task_problem
     from ttr_tasks.batched_car import BatchedCarEnv
 
     def task(seed):
@@ -410,7 +410,7 @@ def test_a_ttr_figure_is_drawn_again_only_when_what_it_shows_changed(tmp_path):
     drawn from something else (or not a PNG at all) is drawn again."""
     from PIL import Image
 
-    from ttr_experiments.figures import DRAWING_KEY, plot_ttr
+    from ttr_experiments.maps import DRAWING_KEY, plot_ttr
 
     config = load_experiment({**yaml.safe_load(open(SMOKE)), "output": str(tmp_path / "out")})
     path = tmp_path / "ttr_car.png"

@@ -416,7 +416,7 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
     """docs/experiments.md names the number of TTR figures a benchmark re-plot keeps; each records what it was drawn from."""
     from PIL import Image
 
-    from ttr_experiments.figures import DRAWING_KEY
+    from ttr_experiments.maps import DRAWING_KEY
 
     figures = sorted((ROOT / "results" / "benchmark").glob("ttr_*.png"))
     text = " ".join((ROOT / "docs" / "experiments.md").read_text().split())

@@ -26,6 +26,18 @@ def test_require_names_the_extra():
     assert install_hint("pybullet") == 'pip install "ttr-shaping[pybullet]"'
 
 
+def test_headless_pyplot_is_on_agg_and_names_the_extra_without_matplotlib():
+    """The experiment's figures draw on matplotlib's file-only backend; without matplotlib, one message names
+    the extra (what an experiment's ``plot`` then prints), not a raw ImportError."""
+    done = _run([], "from ttr_core.extras import headless_pyplot\nplt = headless_pyplot('a test')\n"
+                    "import matplotlib\nprint(plt.__name__, matplotlib.get_backend().lower())")
+    assert done.stdout.split() == ["matplotlib.pyplot", "agg"], done.stderr
+    done = _run(["matplotlib"], "from ttr_core.extras import headless_pyplot\ntry:\n    headless_pyplot('the figures')\n"
+                                "except ImportError as exc:\n    print(type(exc).__name__, exc)\n")
+    assert done.stdout.startswith("MissingDependencyError the optional package 'matplotlib' (for the figures) is not "
+                                  'installed: pip install "ttr-shaping[plot]"'), done.stderr
+
+
 @pytest.mark.parametrize("mods, args, message", [
     (["casadi"], ["solve", "examples/casadi_dubins.yaml"], 'model \'casadi\' needs an optional dependency that is not '
                                                            'installed: pip install "ttr-shaping[casadi]"'),
