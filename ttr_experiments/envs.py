@@ -123,10 +123,20 @@ def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: i
     """The mean potential of the reward (phi, or the distance of a distance transform) over
     ``samples`` start states of the task (fixed seeds); ``ttr`` a solved TTR to use."""
     from ttr_adapters.batch import TTRRewardFunction
+
+    function = TTRRewardFunction(reward_config(task, reward, gamma), ttr=ttr)
+    states = start_states(task, function, samples)
+    transform = function.transform  # as the run builds it (target: goal resolved)
+    if hasattr(transform, "distance"):
+        return float(np.mean(transform.distance(states)))
+    return float(np.mean(function.ttr.evaluate(states)[0]))
+
+
+def start_states(task: TaskSpec, function: Any, samples: int = 256) -> np.ndarray:
+    """``(samples, n)`` start states of the task (fixed seeds), read as ``function`` (a
+    :class:`~ttr_adapters.batch.TTRRewardFunction`) reads the env's state."""
     from ttr_adapters.extract import StateExtractor
 
-    config = reward_config(task, reward, gamma)
-    function = TTRRewardFunction(config, ttr=ttr)
     extract = StateExtractor(function.config.state, function.problem.model.state_dim)
     n_envs = min(samples, 32)
     venv = base_vec_env(task, n_envs)
@@ -135,11 +145,7 @@ def start_potential(task: TaskSpec, reward: RewardSpec, gamma: float, samples: i
         venv.seed(12_345 + k * n_envs)
         states.append(extract(None, venv.reset(), {}, batched=True))
     venv.close()
-    states = np.concatenate(states)[:samples]
-    transform = function.transform  # as the run builds it (target: goal resolved)
-    if hasattr(transform, "distance"):
-        return float(np.mean(transform.distance(states)))
-    return float(np.mean(function.ttr.evaluate(states)[0]))
+    return np.concatenate(states)[:samples]
 
 
 def training_vec_env(task: TaskSpec, reward: RewardSpec, n_envs: int, seed: int, gamma: float,
