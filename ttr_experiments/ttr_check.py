@@ -29,7 +29,7 @@ from ttr_core.errors import NotConvergedWarning
 from ttr_experiments.config import ExperimentConfig, RewardSpec, load_experiment, output_dir
 
 COLUMNS = ("task", "stratum", "model", "rewards", "sweeps", "converged", "start finite", "start phi median",
-           "start phi p90")
+           "start phi p90", "cap")
 
 
 def reads_phi(reward: RewardSpec) -> bool:
@@ -64,32 +64,44 @@ def check_task(config: ExperimentConfig, task: str, samples: int = 256) -> list[
             warnings.simplefilter("always", NotConvergedWarning)
             ttr = problem.solve()
         function = TTRRewardFunction(data, ttr=ttr)
-        phi = function.ttr.evaluate(start_states(spec, function, samples))[0]
+        # unreachable nodes read +inf here, not the cap the rewards read: a start state with an unreachable
+        # corner has no finite phi (ttr_core.artifact.ttr: the cap is the largest finite value)
+        phi = ttr.with_policy(unreachable_value=np.inf).evaluate(start_states(spec, function, samples))[0]
         finite = phi[np.isfinite(phi)]
         rows.append({"task": task, "stratum": task_stratum(spec), "model": data["model"]["name"],
                      "rewards": ", ".join(rewards), "sweeps": ttr.metadata["solve_stats"].get("sweeps"),
                      "converged": not any(issubclass(w.category, NotConvergedWarning) for w in caught),
                      "start finite": float(np.isfinite(phi).mean()),
-                     "start phi median": float(np.median(finite)) if finite.size else float("inf"),
-                     "start phi p90": float(np.percentile(finite, 90)) if finite.size else float("inf")})
+                     "start phi median": float(np.median(finite)) if finite.size else float("nan"),
+                     "start phi p90": float(np.percentile(finite, 90)) if finite.size else float("nan"),
+                     "cap": float(ttr.cap)})
     return rows
 
 
 def check_markdown(rows: list[dict]) -> str:
-    """``ttr_check.md``: a table of the rows and a count of the unconverged solves."""
-    unconverged = [row for row in rows if not row["converged"]]
+    """``ttr_check.md``: two count lines (start areas with unreachable states, unconverged solves) and the table."""
+    unreachable = [f"{row['task']} ({row['model']}, {row['start finite']:.2f} reachable)" for row in rows
+                   if row["start finite"] < 1.0]
+    unconverged = [f"{row['task']} ({row['model']})" for row in rows if not row["converged"]]
     lines = ["# TTR check", "",
              "Each task's TTR as the rewards that read phi see it, solved afresh: the solver's sweeps, whether it "
-             "converged, and phi at start states drawn as the runs draw them (`python -m ttr_experiments.ttr_check`).",
-             "", f"{len(unconverged)} of {len(rows)} solves did not converge"
-             + (f": {', '.join(sorted({row['task'] + ' (' + row['model'] + ')' for row in unconverged}))}."
-                if unconverged else "."), "",
+             "converged, and phi at start states drawn as the runs draw them (`python -m ttr_experiments.ttr_check`): "
+             "the share whose grid corners are all reachable (start finite), their median and 90th percentile, and "
+             "the cap, the value the rewards read where the TTR is unreachable (the largest finite phi).", "",
+             f"{len(unreachable)} of {len(rows)} TTRs are unreachable from part of the start area"
+             + (f": {', '.join(unreachable)}." if unreachable else "."), "",
+             f"{len(unconverged)} of {len(rows)} solves did not converge"
+             + (f": {', '.join(unconverged)}." if unconverged else "."), "",
              "| " + " | ".join(COLUMNS) + " |", "| " + " | ".join("---" for _ in COLUMNS) + " |"]
     for row in rows:
         lines.append(f"| {row['task']} | {row['stratum']} | {row['model']} | {row['rewards']} | {row['sweeps']} | "
                      f"{'yes' if row['converged'] else 'no'} | {row['start finite']:.2f} | "
-                     f"{row['start phi median']:.1f} | {row['start phi p90']:.1f} |")
+                     f"{_value(row['start phi median'])} | {_value(row['start phi p90'])} | {row['cap']:.1f} |")
     return "\n".join(lines + [""])
+
+
+def _value(value: float) -> str:
+    return "-" if value != value else f"{value:.1f}"
 
 
 def main(argv: list[str] | None = None) -> int:
