@@ -41,6 +41,7 @@ _LAZY = {
     "SkrlTTREnv": "ttr_adapters.skrl",
     "collect_transitions": "ttr_adapters.fit",
     "OutsideGridWarning": "ttr_adapters.grid_watch",
+    "UnreachableStartWarning": "ttr_adapters.start_watch",
 }
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _LAZY)

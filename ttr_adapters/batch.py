@@ -27,6 +27,7 @@ from ttr_adapters.goal_target import resolve_goal_target
 from ttr_adapters.goals import PerGoalRegion, PerGoalTTR, check_goal_frame
 from ttr_adapters.grid_watch import GridWatch
 from ttr_adapters.nan_policy import NaNPolicy
+from ttr_adapters.start_watch import StartWatch
 from ttr_core.artifact.cache import TTRCache
 from ttr_core.artifact.load import load_ttr
 from ttr_core.config.instantiate import instantiate
@@ -149,6 +150,7 @@ class TTRRewardFunction:
         state = self.config.state
         self.nan_policy = NaNPolicy(state.nan, f"state (source {state.source!r})", getattr(ttr, "cap", 0.0))
         self.grid_watch = GridWatch(self.problem.grid, self.problem.model.state_names)
+        self.start_watch = StartWatch.for_ttr(ttr, self.problem.model.state_names)
 
     def in_set(self, which: str, states: Any) -> Any:
         """Membership of ``states`` ``(N, n)`` in the config's ``"goal"`` or ``"obstacles"`` set, bool ``(N,)``.

@@ -130,6 +130,7 @@ class TTRReward(gym.Wrapper, RecordConstructorArgs, WrapperLogic):
         self._prev_ttr = self._phi(self._prev_state)[0]
         if self._prev_ttr != self._prev_ttr:  # no value (ttr_adapters.nan_policy)
             self._prev_state, self._prev_ttr = self.reward_fn.nan_policy.one(self._prev_state, self._prev_ttr, None, None)
+        self.reward_fn.start_watch.check(self._prev_state[None], [self._prev_ttr])
         self._episode.reset()
         info = dict(info)
         info["ttr"] = self._prev_ttr

@@ -61,6 +61,7 @@ class TTRRewardVector(VectorWrapper, WrapperLogic):
         obs, info = self.env.reset(seed=seed, options=options)
         self._prev_state = self.extract(self.env, obs, info, batched=True)
         self._prev_ttr = self.ttr.evaluate(self._prev_state)[0]
+        self.reward_fn.start_watch.check(self._prev_state, self._prev_ttr)
         self._needs_reset[:] = False
         self._episode.reset()
         if self._fused is not None:  # its buffers are the previous values from here on

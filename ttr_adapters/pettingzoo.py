@@ -94,6 +94,7 @@ class _AgentReward:
     def start(self, env: Any, obs: Any, info: dict) -> None:
         self.prev_state = self.read_state(env, obs, info)
         self.prev_ttr = float(self.fn.ttr.evaluate(self.prev_state[None])[0][0])
+        self.fn.start_watch.check(self.prev_state[None], [self.prev_ttr])
         self.sums.reset()
 
     def step(self, env: Any, obs: Any, reward: float, terminated: bool, info: dict) -> float:

@@ -103,6 +103,8 @@ class RslRlTTRReward(VecEnv):
         self._index = torch.as_tensor(columns, dtype=torch.long) if isinstance(columns, list) else columns
         self._prev_states = self._check_source(self.env.get_observations())
         self._prev_ttr = self._phi(self._prev_states)
+        if self.config.state.source == "obs":  # an info state has no value before the first step's extras
+            self.reward_fn.start_watch.check(self._prev_states, self._prev_ttr)
         self._prev_valid = torch.full((self.num_envs,), self.config.state.source == "obs", dtype=torch.bool,
                                       device=self._prev_states.device)  # no extras before the first step
         self._sums: torch.Tensor | None = None

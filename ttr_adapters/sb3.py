@@ -122,6 +122,7 @@ class VecTTRReward(VecEnvWrapper):
         obs = self.venv.reset()
         self._prev_states = self._states(obs, self.venv.reset_infos if self.config.state.source == "info" else None)
         self._prev_ttr = self.reward_fn.ttr.evaluate(self._prev_states)[0]
+        self.reward_fn.start_watch.check(self._prev_states, self._prev_ttr)
         self._episode.reset()
         if self._fused is not None:  # its buffers are the previous values from here on
             self._fused.start(self._prev_states, self._prev_ttr)
