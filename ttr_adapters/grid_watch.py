@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from ttr_core.problem.grid import Grid
+from ttr_core.runtime.arrays import host_array
 
 
 class OutsideGridWarning(UserWarning):
@@ -53,8 +54,7 @@ class GridWatch:
         """``states`` ``(N, n)`` (numpy or torch) with the lookup's ``outside`` flags ``(N,)``."""
         if self.warned or not bool(outside.any()):
             return
-        flags = np.asarray(outside.detach().cpu() if hasattr(outside, "detach") else outside, dtype=bool)
-        rows = np.asarray(states.detach().cpu() if hasattr(states, "detach") else states, dtype=float)
+        flags, rows = host_array(outside, bool), host_array(states)
         flags = flags & self._have_values(rows)
         if flags.any():
             self._warn(rows[int(np.flatnonzero(flags)[0])], int(flags.sum()), len(flags))

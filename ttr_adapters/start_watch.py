@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from ttr_core.runtime.arrays import host_array
+
 
 class UnreachableStartWarning(UserWarning):
     """An episode started where the TTR is unreachable: phi reads the cap, and the reward gives no direction."""
@@ -58,12 +60,12 @@ class StartWatch:
         """Reset states ``(N, n)`` and their phi ``(N,)`` (numpy or torch)."""
         if self.warned:
             return
-        phi = np.asarray(phi.detach().cpu() if hasattr(phi, "detach") else phi, dtype=float).reshape(-1)
+        phi = host_array(phi).reshape(-1)
         at_cap = phi >= self.cap * (1.0 - 1e-6)  # a float32 phi (rsl-rl, torch) rounds the cap down
         if not at_cap.any():
             return
         self.warned = True
-        rows = np.asarray(states.detach().cpu() if hasattr(states, "detach") else states, dtype=float)
+        rows = host_array(states)
         first = rows.reshape(len(phi), -1)[int(np.flatnonzero(at_cap)[0])]
         shown = ", ".join(f"{name}={value:.3g}" for name, value in zip(self.names, first, strict=False))
         warnings.warn(

@@ -22,6 +22,11 @@ def is_tensor(array: Any) -> bool:
     return type(array).__module__.startswith("torch") and hasattr(array, "device")
 
 
+def host_array(array: Any, dtype: Any = float) -> np.ndarray:
+    """A numpy copy on the host of a numpy array, a torch tensor (any device) or a sequence, as ``dtype``."""
+    return np.asarray(array.detach().cpu() if hasattr(array, "detach") else array, dtype=dtype)
+
+
 def _torch_namespace(like: Any) -> SimpleNamespace:
     import torch
 
