@@ -91,8 +91,13 @@ def test_rsl_rl_warns_at_its_first_states():
     config["obstacles"] = [{"type": "box", "lower": lower, "upper": upper, "dims": [0, 1]} for lower, upper in
                            (([-1.8, -4.8], [1.8, -4.4]), ([-1.8, -2.6], [1.8, -2.2]),
                             ([-1.8, -4.8], [-1.4, -2.2]), ([1.4, -4.8], [1.8, -2.2]))]  # a ring round the start area
-    with pytest.warns(UnreachableStartWarning, match=r"4 of 4 episode start\(s\)"):
+    with pytest.warns(UnreachableStartWarning, match=r"4 of 4 episode start\(s\)") as caught:
         RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=4, dtype="float64"), seed=0), config)
+    # docs/reliability.md shows this message, wrapped at 100 columns
+    page = open("docs/reliability.md").read()
+    shown = page.split("```text\nUnreachableStartWarning: ", 1)[1].split("```", 1)[0]
+    message = next(str(w.message) for w in caught if w.category is UnreachableStartWarning)
+    assert " ".join(shown.split()) == message
 
 
 def test_pettingzoo_warns_at_the_agents_first_states():
