@@ -22,8 +22,15 @@ scale with a goal reward that grows with it (25,000 instead of 1,000, at x1: the
 progress per step), which pays the last turn into the goal 25 times more. 3 seeds, 150k steps.
 Results: ``results/recipe_failures/results.csv`` and ``summary.md``.
 
-    python examples/experiments/recipe_failures.py diagnose   # ~10 runs, minutes on 2 cores
-    python examples/experiments/recipe_failures.py pilot      # 48 runs, about 15 minutes
+``diagnose-sac`` reads the same for the recipe's SAC runs that ended timing out, from the states
+the benchmark itself kept in training (``results/benchmark/states``, not in git: only the runs
+trained where the table is made have them), with no rerun: ``diagnosis_sac.md`` and
+``near_goal_sac.npz`` (the states within 2 m of the goal, since a SAC learner that fails may
+stop further out), and for each the ``distance_progress`` run of the same layout and seed.
+
+    python examples/experiments/recipe_failures.py diagnose      # ~10 runs, minutes on 2 cores
+    python examples/experiments/recipe_failures.py pilot         # 48 runs, about 15 minutes
+    python examples/experiments/recipe_failures.py diagnose-sac  # seconds: stored states only
 """
 
 from __future__ import annotations
@@ -66,14 +73,14 @@ def experiment() -> object:
     return load_experiment(raw)
 
 
-def timed_out_runs() -> list[tuple[str, int, str]]:
-    """``(task, seed, stratum)`` of the recipe's PPO benchmark runs that ended timing out."""
+def timed_out_runs(learner: str = "PPO") -> list[tuple[str, int, str]]:
+    """``(task, seed, stratum)`` of the recipe's benchmark runs under ``learner`` that ended timing out."""
     from ttr_experiments.outcomes import FAILED_BELOW, final_evaluations
     from ttr_experiments.store import read_results
 
     found = []
     for (algorithm, stratum), by_reward in final_evaluations(read_results(Path("results/benchmark"))).items():
-        for row in by_reward.get("recipe", []) if algorithm == "PPO" else []:
+        for row in by_reward.get("recipe", []) if algorithm == learner else []:
             if float(row["success_rate"]) < FAILED_BELOW and float(row["collision_rate"]) <= 0.05:
                 found.append((row["task"], int(row["seed"]), stratum))
     return sorted(found)
@@ -134,6 +141,69 @@ def diagnosis_markdown(runs: list[tuple[str, int, str]], reruns: Path, near_goal
     return "\n".join(lines) + "\n"
 
 
+SAC_REWARDS = ("recipe", "distance_progress")
+"""The SAC table's rows per diagnosed run: the recipe's, then the distance's on the same layout and seed."""
+SAC_NEAR_M = 2.0
+"""The SAC table's radius around the goal's centre for the heading columns (and the stored states)."""
+
+
+def stored_states_sac(states_dir: Path = Path("results/benchmark/states")) -> dict[str, np.ndarray]:
+    """Per timed-out SAC recipe run whose states (and its distance twin's) are in ``states_dir``, and per
+    reward of :data:`SAC_REWARDS`: the late count (``<run_id>__late``), the median distance of the last third's
+    states to the goal's centre (``__median_m``) and those within :data:`SAC_NEAR_M` (``__near``, ``(M, 3)``)."""
+    found = {}
+    for task, seed, _ in timed_out_runs("SAC"):
+        files = [states_dir / f"{task}__{reward}__SAC__s{seed}.npz" for reward in SAC_REWARDS]
+        if not all(f.exists() for f in files):
+            continue
+        for file in files:
+            states = np.load(file)["states"]
+            late = states[states[:, 0] >= states[:, 0].max() * 2 / 3, 1:4]
+            distance = np.hypot(late[:, 0] - 4.0, late[:, 1] - 4.0)
+            found[f"{file.stem}__late"] = np.array(len(late))
+            found[f"{file.stem}__median_m"] = np.array(np.median(distance))
+            found[f"{file.stem}__near"] = late[distance < SAC_NEAR_M]
+    return found
+
+
+def sac_diagnosed(near_goal: dict[str, np.ndarray]) -> list[tuple[str, int, str]]:
+    """The timed-out SAC recipe runs that ``near_goal`` holds, in :func:`timed_out_runs` order."""
+    return [run for run in timed_out_runs("SAC") if f"{run[0]}__recipe__SAC__s{run[1]}__late" in near_goal]
+
+
+def sac_diagnosis_markdown(near_goal: dict[str, np.ndarray]) -> str:
+    """``diagnosis_sac.md``: per diagnosed run and reward, where its learner spent the last third of training."""
+    lines = ["| task | stratum | seed | reward | final success | last third: median distance to the goal (m) "
+             "| within 1 m | in the goal's position box | within 2 m | of those, heading in the window "
+             "| heading above it | their median heading (rad) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for task, seed, stratum in sac_diagnosed(near_goal):
+        for reward in SAC_REWARDS:
+            run_id = f"{task}__{reward}__SAC__s{seed}"
+            final = _evaluations(Path("results/benchmark/runs") / f"{run_id}.csv")[-1][1]
+            late, near = int(near_goal[f"{run_id}__late"]), near_goal[f"{run_id}__near"]
+            within_1m = np.hypot(near[:, 0] - 4.0, near[:, 1] - 4.0) < 1.0
+            in_box = ((near[:, :2] >= GOAL_LOWER[:2]) & (near[:, :2] <= GOAL_UPPER[:2])).all(1)
+            headings = near[:, 2]
+            window = ((headings >= GOAL_LOWER[2]) & (headings <= GOAL_UPPER[2])).mean() if len(near) else None
+            cells = ([f"{window:.2f}", f"{(headings > GOAL_UPPER[2]).mean():.2f}", f"{np.median(headings):.2f}"]
+                     if window is not None else ["-", "-", "-"])
+            lines.append(f"| {task} | {stratum} | {seed} | {reward} | {float(final):.2f} "
+                         f"| {float(near_goal[f'{run_id}__median_m']):.2f} | {within_1m.sum() / late:.2f} "
+                         f"| {in_box.sum() / late:.3f} | {len(near) / late:.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def diagnose_sac() -> None:
+    near_goal = stored_states_sac()
+    if not near_goal:
+        raise SystemExit("no timed-out SAC recipe run has its states in results/benchmark/states")
+    OUT.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(OUT / "near_goal_sac.npz", **near_goal)
+    (OUT / "diagnosis_sac.md").write_text(sac_diagnosis_markdown(near_goal))
+    print(f"wrote {OUT / 'diagnosis_sac.md'} and {OUT / 'near_goal_sac.npz'} ({len(sac_diagnosed(near_goal))} runs)")
+
+
 def diagnose() -> None:
     runs = timed_out_runs()
     reruns = OUT / "reruns"
@@ -158,5 +228,6 @@ def pilot() -> None:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
-    parser.add_argument("step", choices=["diagnose", "pilot"])
-    {"diagnose": diagnose, "pilot": pilot}[parser.parse_args().step]()
+    steps = {"diagnose": diagnose, "pilot": pilot, "diagnose-sac": diagnose_sac}
+    parser.add_argument("step", choices=list(steps))
+    steps[parser.parse_args().step]()

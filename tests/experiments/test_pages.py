@@ -428,7 +428,7 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
 
 @pytest.mark.parametrize(("start", "end", "sources"), [
     ("### Why the recipe's learners time out", "### A goal reward that grows",
-     ["results/recipe_failures/diagnosis.md", "results/recipe_failures/summary.md",
+     ["results/recipe_failures/diagnosis.md", "results/recipe_failures/diagnosis_sac.md", "results/recipe_failures/summary.md",
       "examples/car_trap_ttr.yaml", "examples/experiments/benchmark.yaml"]),
     ("### A goal reward that grows with the scale: not confirmed", "### A goal reward tied to the tuned scale",
      ["results/goal_reward/statistics_pooled.md", "results/goal_reward/statistics.md",

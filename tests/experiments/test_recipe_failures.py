@@ -63,3 +63,45 @@ def test_the_pilot_trained_on_tuning_layouts_only(study):
     assert tasks == set(study.PILOT_TASKS) and tasks <= set(config.tuning.tasks)
     rewards = {row["reward"] for row in csv.DictReader(open(OUT / "results.csv"))}
     assert rewards == {"recipe", *study.VARIANTS}
+
+
+def _sac_rows():
+    lines = (OUT / "diagnosis_sac.md").read_text().splitlines()[2:]
+    return [line.strip("| \n").split(" | ") for line in lines]
+
+
+def test_the_sac_diagnosis_holds_timed_out_recipe_runs_each_with_its_distance_twin(study):
+    """Every SAC recipe row is a run the rule (final < 0.5, collisions <= 0.05) calls timed out, in the rule's
+    order, and the next row is ``distance_progress`` on the same layout and seed."""
+    rows = _sac_rows()
+    assert len(rows) >= 6 and len(rows) % 2 == 0
+    recipe, twins = rows[0::2], rows[1::2]
+    diagnosed = [(r[0], int(r[2]), r[1]) for r in recipe]
+    rule = study.timed_out_runs("SAC")
+    assert all(r[3] == "recipe" for r in recipe) and all(t[3] == "distance_progress" for t in twins)
+    assert [(t[0], t[2]) for t in twins] == [(r[0], r[2]) for r in recipe]
+    assert set(diagnosed) <= set(rule) and diagnosed == [run for run in rule if run in diagnosed]
+
+
+def test_the_sac_diagnosis_table_is_what_its_stored_states_give(study):
+    near_goal = dict(np.load(OUT / "near_goal_sac.npz"))
+    assert (OUT / "diagnosis_sac.md").read_text() == study.sac_diagnosis_markdown(near_goal)
+    for key, near in near_goal.items():  # the stored states are what the columns read: all within 2 m
+        if key.endswith("__near"):
+            assert near.shape[1] == 3 and (np.hypot(near[:, 0] - 4, near[:, 1] - 4) < study.SAC_NEAR_M).all()
+    stored = {f"{r[0]}__{r[3]}__SAC__s{r[2]}": float(r[4]) for r in _sac_rows()}
+    for run_id, final in stored.items():  # the final success column is the stored run's last evaluation
+        rows = list(csv.DictReader(open(ROOT / "results" / "benchmark" / "runs" / f"{run_id}.csv")))
+        assert final == round(float(rows[-1]["success_rate"]), 2)
+
+
+def test_the_stored_sac_states_are_what_the_benchmarks_states_give(study, monkeypatch_module):
+    """Where the benchmark's own training states are at hand (the machine that trained them), the stored
+    near-goal arrays equal what they give; elsewhere (a clean clone: the states are not in git) skipped."""
+    fresh = study.stored_states_sac()
+    if not fresh:
+        pytest.skip("results/benchmark/states holds no SAC run of the diagnosis (they are not in git)")
+    stored = dict(np.load(OUT / "near_goal_sac.npz"))
+    assert set(stored) <= set(fresh)
+    for key, value in stored.items():
+        np.testing.assert_array_equal(value, fresh[key])
