@@ -1,0 +1,150 @@
+"""What bounds the compiled 3-D TTR lookup: its arithmetic or the caches.
+
+Two measurements, quiet and with ``--load`` CPU-bound processes (the benchmark starts them):
+
+1. **By grid size.** The serial kernel every numpy path runs (:func:`~ttr_core.artifact.multilinear.serial3`,
+   the lookup inside the fused vector step) on the same random states, in grids from 0.04 MB
+   (in L1) to beyond this machine's last-level cache. If the cost per state stays flat as the grid
+   outgrows each cache, the lookup is bound by its arithmetic (the cell's index, the wrap of the
+   angle, seven lerps), not by misses.
+2. **In the step loop.** ``RslRlTTRReward``'s compiled call (lookup and transform) on the batched
+   car, timed right after each env step (as ``benchmarks/batched_env.py`` splits the reward), and
+   the same call replayed at once on the same arguments, where the env's step has had no chance to
+   evict its data. Their ratio is what the env's step costs the reward in caches.
+
+Stores ``results/bench/lookup_floor.json`` (:mod:`record`); docs/rsl-rl.md quotes it.
+
+Run: python benchmarks/lookup_floor.py [--load 2] [--states 1024] [--no-save]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+import record
+import torch
+from wrapper_overhead import Load
+
+from ttr_core import Grid
+from ttr_core.artifact.interpolate import grid_arrays
+from ttr_core.artifact.multilinear import serial3
+
+#: grid shapes (x, y, periodic heading) from L1-resident to beyond a 32 MB last-level cache
+SHAPES = ((21, 21, 12), (41, 41, 24), (81, 81, 48), (121, 121, 72), (201, 201, 96), (301, 301, 128))
+#: the shape the batched car's rsl-rl example solves (examples/car_rsl_rl.yaml)
+CAR_SHAPE = (81, 81, 48)
+CONFIG = "examples/car_rsl_rl.yaml"
+
+
+def ns_per_state(shape: tuple[int, int, int], n_states: int, blocks: int = 15, calls: int = 200) -> float:
+    """Median over ``blocks`` of ns per state of :func:`serial3` on ``n_states`` random states, ``calls`` calls each."""
+    rng = np.random.default_rng(0)
+    grid = Grid((-5.0, -5.0, -np.pi), (5.0, 5.0, np.pi), shape, periodic=(2,))
+    values, arrays = rng.uniform(0.0, 10.0, grid.size), grid_arrays(grid)
+    states = rng.uniform(grid.lower, grid.upper, size=(n_states, 3))
+    out, outside = np.empty(n_states), np.empty(n_states, dtype=bool)
+    serial3(values, *arrays, states, out, outside)  # compile and warm
+    times = []
+    for _ in range(blocks):
+        start = time.perf_counter()
+        for _ in range(calls):
+            serial3(values, *arrays, states, out, outside)
+        times.append((time.perf_counter() - start) / calls / n_states * 1e9)
+    return statistics.median(times)
+
+
+def by_grid_size(n_states: int) -> list[dict]:
+    """One row per grid of :data:`SHAPES`: its size in MB and the lookup's ns per state."""
+    return [{"shape": list(shape), "mb": float(np.prod(shape)) * 8 / 2**20, "ns_per_state": ns_per_state(shape, n_states)}
+            for shape in SHAPES]
+
+
+def in_step_loop(n_envs: int, steps: int = 1500) -> dict[str, float]:
+    """us per call of the wrapper's compiled step: right after each env step, and replayed at once on its arguments."""
+    from ttr_adapters.rsl_rl import RslRlTTRReward, TensorEnvToRslRl
+    from ttr_tasks.batched_car import BatchedCarEnv
+
+    wrapped = RslRlTTRReward(TensorEnvToRslRl(BatchedCarEnv(num_envs=n_envs), seed=0), CONFIG)
+    stepper, fused = wrapped._fused, wrapped._fused.fused
+    kernel, clock = fused.step, time.perf_counter
+    after_step, replayed = [], []
+
+    def timed(*args: object, **kwargs: object) -> int:
+        start = clock()
+        result = kernel(*args, **kwargs)
+        middle = clock()
+        kernel(*args, **kwargs)  # the same call again: its data are as hot as they get
+        after_step.append(middle - start)
+        replayed.append(clock() - middle)
+        return result
+
+    fused.step = timed  # on this instance only
+    actions = torch.tensor([[1.0, 0.3]]).repeat(n_envs, 1)
+    for _ in range(steps):
+        obs, rewards, dones, extras = wrapped.env.step(actions)
+        stepper.step(obs, rewards, dones, extras)
+    skip = steps // 10
+    return {"after_step_us": 1e6 * statistics.median(after_step[skip:]),
+            "replayed_us": 1e6 * statistics.median(replayed[skip:])}
+
+
+def measure(n_states: int) -> dict:
+    sizes = by_grid_size(n_states)
+    loops = {str(n): in_step_loop(n) for n in (1024, 4096)}
+    return {"by_grid_size": sizes, "in_step_loop": loops}
+
+
+def size_rows(figures: dict) -> tuple[list[str], list[list]]:
+    labels = list(figures)
+    rows = []
+    for k, shape in enumerate(SHAPES):
+        first = figures[labels[0]]["by_grid_size"][k]
+        car = " (the car's)" if shape == CAR_SHAPE else ""
+        rows.append([" x ".join(map(str, shape)) + car, f"{first['mb']:.2f}",
+                     *(f"{figures[label]['by_grid_size'][k]['ns_per_state']:.1f}" for label in labels)])
+    return ["grid", "MB (float64)", *(f"ns per state, {label}" for label in labels)], rows
+
+
+def loop_rows(figures: dict) -> tuple[list[str], list[list]]:
+    labels = list(figures)
+    rows = []
+    for n in figures[labels[0]]["in_step_loop"]:
+        cells = []
+        for label in labels:
+            loop = figures[label]["in_step_loop"][n]
+            cells += [f"{loop['after_step_us']:.0f}", f"{loop['replayed_us']:.0f}",
+                      f"{loop['after_step_us'] / loop['replayed_us']:.2f}"]
+        rows.append([f"{int(n):,}", *cells])
+    columns = ["envs"]
+    for label in labels:
+        columns += [f"after the env step (us), {label}", f"replayed (us), {label}", f"ratio, {label}"]
+    return columns, rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--states", type=int, default=1024, help="states per lookup call (the benchmark's env count)")
+    parser.add_argument("--load", type=int, default=2, help="CPU-bound background processes for the busy run")
+    record.add_arguments(parser, "lookup_floor")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    figures = {"quiet": measure(args.states)}
+    with Load(args.load):
+        figures[f"busy ({args.load})"] = measure(args.states)
+    for label, found in figures.items():
+        sizes = found["by_grid_size"]
+        print(f"{label}: serial3 on {args.states:,} random states, ns per state by grid size: "
+              + ", ".join(f"{row['mb']:.2f} MB {row['ns_per_state']:.1f}" for row in sizes)
+              + f"; largest / smallest grid {sizes[-1]['ns_per_state'] / sizes[0]['ns_per_state']:.2f}x")
+        for n, loop in found["in_step_loop"].items():
+            print(f"  {int(n):,} envs: the compiled call {loop['after_step_us']:.0f} us after the env step, "
+                  f"{loop['replayed_us']:.0f} us replayed ({loop['after_step_us'] / loop['replayed_us']:.2f}x)")
+    tables = {"sizes": record.table(*size_rows(figures)), "loop": record.table(*loop_rows(figures))}
+    record.save(args, "lookup_floor", figures, tables)
+
+
+if __name__ == "__main__":
+    main()
