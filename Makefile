@@ -59,6 +59,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/wrapper_overhead.py
 	$(PY) benchmarks/envs.py
 	$(PY) benchmarks/batched_env.py --load 2
+	$(PY) benchmarks/lookup_floor.py --load 2
 	$(PY) benchmarks/plot_statistics.py
 	$(PY) benchmarks/ball_controls.py --load 2
 

@@ -39,27 +39,28 @@ CAR_SHAPE = (81, 81, 48)
 CONFIG = "examples/car_rsl_rl.yaml"
 
 
-def ns_per_state(shape: tuple[int, int, int], n_states: int, blocks: int = 15, calls: int = 200) -> float:
-    """Median over ``blocks`` of ns per state of :func:`serial3` on ``n_states`` random states, ``calls`` calls each."""
+def by_grid_size(n_states: int, rounds: int = 15, calls: int = 200) -> list[dict]:
+    """One row per grid of :data:`SHAPES`: its size in MB and :func:`serial3`'s ns per state on ``n_states`` random
+    states, the median over ``rounds`` rounds that time every grid in turn (``calls`` calls each), so that the
+    machine's drift falls on every grid alike."""
     rng = np.random.default_rng(0)
-    grid = Grid((-5.0, -5.0, -np.pi), (5.0, 5.0, np.pi), shape, periodic=(2,))
-    values, arrays = rng.uniform(0.0, 10.0, grid.size), grid_arrays(grid)
-    states = rng.uniform(grid.lower, grid.upper, size=(n_states, 3))
-    out, outside = np.empty(n_states), np.empty(n_states, dtype=bool)
-    serial3(values, *arrays, states, out, outside)  # compile and warm
-    times = []
-    for _ in range(blocks):
-        start = time.perf_counter()
-        for _ in range(calls):
-            serial3(values, *arrays, states, out, outside)
-        times.append((time.perf_counter() - start) / calls / n_states * 1e9)
-    return statistics.median(times)
-
-
-def by_grid_size(n_states: int) -> list[dict]:
-    """One row per grid of :data:`SHAPES`: its size in MB and the lookup's ns per state."""
-    return [{"shape": list(shape), "mb": float(np.prod(shape)) * 8 / 2**20, "ns_per_state": ns_per_state(shape, n_states)}
-            for shape in SHAPES]
+    cases = []
+    for shape in SHAPES:
+        grid = Grid((-5.0, -5.0, -np.pi), (5.0, 5.0, np.pi), shape, periodic=(2,))
+        values, arrays = rng.uniform(0.0, 10.0, grid.size), grid_arrays(grid)
+        states = rng.uniform(grid.lower, grid.upper, size=(n_states, 3))
+        out, outside = np.empty(n_states), np.empty(n_states, dtype=bool)
+        serial3(values, *arrays, states, out, outside)  # compile and warm
+        cases.append((values, arrays, states, out, outside))
+    times: list[list[float]] = [[] for _ in SHAPES]
+    for _ in range(rounds):
+        for k, (values, arrays, states, out, outside) in enumerate(cases):
+            start = time.perf_counter()
+            for _ in range(calls):
+                serial3(values, *arrays, states, out, outside)
+            times[k].append((time.perf_counter() - start) / calls / n_states * 1e9)
+    return [{"shape": list(shape), "mb": float(np.prod(shape)) * 8 / 2**20, "ns_per_state": statistics.median(t)}
+            for shape, t in zip(SHAPES, times, strict=True)]
 
 
 def in_step_loop(n_envs: int, steps: int = 1500) -> dict[str, float]:

@@ -133,9 +133,11 @@ def range3(values, lower, spacing, shape, strides, periodic, states, out, outsid
 
     In blocks of :data:`GATHER` states, two passes: each state's cell (corner index, steps,
     fractions) into scratch, with a :func:`prefetch` of its corners' cache lines, then the
-    corner reads and the lerps. The lookup of random states in a 5 MB grid is memory-bound
-    (an L1-resident grid runs 3.4x faster); the two passes alone gave a median 1.15x over the
-    one-pass loop, the prefetches another 1.45x (5M random 3-D states; the same bits).
+    corner reads and the lerps. When these were written, the lookup of random states in a 5 MB
+    grid measured memory-bound (an L1-resident grid ran 3.4x faster); the two passes alone gave
+    a median 1.15x over the one-pass loop, the prefetches another 1.45x (5M random 3-D states;
+    the same bits). On the machine of ``results/bench/lookup_floor.json`` the cost per state is
+    flat from a 0.04 MB to an 88 MB grid (``benchmarks/lookup_floor.py``): bound by arithmetic.
     """
     m = min(GATHER, stop - start)
     corner, step0, step1, step2 = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
