@@ -3,10 +3,11 @@
 Two measurements, quiet and with ``--load`` CPU-bound processes (the benchmark starts them):
 
 1. **By grid size.** The serial kernel every numpy path runs (:func:`~ttr_core.artifact.multilinear.serial3`,
-   the lookup inside the fused vector step) on the same random states, in grids from 0.04 MB
-   (in L1) to beyond this machine's last-level cache. If the cost per state stays flat as the grid
-   outgrows each cache, the lookup is bound by its arithmetic (the cell's index, the wrap of the
-   angle, seven lerps), not by misses.
+   the lookup inside the fused vector step) on fresh random states at each call, in grids from
+   0.04 MB (in L1) to beyond this machine's last-level cache, and on one batch again and again
+   (its corners then cached: the arithmetic alone). Where the fresh cost stays near the cached one
+   as the grid outgrows each cache, the lookup is bound by its arithmetic (the cell's index, the
+   wrap of the angle, seven lerps); where it grows, by misses.
 2. **In the step loop.** ``RslRlTTRReward``'s compiled call (lookup and transform) on the batched
    car, timed right after each env step (as ``benchmarks/batched_env.py`` splits the reward), and
    the same call replayed at once on the same arguments, where the env's step has had no chance to
@@ -39,28 +40,31 @@ CAR_SHAPE = (81, 81, 48)
 CONFIG = "examples/car_rsl_rl.yaml"
 
 
-def by_grid_size(n_states: int, rounds: int = 15, calls: int = 200) -> list[dict]:
+def by_grid_size(n_states: int, rounds: int = 11, calls: int = 200) -> list[dict]:
     """One row per grid of :data:`SHAPES`: its size in MB and :func:`serial3`'s ns per state on ``n_states`` random
-    states, the median over ``rounds`` rounds that time every grid in turn (``calls`` calls each), so that the
-    machine's drift falls on every grid alike."""
+    states, fresh ones at each of ``calls`` calls (as each env step brings new states), and the first batch again
+    at each call (its corners then sit in the caches: the arithmetic alone). Medians over ``rounds`` rounds that
+    time every grid in turn, so that the machine's drift falls on every grid alike."""
     rng = np.random.default_rng(0)
     cases = []
     for shape in SHAPES:
         grid = Grid((-5.0, -5.0, -np.pi), (5.0, 5.0, np.pi), shape, periodic=(2,))
         values, arrays = rng.uniform(0.0, 10.0, grid.size), grid_arrays(grid)
-        states = rng.uniform(grid.lower, grid.upper, size=(n_states, 3))
+        batches = rng.uniform(grid.lower, grid.upper, size=(calls, n_states, 3))
         out, outside = np.empty(n_states), np.empty(n_states, dtype=bool)
-        serial3(values, *arrays, states, out, outside)  # compile and warm
-        cases.append((values, arrays, states, out, outside))
-    times: list[list[float]] = [[] for _ in SHAPES]
+        serial3(values, *arrays, batches[0], out, outside)  # compile and warm
+        cases.append((values, arrays, batches, out, outside))
+    fresh: list[list[float]] = [[] for _ in SHAPES]
+    same: list[list[float]] = [[] for _ in SHAPES]
     for _ in range(rounds):
-        for k, (values, arrays, states, out, outside) in enumerate(cases):
-            start = time.perf_counter()
-            for _ in range(calls):
-                serial3(values, *arrays, states, out, outside)
-            times[k].append((time.perf_counter() - start) / calls / n_states * 1e9)
-    return [{"shape": list(shape), "mb": float(np.prod(shape)) * 8 / 2**20, "ns_per_state": statistics.median(t)}
-            for shape, t in zip(SHAPES, times, strict=True)]
+        for k, (values, arrays, batches, out, outside) in enumerate(cases):
+            for times, pick in ((fresh[k], range(calls)), (same[k], [0] * calls)):
+                start = time.perf_counter()
+                for c in pick:
+                    serial3(values, *arrays, batches[c], out, outside)
+                times.append((time.perf_counter() - start) / calls / n_states * 1e9)
+    return [{"shape": list(shape), "mb": float(np.prod(shape)) * 8 / 2**20, "ns_per_state": statistics.median(f),
+             "ns_per_state_cached": statistics.median(c)} for shape, f, c in zip(SHAPES, fresh, same, strict=True)]
 
 
 def in_step_loop(n_envs: int, steps: int = 1500) -> dict[str, float]:
@@ -104,9 +108,15 @@ def size_rows(figures: dict) -> tuple[list[str], list[list]]:
     for k, shape in enumerate(SHAPES):
         first = figures[labels[0]]["by_grid_size"][k]
         car = " (the car's)" if shape == CAR_SHAPE else ""
-        rows.append([" x ".join(map(str, shape)) + car, f"{first['mb']:.2f}",
-                     *(f"{figures[label]['by_grid_size'][k]['ns_per_state']:.1f}" for label in labels)])
-    return ["grid", "MB (float64)", *(f"ns per state, {label}" for label in labels)], rows
+        cells = []
+        for label in labels:
+            row = figures[label]["by_grid_size"][k]
+            cells += [f"{row['ns_per_state']:.1f}", f"{row['ns_per_state_cached']:.1f}"]
+        rows.append([" x ".join(map(str, shape)) + car, f"{first['mb']:.2f}", *cells])
+    columns = ["grid", "MB (float64)"]
+    for label in labels:
+        columns += [f"ns per state, fresh states, {label}", f"the same states again, {label}"]
+    return columns, rows
 
 
 def loop_rows(figures: dict) -> tuple[list[str], list[list]]:
@@ -138,7 +148,8 @@ def main() -> None:
     for label, found in figures.items():
         sizes = found["by_grid_size"]
         print(f"{label}: serial3 on {args.states:,} random states, ns per state by grid size: "
-              + ", ".join(f"{row['mb']:.2f} MB {row['ns_per_state']:.1f}" for row in sizes)
+              + ", ".join(f"{row['mb']:.2f} MB {row['ns_per_state']:.1f} ({row['ns_per_state_cached']:.1f} cached)"
+                          for row in sizes)
               + f"; largest / smallest grid {sizes[-1]['ns_per_state'] / sizes[0]['ns_per_state']:.2f}x")
         for n, loop in found["in_step_loop"].items():
             print(f"  {int(n):,} envs: the compiled call {loop['after_step_us']:.0f} us after the env step, "

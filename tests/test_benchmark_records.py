@@ -181,21 +181,16 @@ def test_the_rsl_rl_page_quotes_the_overhead_ranges_of_the_stored_runs():
 
 
 def test_the_rsl_rl_page_quotes_the_lookup_floor_from_its_file():
-    """The lookup's flat cost over grid sizes, the env step's share and the replayed call's multiple of the lookup
-    that docs/rsl-rl.md gives are those of results/bench/lookup_floor.json."""
+    """The cost of fresh states over cached ones by grid size and the env step's cost to the compiled call that
+    docs/rsl-rl.md gives are those of results/bench/lookup_floor.json, and they say what the prose reads."""
     text = " ".join((ROOT / "docs" / "rsl-rl.md").read_text().split())
     figures = json.loads((ROOT / "results" / "bench" / "lookup_floor.json").read_text())["figures"]
     sizes = figures["quiet"]["by_grid_size"]
     assert sizes[0]["mb"] < 0.1 and sizes[-1]["mb"] > 64  # from L1 to beyond a 32 MB last-level cache
-    flat = sizes[-1]["ns_per_state"] / sizes[0]["ns_per_state"]
-    assert f"the largest grid costs {flat:.2f}x the smallest a state" in text
-    assert 0.8 < flat < 1.25  # the claim: the cost does not grow with the grid
+    car = next(row for row in sizes if row["shape"] == [81, 81, 48])
+    misses = {name: row["ns_per_state"] / row["ns_per_state_cached"] for name, row in (("car", car), ("big", sizes[-1]))}
+    assert (f"fresh states cost {misses['car']:.2f}x the cached ones in the car's grid of {car['mb']:.2f} MB and "
+            f"{misses['big']:.2f}x in the 88 MB grid") in text
+    assert misses["car"] < 1.25 < misses["big"]  # "a small part ... most of one"
     ratios = [loop["after_step_us"] / loop["replayed_us"] for f in figures.values() for loop in f["in_step_loop"].values()]
     assert f"costs the call from {min(ratios):.2f}x to {max(ratios):.2f}x" in text
-    assert max(ratios) < 2  # "some, not most"
-    car = next(row for row in sizes if row["shape"] == [81, 81, 48])
-    replayed = figures["quiet"]["in_step_loop"]["1024"]["replayed_us"]
-    multiple = replayed / (1024 * car["ns_per_state"] / 1000)
-    assert (f"the call replayed at 1,024 envs ({replayed:.0f} us) is {multiple:.1f}x the lookup of its 1,024 states "
-            f"({car['ns_per_state']:.1f} ns each in the car's grid)") in text
-    assert multiple > 2  # "most of the compiled call is the transform's pass"

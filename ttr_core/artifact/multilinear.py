@@ -136,8 +136,9 @@ def range3(values, lower, spacing, shape, strides, periodic, states, out, outsid
     corner reads and the lerps. When these were written, the lookup of random states in a 5 MB
     grid measured memory-bound (an L1-resident grid ran 3.4x faster); the two passes alone gave
     a median 1.15x over the one-pass loop, the prefetches another 1.45x (5M random 3-D states;
-    the same bits). On the machine of ``results/bench/lookup_floor.json`` the cost per state is
-    flat from a 0.04 MB to an 88 MB grid (``benchmarks/lookup_floor.py``): bound by arithmetic.
+    the same bits). On the machine of ``results/bench/lookup_floor.json``
+    (``benchmarks/lookup_floor.py``) fresh random states cost about 1.1x cached ones in a 2.4 MB
+    grid and 1.7x in an 88 MB one: mostly arithmetic at the sizes of the tasks' grids.
     """
     m = min(GATHER, stop - start)
     corner, step0, step1, step2 = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
