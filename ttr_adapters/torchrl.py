@@ -12,7 +12,9 @@ the TTR reward of the config, computed by :class:`~ttr_adapters.batch.TTRRewardF
   (``source: info, key: K`` reads ``("next", K)``; a gym env's info reaches the TensorDict through
   ``env.set_info_dict_reader``);
 * the env's own reward is the transform's ``r_env``; with ``keep_original`` it stays in the
-  TensorDict as ``("next", "reward_original")``, a second reward entry of the same spec.
+  TensorDict as ``("next", "reward_original")``, a second reward entry of the same spec;
+* a reset whose start states read the TTR's cap (unreachable) warns once, as the other wrappers
+  do (:class:`~ttr_adapters.start_watch.UnreachableStartWarning`).
 
 The batch shape of the env (one env, or a batched/parallel env) is kept. ``check_env_specs``
 passes on the transformed env (``tests/adapters/test_torchrl.py``).
@@ -124,6 +126,18 @@ class TTRRewardTransform(Transform):
         return next_tensordict
 
     def _reset(self, tensordict: Any, tensordict_reset: Any) -> Any:
+        """The reset passes through; its start states go to the reward's
+        :class:`~ttr_adapters.start_watch.StartWatch` until it has warned (only the envs that reset, where
+        the env says which by ``"_reset"``)."""
+        watch = self.reward_fn.start_watch
+        if watch.warned or self.obs_key not in tensordict_reset.keys():
+            return tensordict_reset
+        states = self._state(tensordict_reset[self.obs_key]).detach().double().cpu().numpy()
+        which = tensordict.get("_reset", None) if tensordict is not None else None
+        if which is not None and which.numel() == len(states):
+            states = states[which.reshape(-1).cpu().numpy()]
+        if len(states):
+            watch.check(states, self.reward_fn.ttr.evaluate(states)[0])
         return tensordict_reset
 
     def transform_reward_spec(self, reward_spec: Any) -> Any:

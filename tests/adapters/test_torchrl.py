@@ -88,3 +88,23 @@ def test_torchrls_ppo_loss_trains_on_the_ttr_reward():
     assert any(not torch.equal(a, b.detach()) for a, b in zip(before, actor.parameters(), strict=True))
     shaped = torch.cat(rewards)
     assert torch.isfinite(shaped).all() and shaped.abs().sum() > 0
+
+
+def test_a_reset_in_a_walled_start_warns_once():
+    """TorchRL's reset, as the other wrappers': a start where the TTR is unreachable gets one
+    UnreachableStartWarning per transform, with the count; an open layout none."""
+    import warnings
+
+    from ttr_adapters.start_watch import UnreachableStartWarning
+
+    walled = {**POINT, "obstacles": [{"type": "box", "lower": [-1.0, -0.4], "upper": [-0.3, -0.3]},
+                                     {"type": "box", "lower": [-0.4, -1.0], "upper": [-0.3, -0.3]}]}
+    env = TransformedEnv(GymEnv("ttr_tasks:TTRPoint-v0"), TTRRewardTransform(walled))
+    with pytest.warns(UnreachableStartWarning, match=r"1 of 1 episode start\(s\) lie where the TTR is unreachable"):
+        env.reset()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnreachableStartWarning)
+        env.reset()  # once per transform
+        open_env = _env()
+        for _ in range(3):
+            open_env.reset()
