@@ -108,3 +108,8 @@ def test_a_reset_in_a_walled_start_warns_once():
         open_env = _env()
         for _ in range(3):
             open_env.reset()
+    from torchrl.envs import SerialEnv
+
+    batched = TransformedEnv(SerialEnv(2, lambda: GymEnv("ttr_tasks:TTRPoint-v0")), TTRRewardTransform(walled))
+    with pytest.warns(UnreachableStartWarning, match=r"2 of 2 episode start\(s\)"):
+        batched.reset()
