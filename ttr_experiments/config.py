@@ -26,7 +26,7 @@ import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 from pydantic import BaseModel, Field, PositiveInt, model_validator
 
@@ -83,7 +83,11 @@ class RewardSpec(_Strict):
     what the goal pays against the progress: with ``scale_to_goal``, the goal then pays what
     the progress of a mean episode from the start area pays, at every factor.
     ``model`` replaces the ``model`` section of the task's TTR config (the approximate
-    model is a choice of the reward, not of the task).
+    model is a choice of the reward, not of the task). ``goal_inset`` shrinks the TTR's goal
+    box by that much on each side of each of its axes (``[0.1, 0.1, 0.15]``: 0.1 m in x and y,
+    0.15 rad in heading), so that phi is 0 only well inside the env's goal and a learner that
+    follows it arrives inside rather than on the edge; the env's own success test is
+    untouched (:func:`~ttr_experiments.envs.reward_config`).
     """
 
     transform: str
@@ -91,6 +95,7 @@ class RewardSpec(_Strict):
     scale_to_goal: bool = False
     scale_goal_reward: bool = False
     model: dict[str, Any] | None = None
+    goal_inset: list[Annotated[float, Field(ge=0)]] | None = None
 
     @model_validator(mode="after")
     def _goal_follows_a_scale(self) -> RewardSpec:

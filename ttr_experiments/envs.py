@@ -89,12 +89,39 @@ def reward_config(task: TaskSpec, reward: RewardSpec, gamma: float, scale: float
     config = task_ttr_config(task)
     if reward.model is not None:
         config["model"] = dict(reward.model)
+    if reward.goal_inset is not None:
+        config["goal"] = inset_goal(config.get("goal"), reward.goal_inset)
     params = dict(reward.params)
     if scale is not None:
         params["scale"] = scale
     config["transform"] = {"name": reward.transform, "params": params}
     config["gamma"] = gamma
     return config
+
+
+def inset_goal(goal: Any, inset: list[float]) -> dict:
+    """The goal box ``goal`` (a config dict) shrunk by ``inset[k]`` on each side of its ``k``-th axis.
+
+    Raises:
+        ConfigError: the goal is not a box, ``inset`` has not one entry per axis of the box, or
+            the box would vanish (naming ``goal_inset``, its value and the box).
+    """
+    from ttr_core.errors import ConfigError
+
+    if not isinstance(goal, dict) or goal.get("type") != "box":
+        raise ConfigError(f"goal_inset={inset}: the task's TTR goal is not a box ({goal!r}); drop goal_inset "
+                          "or give the task a box goal", field="goal_inset", value=inset)
+    lower, upper = list(goal["lower"]), list(goal["upper"])
+    if len(inset) != len(lower):
+        raise ConfigError(f"goal_inset={inset}: one inset per axis of the goal box, {len(lower)} "
+                          f"(lower {lower}, upper {upper})", field="goal_inset", value=inset)
+    shrunk_lower = [lo + d for lo, d in zip(lower, inset, strict=True)]
+    shrunk_upper = [hi - d for hi, d in zip(upper, inset, strict=True)]
+    if any(lo >= hi for lo, hi in zip(shrunk_lower, shrunk_upper, strict=True)):
+        raise ConfigError(f"goal_inset={inset} leaves nothing of the goal box (lower {lower}, upper {upper}): "
+                          "each inset must be less than half the box's width on its axis", field="goal_inset",
+                          value=inset)
+    return {**goal, "lower": shrunk_lower, "upper": shrunk_upper}
 
 
 def task_ttr_config(task: TaskSpec) -> dict:

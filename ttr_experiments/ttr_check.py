@@ -41,11 +41,13 @@ def reads_phi(reward: RewardSpec) -> bool:
 
 
 def ttr_groups(config: ExperimentConfig) -> dict[str, list[str]]:
-    """``model name -> the rewards reading phi of that model`` (None: the task's own model, keyed ``""``)."""
+    """``model name (and goal inset) -> the rewards reading phi of that TTR`` (the task's own model keyed ``""``)."""
     groups: dict[str, list[str]] = {}
     for name, reward in config.rewards.items():
         if reads_phi(reward):
-            groups.setdefault(reward.model["name"] if reward.model else "", []).append(name)
+            key = (reward.model["name"] if reward.model else "") + (
+                f", goal inset {reward.goal_inset}" if reward.goal_inset is not None else "")
+            groups.setdefault(key, []).append(name)
     return groups
 
 
