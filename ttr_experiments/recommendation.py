@@ -50,8 +50,8 @@ BENCHMARK_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distan
 OUTSIDE_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress", "sparse": "sparse",
                    "env": "env (the env's own)"}
 FRESH_REWARDS = {"recipe": "progress (recipe)", "distance_progress": "distance_progress"}
-"""The rewards of the fresh-layout experiments (goal_tied's candidate, the recipe with a tied goal reward, is
-not another transform)."""
+"""The rewards of the fresh-layout experiments (goal_tied's and goal_inset's candidates, the recipe with a tied goal
+reward or an inset goal, are not other transforms)."""
 PAPER_REWARDS = {"ttr_progress": "progress (recipe)", "distance_progress": "distance_progress",
                  "distance_l1": "distance", "ttr": "ttr", "sparse": "sparse"}
 
@@ -68,6 +68,10 @@ SITUATIONS = (
               {"stratum": "open"}, FRESH_REWARDS),
     Situation("straight line to the goal blocked (6 more fresh `blocked` layouts)", "results/goal_tied", "PPO",
               {"stratum": "blocked"}, FRESH_REWARDS),
+    Situation("straight line to the goal free (a third set of 6 fresh `open` layouts)", "results/goal_inset", "PPO",
+              {"stratum": "open"}, FRESH_REWARDS),
+    Situation("straight line to the goal blocked (a third set of 6 fresh `blocked` layouts)", "results/goal_inset",
+              "PPO", {"stratum": "blocked"}, FRESH_REWARDS),
     Situation("following the distance gets stuck, barrier >= 0.25 m (12 more fresh `trap` layouts)",
               "results/trap_replication", "PPO", {"stratum": "trap"}, FRESH_REWARDS),
     Situation("the same 12 `trap` layouts under TRPO (tuned under TRPO)", "results/trap_trpo", "TRPO",
@@ -168,6 +172,8 @@ HEADLINE_GROUPS = (
      (("trap", "where following the distance gets stuck"), ("no_trap", "where it does not"))),
     ("results/goal_tied", "on 12 more fresh layouts picked by the straight line, ",
      (("blocked", "where it is blocked"), ("open", "where it is free"))),
+    ("results/goal_inset", "on a third set of 12 fresh layouts picked by the straight line, ",
+     (("blocked", "where it is blocked"), ("open", "where it is free"))),
     ("results/trap_replication", "on 12 further fresh layouts picked by their barrier, ",
      (("trap", "where following the distance gets stuck"),)),
     ("results/trap_trpo", "under TRPO on those 12, tuned under TRPO, ", (("trap", "where it gets stuck"),), "TRPO"),
@@ -180,7 +186,7 @@ def headline(root: Path, reps: int = 2000) -> str:
     """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
     success AUC under PPO, and P(recipe > distance_progress) on the runs both have; the 24 layouts by
     the straight line, the fresh layouts of the confirmation by their distance barrier, the fresh
-    layouts of ``goal_tied`` by the straight line, those of ``trap_replication`` by their barrier, and
+    layouts of ``goal_tied`` and ``goal_inset`` by the straight line, those of ``trap_replication`` by their barrier, and
     those again under TRPO (:data:`HEADLINE_GROUPS`, each left out until every stratum of it has runs)."""
     sentences, seeds_seen = [], set()
     for results, opening, group, *learner in HEADLINE_GROUPS:

@@ -11,10 +11,10 @@ from ttr_experiments.store import read_results
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIRMATIONS = ("trap_trpo", "trap_replication")
-STORED = (*CONFIRMATIONS, "benchmark", "goal_tied", "goal_reward")
+STORED = (*CONFIRMATIONS, "benchmark", "goal_tied", "goal_reward", "goal_inset")
 """Every experiment whose config states its hypothesis: each verdict as docs/results.md reports it."""
 VERDICTS = {"trap_trpo": "not met", "trap_replication": "met", "benchmark": "not met", "goal_tied": "not met",
-            "goal_reward": "not met"}
+            "goal_reward": "not met", "goal_inset": "not met"}
 
 
 def _config(name):

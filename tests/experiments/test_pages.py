@@ -179,7 +179,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "goal_inset", "goal_inset/tuning", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -194,7 +194,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_blocked_ttr.yaml", "examples/car_cspace_ttr.yaml", "examples/car_blocked_cspace_ttr.yaml",
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
-                   "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml",
+                   "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml", "examples/experiments/goal_inset.yaml",
                    "examples/experiments/trap_replication.yaml", "examples/experiments/trap_trpo.yaml",
                    "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
@@ -434,7 +434,12 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
      ["results/goal_reward/statistics_pooled.md", "results/goal_reward/statistics.md",
       "results/goal_reward/tuning/choice.md", "examples/experiments/goal_reward.yaml",
       "examples/experiments/benchmark.yaml"]),
-    ("### A goal reward tied to the tuned scale: not confirmed either", "\n## ",
+    ("### A TTR goal inside the env's: not confirmed", "\n## ",
+     ["results/goal_inset/statistics_pooled.md", "results/goal_inset/statistics.md",
+      "results/goal_inset/statistics_recipe.md", "results/goal_inset/head_to_head.md",
+      "results/goal_inset/hypothesis.md", "results/goal_inset/outcomes.md", "results/goal_inset/tuning/choice.md",
+      "results/goal_inset/barriers.md", "results/goal_inset/results.csv", "examples/experiments/goal_inset.yaml"]),
+    ("### A goal reward tied to the tuned scale: not confirmed either", "### A TTR goal inside the env's",
      ["results/goal_tied/statistics_pooled.md", "results/goal_tied/statistics.md",
       "results/goal_tied/statistics_recipe.md", "results/goal_tied/head_to_head.md",
       "results/goal_tied/tuning/choice.md", "results/goal_tied/barriers.md", "results/goal_tied/summary.md",
