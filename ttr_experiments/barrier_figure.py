@@ -26,6 +26,7 @@ SETS = (
     ("results/benchmark", "benchmark (24 layouts and the first confirmation's 12)"),
     ("results/goal_tied", "goal_tied (12 fresh layouts)"),
     ("results/trap_replication", "trap_replication (12 fresh traps)"),
+    ("results/goal_inset", "goal_inset (12 fresh layouts)"),
 )
 """The results folders drawn, with their legend labels."""
 
@@ -86,7 +87,7 @@ def plot_points(root: Path, table: str, path: Path) -> Path:
     plt = headless_pyplot("the barrier figure")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for (folder, label), marker in zip(SETS, ("o", "s", "^"), strict=True):
+    for (folder, label), marker in zip(SETS, ("o", "s", "^", "D"), strict=True):
         file = root / folder / "barriers.md"
         points = ppo_points(file.read_text()) if file.is_file() else []
         if points:
