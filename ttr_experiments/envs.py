@@ -106,12 +106,13 @@ def inset_goal(goal: Any, inset: list[float]) -> dict:
         ConfigError: the goal is not a box, ``inset`` has not one entry per axis of the box, or
             the box would vanish (naming ``goal_inset``, its value and the box).
     """
+    from ttr_core.config.numbers import parse_number
     from ttr_core.errors import ConfigError
 
     if not isinstance(goal, dict) or goal.get("type") != "box":
         raise ConfigError(f"goal_inset={inset}: the task's TTR goal is not a box ({goal!r}); drop goal_inset "
                           "or give the task a box goal", field="goal_inset", value=inset)
-    lower, upper = list(goal["lower"]), list(goal["upper"])
+    lower, upper = ([float(parse_number(v)) for v in goal[side]] for side in ("lower", "upper"))  # "pi/4" too
     if len(inset) != len(lower):
         raise ConfigError(f"goal_inset={inset}: one inset per axis of the goal box, {len(lower)} "
                           f"(lower {lower}, upper {upper})", field="goal_inset", value=inset)

@@ -73,6 +73,14 @@ def test_a_goal_inset_that_cannot_apply_is_refused_naming_it(goal, inset, match)
     assert caught.value.field == "goal_inset" and caught.value.value == inset
 
 
+def test_a_goal_inset_reads_config_arithmetic_in_the_box():
+    from ttr_experiments.envs import inset_goal
+
+    shrunk = inset_goal({"type": "box", "lower": [0, "-pi/4"], "upper": [1, "pi/4"]}, [0.25, 0.1])
+    np.testing.assert_allclose(shrunk["lower"], [0.25, -np.pi / 4 + 0.1])
+    np.testing.assert_allclose(shrunk["upper"], [0.75, np.pi / 4 - 0.1])
+
+
 def test_a_negative_goal_inset_is_refused_by_the_schema():
     from pydantic import ValidationError
 
