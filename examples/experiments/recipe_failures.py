@@ -31,6 +31,14 @@ stop further out), and for each the ``distance_progress`` run of the same layout
     python examples/experiments/recipe_failures.py diagnose      # ~10 runs, minutes on 2 cores
     python examples/experiments/recipe_failures.py pilot         # 48 runs, about 15 minutes
     python examples/experiments/recipe_failures.py diagnose-sac  # seconds: stored states only
+
+``inset-headings`` asks the same of ``examples/experiments/goal_inset.yaml``'s runs, from their own
+training states (``results/goal_inset/states``, not in git): did the candidate's TTR goal inset
+change the headings with which its learners cross the goal's position box without finishing?
+``results/goal_inset/arrival_headings.md`` and ``in_box.npz`` (per run, the late count, the count
+within 1 m, and the states in the box).
+
+    python examples/experiments/recipe_failures.py inset-headings  # seconds: stored states only
 """
 
 from __future__ import annotations
@@ -194,6 +202,57 @@ def sac_diagnosis_markdown(near_goal: dict[str, np.ndarray]) -> str:
     return "\n".join(lines) + "\n"
 
 
+INSET = Path("results/goal_inset")
+
+
+def in_box_states(states_dir: Path = INSET / "states") -> dict[str, np.ndarray]:
+    """Per run of goal_inset's evaluation grid with stored states: the late count (``<run_id>__late``), the count
+    within 1 m of the goal's centre (``__near``) and the last third's states in the goal's position box
+    (``__box``, ``(M, 3)``)."""
+    found = {}
+    for file in sorted(states_dir.glob("*__PPO__s*.npz")):
+        if file.name.startswith("tune"):
+            continue
+        states = np.load(file)["states"]
+        late = states[states[:, 0] >= states[:, 0].max() * 2 / 3, 1:4]
+        near = np.hypot(late[:, 0] - 4.0, late[:, 1] - 4.0) < 1.0
+        in_box = ((late[:, :2] >= GOAL_LOWER[:2]) & (late[:, :2] <= GOAL_UPPER[:2])).all(1)
+        found[f"{file.stem}__late"] = np.array(len(late))
+        found[f"{file.stem}__near"] = np.array(int(near.sum()))
+        found[f"{file.stem}__box"] = late[in_box]
+    return found
+
+
+def arrival_headings_markdown(stored: dict[str, np.ndarray]) -> str:
+    """Per reward: its runs, the mean shares of the last third within 1 m and in the position box, and of the
+    states in the box (all misses: a state in the box with its heading in the window ends the episode), the share
+    heading above the window and their median heading."""
+    rewards: dict[str, list[str]] = {}
+    for key in stored:
+        if key.endswith("__late"):
+            run_id = key[: -len("__late")]
+            rewards.setdefault(run_id.split("__")[1], []).append(run_id)
+    lines = ["| reward | runs | last third: within 1 m of the goal | in the goal's position box | of those, heading "
+             "above the window | their median heading (rad) |", "| --- | --- | --- | --- | --- | --- |"]
+    for reward, runs in sorted(rewards.items()):
+        late = [int(stored[f"{r}__late"]) for r in runs]
+        near = np.mean([int(stored[f"{r}__near"]) / n for r, n in zip(runs, late, strict=True)])
+        box = np.mean([len(stored[f"{r}__box"]) / n for r, n in zip(runs, late, strict=True)])
+        headings = np.concatenate([stored[f"{r}__box"][:, 2] for r in runs])
+        lines.append(f"| {reward} | {len(runs)} | {near:.3f} | {box:.4f} | {(headings > GOAL_UPPER[2]).mean():.2f} "
+                     f"| {np.median(headings):.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def inset_headings() -> None:
+    stored = in_box_states()
+    if not stored:
+        raise SystemExit(f"no run of goal_inset has its states in {INSET / 'states'}")
+    np.savez_compressed(INSET / "in_box.npz", **stored)
+    (INSET / "arrival_headings.md").write_text(arrival_headings_markdown(stored))
+    print(f"wrote {INSET / 'arrival_headings.md'} and {INSET / 'in_box.npz'}")
+
+
 def diagnose_sac() -> None:
     near_goal = stored_states_sac()
     if not near_goal:
@@ -228,6 +287,6 @@ def pilot() -> None:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
-    steps = {"diagnose": diagnose, "pilot": pilot, "diagnose-sac": diagnose_sac}
+    steps = {"diagnose": diagnose, "pilot": pilot, "diagnose-sac": diagnose_sac, "inset-headings": inset_headings}
     parser.add_argument("step", choices=list(steps))
     steps[parser.parse_args().step]()

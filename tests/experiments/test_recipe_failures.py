@@ -105,3 +105,17 @@ def test_the_stored_sac_states_are_what_the_benchmarks_states_give(study, monkey
     assert set(stored) <= set(fresh)
     for key, value in stored.items():
         np.testing.assert_array_equal(value, fresh[key])
+
+
+def test_the_inset_headings_table_is_what_its_stored_states_give_for_every_run_of_the_grid(study):
+    """results/goal_inset/arrival_headings.md is arrival_headings_markdown() of in_box.npz, which holds every run of
+    goal_inset's evaluation grid (12 layouts x 3 rewards x 3 seeds), each box state inside the position box."""
+    stored = dict(np.load(ROOT / "results" / "goal_inset" / "in_box.npz"))
+    assert (ROOT / "results" / "goal_inset" / "arrival_headings.md").read_text() == study.arrival_headings_markdown(stored)
+    runs = {p.stem for p in (ROOT / "results" / "goal_inset" / "runs").glob("*.done")}
+    assert {key.rsplit("__", 1)[0] for key in stored} == runs and len(runs) == 108
+    for key, value in stored.items():
+        if key.endswith("__box"):
+            assert ((value[:, :2] >= study.GOAL_LOWER[:2]) & (value[:, :2] <= study.GOAL_UPPER[:2])).all()
+        if key.endswith("__near"):
+            assert 0 <= int(value) <= int(stored[key.replace("__near", "__late")])
