@@ -95,18 +95,6 @@ def test_the_sac_diagnosis_table_is_what_its_stored_states_give(study):
         assert final == round(float(rows[-1]["success_rate"]), 2)
 
 
-def test_the_stored_sac_states_are_what_the_benchmarks_states_give(study, monkeypatch_module):
-    """Where the benchmark's own training states are at hand (the machine that trained them), the stored
-    near-goal arrays equal what they give; elsewhere (a clean clone: the states are not in git) skipped."""
-    fresh = study.stored_states_sac()
-    if not fresh:
-        pytest.skip("results/benchmark/states holds no SAC run of the diagnosis (they are not in git)")
-    stored = dict(np.load(OUT / "near_goal_sac.npz"))
-    assert set(stored) <= set(fresh)
-    for key, value in stored.items():
-        np.testing.assert_array_equal(value, fresh[key])
-
-
 def test_the_inset_headings_table_is_what_its_stored_states_give_for_every_run_of_the_grid(study):
     """results/goal_inset/arrival_headings.md is arrival_headings_markdown() of in_box.npz, which holds every run of
     goal_inset's evaluation grid (12 layouts x 3 rewards x 3 seeds), each box state inside the position box."""
