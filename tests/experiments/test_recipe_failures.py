@@ -107,3 +107,21 @@ def test_the_inset_headings_table_is_what_its_stored_states_give_for_every_run_o
             assert ((value[:, :2] >= study.GOAL_LOWER[:2]) & (value[:, :2] <= study.GOAL_UPPER[:2])).all()
         if key.endswith("__near"):
             assert 0 <= int(value) <= int(stored[key.replace("__near", "__late")])
+
+
+def test_failure_seeds_trains_on_the_layouts_of_the_timed_out_runs_with_fresh_seeds_and_the_benchmarks_specs(study):
+    """examples/experiments/failure_seeds.yaml: its evaluated layouts are those of the rule's runs (chosen by the rule
+    alone, in its order), its seeds are none of the benchmark's, and each task and the recipe are the benchmark's."""
+    import yaml
+
+    from ttr_experiments.config import load_experiment
+
+    config = load_experiment(ROOT / "examples" / "experiments" / "failure_seeds.yaml")
+    benchmark = load_experiment(ROOT / "examples" / "experiments" / "benchmark.yaml")
+    (grid,) = yaml.safe_load((ROOT / "examples" / "experiments" / "failure_seeds.yaml").read_text())["grid"]
+    assert grid["tasks"] == list(dict.fromkeys(task for task, _, _ in study.timed_out_runs()))
+    assert not set(grid["seeds"]) & set(benchmark.seeds) and len(grid["seeds"]) >= 3
+    for task in [*grid["tasks"], *config.tuning.tasks]:
+        assert config.tasks[task] == benchmark.tasks[task], task
+    assert config.rewards["recipe"] == benchmark.rewards["recipe"]
+    assert config.tuning == benchmark.tuning
