@@ -121,9 +121,9 @@ def test_results_page_compute_times_are_the_csv_medians():
 def test_docs_result_figures_are_the_stored_ones():
     """docs/images/results/*.png are byte copies of results/paper's figures, docs/images/benchmark/*.png of
     results/benchmark's, docs/images/quad_slab/*.png of results/quad_slab's, docs/images/trap_trpo/*.png of
-    results/trap_trpo's (`ttr experiment plot`, then copy)."""
+    results/trap_trpo's, docs/images/failure_seeds/*.png of results/failure_seeds' (`ttr experiment plot`, then copy)."""
     for folder, source, least in (("results", "paper", 5), ("benchmark", "benchmark", 2), ("quad_slab", "quad_slab", 2),
-                                  ("trap_trpo", "trap_trpo", 1)):
+                                  ("trap_trpo", "trap_trpo", 1), ("failure_seeds", "failure_seeds", 1)):
         figures = sorted((ROOT / "docs" / "images" / folder).glob("*.png"))
         assert len(figures) >= least
         for figure in figures:
@@ -179,7 +179,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "goal_inset", "goal_inset/tuning", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "goal_inset", "goal_inset/tuning", "failure_seeds", "failure_seeds/tuning", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -195,7 +195,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "examples/car_trap_ttr.yaml", "examples/quad_ttr.yaml", "ttr_tasks/car_layout.py",
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml", "examples/experiments/goal_inset.yaml",
-                   "examples/experiments/trap_replication.yaml", "examples/experiments/trap_trpo.yaml",
+                   "examples/experiments/failure_seeds.yaml", "examples/experiments/trap_replication.yaml", "examples/experiments/trap_trpo.yaml",
                    "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
                    "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):
@@ -434,12 +434,16 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
      ["results/goal_reward/statistics_pooled.md", "results/goal_reward/statistics.md",
       "results/goal_reward/tuning/choice.md", "examples/experiments/goal_reward.yaml",
       "examples/experiments/benchmark.yaml"]),
-    ("### A TTR goal inside the env's: not confirmed", "\n## ",
+    ("### A TTR goal inside the env's: not confirmed", "### Where the recipe fails",
      ["results/goal_inset/statistics_pooled.md", "results/goal_inset/statistics.md",
       "results/goal_inset/statistics_recipe.md", "results/goal_inset/head_to_head.md",
       "results/goal_inset/hypothesis.md", "results/goal_inset/outcomes.md", "results/goal_inset/tuning/choice.md",
       "results/goal_inset/barriers.md", "results/goal_inset/results.csv", "results/goal_inset/arrival_headings.md",
       "examples/experiments/goal_inset.yaml"]),
+    ("### Where the recipe fails: fresh seeds on its failure layouts (exploratory)", "\n## ",
+     ["results/failure_seeds/reading.md", "results/failure_seeds/statistics_pooled.md",
+      "results/failure_seeds/outcomes.md", "results/failure_seeds/tuning/choice.md", "results/failure_seeds/results.csv",
+      "results/recipe_failures/diagnosis.md", "examples/experiments/failure_seeds.yaml"]),
     ("### A goal reward tied to the tuned scale: not confirmed either", "### A TTR goal inside the env's",
      ["results/goal_tied/statistics_pooled.md", "results/goal_tied/statistics.md",
       "results/goal_tied/statistics_recipe.md", "results/goal_tied/head_to_head.md",
