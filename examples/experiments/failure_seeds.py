@@ -1,0 +1,145 @@
+"""The reading of ``examples/experiments/failure_seeds.yaml``, and one check it raised.
+
+``reading`` applies the config's pre-registered reading (fixed in its header before any run) to
+its runs: per reward the runs that ended timing out (:func:`ttr_experiments.outcomes.timed_out`)
+on the recipe's failure layouts with fresh seeds, and per candidate P(candidate > recipe) in
+success AUC and whether it is promising. ``results/failure_seeds/reading.md``.
+
+``scale-check``, post hoc and exploratory, asks what the reading could not: on ``trap3004`` the
+goal inset ended at 1.00 in its three seeds where the recipe ended at 0.00, but the two ran at
+different scales (the tuning chose x5 for the inset, x25 for the recipe). It trains the same
+three seeds with the scales swapped, the recipe at the inset's factor and the inset at the
+recipe's, and writes ``results/failure_seeds/scale_check/scale_check.md``: each arm's final
+success per seed and mean success AUC, the grid's two arms beside them. Read, fixed before its
+runs (2026-12-25): a run succeeds when its final success is at least one half. The scale explains
+the difference if the recipe at x5 succeeds in at least 2 of the 3 seeds and the inset at x25
+fails in at least 2; the inset does if the recipe at x5 fails in at least 2 and the inset at x25
+succeeds in at least 2; anything else leaves it open. One layout, chosen after its result: a
+lead for a test of its own, never evidence for the recipe.
+
+    python examples/experiments/failure_seeds.py reading      # seconds: results/failure_seeds only
+    python examples/experiments/failure_seeds.py scale-check  # 6 PPO runs, about 10 minutes on 2 cores
+"""
+
+from __future__ import annotations
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+CONFIG = Path("examples/experiments/failure_seeds.yaml")
+OUT = Path("results/failure_seeds")
+CHECK = OUT / "scale_check"
+CHECK_TASK = "trap3004"
+"""The one layout where the inset and the recipe parted (every seed of one against every seed of the other)."""
+
+
+def reading_markdown(rows: list[dict], recipe: str, candidates: list[str]) -> str:
+    """The pre-registered reading of evaluation ``rows``: per reward its runs, its timed-out runs (``task sSEED``),
+    and per candidate P(candidate > recipe) in success AUC over all runs (rliable's point estimate) and whether
+    it is promising: at most half the recipe's timeouts, rounded down, and that probability at least 0.5. None
+    is judged when the recipe timed out fewer than 3 times."""
+    from ttr_experiments.outcomes import final_evaluations, timed_out
+    from ttr_experiments.statistics import improvement_probability, pair_matrices, run_scores
+
+    finals: dict[str, list[dict]] = {}
+    for by_reward in final_evaluations(rows).values():
+        for reward, runs in by_reward.items():
+            finals.setdefault(reward, []).extend(runs)
+    (scores,) = run_scores([dict(r, stratum="pooled") for r in rows], "auc").values()
+    stuck = {reward: sorted((r["task"], int(r["seed"])) for r in runs if timed_out(r)) for reward, runs in finals.items()}
+    recurs = len(stuck[recipe]) >= 3
+    lines = [f"{recipe}: {len(stuck[recipe])} of {len(finals[recipe])} runs timed out; "
+             + ("the failures recur, the candidates are judged" if recurs else
+                "fewer than 3: the benchmark's were a seed's luck, no candidate is judged"), "",
+             "| reward | runs | timed out | their runs | P(reward > recipe), success AUC | promising |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for reward in sorted(finals):
+        probability, verdict = "-", "-"
+        if reward in candidates:
+            p = improvement_probability(*pair_matrices(scores, reward, recipe))
+            probability = f"{p:.2f}"
+            if recurs:
+                verdict = "yes" if len(stuck[reward]) <= len(stuck[recipe]) // 2 and p >= 0.5 else "no"
+        runs = ", ".join(f"{task} s{seed}" for task, seed in stuck[reward]) or "-"
+        lines.append(f"| {reward} | {len(finals[reward])} | {len(stuck[reward])} | {runs} | {probability} | {verdict} |")
+    return "\n".join(lines) + "\n"
+
+
+def reading() -> None:
+    from ttr_experiments.config import load_experiment
+    from ttr_experiments.store import read_results
+
+    config = load_experiment(CONFIG)
+    (OUT / "reading.md").write_text(reading_markdown(read_results(OUT), config.recipe, list(config.statistics_for)))
+    print(f"wrote {OUT / 'reading.md'}")
+
+
+def tuned_factors() -> dict[str, float]:
+    """The factor each reward's tuning chose (``tuning/choice.md``'s last column), by reward."""
+    factors = {}
+    for line in (OUT / "tuning" / "choice.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) > 2 and cells[1] == "PPO" and cells[-1].startswith("x"):
+            factors[cells[0]] = float(cells[-1][1:])
+    return factors
+
+
+def swapped_arms() -> list[tuple[str, float]]:
+    """``(reward, factor)`` of the check: the recipe at the inset's tuned factor, the inset at the recipe's."""
+    factors = tuned_factors()
+    return [("recipe", factors["recipe_inset"]), ("recipe_inset", factors["recipe"])]
+
+
+def _train(job: tuple[str, float, int]) -> str:
+    from ttr_experiments.config import RunSpec, load_experiment
+    from ttr_experiments.training import train_run
+
+    reward, factor, seed = job
+    spec = RunSpec(task=CHECK_TASK, reward=reward, algorithm="PPO", seed=seed, total_steps=150_000, scale_factor=factor)
+    if not (CHECK / "runs" / f"{spec.run_id}.done").exists():
+        train_run(load_experiment(CONFIG), spec, CHECK)
+    return spec.run_id
+
+
+def check_markdown(arms: list[tuple[str, float, str, list[dict]]]) -> str:
+    """Per arm ``(reward, factor, where, rows)``: its final success per seed and its mean success AUC on the
+    check's layout."""
+    from ttr_experiments.statistics import run_scores
+    from ttr_experiments.store import last_evaluations
+
+    lines = ["| reward | factor | runs | final success per seed | mean success AUC |", "| --- | --- | --- | --- | --- |"]
+    for reward, factor, where, rows in arms:
+        rows = [r for r in rows if r["task"] == CHECK_TASK and r["reward"] == reward]
+        last = last_evaluations(rows)
+        finals = [f"{float(last[key]['success_rate']):.2f}" for key in sorted(last, key=lambda key: key[3])]
+        (scores,) = run_scores([dict(r, stratum="one") for r in rows], "auc").values()
+        auc = sum(scores[reward].values()) / len(scores[reward])
+        lines.append(f"| {reward} | x{factor:g} | {where} | {', '.join(finals)} | {auc:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def scale_check() -> None:
+    from ttr_experiments.config import load_experiment
+    from ttr_experiments.store import merge, read_results
+
+    (grid,) = load_experiment(CONFIG).grid
+    swapped = swapped_arms()
+    jobs = [(reward, factor, seed) for reward, factor in swapped for seed in grid.seeds]
+    with ProcessPoolExecutor(2) as pool:
+        for run_id in pool.map(_train, jobs):
+            print("done", run_id, flush=True)
+    merge(CHECK)
+    tuned, grid_rows, check_rows = tuned_factors(), read_results(OUT), read_results(CHECK)
+    arms = [(reward, tuned[reward], "the grid (its tuned factor)", grid_rows) for reward, _ in swapped]
+    arms += [(reward, factor, "swapped", check_rows) for reward, factor in swapped]
+    text = check_markdown(arms)
+    (CHECK / "scale_check.md").write_text(text)
+    print(text, f"wrote {CHECK / 'scale_check.md'}", sep="\n")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    steps = {"reading": reading, "scale-check": scale_check}
+    parser.add_argument("step", choices=list(steps))
+    steps[parser.parse_args().step]()
