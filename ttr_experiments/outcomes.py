@@ -24,6 +24,15 @@ from ttr_experiments.store import last_evaluations
 FAILED_BELOW = 0.5
 """A run whose final success rate is below this counts as failed."""
 
+TIMED_OUT_COLLISIONS = 0.05
+"""A failed run whose final collision rate is at most this counts as timed out: it stays clear and never arrives."""
+
+
+def timed_out(row: dict) -> bool:
+    """Whether a run's last evaluation ``row`` ended timing out: failed (:data:`FAILED_BELOW`) with collisions at
+    most :data:`TIMED_OUT_COLLISIONS`."""
+    return float(row["success_rate"]) < FAILED_BELOW and float(row["collision_rate"]) <= TIMED_OUT_COLLISIONS
+
 
 def final_evaluations(rows: list[dict]) -> dict[tuple[str, str], dict[str, list[dict]]]:
     """``(algorithm, stratum) -> reward -> [last row of each run]``, runs ordered by task and seed."""

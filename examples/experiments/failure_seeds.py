@@ -108,7 +108,7 @@ def check_markdown(arms: list[tuple[str, float, str, list[dict]]]) -> str:
     from ttr_experiments.statistics import run_scores
     from ttr_experiments.store import last_evaluations
 
-    lines = ["| reward | factor | runs | final success per seed | mean success AUC |", "| --- | --- | --- | --- | --- |"]
+    lines = ["| reward | factor | trained in | final success per seed | mean success AUC |", "| --- | --- | --- | --- | --- |"]
     for reward, factor, where, rows in arms:
         rows = [r for r in rows if r["task"] == CHECK_TASK and r["reward"] == reward]
         last = last_evaluations(rows)

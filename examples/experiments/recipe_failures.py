@@ -39,12 +39,6 @@ change the headings with which its learners cross the goal's position box withou
 within 1 m, and the states in the box).
 
     python examples/experiments/recipe_failures.py inset-headings  # seconds: stored states only
-
-``seed-reading`` applies ``examples/experiments/failure_seeds.yaml``'s pre-registered reading (fixed in its
-header) to its runs: per reward the timed-out runs on the recipe's failure layouts with fresh seeds, and per
-candidate P(candidate > recipe) and whether it is promising: ``results/failure_seeds/reading.md``.
-
-    python examples/experiments/recipe_failures.py seed-reading    # seconds: results/failure_seeds only
 """
 
 from __future__ import annotations
@@ -89,7 +83,7 @@ def experiment() -> object:
 
 def timed_out_runs(learner: str = "PPO") -> list[tuple[str, int, str]]:
     """``(task, seed, stratum)`` of the recipe's benchmark runs under ``learner`` that ended timing out."""
-    from ttr_experiments.outcomes import final_evaluations
+    from ttr_experiments.outcomes import final_evaluations, timed_out
     from ttr_experiments.store import read_results
 
     found = []
@@ -98,51 +92,6 @@ def timed_out_runs(learner: str = "PPO") -> list[tuple[str, int, str]]:
             if timed_out(row):
                 found.append((row["task"], int(row["seed"]), stratum))
     return sorted(found)
-
-
-def timed_out(row: dict) -> bool:
-    """Whether a run's last evaluation row ended timing out: final success below one half, collisions at most 0.05."""
-    from ttr_experiments.outcomes import FAILED_BELOW
-
-    return float(row["success_rate"]) < FAILED_BELOW and float(row["collision_rate"]) <= 0.05
-
-
-SEEDS_OUT = Path("results/failure_seeds")
-"""``examples/experiments/failure_seeds.yaml``'s output: the recipe's failure layouts with fresh seeds."""
-
-
-def seed_reading_markdown(rows: list[dict], recipe: str, candidates: list[str]) -> str:
-    """failure_seeds.yaml's pre-registered reading of its evaluation ``rows``: per reward its runs, its timed-out
-    runs (:func:`timed_out`, ``task sSEED``), and per candidate P(candidate > recipe) in success AUC over all
-    runs (the point estimate, rliable's) and whether it is promising: at most half the recipe's timeouts,
-    rounded down, and that probability at least 0.5; none is judged if the recipe timed out fewer than 3 times."""
-    from ttr_experiments.outcomes import final_evaluations
-    from ttr_experiments.statistics import improvement_probability, pair_matrices, run_scores
-
-    finals: dict[str, list[dict]] = {}
-    for by_reward in final_evaluations(rows).values():
-        for reward, runs in by_reward.items():
-            finals.setdefault(reward, []).extend(runs)
-    pooled = [dict(r, stratum="pooled") for r in rows]
-    (scores,) = run_scores(pooled, "auc").values()
-    stuck = {reward: sorted((r["task"], int(r["seed"])) for r in runs if timed_out(r)) for reward, runs in finals.items()}
-    recurs = len(stuck[recipe]) >= 3
-    lines = [f"{recipe}: {len(stuck[recipe])} of {len(finals[recipe])} runs timed out; "
-             + ("the failures recur, the candidates are judged" if recurs else
-                "fewer than 3: the benchmark's were a seed's luck, no candidate is judged"), "",
-             "| reward | runs | timed out | their runs | P(reward > recipe), success AUC | promising |",
-             "| --- | --- | --- | --- | --- | --- |"]
-    for reward in sorted(finals):
-        probability, verdict = "-", "-"
-        if reward in candidates:
-            x, y = pair_matrices(scores, reward, recipe)
-            p = improvement_probability(x, y)
-            probability = f"{p:.2f}"
-            if recurs:
-                verdict = "yes" if len(stuck[reward]) <= len(stuck[recipe]) // 2 and p >= 0.5 else "no"
-        runs = ", ".join(f"{task} s{seed}" for task, seed in stuck[reward]) or "-"
-        lines.append(f"| {reward} | {len(finals[reward])} | {len(stuck[reward])} | {runs} | {probability} | {verdict} |")
-    return "\n".join(lines) + "\n"
 
 
 def _train(job: tuple[str, str, int, str]) -> str:
@@ -304,16 +253,6 @@ def inset_headings() -> None:
     print(f"wrote {INSET / 'arrival_headings.md'} and {INSET / 'in_box.npz'}")
 
 
-def seed_reading() -> None:
-    from ttr_experiments.config import load_experiment
-    from ttr_experiments.store import read_results
-
-    config = load_experiment(Path("examples/experiments/failure_seeds.yaml"))
-    rows = read_results(SEEDS_OUT)
-    (SEEDS_OUT / "reading.md").write_text(seed_reading_markdown(rows, config.recipe, list(config.statistics_for)))
-    print(f"wrote {SEEDS_OUT / 'reading.md'}")
-
-
 def diagnose_sac() -> None:
     near_goal = stored_states_sac()
     if not near_goal:
@@ -348,7 +287,6 @@ def pilot() -> None:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
-    steps = {"diagnose": diagnose, "pilot": pilot, "diagnose-sac": diagnose_sac, "inset-headings": inset_headings,
-             "seed-reading": seed_reading}
+    steps = {"diagnose": diagnose, "pilot": pilot, "diagnose-sac": diagnose_sac, "inset-headings": inset_headings}
     parser.add_argument("step", choices=list(steps))
     steps[parser.parse_args().step]()

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from ttr_experiments.outcomes import outcomes_markdown, write_outcomes
+from ttr_experiments.outcomes import outcomes_markdown, timed_out, write_outcomes
 from ttr_experiments.store import read_results
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -52,3 +52,12 @@ def test_stored_outcomes_equal_what_the_csv_gives(name):
     text = (ROOT / "results" / name / "outcomes.md").read_text()
     first = next(line for line in text.splitlines() if line.startswith("| ") and not line.startswith(("| reward", "| ---")))
     assert text == outcomes_markdown(read_results(ROOT / "results" / name), first.split(" | ")[0][2:])
+
+
+@pytest.mark.parametrize(("success", "collisions", "expected"), [
+    (0.0, 0.0, True), (0.45, 0.05, True),    # failed and clear of the obstacles: timed out
+    (0.45, 0.1, False), (0.0, 1.0, False),  # failed by crashing
+    (0.5, 0.0, False), (1.0, 0.0, False),   # not failed (FAILED_BELOW is exclusive)
+])
+def test_a_run_times_out_when_it_fails_and_stays_clear(success, collisions, expected):
+    assert timed_out({"success_rate": str(success), "collision_rate": collisions}) is expected

@@ -7,8 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ttr_experiments.store import read_results
-
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "results" / "recipe_failures"
 
@@ -128,43 +126,3 @@ def test_failure_seeds_trains_on_the_layouts_of_the_timed_out_runs_with_fresh_se
     assert config.rewards["recipe"] == benchmark.rewards["recipe"]
     assert config.tuning == benchmark.tuning
 
-
-def test_the_failure_seeds_reading_is_what_its_results_give(study):
-    """results/failure_seeds/reading.md is seed_reading_markdown() of the stored evaluation rows, with the config's
-    recipe and candidates, over the full grid (7 layouts x 3 seeds per reward)."""
-    from ttr_experiments.config import load_experiment
-
-    config = load_experiment(ROOT / "examples" / "experiments" / "failure_seeds.yaml")
-    rows = read_results(ROOT / "results" / "failure_seeds")
-    text = (ROOT / "results" / "failure_seeds" / "reading.md").read_text()
-    assert text == study.seed_reading_markdown(rows, config.recipe, list(config.statistics_for))
-    for reward in config.rewards:
-        assert f"| {reward} | 21 |" in text, reward
-
-
-def _final_rows(reward, finals, task="t"):
-    """Evaluation rows of one reward: per seed a first evaluation at 0 and a last one ``(success, collisions)``."""
-    rows = []
-    for seed, (success, collisions) in enumerate(finals):
-        for step, (s, c) in ((0, (0.0, 0.0)), (1000, (success, collisions))):
-            rows.append({"algorithm": "PPO", "stratum": "x", "task": task, "reward": reward, "seed": seed, "step": step,
-                         "success_rate": s, "collision_rate": c, "mean_length": 10.0, "wall_s": 1.0})
-    return rows
-
-
-def test_the_failure_seeds_reading_applies_the_preregistered_rule(study):
-    """Timed out is final success below one half with collisions at most 0.05; a candidate is promising with at most half
-    the recipe's timeouts (rounded down) and P(candidate > recipe) >= 0.5; none is judged under 3 recipe timeouts."""
-    stuck, solved, crashed = (0.0, 0.0), (1.0, 0.0), (0.0, 0.5)
-    rows = (_final_rows("recipe", [stuck] * 5 + [solved]) + _final_rows("good", [stuck] * 2 + [solved] * 4)
-            + _final_rows("crashes", [crashed] * 6) + _final_rows("slow", [stuck] * 3 + [solved] * 3))
-    verdict, *table = study.seed_reading_markdown(rows, "recipe", ["good", "crashes", "slow"]).splitlines()
-    assert verdict.startswith("recipe: 5 of 6 runs timed out; the failures recur")
-    lines = {line.split(" | ")[0].strip("| "): line for line in table}
-    assert lines["recipe"] == "| recipe | 6 | 5 | t s0, t s1, t s2, t s3, t s4 | - | - |"
-    assert lines["good"].endswith("| 2 | t s0, t s1 | 0.75 | yes |")  # (20 wins + 14 ties / 2) / 36 pairs
-    assert lines["crashes"].endswith("| 0 | - | 0.42 | no |")  # no timeouts, but (30 ties / 2) / 36 in AUC
-    assert lines["slow"].endswith("| 3 | t s0, t s1, t s2 | 0.67 | no |")  # (15 + 18 / 2) / 36, but 3 > 5 // 2
-    lucky = _final_rows("recipe", [stuck] * 2 + [solved] * 4) + _final_rows("good", [solved] * 6)
-    text = study.seed_reading_markdown(lucky, "recipe", ["good"])
-    assert "fewer than 3: the benchmark's were a seed's luck" in text and text.rstrip().endswith("| - |")
