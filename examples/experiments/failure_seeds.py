@@ -17,8 +17,17 @@ fails in at least 2; the inset does if the recipe at x5 fails in at least 2 and 
 succeeds in at least 2; anything else leaves it open. One layout, chosen after its result: a
 lead for a test of its own, never evidence for the recipe.
 
-    python examples/experiments/failure_seeds.py reading      # seconds: results/failure_seeds only
-    python examples/experiments/failure_seeds.py scale-check  # 6 PPO runs, about 10 minutes on 2 cores
+``scale-failures``, exploratory, follows the check to every failure layout: the recipe at the
+inset's factor, x5 (``recipe_x5``), on the grid's 7 layouts and 3 seeds, against the grid's recipe
+at x25, read as the config's candidates were (:func:`reading_markdown`): promising if it times out
+in at most half as many runs as the recipe, rounded down, and P(recipe_x5 > recipe) in success AUC
+is at least 0.5. Fixed before its runs (2026-12-25); of its 21 runs the 3 on ``trap3004`` are the
+check's, already seen. Promising would call for a confirmation on fresh layouts; nothing changes the
+recipe from this alone. ``results/failure_seeds/recipe_x5/reading.md``.
+
+    python examples/experiments/failure_seeds.py reading          # seconds: results/failure_seeds only
+    python examples/experiments/failure_seeds.py scale-check      # 6 PPO runs, about 10 minutes on 2 cores
+    python examples/experiments/failure_seeds.py scale-failures   # 18 more, about 15 minutes
 """
 
 from __future__ import annotations
@@ -32,6 +41,9 @@ OUT = Path("results/failure_seeds")
 CHECK = OUT / "scale_check"
 CHECK_TASK = "trap3004"
 """The one layout where the inset and the recipe parted (every seed of one against every seed of the other)."""
+SWEEP = OUT / "recipe_x5"
+SMALL = "recipe_x5"
+"""The recipe at the inset's tuned factor, as ``scale-failures`` names it."""
 
 
 def reading_markdown(rows: list[dict], recipe: str, candidates: list[str]) -> str:
@@ -91,15 +103,21 @@ def swapped_arms() -> list[tuple[str, float]]:
     return [("recipe", factors["recipe_inset"]), ("recipe_inset", factors["recipe"])]
 
 
-def _train(job: tuple[str, float, int]) -> str:
+def _train(job: tuple[str, str, float, int, str]) -> str:
     from ttr_experiments.config import RunSpec, load_experiment
     from ttr_experiments.training import train_run
 
-    reward, factor, seed = job
-    spec = RunSpec(task=CHECK_TASK, reward=reward, algorithm="PPO", seed=seed, total_steps=150_000, scale_factor=factor)
-    if not (CHECK / "runs" / f"{spec.run_id}.done").exists():
-        train_run(load_experiment(CONFIG), spec, CHECK)
+    task, reward, factor, seed, out = job
+    spec = RunSpec(task=task, reward=reward, algorithm="PPO", seed=seed, total_steps=150_000, scale_factor=factor)
+    if not (Path(out) / "runs" / f"{spec.run_id}.done").exists():
+        train_run(load_experiment(CONFIG), spec, Path(out))
     return spec.run_id
+
+
+def _train_all(jobs: list[tuple[str, str, float, int, str]]) -> None:
+    with ProcessPoolExecutor(2) as pool:
+        for run_id in pool.map(_train, jobs):
+            print("done", run_id, flush=True)
 
 
 def check_markdown(arms: list[tuple[str, float, str, list[dict]]]) -> str:
@@ -125,10 +143,7 @@ def scale_check() -> None:
 
     (grid,) = load_experiment(CONFIG).grid
     swapped = swapped_arms()
-    jobs = [(reward, factor, seed) for reward, factor in swapped for seed in grid.seeds]
-    with ProcessPoolExecutor(2) as pool:
-        for run_id in pool.map(_train, jobs):
-            print("done", run_id, flush=True)
+    _train_all([(CHECK_TASK, reward, factor, seed, str(CHECK)) for reward, factor in swapped for seed in grid.seeds])
     merge(CHECK)
     tuned, grid_rows, check_rows = tuned_factors(), read_results(OUT), read_results(CHECK)
     arms = [(reward, tuned[reward], "the grid (its tuned factor)", grid_rows) for reward, _ in swapped]
@@ -138,8 +153,32 @@ def scale_check() -> None:
     print(text, f"wrote {CHECK / 'scale_check.md'}", sep="\n")
 
 
+def small_scale_rows(grid_rows: list[dict], sweep_rows: list[dict]) -> list[dict]:
+    """The grid's recipe rows and the sweep's, those renamed :data:`SMALL`: what ``scale-failures`` reads."""
+    return [r for r in grid_rows if r["reward"] == "recipe"] + [dict(r, reward=SMALL) for r in sweep_rows]
+
+
+def scale_failures() -> None:
+    import shutil
+
+    from ttr_experiments.config import load_experiment
+    from ttr_experiments.store import merge, read_results
+
+    (grid,) = load_experiment(CONFIG).grid
+    factor = dict(swapped_arms())["recipe"]
+    (SWEEP / "runs").mkdir(parents=True, exist_ok=True)
+    for done in (CHECK / "runs").glob(f"{CHECK_TASK}__recipe__PPO__s*.done"):  # the check's runs, the same specs
+        for suffix in (".csv", ".done"):
+            shutil.copyfile(done.with_suffix(suffix), SWEEP / "runs" / done.with_suffix(suffix).name)
+    _train_all([(task, "recipe", factor, seed, str(SWEEP)) for task in grid.tasks for seed in grid.seeds])
+    merge(SWEEP)
+    text = reading_markdown(small_scale_rows(read_results(OUT), read_results(SWEEP)), "recipe", [SMALL])
+    (SWEEP / "reading.md").write_text(text)
+    print(text, f"wrote {SWEEP / 'reading.md'}", sep="\n")
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
-    steps = {"reading": reading, "scale-check": scale_check}
+    steps = {"reading": reading, "scale-check": scale_check, "scale-failures": scale_failures}
     parser.add_argument("step", choices=list(steps))
     steps[parser.parse_args().step]()
