@@ -88,3 +88,17 @@ def test_the_stored_scale_check_is_what_its_runs_give(reading):
     for row in check_rows:  # the same reward at the other factor: its scale times the factors' ratio
         ratio = dict(swapped)[row["reward"]] / tuned[row["reward"]]
         assert float(row["scale"]) == pytest.approx(grid_scale[(row["reward"], int(row["seed"]))] * ratio, rel=0.02)
+
+
+def test_the_stored_small_scale_reading_is_what_its_runs_give(reading):
+    """results/failure_seeds/recipe_x5/reading.md is reading_markdown() of the grid's recipe and the recipe at the
+    inset's factor (its scale a fifth of the grid's run by run) on every grid layout and seed."""
+    out = ROOT / "results" / "failure_seeds"
+    sweep = read_results(out / "recipe_x5")
+    rows = reading.small_scale_rows(read_results(out), sweep)
+    assert (out / "recipe_x5" / "reading.md").read_text() == reading.reading_markdown(rows, "recipe", [reading.SMALL])
+    grid = {(r["task"], int(r["seed"])): float(r["scale"]) for r in rows if r["reward"] == "recipe"}
+    assert {(r["task"], int(r["seed"])) for r in sweep} == set(grid) and len(grid) == 21
+    ratio = dict(reading.swapped_arms())["recipe"] / reading.tuned_factors()["recipe"]
+    for row in sweep:
+        assert float(row["scale"]) == pytest.approx(grid[(row["task"], int(row["seed"]))] * ratio, rel=0.02)

@@ -179,7 +179,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
     text = re.sub(r"```.*?```", "", text, flags=re.S)
     stored = set()
     for name in ("paper", "pilot", "paper-progress-v1", "layouts_pilot", "benchmark", "benchmark/tuning", "quad_slab",
-                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "goal_inset", "goal_inset/tuning", "failure_seeds", "failure_seeds/tuning", "failure_seeds/scale_check", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
+                 "sac_pilot", "outside", "outside_mazes", "benchmark/superseded/20261224T011633Z", "recipe_failures", "goal_reward", "goal_reward/tuning", "goal_tied", "goal_tied/tuning", "goal_inset", "goal_inset/tuning", "failure_seeds", "failure_seeds/tuning", "failure_seeds/scale_check", "failure_seeds/recipe_x5", "trap_replication", "trap_trpo", "trap_trpo/tuning"):
         for path in (ROOT / "results" / name).glob("*.md"):
             stored |= _numbers(path.read_text())
         for path in (ROOT / "results" / name).rglob("*.csv"):
@@ -443,6 +443,7 @@ def test_the_experiments_page_counts_the_benchmarks_ttr_figures():
     ("### Where the recipe fails: fresh seeds on its failure layouts (exploratory)", "\n## ",
      ["results/failure_seeds/reading.md", "results/failure_seeds/statistics_pooled.md",
       "results/failure_seeds/scale_check/scale_check.md", "examples/experiments/failure_seeds.py",
+      "results/failure_seeds/recipe_x5/reading.md", "results/benchmark/tuning/choice.md",
       "results/failure_seeds/outcomes.md", "results/failure_seeds/tuning/choice.md", "results/failure_seeds/results.csv",
       "results/recipe_failures/diagnosis.md", "examples/experiments/failure_seeds.yaml"]),
     ("### A goal reward tied to the tuned scale: not confirmed either", "### A TTR goal inside the env's",
