@@ -22,7 +22,7 @@ demo: $(STAMP)
 
 # TTR_NO_SKIPS=1: a skipped test fails the run (tests/conftest.py), so a missing extra cannot pass untested
 test: $(STAMP)
-	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not slow and not browser" -n 2
+	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not slow and not browser" -n 2 --durations=10
 	$(VENV)/bin/lint-imports
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 
