@@ -364,6 +364,10 @@ def test_the_sac_prose_quotes_the_stored_runs():
     if len(seeds) == 1:
         start = f"seed 0 on the first {words[len(tasks)]} layouts of its order ({listed(order[: len(tasks)])})."
         verdict = f"{words[len(tasks)].capitalize()} layouts and one seed are no verdict"
+    elif len(by_seed[seeds[-1]]) == len(tasks):  # every seed on every layout so far
+        complete = " and ".join(str(seed) for seed in seeds)
+        start = f"seeds {complete} on all {words[len(tasks)]} layouts of its order ({listed(order[: len(tasks)])})."
+        verdict = f"{words[len(tasks)].capitalize()} layouts and {words[len(seeds)]} seeds are no verdict"
     else:
         last = len(by_seed[seeds[-1]])
         complete = " and ".join(str(seed) for seed in seeds[:-1])
