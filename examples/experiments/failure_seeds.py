@@ -88,13 +88,12 @@ def reading() -> None:
 
 
 def tuned_factors() -> dict[str, float]:
-    """The factor each reward's tuning chose (``tuning/choice.md``'s last column), by reward."""
-    factors = {}
-    for line in (OUT / "tuning" / "choice.md").read_text().splitlines():
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        if len(cells) > 2 and cells[1] == "PPO" and cells[-1].startswith("x"):
-            factors[cells[0]] = float(cells[-1][1:])
-    return factors
+    """The factor each reward's tuning chose under PPO (what ``tuning/choice.md`` shows), by reward."""
+    from ttr_experiments.store import read_results
+    from ttr_experiments.tuning import choose_factors
+
+    return {reward: factor for (reward, algorithm), factor in choose_factors(read_results(OUT / "tuning")).items()
+            if algorithm == "PPO"}
 
 
 def swapped_arms() -> list[tuple[str, float]]:
