@@ -75,16 +75,71 @@ def test_readme_claims_are_what_the_stored_results_give():
 
 
 def test_readme_benchmark_sentence_names_the_stored_seeds_and_layouts():
-    """The fast check (the bootstrap is in make test-all): the sentence's seed count and layout counts are the CSV's."""
-    from ttr_experiments.statistics import rectangle, run_scores
+    """The fast check (the bootstrap is in make test-all): the sentence's layout count and each learner's seeds
+    are the CSV's, with "so far" exactly while the config plans more seeds for that learner."""
+    from ttr_experiments.config import load_experiment, run_specs
+    from ttr_experiments.recommendation import MAIN_BENCHMARK, MAIN_LEARNERS
+    from ttr_experiments.statistics import pair_matrices, run_scores
     from ttr_experiments.store import read_results
 
     claim = _claim((ROOT / "README.md").read_text(), "benchmark")
-    by_group = run_scores(read_results(ROOT / "results" / "benchmark"), "auc")
-    shapes = {stratum: rectangle(by_group[("PPO", stratum)]["recipe"]).shape for stratum in ("open", "blocked")}
-    seeds = min(s for s, _ in shapes.values())
-    assert f"(PPO, {seeds} seed{'s' if seeds > 1 else ''} so far)" in claim
-    assert claim.count(f"over {shapes['blocked'][1]} layouts") >= 1
+    results, config = MAIN_BENCHMARK
+    by_group = run_scores(read_results(ROOT / results), "auc")
+    planned = {}
+    for spec in run_specs(load_experiment(ROOT / config)):
+        planned.setdefault(spec.algorithm, set()).add(spec.seed)
+    layouts = sum(pair_matrices(by_group[("PPO", s)], "recipe", "distance_progress")[0].shape[1]
+                  for s in ("open", "blocked"))
+    assert claim.startswith(f"on the benchmark's {layouts} generated car layouts, ")
+    for learner in MAIN_LEARNERS:
+        for stratum in ("blocked", "open"):
+            seeds = pair_matrices(by_group[(learner, stratum)], "recipe", "distance_progress")[0].shape[0]
+            so_far = " so far" if seeds < len(planned[learner]) else ""
+            assert re.search(rf"under {learner} \((P\(recipe > distance\)|P) = [0-9.]+ \[[0-9.]+, [0-9.]+\], "
+                             rf"{seeds} seeds{so_far}\)", claim), (learner, stratum)
+
+
+def _which_reward_rows():
+    """results/which_reward.md's rows as ``(situation, learner, results, P, low, high, use)``."""
+    rows = []
+    for line in (ROOT / "results" / "which_reward.md").read_text().splitlines()[2:]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        learner, results = re.fullmatch(r"(\w+), `(.+)`", cells[1]).groups()
+        p, low, high = map(float, re.match(r"([0-9.]+) \[([0-9.]+), ([0-9.]+)\]", cells[4]).groups())
+        rows.append((cells[0], learner, results, p, low, high, cells[5]))
+    return rows
+
+
+def test_readme_reading_of_the_benchmark_is_what_the_table_gives():
+    """The prose after the README's benchmark sentence, against results/which_reward.md (itself checked against
+    the CSVs): the recipe separated (lower bound above 0.5) on every car set where the straight line is blocked
+    or the distance gets stuck, under each learner; P >= 0.75 on exactly two of the five PPO ones; a tie on every
+    other generated set; separated from sparse on the four dead ends, not in the U maze."""
+    from ttr_experiments.recommendation import FRESH_SETS, MAIN_BENCHMARK
+
+    text = " ".join((ROOT / "README.md").read_text().split())
+    assert ("separated from the distance, the interval's lower bound above 0.5, on each such set of car layouts under "
+            "PPO, under TRPO and so far under SAC; its probability reaches the 0.75 fixed as the goal on two of the "
+            "five PPO sets") in text
+    assert "ties elsewhere on the generated layouts" in text
+    generated = {MAIN_BENCHMARK[0], *(results for results, _, _ in FRESH_SETS), "results/trap_trpo"}
+    hard = [row for row in _which_reward_rows() if row[2] in generated
+            and ("blocked (" in row[0] or "gets stuck" in row[0] or "`trap`" in row[0])]
+    others = [row for row in _which_reward_rows() if row[2] in generated and row not in hard]
+    assert {row[1] for row in hard} == {"PPO", "TRPO", "SAC"} and len(hard) == 7 and len(others) == 5
+    assert all(row[4] > 0.5 and row[6] == "`progress`" for row in hard), hard
+    assert sum(row[3] >= 0.75 for row in hard if row[1] == "PPO") == 2
+    assert len([row for row in hard if row[1] == "PPO"]) == 5
+    assert all(row[4] <= 0.5 and row[6].startswith("either") for row in others), others
+    from ttr_experiments.recommendation import OUTSIDE_REWARDS, Situation, _recipe_against
+
+    u_maze = _recipe_against(Situation("", "results/outside", "PPO", {"task": "maze_u"}, OUTSIDE_REWARDS), ROOT, 2000,
+                             ("sparse",))
+    dead_ends = _recipe_against(Situation("", "results/outside_mazes", "PPO", {"stratum": "trap"}, OUTSIDE_REWARDS),
+                                ROOT, 2000, ("distance_progress", "sparse"))
+    assert "is not separated from a sparse reward in the U maze" in text and u_maze["sparse"][2][1] <= 0.5
+    assert "picked by a rule before any run, it is separated from both" in text
+    assert all(found[2][1] > 0.5 for found in dead_ends.values())
 
 
 @pytest.mark.slow
@@ -123,6 +178,5 @@ def test_readme_quotes_the_trpo_verdict_unrounded():
     verdict = hypothesis_verdict(read_results(ROOT / "results" / "trap_trpo"), "recipe",
                                  HypothesisSpec(against="distance_progress", stratum="trap"))
     text = " ".join((ROOT / "README.md").read_text().split())
-    assert (f"under TRPO on those twelve it is separated again with a wider gap, its probability "
-            f"{verdict['probability']:.4f} unrounded, just short of the 0.75 fixed for that test") in text
+    assert f"and under TRPO it is {verdict['probability']:.4f} unrounded, just short)" in text
     assert not verdict["met"] and verdict["lower"] > 0.5 and verdict["probability"] > 0.74

@@ -60,6 +60,10 @@ SITUATIONS = (
               {"stratum": "open"}, BENCHMARK_REWARDS),
     Situation("straight line to the goal blocked (12 generated `blocked` layouts)", "results/benchmark", "PPO",
               {"stratum": "blocked"}, BENCHMARK_REWARDS),
+    Situation("straight line to the goal free (12 generated `open` layouts)", "results/benchmark", "SAC",
+              {"stratum": "open"}, BENCHMARK_REWARDS),
+    Situation("straight line to the goal blocked (12 generated `blocked` layouts)", "results/benchmark", "SAC",
+              {"stratum": "blocked"}, BENCHMARK_REWARDS),
     Situation("following the distance gets stuck, barrier >= 0.25 m (6 fresh `trap` layouts)", "results/benchmark",
               "PPO", {"stratum": "trap"}, BENCHMARK_REWARDS),
     Situation("straight line blocked, barrier < 0.25 m (6 fresh `no_trap` layouts)", "results/benchmark", "PPO",
@@ -166,52 +170,86 @@ if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
 
 
-HEADLINE_GROUPS = (
-    ("results/benchmark", "", (("blocked", "where the straight line to the goal is blocked"), ("open", "where it is free"))),
-    ("results/benchmark", "on 12 fresh layouts picked by their distance barrier, ",
-     (("trap", "where following the distance gets stuck"), ("no_trap", "where it does not"))),
-    ("results/goal_tied", "on 12 more fresh layouts picked by the straight line, ",
-     (("blocked", "where it is blocked"), ("open", "where it is free"))),
-    ("results/goal_inset", "on a third set of 12 fresh layouts picked by the straight line, ",
-     (("blocked", "where it is blocked"), ("open", "where it is free"))),
-    ("results/trap_replication", "on 12 further fresh layouts picked by their barrier, ",
-     (("trap", "where following the distance gets stuck"),)),
-    ("results/trap_trpo", "under TRPO on those 12, tuned under TRPO, ", (("trap", "where it gets stuck"),), "TRPO"),
-)
-"""The headline's sentences: a results folder, the sentence's opening, its strata with their words, and the
-learner where it is not PPO."""
+MAIN_BENCHMARK = ("results/benchmark", "examples/experiments/benchmark.yaml")
+"""The benchmark's results folder and its config (which says how many seeds each learner's grid plans)."""
+MAIN_STRATA = (("blocked", "where the straight line to the goal is blocked"), ("open", "where it is free"))
+MAIN_LEARNERS = ("PPO", "SAC")
+FRESH_SETS = (("results/benchmark", "trap", True), ("results/benchmark", "no_trap", False),
+              ("results/goal_tied", "blocked", True), ("results/goal_tied", "open", False),
+              ("results/goal_inset", "blocked", True), ("results/goal_inset", "open", False),
+              ("results/trap_replication", "trap", True))
+"""The fresh layouts of the confirmations under PPO: a results folder, a stratum, and whether the stratum is one
+where the TTR should help (the straight line blocked, or following the distance stuck)."""
+TRPO_SET = ("results/trap_trpo", "trap")
+"""The last confirmation's layouts again under TRPO."""
 
 
 def headline(root: Path, reps: int = 2000) -> str:
-    """The README's one sentence on the benchmark: per stratum, the recipe's and ``distance_progress``'s IQM
-    success AUC under PPO, and P(recipe > distance_progress) on the runs both have; the 24 layouts by
-    the straight line, the fresh layouts of the confirmation by their distance barrier, the fresh
-    layouts of ``goal_tied`` and ``goal_inset`` by the straight line, those of ``trap_replication`` by their barrier, and
-    those again under TRPO (:data:`HEADLINE_GROUPS`, each left out until every stratum of it has runs)."""
-    sentences, seeds_seen = [], set()
-    for results, opening, group, *learner in HEADLINE_GROUPS:
+    """The README's one sentence on the benchmark, from the stored results.
+
+    Per stratum of the 24 layouts and per learner (:data:`MAIN_LEARNERS`), the recipe's and
+    ``distance_progress``'s IQM success AUC and P(recipe > distance_progress) with its 95 %
+    interval, on the runs both have ("so far" while the learner's grid has seeds to run); then the
+    range of P over the fresh layouts' sets (:data:`FRESH_SETS`, split by where the TTR should
+    help), the TRPO set, and the outside mazes. A part without stored runs is left out.
+    """
+    from ttr_experiments.config import load_experiment, run_specs
+
+    results, config = MAIN_BENCHMARK
+    planned = {}
+    if (root / config).is_file():
+        for spec in run_specs(load_experiment(root / config)):
+            planned.setdefault(spec.algorithm, set()).add(spec.seed)
+    clauses, layouts = [], 0
+    for stratum, where in MAIN_STRATA:
         parts = []
-        for stratum, where in group:
-            situation = Situation(where, results, learner[0] if learner else "PPO", {"stratum": stratum},
-                                  BENCHMARK_REWARDS)
-            by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
-            recipe, distance = "progress (recipe)", "distance_progress"
-            if recipe not in by_reward or distance not in by_reward:
-                break
-            first, second = pair_matrices(by_reward, recipe, distance)
-            estimates = interval_estimates({recipe: first, distance: second}, reps)
-            p = probability_of_improvement({recipe: first, distance: second}, recipe, reps)[distance]
-            seeds_seen.add(first.shape[0])
-            parts.append(f"{where} the recipe's IQM success AUC is {estimates[recipe][0]:.2f} against "
-                         f"{estimates[distance][0]:.2f} for `distance_progress` (P(recipe > distance) = {p[0]:.2f} "
-                         f"over {first.shape[1]} layouts)")
-        if len(parts) == len(group):
-            sentences.append(opening + ", and ".join(parts))
-    if not sentences:
+        for learner in MAIN_LEARNERS:
+            found = _recipe_against(Situation("", results, learner, {"stratum": stratum}, BENCHMARK_REWARDS), root,
+                                    reps, ("distance_progress",))
+            if found is None:
+                continue
+            mine, dist, (p, low, high), seeds, tasks = found["distance_progress"]
+            layouts += tasks if learner == MAIN_LEARNERS[0] else 0
+            so_far = " so far" if seeds < len(planned.get(learner, ())) else ""
+            name = "P(recipe > distance)" if not parts and not clauses else "P"
+            against = " for `distance_progress`" if not parts and not clauses else ""
+            opening = "the recipe's IQM success AUC is " if not parts and not clauses else ""
+            parts.append(f"{opening}{mine:.2f} against {dist:.2f}{against} under {learner} ({name} = {p:.2f} "
+                         f"[{low:.2f}, {high:.2f}], {seeds} seed{'s' if seeds > 1 else ''}{so_far})")
+        if parts:
+            clauses.append(f"{where} " + " and ".join(parts))
+    if not clauses:
         return "the benchmark has no stored runs yet"
-    seeds = min(seeds_seen)
-    text = f"on 24 generated car layouts (PPO, {seeds} seed{'s' if seeds > 1 else ''} so far), " + "; ".join(sentences)
-    return text + _outside_clause(root, reps)
+    text = f"on the benchmark's {layouts} generated car layouts, " + ", and ".join(clauses)
+    return text + _fresh_clause(root, reps) + _outside_clause(root, reps)
+
+
+def _fresh_clause(root: Path, reps: int) -> str:
+    """The headline's clause on the confirmations' fresh layouts: the range of P(recipe > distance_progress) over
+    the sets where the TTR should help and over the others, and the TRPO set."""
+    helps, others, tasks, folders, seeds = [], [], set(), set(), set()
+    for results, stratum, hard in FRESH_SETS:
+        found = _recipe_against(Situation("", results, "PPO", {"stratum": stratum}, BENCHMARK_REWARDS), root, reps,
+                                ("distance_progress",), tasks_into=tasks)
+        if found is None:
+            continue
+        (helps if hard else others).append(found["distance_progress"][2][0])
+        folders.add(results)
+        seeds.add(found["distance_progress"][3])
+    if not helps or not others:
+        return ""
+    text = (f"; on {len(tasks)} fresh layouts in {len(folders)} more sets (PPO, {min(seeds)} seeds) P(recipe > distance) "
+            f"is {_span(helps)} where the straight line is blocked or following the distance gets stuck")
+    trpo = _recipe_against(Situation("", TRPO_SET[0], "TRPO", {"stratum": TRPO_SET[1]}, BENCHMARK_REWARDS), root,
+                           reps, ("distance_progress",))
+    if trpo is not None:
+        text += f" ({trpo['distance_progress'][2][0]:.2f} on the last set's stuck layouts under TRPO)"
+    return text + f" and {_span(others)} elsewhere"
+
+
+def _span(values: list[float]) -> str:
+    low, high = min(values), max(values)
+    return f"{low:.2f}" if f"{low:.2f}" == f"{high:.2f}" else f"{low:.2f} to {high:.2f}"
 
 
 def _outside_clause(root: Path, reps: int) -> str:
@@ -223,20 +261,23 @@ def _outside_clause(root: Path, reps: int) -> str:
                 "large mazes"))
     text = ""
     for results, where, label in clauses:
-        found = _recipe_against(Situation("", results, "PPO", where, OUTSIDE_REWARDS), root, reps)
+        found = _recipe_against(Situation("", results, "PPO", where, OUTSIDE_REWARDS), root, reps,
+                                ("distance_progress", "sparse"))
         if found is None:
             continue
-        (mine, dist, p_dist, seeds), (_, sparse, p_sparse, _) = found["distance_progress"], found["sparse"]
+        (mine, dist, p_dist, seeds, _), (_, sparse, p_sparse, _, _) = found["distance_progress"], found["sparse"]
         text += (f"; {label} ({seeds} seeds), the recipe's IQM success AUC is {mine:.2f} against {dist:.2f} for "
-                 f"`distance_progress` (P = {p_dist:.2f}) and {sparse:.2f} for `sparse` (P = {p_sparse:.2f})")
+                 f"`distance_progress` (P = {p_dist[0]:.2f}) and {sparse:.2f} for `sparse` (P = {p_sparse[0]:.2f})")
     return text
 
 
-def _recipe_against(situation: Situation, root: Path, reps: int) -> dict | None:
-    """``{reward: (recipe IQM, its IQM, P(recipe > it), seeds)}`` for ``distance_progress`` and ``sparse`` on the
-    runs both have, or None before both have runs in common with the recipe."""
+def _recipe_against(situation: Situation, root: Path, reps: int, names: tuple[str, ...],
+                    tasks_into: set | None = None) -> dict | None:
+    """``{reward: (recipe IQM, its IQM, (P(recipe > it), low, high), seeds, tasks)}`` for each reward of ``names``
+    on the runs it shares with the recipe, or None before all of them have runs in common with the recipe (the
+    shared tasks' names are added to ``tasks_into``)."""
     by_reward = next(iter(run_scores(situation_rows(situation, root), "auc").values()), {})
-    recipe, names = "progress (recipe)", ("distance_progress", "sparse")
+    recipe = "progress (recipe)"
     if recipe not in by_reward or any(name not in by_reward for name in names):
         return None
     found = {}
@@ -247,5 +288,7 @@ def _recipe_against(situation: Situation, root: Path, reps: int) -> dict | None:
         first, second = pair
         estimates = interval_estimates({recipe: first, name: second}, reps)
         p = probability_of_improvement({recipe: first, name: second}, recipe, reps)[name]
-        found[name] = (estimates[recipe][0], estimates[name][0], p[0], first.shape[0])
+        found[name] = (estimates[recipe][0], estimates[name][0], tuple(p), first.shape[0], first.shape[1])
+    if tasks_into is not None:
+        tasks_into.update(task for task, _ in by_reward[recipe])
     return found

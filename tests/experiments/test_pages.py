@@ -279,7 +279,8 @@ def test_which_reward_table_names_each_situations_runs():
     table = (ROOT / OUTPUT).read_text()
     assert f"<!-- generated from {OUTPUT} -->" in (ROOT / "docs" / "transforms.md").read_text()
     for situation in SITUATIONS:
-        row = next(line for line in table.splitlines() if line.startswith(f"| {situation.label} |"))
+        row = next(line for line in table.splitlines()
+                   if line.startswith(f"| {situation.label} | {situation.algorithm}, `{situation.results}` |"))
         by_reward = next(iter(run_scores(situation_rows(situation, ROOT), "auc").values()))
         shown = re.findall(r"`([^`]+)` [0-9.]+ \[[0-9.]+, [0-9.]+\] \((\d+) x (\d+)\)", row)
         assert len(shown) == 2
@@ -522,3 +523,26 @@ def test_the_which_reward_prose_quotes_the_fresh_rows_and_their_barriers():
     ppo = next(line for line in table.splitlines() if "12 more fresh `trap` layouts" in line)
     ppo_best, ppo_runner_up = re.findall(r"` ([0-9.]+) \[[0-9.]+, [0-9.]+\] \(12 x 3\)", ppo)
     assert float(best) - float(runner_up) > float(ppo_best) - float(ppo_runner_up)  # "a larger gap"
+
+
+def test_the_which_reward_prose_quotes_the_sac_rows():
+    """docs/transforms.md's SAC sentence: the IQMs of the SAC `blocked` row of results/which_reward.md, the recipe
+    separated there (lower bound above 0.5) and a tie on `open`; "so far" while the SAC grid has seeds to run."""
+    from ttr_experiments.config import load_experiment, run_specs
+
+    rows = {}
+    for line in (ROOT / "results" / "which_reward.md").read_text().splitlines():
+        if "| SAC, `results/benchmark` |" in line:
+            stratum = "blocked" if "`blocked` layouts" in line else "open"
+            rows[stratum] = line
+    blocked = re.search(r"`progress \(recipe\)` ([0-9.]+) .*?`distance_progress` ([0-9.]+) .*?\| ([0-9.]+) \[([0-9.]+),",
+                        rows["blocked"])
+    recipe, distance, _, low = blocked.groups()
+    assert float(low) > 0.5 and float(recipe) < 0.1 and "either" in rows["open"].rsplit("|", 2)[1]  # "rarely"
+    text = " ".join((ROOT / "docs" / "transforms.md").read_text().split())
+    seeds = int(re.search(r"\((\d+) x (\d+)\) \| `progress` \|$", rows["blocked"]).group(2))
+    planned = {s.seed for s in run_specs(load_experiment(ROOT / "examples/experiments/benchmark.yaml"))
+               if s.algorithm == "SAC"}
+    so_far = " so far" if seeds < len(planned) else ""
+    assert (f"on the benchmark's 24 layouts{so_far} (its rows above), the recipe is separated on the `blocked` ones "
+            f"but both rewards rarely learn them (IQM success AUC {recipe} against {distance})") in text
