@@ -1,6 +1,7 @@
 """Closed-form checks every grid solver must pass: isotropic motion and refinement, obstacles,
 the double integrator, determinism."""
 
+import functools
 import warnings
 
 import numpy as np
@@ -75,6 +76,24 @@ def test_error_shrinks_under_refinement(name):
     assert isotropic_error(name, 21).mean() / isotropic_error(name, 41).mean() > REFINEMENT_RATE[name]
 
 
+@functools.cache
+def wall_solve(name, n):
+    """The wall test's solve on an ``n x n`` grid of [-1, 1]^2: ``(states, phi values, converged, solve_stats)``,
+    once per session (the docs test reads the same solves)."""
+    grid = Grid((-1.0, -1.0), (1.0, 1.0), (n, n))
+    phi, converged = solve(name, Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), Box(WALL_LOWER, WALL_UPPER),
+                           **ball_samples(name, 2))
+    return grid.states(), phi.values.ravel(), converged, phi.metadata["solve_stats"]
+
+
+def wall_excess(name, n):
+    """Mean excess of phi over the exact detour time behind the wall, and the mean detour time there."""
+    s, values, _, _ = wall_solve(name, n)
+    behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
+    exact = wall_detour_ttr(s[behind])
+    return (values[behind] - exact).mean(), exact.mean()
+
+
 @pytest.mark.parametrize("name", SOLVERS)
 def test_box_obstacle_goes_around(name):
     """Behind a wall, phi is the shortest path around its corners: never below it, above it by an excess that
@@ -83,18 +102,31 @@ def test_box_obstacle_goes_around(name):
     wall = Box(WALL_LOWER, WALL_UPPER)
     excess = []
     for n in (41, 81):
-        grid = Grid((-1.0, -1.0), (1.0, 1.0), (n, n))
-        phi, converged = solve(name, Isotropic(dim=2), grid, Ball((0.0, 0.0), 0.2), wall, **ball_samples(name, 2))
+        s, values, converged, _ = wall_solve(name, n)
         assert converged
-        s = grid.states()
         behind = (s[:, 0] >= 0.8) & (np.abs(s[:, 1]) <= 0.3)
-        got, exact = phi.values.ravel()[behind], wall_detour_ttr(s[behind])
+        got, exact = values[behind], wall_detour_ttr(s[behind])
         assert (got >= exact - 0.01).all()  # no leak through the wall
-        assert np.isinf(phi.values.ravel()[wall.contains(s)]).all()
-        excess.append((got - exact).mean())
+        assert np.isinf(values[wall.contains(s)]).all()
+        excess.append(wall_excess(name, n)[0])
     detour = (exact - (np.hypot(s[behind, 0], s[behind, 1]) - 0.2)).mean()  # the wall's cost: 0.39 s
     assert excess[0] > 1.6 * excess[1]
     assert excess[1] < 0.35 * detour
+
+
+def test_the_solvers_page_quotes_the_wall_test():
+    """docs/solvers.md's figures of the wall test are its solves at 81^2 (h = 0.025): the semi-Lagrangian and
+    Lax-Friedrichs excesses behind the wall, the mean path time there, and Lax-Friedrichs' sweeps per stage."""
+    from pathlib import Path
+
+    page = " ".join((Path(__file__).resolve().parents[3] / "docs" / "solvers.md").read_text().split())
+    semi, path = wall_excess("semi_lagrangian", 81)
+    first, second = wall_excess("lax_friedrichs-1", 81)[0], wall_excess("lax_friedrichs-2", 81)[0]
+    assert f"(isotropic test: +{semi:.3f} on paths of length ~{path:.1f} at h = 0.025)" in page
+    assert f"(isotropic test, 81^2: +{second:.3f} with order 2, +{first:.3f} with order 1, on paths of length " \
+           f"~{path:.1f})" in page
+    sweeps = wall_solve("lax_friedrichs-2", 81)[3]["sweeps"]
+    assert f"the solve converges in {sweeps['order_1']} + {sweeps['order_2']} sweeps" in page
 
 
 @pytest.mark.parametrize("name", ["lax_friedrichs-2", "semi_lagrangian", "value_iteration"])
