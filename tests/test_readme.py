@@ -115,11 +115,17 @@ def test_readme_reading_of_the_benchmark_is_what_the_table_gives():
     the CSVs): the recipe separated (lower bound above 0.5) on every car set where the straight line is blocked
     or the distance gets stuck, under each learner; P >= 0.75 on exactly two of the five PPO ones; a tie on every
     other generated set; separated from sparse on the four dead ends, not in the U maze."""
+    from ttr_experiments.config import load_experiment, run_specs
     from ttr_experiments.recommendation import FRESH_SETS, MAIN_BENCHMARK
+    from ttr_experiments.statistics import pair_matrices, run_scores
+    from ttr_experiments.store import read_results
 
+    planned = {s.seed for s in run_specs(load_experiment(ROOT / MAIN_BENCHMARK[1])) if s.algorithm == "SAC"}
+    sac = run_scores(read_results(ROOT / MAIN_BENCHMARK[0]), "auc")[("SAC", "blocked")]
+    so_far = "so far " if pair_matrices(sac, "recipe", "distance_progress")[0].shape[0] < len(planned) else ""
     text = " ".join((ROOT / "README.md").read_text().split())
     assert ("separated from the distance, the interval's lower bound above 0.5, on each such set of car layouts under "
-            "PPO, under TRPO and so far under SAC; its probability reaches the 0.75 fixed as the goal on two of the "
+            f"PPO, under TRPO and {so_far}under SAC; its probability reaches the 0.75 fixed as the goal on two of the "
             "five PPO sets") in text
     assert "ties elsewhere on the generated layouts" in text
     generated = {MAIN_BENCHMARK[0], *(results for results, _, _ in FRESH_SETS), "results/trap_trpo"}
