@@ -24,7 +24,7 @@ demo: $(STAMP)
 test: $(STAMP)
 	TTR_NO_SKIPS=1 $(PY) -m pytest -m "not slow and not browser" -n 2 --durations=10
 	$(VENV)/bin/lint-imports
-	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict
 
 # the documentation site, offline, strict (warnings are errors): out/site/index.html
 docs: $(STAMP)
@@ -40,7 +40,7 @@ test-all: $(STAMP)
 docs-check: $(STAMP)
 	@command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
 		{ echo "make docs-check needs Debian's chromium and chromium-driver: apt-get install -y chromium chromium-driver"; exit 1; }
-	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict
 	TTR_SITE_DIR=out/site TTR_NO_SKIPS=1 $(PY) -m pytest -m browser -p no:xdist tests/docs
 
 # the paper's experiments (hours; resumable: run it again to continue)

@@ -47,7 +47,8 @@ class SkrlTTREnv(Wrapper):
         env: a tensor env (:class:`~ttr_adapters.rsl_rl_vecenv.TensorEnv`); checked when wrapped.
         config: the env-wrapping config, as for :class:`~ttr_adapters.rsl_rl.RslRlTTRReward`
             (the state from the observation group ``policy``, or from ``extras``).
-        ttr, transform: a pinned TTR and a transform instance, as there.
+        ttr: a pinned TTR, as there.
+        transform: a transform instance, as there.
         seed: seed of the first reset.
     """
 

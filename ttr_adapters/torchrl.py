@@ -47,7 +47,8 @@ class TTRRewardTransform(Transform):
     Args:
         config: an env-wrapping config (its ``env`` section is ignored).
         obs_key: the observation entry the state is read from.
-        ttr, transform: a pinned TTR and a transform instance, as for ``TTRRewardFunction``.
+        ttr: a pinned TTR, as for ``TTRRewardFunction``.
+        transform: a transform instance, as for ``TTRRewardFunction``.
         keep_original: also write the env's reward as ``("next", "reward_original")``.
 
     Raises:

@@ -42,7 +42,8 @@ class MultiCarEnv(ParallelEnv):
 
     Args:
         num_cars: number of agents.
-        max_speed, max_turn_rate: the action bounds.
+        max_speed: the speed's bound (an action bound).
+        max_turn_rate: the turn rate's bound (an action bound).
         dt: control period (s); each step integrates 4 substeps.
         goal_radius: radius (m) of each goal disk around :data:`GOALS`.
         max_cycles: steps after which every agent is truncated.

@@ -26,7 +26,8 @@ class PointGoalEnv(gym.Env):
         goal_radius: its radius.
         max_speed: speed cap.
         dt: time step.
-        start_low, start_high: the start box.
+        start_low: the start box's lower corner.
+        start_high: its upper corner.
     """
 
     metadata = {"render_modes": []}

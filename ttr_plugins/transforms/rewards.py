@@ -121,7 +121,8 @@ class TTRShapedReward(FormulaTransform):
         cap: upper bound applied to phi (unreachable or out-of-grid states); None keeps the
             TTR function's own cap.
         outside_value: if set, phi of states outside the TTR grid is replaced by this value.
-        goal_reward, collision_reward: the rewards of the goal and collision steps.
+        goal_reward: the reward of a goal step.
+        collision_reward: the reward of a collision step.
 
     Example:
         >>> b = TransitionBatch(np.zeros((2, 1)), np.array([2.5, 9.0]), np.zeros(2, bool), np.zeros(2, bool), np.zeros(2))
@@ -154,7 +155,8 @@ class DistanceReward(FormulaTransform):
         dims: which low-dimensional state components enter the distance.
         weights: per-dimension weights (``lambda`` for the angle); default all 1.
         angle_dims: positions *within dims* whose differences are wrapped into [-pi, pi).
-        goal_reward, collision_reward: the rewards of the goal and collision steps.
+        goal_reward: the reward of a goal step.
+        collision_reward: the reward of a collision step.
 
     Example:
         >>> r = DistanceReward(target=(0.0, 0.0, 0.0), weights=(1.0, 1.0, 4.0), angle_dims=(2,))

@@ -179,7 +179,8 @@ class TTRProgressReward(_Outcomes, FormulaTransform):
         cap: upper bound applied to phi before the difference; None keeps the TTR's own.
         dt: the env's control period in the TTR's time unit; None leaves the gain unbounded.
         margin: how much faster than the model the real system may be (0.5: 50 %).
-        goal_reward, collision_reward: see :mod:`ttr_plugins.transforms.shaping`.
+        goal_reward: the reward of a goal step (see :mod:`ttr_plugins.transforms.shaping`).
+        collision_reward: the reward of a collision step (see the same).
 
     Example:
         >>> b = TransitionBatch(np.zeros((1, 1)), np.array([3.0]), np.zeros(1, bool), np.zeros(1, bool),
