@@ -211,9 +211,9 @@ def headline(root: Path, reps: int = 2000) -> str:
             mine, dist, (p, low, high), seeds, tasks = found["distance_progress"]
             layouts += tasks if learner == MAIN_LEARNERS[0] else 0
             so_far = " so far" if seeds < len(planned.get(learner, ())) else ""
-            name = "P(recipe > distance)" if not parts and not clauses else "P"
-            against = " for `distance_progress`" if not parts and not clauses else ""
-            opening = "the recipe's IQM success AUC is " if not parts and not clauses else ""
+            first = not parts and not clauses  # the sentence's first figures name what they are
+            opening, against, name = (("the recipe's IQM success AUC is ", " for `distance_progress`",
+                                       "P(recipe > distance)") if first else ("", "", "P"))
             parts.append(f"{opening}{mine:.2f} against {dist:.2f}{against} under {learner} ({name} = {p:.2f} "
                          f"[{low:.2f}, {high:.2f}], {seeds} seed{'s' if seeds > 1 else ''}{so_far})")
         if parts:
