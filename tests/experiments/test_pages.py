@@ -343,8 +343,10 @@ def test_the_sac_prose_quotes_the_stored_runs():
     from ttr_experiments.outcomes import FAILED_BELOW
     from ttr_experiments.store import last_evaluations
 
+    from ttr_experiments.config import load_experiment, run_specs
+
     text = " ".join((ROOT / "docs" / "results.md").read_text().split())
-    bullet = text.split("- The SAC grid's first ", 1)[1].split("rows as they grow.", 1)[0]
+    bullet = text.split("- The SAC grid's ", 1)[1].split("carry the SAC rows", 1)[0]
     rows = [r for r in read_results(ROOT / "results" / "benchmark") if r["algorithm"] == "SAC"]
     runs = {(r["task"], r["reward"], r["seed"]) for r in rows}
     words = {n: _number_word(n) for n in range(1, 145)}
@@ -366,9 +368,13 @@ def test_the_sac_prose_quotes_the_stored_runs():
         start = f"seed 0 on the first {words[len(tasks)]} layouts of its order ({listed(order[: len(tasks)])})."
         verdict = f"{words[len(tasks)].capitalize()} layouts and one seed are no verdict"
     elif len(by_seed[seeds[-1]]) == len(tasks):  # every seed on every layout so far
-        complete = " and ".join(str(seed) for seed in seeds)
+        complete = ", ".join(str(seed) for seed in seeds[:-1]) + f" and {seeds[-1]}"
         start = f"seeds {complete} on all {words[len(tasks)]} layouts of its order ({listed(order[: len(tasks)])})."
-        verdict = f"{words[len(tasks)].capitalize()} layouts and {words[len(seeds)]} seeds are no verdict"
+        planned = {s.seed for s in run_specs(load_experiment(ROOT / "examples" / "experiments" / "benchmark.yaml"))
+                   if s.algorithm == "SAC"}
+        verdict = (f"the grid the config plans, {words[len(seeds)]} seeds on each layout, is complete"
+                   if len(seeds) == len(planned) else
+                   f"{words[len(tasks)].capitalize()} layouts and {words[len(seeds)]} seeds are no verdict")
     else:
         last = len(by_seed[seeds[-1]])
         complete = " and ".join(str(seed) for seed in seeds[:-1])
@@ -377,7 +383,8 @@ def test_the_sac_prose_quotes_the_stored_runs():
                  f"({listed(order[: len(tasks)])}), and seed {seeds[-1]} on {first} ({listed(order[:last])}).")
         verdict = (f"{words[len(tasks)].capitalize()} layouts, {words[last]} of them with seed {seeds[-1]} as well, "
                    "are no verdict")
-    assert bullet.startswith(f"{words[len(runs)]} runs: {start}")
+    first = "" if "is complete" in verdict else "first "  # "the grid's first N runs" while it has runs to go
+    assert bullet.startswith(f"{first}{words[len(runs)]} runs: {start}")
     assert verdict in bullet
     by_stratum = [_head_to_head("SAC", stratum) for stratum in ("blocked", "open")]
     higher, level, lower = (sum(int(row[column]) for row in by_stratum)
