@@ -18,7 +18,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from ttr_core.artifact.multilinear import KERNELS, PERIODIC_LIMIT, one_state_layout, unpack_layout
+from ttr_core.artifact.multilinear import KERNELS, PERIODIC_LIMIT, index_units, one_state_layout, unpack_layout
 from ttr_core.problem.grid import Grid
 from ttr_core.threads import run_rows
 
@@ -98,7 +98,7 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, states,
     fracs, steps, weights, indices = scratch
     ndim = states.shape[1]
     for d in range(ndim):
-        t = (states[k, d] - lower[d]) / spacing[d]
+        t = index_units(states[k, d], lower[d], 1.0 / spacing[d])  # as the unrolled kernels: the same outside flags
         if t != t or (periodic[d] and not abs(t) < PERIODIC_LIMIT):
             return np.nan, True  # no cell to read: NaN, or a periodic coordinate too large to wrap
         fracs[d] = t
@@ -197,8 +197,8 @@ def _torch_axis_terms(grid: Grid, states: Any) -> tuple[list, list, list, Any]:
 
     n_states, ndim = states.shape
     lower = torch.as_tensor(grid.lower, dtype=states.dtype, device=states.device)
-    spacing = torch.as_tensor(grid.spacing, dtype=states.dtype, device=states.device)
-    t = (states - lower) / spacing
+    inverse = torch.as_tensor(1.0 / np.asarray(grid.spacing, dtype=np.float64), dtype=states.dtype, device=states.device)
+    t = (states - lower) * inverse  # multilinear.index_units: the compiled kernels' bits in float64
     outside = torch.zeros(n_states, dtype=torch.bool, device=states.device)
     unreadable = torch.zeros(n_states, dtype=torch.bool, device=states.device)
     strides = grid.strides

@@ -34,13 +34,13 @@ from numba.extending import intrinsic
 
 
 @numba.njit(cache=True, inline="always")
-def axis(x, lower, spacing, m, stride, periodic):  # noqa: ANN001, ANN201
+def axis(t, m, stride, periodic, wrap):  # noqa: ANN001, ANN201
     """The cell along one axis: ``(offset of the lower corner, fraction, offset to the upper
-    neighbour, clamped)`` for coordinate ``x`` on an axis of ``m`` points."""
-    t = (x - lower) / spacing
+    neighbour, clamped)`` for coordinate ``t`` in index units (:func:`index_units`) on an axis
+    of ``m`` points; ``wrap`` is ``1 / m``, computed once per call of the kernel."""
     clamped = False
     if periodic:
-        t = t - np.floor(t / m) * m
+        t = t - np.floor(t * wrap) * m
         i0 = int(t)
         if i0 >= m:
             i0 = m - 1
@@ -57,6 +57,16 @@ def axis(x, lower, spacing, m, stride, periodic):  # noqa: ANN001, ANN201
     return i0 * stride, t - i0, step, clamped
 
 
+@numba.njit(cache=True, inline="always")
+def index_units(x, lower, inverse):  # noqa: ANN001, ANN201
+    """Coordinate ``x`` in index units, ``(x - lower) / spacing``, as a product with ``inverse = 1 / spacing``
+    (computed once per call of the kernel): a division per coordinate made the lookup 1.6x slower
+    (``benchmarks/lookup_floor.py``). Every lookup path computes it so (the general kernel of
+    :mod:`~ttr_core.artifact.interpolate` and the torch one too), so that they agree bit for bit on
+    which states are outside."""
+    return (x - lower) * inverse
+
+
 PERIODIC_LIMIT = 2.0**40
 """The largest ``|x - lower| / spacing`` of a periodic coordinate that has a cell: beyond it the
 wrap ``t - floor(t / m) m`` loses the cell (and at 1e308 it overflows to NaN), so such a
@@ -64,12 +74,18 @@ state is unreadable, like NaN, instead of being read at a garbage index."""
 
 
 @numba.njit(cache=True, inline="always")
-def unreadable(x, periodic, lower, spacing):  # noqa: ANN001, ANN201
-    """Whether coordinate ``x`` has no cell: NaN, or on a periodic axis infinite or so large
-    that its position in index units (checked after scaling, where an overflow shows) exceeds
+def unreadable(t, periodic):  # noqa: ANN001, ANN201
+    """Whether coordinate ``t`` (index units) has no cell: NaN, or on a periodic axis infinite or
+    so large (checked after scaling, where an overflow shows) that it exceeds
     :data:`PERIODIC_LIMIT`. Bitwise, not short-circuit, operators: one branch per state
     instead of several (twice as fast)."""
-    return (x != x) | (periodic & ~(abs((x - lower) / spacing) < PERIODIC_LIMIT))
+    return (t != t) | (periodic & ~(abs(t) < PERIODIC_LIMIT))
+
+
+@numba.njit(cache=True, inline="always")
+def inverses(spacing, shape, d):  # noqa: ANN001, ANN201
+    """``(1 / spacing[d], 1 / shape[d])``: the per-call constants of :func:`index_units` and :func:`axis`."""
+    return 1.0 / spacing[d], 1.0 / shape[d]
 
 
 @numba.njit(cache=True, inline="always")
@@ -102,13 +118,14 @@ def prefetch(typingctx, array, index):  # noqa: ANN001, ANN201
 @numba.njit(cache=True)
 def range2(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN201
     """Interpolate 2-D ``states[start:stop]`` into ``out`` and ``outside``."""
+    (v0, w0), (v1, w1) = inverses(spacing, shape, 0), inverses(spacing, shape, 1)
     for k in range(start, stop):
-        x0, x1 = states[k, 0], states[k, 1]
-        bad = unreadable(x0, periodic[0], lower[0], spacing[0]) | unreadable(x1, periodic[1], lower[1], spacing[1])
+        t0, t1 = index_units(states[k, 0], lower[0], v0), index_units(states[k, 1], lower[1], v1)
+        bad = unreadable(t0, periodic[0]) | unreadable(t1, periodic[1])
         if bad:  # read the first cell instead; the result is NaN
-            x0, x1 = lower[0], lower[1]
-        b0, f0, s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-        b1, f1, s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
+            t0, t1 = 0.0, 0.0
+        b0, f0, s0, c0 = axis(t0, shape[0], strides[0], periodic[0], w0)
+        b1, f1, s1, c1 = axis(t1, shape[1], strides[1], periodic[1], w1)
         i = b0 + b1
         value = lerp(lerp(values[i], values[i + s1], f1), lerp(values[i + s0], values[i + s0 + s1], f1), f0)
         out[k] = np.nan if bad else value
@@ -144,18 +161,19 @@ def range3(values, lower, spacing, shape, strides, periodic, states, out, outsid
     corner, step0, step1, step2 = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
     frac0, frac1, frac2 = np.empty(m), np.empty(m), np.empty(m)
     bad = np.empty(m, np.bool_)
+    (v0, w0), (v1, w1), (v2, w2) = inverses(spacing, shape, 0), inverses(spacing, shape, 1), inverses(spacing, shape, 2)
     for begin in range(start, stop, GATHER):
         end = min(stop, begin + GATHER)
         for k in range(begin, end):
             j = k - begin
-            x0, x1, x2 = states[k, 0], states[k, 1], states[k, 2]
-            b = (unreadable(x0, periodic[0], lower[0], spacing[0]) | unreadable(x1, periodic[1], lower[1], spacing[1])
-                 | unreadable(x2, periodic[2], lower[2], spacing[2]))
+            t0, t1 = index_units(states[k, 0], lower[0], v0), index_units(states[k, 1], lower[1], v1)
+            t2 = index_units(states[k, 2], lower[2], v2)
+            b = unreadable(t0, periodic[0]) | unreadable(t1, periodic[1]) | unreadable(t2, periodic[2])
             if b:
-                x0, x1, x2 = lower[0], lower[1], lower[2]
-            b0, frac0[j], s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-            b1, frac1[j], s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
-            b2, frac2[j], step2[j], c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
+                t0, t1, t2 = 0.0, 0.0, 0.0
+            b0, frac0[j], s0, c0 = axis(t0, shape[0], strides[0], periodic[0], w0)
+            b1, frac1[j], s1, c1 = axis(t1, shape[1], strides[1], periodic[1], w1)
+            b2, frac2[j], step2[j], c2 = axis(t2, shape[2], strides[2], periodic[2], w2)
             i = b0 + b1 + b2
             corner[j], step0[j], step1[j] = i, s0, s1
             # the corners' cache lines (the last axis's neighbours usually share one), fetched while
@@ -181,19 +199,22 @@ def range4(values, lower, spacing, shape, strides, periodic, states, out, outsid
     step2, step3 = np.empty(m, np.int64), np.empty(m, np.int64)
     frac0, frac1, frac2, frac3 = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
     bad = np.empty(m, np.bool_)
+    (v0, w0), (v1, w1), (v2, w2) = inverses(spacing, shape, 0), inverses(spacing, shape, 1), inverses(spacing, shape, 2)
+    v3, w3 = inverses(spacing, shape, 3)
     for begin in range(start, stop, GATHER):
         end = min(stop, begin + GATHER)
         for k in range(begin, end):
             j = k - begin
-            x0, x1, x2, x3 = states[k, 0], states[k, 1], states[k, 2], states[k, 3]
-            b = (unreadable(x0, periodic[0], lower[0], spacing[0]) | unreadable(x1, periodic[1], lower[1], spacing[1])
-                 | unreadable(x2, periodic[2], lower[2], spacing[2]) | unreadable(x3, periodic[3], lower[3], spacing[3]))
+            t0, t1 = index_units(states[k, 0], lower[0], v0), index_units(states[k, 1], lower[1], v1)
+            t2, t3 = index_units(states[k, 2], lower[2], v2), index_units(states[k, 3], lower[3], v3)
+            b = (unreadable(t0, periodic[0]) | unreadable(t1, periodic[1]) | unreadable(t2, periodic[2])
+                 | unreadable(t3, periodic[3]))
             if b:
-                x0, x1, x2, x3 = lower[0], lower[1], lower[2], lower[3]
-            b0, frac0[j], s0, c0 = axis(x0, lower[0], spacing[0], shape[0], strides[0], periodic[0])
-            b1, frac1[j], s1, c1 = axis(x1, lower[1], spacing[1], shape[1], strides[1], periodic[1])
-            b2, frac2[j], s2, c2 = axis(x2, lower[2], spacing[2], shape[2], strides[2], periodic[2])
-            b3, frac3[j], step3[j], c3 = axis(x3, lower[3], spacing[3], shape[3], strides[3], periodic[3])
+                t0, t1, t2, t3 = 0.0, 0.0, 0.0, 0.0
+            b0, frac0[j], s0, c0 = axis(t0, shape[0], strides[0], periodic[0], w0)
+            b1, frac1[j], s1, c1 = axis(t1, shape[1], strides[1], periodic[1], w1)
+            b2, frac2[j], s2, c2 = axis(t2, shape[2], strides[2], periodic[2], w2)
+            b3, frac3[j], step3[j], c3 = axis(t3, shape[3], strides[3], periodic[3], w3)
             i = b0 + b1 + b2 + b3
             corner[j], step0[j], step1[j], step2[j] = i, s0, s1, s2
             for o0 in (0, s0):  # as in range3: one line per corner pair along the last axis
