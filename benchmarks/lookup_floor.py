@@ -12,6 +12,9 @@ Two measurements, quiet and with ``--load`` CPU-bound processes (the benchmark s
    car, timed right after each env step (as ``benchmarks/batched_env.py`` splits the reward), and
    the same call replayed at once on the same arguments, where the env's step has had no chance to
    evict its data. Their ratio is what the env's step costs the reward in caches.
+3. **Against the division baseline.** In the car's grid, :func:`serial3` against the same kernel with a
+   division per coordinate (:func:`division_lookup.divided3`, the lookup before 2026-12-25), on the
+   same fresh states, in alternating rounds: the speed-up of the inverse spacing, from one run.
 
 Stores ``results/bench/lookup_floor.json`` (:mod:`record`); docs/rsl-rl.md quotes it.
 
@@ -27,6 +30,7 @@ import time
 import numpy as np
 import record
 import torch
+from division_lookup import divided3
 from wrapper_overhead import Load
 
 from ttr_core import Grid
@@ -96,10 +100,45 @@ def in_step_loop(n_envs: int, steps: int = 1500) -> dict[str, float]:
             "replayed_us": 1e6 * statistics.median(replayed[skip:])}
 
 
+def against_division(n_states: int, rounds: int = 61, calls: int = 40) -> dict[str, float]:
+    """ns per state of :func:`serial3` and of the division baseline on fresh random states of the car's grid,
+    each round timing ``calls`` calls of both in turn (medians over ``rounds`` rounds), the speed-up as the median
+    of the rounds' ratios (this machine's drift, which moved a whole run's figures by 1.5x, cancels within a
+    round), and the largest difference of values."""
+    rng = np.random.default_rng(1)
+    grid = Grid((-5.0, -5.0, -np.pi), (5.0, 5.0, np.pi), CAR_SHAPE, periodic=(2,))
+    values, arrays = rng.uniform(0.0, 10.0, grid.size), grid_arrays(grid)
+    batches = rng.uniform(grid.lower, grid.upper, size=(calls, n_states, 3))
+    results = {kernel: (np.empty(n_states), np.empty(n_states, dtype=bool)) for kernel in (serial3, divided3)}
+    for kernel, (out, outside) in results.items():
+        kernel(values, *arrays, batches[0], out, outside)  # compile and warm
+    (new, new_outside), (old, old_outside) = results.values()
+    if not np.array_equal(new_outside, old_outside):
+        raise RuntimeError("the division baseline flags other states as outside")
+    times: dict = {kernel: [] for kernel in results}
+    for _ in range(rounds):
+        for kernel, (out, outside) in results.items():
+            start = time.perf_counter()
+            for c in range(calls):
+                kernel(values, *arrays, batches[c], out, outside)
+            times[kernel].append((time.perf_counter() - start) / calls / n_states * 1e9)
+    ratios = [old / new for new, old in zip(times[serial3], times[divided3], strict=True)]
+    return {"ns_per_state": statistics.median(times[serial3]), "ns_per_state_division": statistics.median(times[divided3]),
+            "speedup": statistics.median(ratios), "max_abs_difference": float(np.max(np.abs(new - old)))}
+
+
 def measure(n_states: int) -> dict:
     sizes = by_grid_size(n_states)
     loops = {str(n): in_step_loop(n) for n in (1024, 4096)}
-    return {"by_grid_size": sizes, "in_step_loop": loops}
+    return {"by_grid_size": sizes, "in_step_loop": loops, "against_division": against_division(n_states)}
+
+
+def division_rows(figures: dict) -> tuple[list[str], list[list]]:
+    rows = [[label, f"{found['against_division']['ns_per_state']:.1f}",
+             f"{found['against_division']['ns_per_state_division']:.1f}", f"{found['against_division']['speedup']:.2f}x",
+             f"{found['against_division']['max_abs_difference']:.1e}"] for label, found in figures.items()]
+    return ["run", "ns per state, the inverse spacing", "ns per state, a division per coordinate", "speed-up",
+            "largest difference of phi"], rows
 
 
 def size_rows(figures: dict) -> tuple[list[str], list[list]]:
@@ -154,7 +193,12 @@ def main() -> None:
         for n, loop in found["in_step_loop"].items():
             print(f"  {int(n):,} envs: the compiled call {loop['after_step_us']:.0f} us after the env step, "
                   f"{loop['replayed_us']:.0f} us replayed ({loop['after_step_us'] / loop['replayed_us']:.2f}x)")
-    tables = {"sizes": record.table(*size_rows(figures)), "loop": record.table(*loop_rows(figures))}
+        division = found["against_division"]
+        print(f"  the car's grid: {division['ns_per_state']:.1f} ns per state against "
+              f"{division['ns_per_state_division']:.1f} with a division per coordinate ({division['speedup']:.2f}x; "
+              f"values within {division['max_abs_difference']:.1e})")
+    tables = {"sizes": record.table(*size_rows(figures)), "loop": record.table(*loop_rows(figures)),
+              "division": record.table(*division_rows(figures))}
     record.save(args, "lookup_floor", figures, tables)
 
 

@@ -220,7 +220,7 @@ def matrix(n: int, quick: bool) -> list[tuple[str, str, str, float, float, float
 @numba.njit
 def general_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
     """The baseline: the general-dimension kernel (corner weights in scratch arrays), serial."""
-    scratch = _scratch(states.shape[1])
+    scratch = _scratch(spacing)
     for k in range(states.shape[0]):
         out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
 

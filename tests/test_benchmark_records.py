@@ -174,8 +174,8 @@ def test_the_rsl_rl_page_quotes_the_overhead_ranges_of_the_stored_runs():
     quiet = [r["overhead_percent"] for f in runs.values() for r in f["quiet"] if r["envs"] in (1024, 4096)]
     number = {4: "four", 5: "five", 6: "six"}[len(runs)]
     assert (f"the {number} stored runs (`results/bench/batched_env*.json`) read from {min(busy.values()):.1f} % to "
-            f"{max(busy.values()):.1f} %, the last one (the busy table above) the highest") in text
-    assert busy["batched_env.json"] == max(busy.values())
+            f"{max(busy.values()):.1f} %, the one before the last (`batched_env_a376232.json`) the highest") in text
+    assert busy["batched_env_a376232.json"] == max(busy.values())  # "the one before the last"
     assert f"stays between {min(quiet):.1f} % and {max(quiet):.1f} %" in text
     assert f"it read {busy['batched_env_f66d923.json']:.1f} % busy and" in text
 
@@ -194,3 +194,57 @@ def test_the_rsl_rl_page_quotes_the_lookup_floor_from_its_file():
     assert misses["car"] < 1.25 < misses["big"]  # "a small part ... most of one"
     ratios = [loop["after_step_us"] / loop["replayed_us"] for f in figures.values() for loop in f["in_step_loop"].values()]
     assert f"costs the call from {min(ratios):.2f}x to {max(ratios):.2f}x" in text
+
+
+def test_the_division_baseline_is_the_same_lookup():
+    """benchmarks/division_lookup.py, the baseline lookup_floor.py times the kernel against, gives the kernel's values
+    (within rounding) and the same outside flags, NaN and beyond-the-grid states included; the stored run's speed-up
+    is the one CHANGELOG.md quotes."""
+    import numpy as np
+
+    from ttr_core import Grid
+    from ttr_core.artifact.interpolate import grid_arrays
+    from ttr_core.artifact.multilinear import serial3
+
+    import sys
+
+    spec = importlib.util.spec_from_file_location("division_lookup", ROOT / "benchmarks" / "division_lookup.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("division_lookup", module)  # numba's disk cache looks its module up by name
+    spec.loader.exec_module(module)
+    grid = Grid((-5.0, -5.0, -np.pi), (5.0, 5.0, np.pi), (21, 17, 12), periodic=(2,))
+    rng = np.random.default_rng(3)
+    values = rng.uniform(0.0, 10.0, grid.size)
+    states = rng.uniform(np.array(grid.lower) - 2.0, np.array(grid.upper) + 2.0, size=(3000, 3))
+    states[::97, 1] = np.nan
+    states[::89, 2] = 1e300
+    results = []
+    for kernel in (serial3, module.divided3):
+        out, outside = np.empty(len(states)), np.empty(len(states), dtype=bool)
+        kernel(values, *grid_arrays(grid), states, out, outside)
+        results.append((out, outside))
+    (new, new_outside), (old, old_outside) = results
+    assert np.array_equal(new_outside, old_outside) and new_outside.any() and not new_outside.all()
+    assert np.array_equal(np.isnan(new), np.isnan(old)) and np.isnan(new).any()
+    np.testing.assert_allclose(new[~np.isnan(new)], old[~np.isnan(old)], rtol=0, atol=1e-12)
+    figures = json.loads((ROOT / "results" / "bench" / "lookup_floor.json").read_text())["figures"]
+    quiet, busy = (figures[label]["against_division"]["speedup"] for label in ("quiet", "busy (2)"))
+    assert quiet > 1.0 and busy > 1.0
+    changelog = " ".join((ROOT / "CHANGELOG.md").read_text().split())
+    assert f"{quiet:.2f}x faster quiet and {busy:.2f}x busy on fresh random states of the car's" in changelog
+
+
+def test_the_rsl_rl_page_quotes_the_division_speedup_and_the_lookups_share_of_the_goal():
+    """docs/rsl-rl.md's figures for the inverse spacing: the speed-ups are lookup_floor.json's, and the reward, the
+    compiled call, the env step and the lookup's share of the goal's budget (a tenth of the env step) are the quiet
+    1,024-env figures of batched_env.json and lookup_floor.json."""
+    text = " ".join((ROOT / "docs" / "rsl-rl.md").read_text().split())
+    figures = json.loads((ROOT / "results" / "bench" / "lookup_floor.json").read_text())["figures"]
+    quiet, busy = (figures[label]["against_division"] for label in ("quiet", "busy (2)"))
+    assert f"The product is {quiet['speedup']:.2f}x faster quiet and {busy['speedup']:.2f}x busy" in text
+    split = next(r for r in _batched("batched_env.json")["quiet"] if r["envs"] == 1024)["reward_split_us"]
+    lookup, budget = quiet["ns_per_state"] * 1024 / 1000, split["env step"] / 10
+    assert (f"the reward takes {split['reward']:.0f} us of a {split['env step']:.0f} us env step at 1,024 envs, the "
+            f"compiled call {split['kernel']:.0f} us of it") in text
+    assert f"about {lookup:.0f} us, nearly three quarters of the goal's {budget:.0f} us by itself" in text
+    assert 0.65 < lookup / budget < 0.75

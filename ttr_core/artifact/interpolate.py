@@ -89,16 +89,17 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, states,
     coordinate, or a periodic one beyond :data:`~ttr_core.artifact.multilinear.PERIODIC_LIMIT` cells
     (infinite, or so large that its wrap loses the cell).
 
-    ``scratch`` is ``(fracs (n,), steps (n,) int64, weights (2**n,), indices (2**n,) int64)``,
-    allocated once per batch. The ``2**n`` corner weights and indices are built one axis at
+    ``scratch`` is ``(fracs (n,), steps (n,) int64, weights (2**n,), indices (2**n,) int64, inverse (n,))``,
+    allocated once per batch by :func:`_scratch` (``inverse`` is ``1 / spacing``, for
+    :func:`~ttr_core.artifact.multilinear.index_units`). The ``2**n`` corner weights and indices are built one axis at
     a time (``2**n`` products in all, rather than ``n`` per corner). The state is read by
     index, not as a row view: a view per state costs two atomic reference-count updates,
     which threads contend for.
     """
-    fracs, steps, weights, indices = scratch
+    fracs, steps, weights, indices, inverse = scratch
     ndim = states.shape[1]
     for d in range(ndim):
-        t = index_units(states[k, d], lower[d], 1.0 / spacing[d])  # as the unrolled kernels: the same outside flags
+        t = index_units(states[k, d], lower[d], inverse[d])  # as the unrolled kernels: the same outside flags
         if t != t or (periodic[d] and not abs(t) < PERIODIC_LIMIT):
             return np.nan, True  # no cell to read: NaN, or a periodic coordinate too large to wrap
         fracs[d] = t
@@ -120,14 +121,17 @@ def _multilinear_point(values, lower, spacing, shape, strides, periodic, states,
 
 
 @numba.njit(cache=True, inline="always")
-def _scratch(ndim):  # noqa: ANN001, ANN202
-    return (np.empty(ndim), np.empty(ndim, dtype=np.int64), np.empty(1 << ndim), np.empty(1 << ndim, dtype=np.int64))
+def _scratch(spacing):  # noqa: ANN001, ANN202
+    """The scratch arrays of :func:`_multilinear_point` for a grid of spacing ``spacing`` ``(n,)``."""
+    ndim = spacing.shape[0]
+    return (np.empty(ndim), np.empty(ndim, dtype=np.int64), np.empty(1 << ndim), np.empty(1 << ndim, dtype=np.int64),
+            1.0 / spacing)
 
 
 @numba.njit(cache=True, inline="always")
 def _interpolate_range(values, lower, spacing, shape, strides, periodic, states, out, outside, start, stop):  # noqa: ANN001, ANN202
     """Interpolate ``states[start:stop]`` into ``out`` and ``outside``, with one scratch allocation."""
-    scratch = _scratch(states.shape[1])
+    scratch = _scratch(spacing)
     for k in range(start, stop):
         out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
 
@@ -146,7 +150,7 @@ def interpolate_one(values, layout, state):  # noqa: ANN001, ANN201
     arrays to allocate for the result. ``values`` is flat; ``layout`` as :func:`one_state_args` gives it."""
     lower, spacing, shape, strides, periodic = unpack_layout(layout)
     return _multilinear_point(values, lower, spacing, shape, strides, periodic, state.reshape((1, state.shape[0])),
-                              0, _scratch(state.shape[0]))
+                              0, _scratch(spacing))
 
 
 def one_state_kernel(ndim: int) -> Any:

@@ -20,7 +20,7 @@ from ttr_core.problem.grid import Grid
 @numba.njit
 def general_kernel(values, lower, spacing, shape, strides, periodic, states, out, outside):  # noqa: ANN001, ANN201
     """The general-dimension kernel, whatever the dimension (the reference)."""
-    scratch = _scratch(states.shape[1])
+    scratch = _scratch(spacing)
     for k in range(states.shape[0]):
         out[k], outside[k] = _multilinear_point(values, lower, spacing, shape, strides, periodic, states, k, scratch)
 
