@@ -200,13 +200,13 @@ def test_the_division_baseline_is_the_same_lookup():
     """benchmarks/division_lookup.py, the baseline lookup_floor.py times the kernel against, gives the kernel's values
     (within rounding) and the same outside flags, NaN and beyond-the-grid states included; the stored run's speed-up
     is the one CHANGELOG.md quotes."""
+    import sys
+
     import numpy as np
 
     from ttr_core import Grid
     from ttr_core.artifact.interpolate import grid_arrays
     from ttr_core.artifact.multilinear import serial3
-
-    import sys
 
     spec = importlib.util.spec_from_file_location("division_lookup", ROOT / "benchmarks" / "division_lookup.py")
     module = importlib.util.module_from_spec(spec)

@@ -340,10 +340,9 @@ def test_the_sac_prose_quotes_the_stored_runs():
     runs give."""
     import yaml
 
+    from ttr_experiments.config import load_experiment, run_specs
     from ttr_experiments.outcomes import FAILED_BELOW
     from ttr_experiments.store import last_evaluations
-
-    from ttr_experiments.config import load_experiment, run_specs
 
     text = " ".join((ROOT / "docs" / "results.md").read_text().split())
     bullet = text.split("- The SAC grid's ", 1)[1].split("carry the SAC rows", 1)[0]

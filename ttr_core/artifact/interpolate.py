@@ -18,7 +18,13 @@ from typing import Any
 import numba
 import numpy as np
 
-from ttr_core.artifact.multilinear import KERNELS, PERIODIC_LIMIT, index_units, one_state_layout, unpack_layout
+from ttr_core.artifact.multilinear import (
+    KERNELS,
+    PERIODIC_LIMIT,
+    index_units,
+    one_state_layout,
+    unpack_layout,
+)
 from ttr_core.problem.grid import Grid
 from ttr_core.threads import run_rows
 
