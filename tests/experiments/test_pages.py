@@ -196,6 +196,7 @@ def test_every_number_on_the_results_page_comes_from_a_stored_file():
                    "ttr_tasks/quadrotor.py", "ttr_tasks/batched_car.py", "ttr_experiments/config.py",
                    "examples/experiments/quad_slab.yaml", "examples/experiments/recipe_failures.py", "examples/experiments/goal_reward.yaml", "examples/experiments/goal_tied.yaml", "examples/experiments/goal_inset.yaml",
                    "examples/experiments/failure_seeds.yaml", "examples/experiments/trap_replication.yaml", "examples/experiments/trap_trpo.yaml",
+                   "examples/experiments/trap_sac.yaml",
                    "examples/quad_slab_pointmass_ttr.yaml",
                    "examples/quad_slab_pointmass_narrow_ttr.yaml", "examples/quad_slab_pointmass_pitch_ttr.yaml",
                    "examples/quad_slab_pitch5_ttr.yaml", "examples/experiments/sac_pilot.yaml"):

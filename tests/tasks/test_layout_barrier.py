@@ -87,9 +87,15 @@ def test_the_car_page_quotes_the_named_layouts_barriers():
     assert distance_barrier(car_layout("paper").obstacles, CAR_SITE).barrier == 0.0
 
 
-def test_the_second_confirmations_layouts_are_the_first_traps_from_seed_8000():
-    """trap_replication's tasks are the first 12 layouts from seed 8000 on with a barrier of at least 0.25 m."""
+@pytest.mark.parametrize("config", ["trap_replication", "trap_trpo", "trap_sac"])
+def test_the_second_confirmations_layouts_are_the_first_traps_from_seed_8000(config):
+    """trap_replication's tasks, and those of its repeats under TRPO and SAC, are the first 12 layouts from seed
+    8000 on with a barrier of at least 0.25 m, each one evaluated in the grid."""
     chosen = confirmation_layouts(first_seed=8000, count=12)["trap"]
-    text = open("examples/experiments/trap_replication.yaml").read()
+    text = open(f"examples/experiments/{config}.yaml").read()
     listed = [int(s) for s in re.findall(r"^  trap(\d+): .*\n.*stratum: trap\}", text, re.M)]
     assert listed == chosen
+    from ttr_experiments.config import load_experiment, run_specs
+
+    graded = {spec.task for spec in run_specs(load_experiment(f"examples/experiments/{config}.yaml")) if not spec.tuning}
+    assert graded == {f"trap{seed}" for seed in chosen}
